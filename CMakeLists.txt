@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(quadsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Every dependency comes from Debian's packages (see scripts/setup.sh).
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_package(Threads REQUIRED)
+# find_package(Bullet) gives single precision only; the float64 build is in pkg-config.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+
+# Where the tests find the project's data and the shared reference models.
+set(QUADSIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(QUADSIM_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared)
+
+add_subdirectory(controllers)
+add_subdirectory(sim)
+add_subdirectory(app)
+
+enable_testing()
+add_subdirectory(tests)

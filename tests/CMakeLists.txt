@@ -1,0 +1,18 @@
+include(Catch)
+
+# Each area keeps its own test list; a test target links Catch2's main.
+function(quadsim_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain)
+  target_compile_definitions(${name} PRIVATE
+    QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}"
+    QUADSIM_SHARED_DIR="${QUADSIM_SHARED_DIR}"
+    QUADSIM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+
+foreach(part sim app leg mpc)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
