@@ -18,19 +18,26 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Catch2 2 REQUIRED)
 find_package(Threads REQUIRED)
-# find_package(Bullet) gives single precision only; the float64 build is in pkg-config.
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
-pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+
+# The controllers build and test without Bullet; OFF skips the simulator and the app.
+option(QUADSIM_WITH_SIM "Build the Bullet simulator and the quadsim app" ON)
+if(QUADSIM_WITH_SIM)
+  # find_package(Bullet) gives single precision only; the float64 build is in pkg-config.
+  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+  pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+  pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+endif()
 
 # Where the tests find the project's data and the shared reference models.
 set(QUADSIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(QUADSIM_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared)
 
 add_subdirectory(controllers)
-add_subdirectory(sim)
-add_subdirectory(app)
+if(QUADSIM_WITH_SIM)
+  add_subdirectory(sim)
+  add_subdirectory(app)
+endif()
 
 enable_testing()
 add_subdirectory(tests)
