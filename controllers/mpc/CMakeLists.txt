@@ -1,0 +1,16 @@
+# Convex MPC stance controller: Eigen and Ipopt only (no Bullet).
+add_library(quadsim_mpc
+  srb_model.cc
+  reference_trajectory.cc
+  ipopt_qp.cc
+  convex_mpc.cc
+  async_mpc.cc
+  mpc_benchmark.cc
+)
+target_link_libraries(quadsim_mpc
+  PUBLIC quadsim_controllers Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE PkgConfig::IPOPT)
+
+# For measuring alternatives by hand; not installed.
+add_executable(mpc_bench mpc_bench_main.cc)
+target_link_libraries(mpc_bench PRIVATE quadsim_mpc)

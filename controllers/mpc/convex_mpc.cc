@@ -1,0 +1,426 @@
+#include "controllers/mpc/convex_mpc.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+namespace quadsim::mpc {
+namespace {
+
+// A solution may violate its constraints by Ipopt's bound relaxation
+// (bound_relax_factor 1e-8 of the bound, about 2e-5 N at fz_max); anything
+// beyond this is treated as garbage, N.
+constexpr double kAcceptedViolation_N = 1e-3;
+// Starting value of a bound or pyramid multiplier with no previous solution;
+// the order of the cost gradient in N^-1 (chosen by the benchmark's iterations).
+constexpr double kDefaultMultiplier = 1e-3;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+int count_stance(const PerLeg<bool>& contact) {
+  return static_cast<int>(std::count(contact.begin(), contact.end(), true));
+}
+
+[[noreturn]] void bad_param(const std::string& field, double value, const std::string& allowed) {
+  std::ostringstream s;
+  s << "MpcParams." << field << " = " << value << " is out of range (allowed: " << allowed << ")";
+  throw std::invalid_argument(s.str());
+}
+
+}  // namespace
+
+void validate(const MpcParams& p) {
+  if (!(p.mass_kg > 0 && std::isfinite(p.mass_kg))) bad_param("mass_kg", p.mass_kg, "> 0");
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(p.inertia_B);
+  if (!p.inertia_B.allFinite() || !p.inertia_B.isApprox(p.inertia_B.transpose()) || eig.eigenvalues().minCoeff() <= 0) {
+    bad_param("inertia_B (smallest eigenvalue)", eig.eigenvalues().minCoeff(), "symmetric positive definite");
+  }
+  if (p.horizon_steps < 1 || p.horizon_steps > 100) bad_param("horizon_steps", p.horizon_steps, "1..100");
+  if (!(p.dt_s > 0 && p.dt_s <= 1)) bad_param("dt_s", p.dt_s, "(0, 1] s");
+  for (int i = 0; i < kStateDim; ++i) {
+    if (!(p.state_weights[i] >= 0 && std::isfinite(p.state_weights[i]))) {
+      bad_param("state_weights[" + std::to_string(i) + "]", p.state_weights[i], ">= 0");
+    }
+  }
+  if (!(p.force_weight > 0 && std::isfinite(p.force_weight))) bad_param("force_weight", p.force_weight, "> 0");
+  if (!(p.mu > 0 && std::isfinite(p.mu))) bad_param("mu", p.mu, "> 0");
+  if (!(p.fz_min_N >= 0)) bad_param("fz_min_N", p.fz_min_N, ">= 0");
+  if (!(p.fz_max_N > p.fz_min_N && std::isfinite(p.fz_max_N))) bad_param("fz_max_N", p.fz_max_N, "> fz_min_N");
+  if (!(p.solver.tol > 0)) bad_param("solver.tol", p.solver.tol, "> 0");
+  if (p.solver.max_iter < 1) bad_param("solver.max_iter", p.solver.max_iter, ">= 1");
+  if (!(p.solver.wall_time_budget_s > 0)) bad_param("solver.wall_time_budget_s", p.solver.wall_time_budget_s, "> 0 s");
+}
+
+std::string_view to_string(MpcStatus status) {
+  switch (status) {
+    case MpcStatus::kSolved: return "solved";
+    case MpcStatus::kNoStance: return "no_stance";
+    case MpcStatus::kFallbackSolverFailed: return "fallback_solver_failed";
+    case MpcStatus::kFallbackBudget: return "fallback_budget";
+    case MpcStatus::kFallbackInvalid: return "fallback_invalid";
+    case MpcStatus::kFallbackBadInput: return "fallback_bad_input";
+  }
+  return "unknown";
+}
+
+void condense(const MpcParams& p, const MpcInput& in, CondensedQp* out) {
+  const int N = p.horizon_steps;
+  const double yaw = in.x0[kYaw];
+  const SrbModel model{p.mass_kg, p.inertia_B};
+  const DiscreteFlow flow = discretise_flow(continuous_A(yaw), p.dt_s);
+
+  // Only states with a non-zero weight enter the cost: drop the other rows.
+  std::array<int, kStateDim> rows{};
+  Vector13 sqrt_w = Vector13::Zero();
+  int nw = 0;
+  for (int i = 0; i < kStateDim; ++i) {
+    if (p.state_weights[i] > 0) {
+      rows[nw] = i;
+      sqrt_w[nw] = std::sqrt(p.state_weights[i]);
+      ++nw;
+    }
+  }
+
+  out->vars.clear();
+  for (int k = 0; k < N; ++k) {
+    for (Leg leg : kAllLegs) {
+      if (in.contact[k][index(leg)]) out->vars.push_back({k, leg});
+    }
+  }
+  const int n = kForceDim * static_cast<int>(out->vars.size());
+
+  // P[d] = A_d^d Gamma: the response of x_{k+1} to a unit input at step k - d.
+  std::vector<Matrix13> P(N);
+  P[0] = flow.Gamma;
+  for (int d = 1; d < N; ++d) P[d].noalias() = flow.A_d * P[d - 1];
+
+  // Free response rows: e_k = sqrt(w) (A_d^{k+1} x0 - x_ref,k), weighted rows only.
+  out->e.resize(N * nw);
+  Vector13 x_free = in.x0;
+  for (int k = 0; k < N; ++k) {
+    x_free = flow.A_d * x_free;
+    const Vector13 err = x_free - in.x_ref[k];
+    for (int r = 0; r < nw; ++r) out->e[k * nw + r] = sqrt_w[r] * err[rows[r]];
+  }
+
+  // Forced response: block (k, var at step j) = sqrt(w) P[k - j] B_c,j. B_c is
+  // zero outside the omega and v rows, so only those six columns of P are used.
+  out->M.setZero(N * nw, n);
+  for (std::size_t i = 0; i < out->vars.size(); ++i) {
+    const ForceVariable& var = out->vars[i];
+    const Eigen::Matrix<double, kStateDim, kForceDim> Bc =
+        continuous_B_foot(model, in.r_foot_W[var.step][index(var.leg)], yaw);
+    for (int k = var.step; k < N; ++k) {
+      const Eigen::Matrix<double, kStateDim, kForceDim> G =
+          P[k - var.step].middleCols<6>(kWx) * Bc.middleRows<6>(kWx);
+      for (int r = 0; r < nw; ++r) out->M.block<1, kForceDim>(k * nw + r, kForceDim * i) = sqrt_w[r] * G.row(rows[r]);
+    }
+  }
+
+  // J = |M u + e|^2 + alpha |u|^2 = 0.5 u^T H u + g^T u + constant.
+  out->H.setZero(n, n);
+  out->H.selfadjointView<Eigen::Lower>().rankUpdate(out->M.transpose(), 2.0);
+  out->H.diagonal().array() += 2.0 * p.force_weight;
+  out->g.noalias() = 2.0 * out->M.transpose() * out->e;
+  out->constant = out->e.squaredNorm();
+}
+
+void to_qp_problem(const MpcParams& p, const CondensedQp& c, QpProblem* out) {
+  const int nf = static_cast<int>(c.vars.size());
+  const int n = kForceDim * nf;
+  const int m = 4 * nf;
+  const std::size_t nnz_h = static_cast<std::size_t>(n) * (n + 1) / 2;
+  // The pattern depends only on n: rebuild it only when n changes.
+  if (out->n != n || out->h_row.size() != nnz_h) {
+    out->h_row.clear();
+    out->h_col.clear();
+    for (int col = 0; col < n; ++col) {
+      for (int row = col; row < n; ++row) {
+        out->h_row.push_back(row);
+        out->h_col.push_back(col);
+      }
+    }
+    out->h_val.resize(nnz_h);
+    out->a_row.clear();
+    out->a_col.clear();
+    out->a_val.clear();
+    // Pyramid rows of foot i: +-fx - mu fz <= 0, +-fy - mu fz <= 0.
+    for (int i = 0; i < nf; ++i) {
+      for (int axis = 0; axis < 2; ++axis) {
+        for (double sign : {1.0, -1.0}) {
+          const int row = 4 * i + 2 * axis + (sign > 0 ? 0 : 1);
+          out->a_row.push_back(row);
+          out->a_col.push_back(kForceDim * i + axis);
+          out->a_val.push_back(sign);
+          out->a_row.push_back(row);
+          out->a_col.push_back(kForceDim * i + 2);
+          out->a_val.push_back(-p.mu);
+        }
+      }
+    }
+    out->x_l.resize(n);
+    out->x_u.resize(n);
+    for (int i = 0; i < nf; ++i) {
+      out->x_l.segment<3>(kForceDim * i) << -kIpoptInfinity, -kIpoptInfinity, p.fz_min_N;
+      out->x_u.segment<3>(kForceDim * i) << kIpoptInfinity, kIpoptInfinity, p.fz_max_N;
+    }
+    out->c_l.setConstant(m, -kIpoptInfinity);
+    out->c_u.setZero(m);
+    out->n = n;
+    out->m = m;
+  }
+  std::size_t k = 0;
+  for (int col = 0; col < n; ++col) {
+    for (int row = col; row < n; ++row) out->h_val[k++] = c.H(row, col);
+  }
+  out->g = c.g;
+  out->objective_constant = c.constant;
+}
+
+double plan_cost(const MpcParams& p, const MpcInput& in, const ForcePlan& plan) {
+  const double yaw = in.x0[kYaw];
+  const SrbModel model{p.mass_kg, p.inertia_B};
+  const DiscreteFlow flow = discretise_flow(continuous_A(yaw), p.dt_s);
+  Vector13 x = in.x0;
+  double J = 0.0;
+  for (int k = 0; k < p.horizon_steps; ++k) {
+    InputVector u;
+    for (Leg leg : kAllLegs) u.segment<3>(kForceDim * index(leg)) = plan[k][index(leg)];
+    x = flow.A_d * x + flow.Gamma * (continuous_B(model, in.r_foot_W[k], yaw) * u);
+    const Vector13 err = x - in.x_ref[k];
+    J += err.dot(p.state_weights.cwiseProduct(err)) + p.force_weight * u.squaredNorm();
+  }
+  return J;
+}
+
+double constraint_violation(const MpcParams& p, const std::vector<PerLeg<bool>>& contact, const ForcePlan& plan) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < contact.size(); ++k) {
+    for (Leg leg : kAllLegs) {
+      const Vec3& f = plan[k][index(leg)];
+      if (!f.allFinite()) return std::numeric_limits<double>::infinity();
+      if (!contact[k][index(leg)]) {
+        worst = std::max(worst, f.cwiseAbs().maxCoeff());
+      } else {
+        worst = std::max({worst, p.fz_min_N - f.z(), f.z() - p.fz_max_N, std::abs(f.x()) - p.mu * f.z(),
+                          std::abs(f.y()) - p.mu * f.z()});
+      }
+    }
+  }
+  return worst;
+}
+
+Vec3 clamp_stance_force(const MpcParams& p, const Vec3& f) {
+  const double fz = std::isfinite(f.z()) ? std::clamp(f.z(), p.fz_min_N, p.fz_max_N) : p.fz_min_N;
+  const double lim = p.mu * fz;
+  const double fx = std::isfinite(f.x()) ? std::clamp(f.x(), -lim, lim) : 0.0;
+  const double fy = std::isfinite(f.y()) ? std::clamp(f.y(), -lim, lim) : 0.0;
+  return {fx, fy, fz};
+}
+
+PerLeg<Vec3> static_weight_distribution(const MpcParams& p, const PerLeg<bool>& contact) {
+  PerLeg<Vec3> f{};
+  const int n = count_stance(contact);
+  for (Leg leg : kAllLegs) {
+    f[index(leg)] = contact[index(leg)] ? clamp_stance_force(p, Vec3(0, 0, p.mass_kg * kGravity / n)) : Vec3::Zero();
+  }
+  return f;
+}
+
+ForcePlan shifted_fallback_plan(const MpcParams& p, const ForcePlan& previous,
+                                const std::vector<PerLeg<bool>>& contact) {
+  ForcePlan plan(contact.size());
+  for (std::size_t k = 0; k < contact.size(); ++k) {
+    const PerLeg<Vec3> share = static_weight_distribution(p, contact[k]);
+    for (Leg leg : kAllLegs) {
+      const std::size_t l = index(leg);
+      if (!contact[k][l]) {
+        plan[k][l] = Vec3::Zero();
+        continue;
+      }
+      Vec3 f = share[l];
+      if (!previous.empty()) {
+        const Vec3& old = previous[std::min(k + 1, previous.size() - 1)][l];
+        // A foot that was in swing in the old plan has no force to keep.
+        if (old.allFinite() && old.z() > 0) f = old;
+      }
+      plan[k][l] = clamp_stance_force(p, f);
+    }
+  }
+  return plan;
+}
+
+ConvexMpc::ConvexMpc(const MpcParams& params) : params_(params) {
+  validate(params_);
+  IpoptQpOptions options;
+  options.tol = params_.solver.tol;
+  options.max_iter = params_.solver.max_iter;
+  options.warm_start = params_.solver.warm_start;
+  options.tuning = params_.solver.tuning;
+  solver_ = std::make_unique<IpoptQpSolver>(options);
+}
+
+ConvexMpc::~ConvexMpc() = default;
+
+void ConvexMpc::reset() {
+  previous_plan_.clear();
+  warm_.clear();
+}
+
+void ConvexMpc::set_fault_injector(std::function<InjectedFault(long)> injector) { injector_ = std::move(injector); }
+
+void ConvexMpc::build_warm_start(const MpcInput& in) {
+  const int N = params_.horizon_steps;
+  start_.x.resize(qp_.n);
+  start_.z_l.setZero(qp_.n);
+  start_.z_u.setZero(qp_.n);
+  start_.lambda.resize(qp_.m);
+  const bool have_warm = static_cast<int>(warm_.size()) == N;
+  for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
+    const ForceVariable& var = condensed_.vars[i];
+    // Step k of this plan is step k + 1 of the previous one; the last step repeats.
+    const int src = std::min(var.step + 1, N - 1);
+    const WarmEntry* w = have_warm && warm_[src][index(var.leg)].valid ? &warm_[src][index(var.leg)] : nullptr;
+    if (w != nullptr) {
+      start_.x.segment<3>(kForceDim * i) = clamp_stance_force(params_, w->f);
+      start_.z_l[kForceDim * i + 2] = w->z_l_fz;
+      start_.z_u[kForceDim * i + 2] = w->z_u_fz;
+      for (int r = 0; r < 4; ++r) start_.lambda[4 * i + r] = w->lambda[r];
+    } else {
+      start_.x.segment<3>(kForceDim * i) = static_weight_distribution(params_, in.contact[var.step])[index(var.leg)];
+      start_.z_l[kForceDim * i + 2] = kDefaultMultiplier;
+      start_.z_u[kForceDim * i + 2] = kDefaultMultiplier;
+      for (int r = 0; r < 4; ++r) start_.lambda[4 * i + r] = kDefaultMultiplier;
+    }
+  }
+}
+
+void ConvexMpc::store_warm_start() {
+  warm_.assign(params_.horizon_steps, PerLeg<WarmEntry>{});
+  const QpPoint& s = qp_result_.solution;
+  for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
+    const ForceVariable& var = condensed_.vars[i];
+    WarmEntry& w = warm_[var.step][index(var.leg)];
+    w.valid = true;
+    w.f = s.x.segment<3>(kForceDim * i);
+    w.z_l_fz = s.z_l[kForceDim * i + 2];
+    w.z_u_fz = s.z_u[kForceDim * i + 2];
+    for (int r = 0; r < 4; ++r) w.lambda[r] = s.lambda[4 * i + r];
+  }
+}
+
+MpcResult ConvexMpc::fallback(const MpcInput& in, const std::vector<PerLeg<bool>>& contact, MpcStatus status) {
+  MpcResult result;
+  result.status = status;
+  result.plan = shifted_fallback_plan(params_, previous_plan_, contact);
+  previous_plan_ = result.plan;
+  warm_.clear();  // multipliers of an older solve would mislead the next warm start
+  ++stats_.fallbacks;
+  return result;
+}
+
+MpcResult ConvexMpc::solve(const MpcInput& in) {
+  const Clock::time_point t0 = Clock::now();
+  const long solve_index = stats_.solves++;
+  const InjectedFault fault = injector_ ? injector_(solve_index) : InjectedFault::kNone;
+  const int N = params_.horizon_steps;
+  const double budget_s = params_.solver.wall_time_budget_s;
+  // An injected overrun moves the clock seen by the budget check past the budget.
+  const double clock_offset_s = fault == InjectedFault::kBudgetOverrun ? 2.0 * budget_s : 0.0;
+  const auto elapsed_s = [&] { return seconds_since(t0) + clock_offset_s; };
+  const auto finish = [&](MpcResult r) {
+    for (Leg leg : kAllLegs) r.f_W[index(leg)] = r.plan[0][index(leg)];
+    r.solve_time_s = seconds_since(t0);
+    if (elapsed_s() > budget_s) ++stats_.budget_overruns;
+    if (r.status == MpcStatus::kSolved) ++stats_.solved;
+    stats_.total_iterations += r.iterations;
+    stats_.max_solve_time_s = std::max(stats_.max_solve_time_s, r.solve_time_s);
+    return r;
+  };
+
+  // Validate at the boundary: sizes and finiteness.
+  const auto sized = [N](const auto& v) { return static_cast<int>(v.size()) == N; };
+  bool valid = sized(in.x_ref) && sized(in.contact) && sized(in.r_foot_W) && in.x0.allFinite();
+  for (int k = 0; valid && k < N; ++k) {
+    valid = in.x_ref[k].allFinite();
+    for (Leg leg : kAllLegs) valid = valid && in.r_foot_W[k][index(leg)].allFinite();
+  }
+  if (!valid) {
+    ++stats_.failures;
+    // Without a usable contact plan, assume every foot is down (safest when standing).
+    const std::vector<PerLeg<bool>> contact =
+        sized(in.contact) ? in.contact : std::vector<PerLeg<bool>>(N, PerLeg<bool>{true, true, true, true});
+    return finish(fallback(in, contact, MpcStatus::kFallbackBadInput));
+  }
+
+  bool any_stance = false;
+  for (const PerLeg<bool>& c : in.contact) any_stance = any_stance || count_stance(c) > 0;
+  if (!any_stance) {
+    MpcResult r;
+    r.status = MpcStatus::kNoStance;
+    r.plan.assign(N, PerLeg<Vec3>{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    r.objective = plan_cost(params_, in, r.plan);
+    previous_plan_ = r.plan;
+    warm_.clear();
+    return finish(r);
+  }
+
+  condense(params_, in, &condensed_);
+  to_qp_problem(params_, condensed_, &qp_);
+  if (params_.solver.warm_start) build_warm_start(in);
+  std::function<bool()> keep_going;
+  if (params_.solver.budget_policy == BudgetPolicy::kFallBack) keep_going = [&] { return elapsed_s() <= budget_s; };
+  qp_result_ = solver_->solve(qp_, start_, keep_going);
+  if (qp_result_.reoptimized) ++stats_.reoptimizations;
+
+  if (fault == InjectedFault::kSolverFailure) qp_result_.status = QpSolveStatus::kFailed;
+  if (fault == InjectedFault::kGarbage) qp_result_.solution.x.setConstant(qp_.n, std::numeric_limits<double>::quiet_NaN());
+
+  MpcStatus status = MpcStatus::kSolved;
+  ForcePlan plan;
+  if (qp_result_.status == QpSolveStatus::kStoppedByCallback) {
+    status = MpcStatus::kFallbackBudget;
+  } else if (qp_result_.status == QpSolveStatus::kFailed) {
+    status = MpcStatus::kFallbackSolverFailed;
+  } else if (qp_result_.solution.x.size() != qp_.n || !qp_result_.solution.x.allFinite()) {
+    status = MpcStatus::kFallbackInvalid;
+  } else {
+    plan.assign(N, PerLeg<Vec3>{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
+      const ForceVariable& var = condensed_.vars[i];
+      plan[var.step][index(var.leg)] = qp_result_.solution.x.segment<3>(kForceDim * i);
+    }
+    if (constraint_violation(params_, in.contact, plan) > kAcceptedViolation_N) status = MpcStatus::kFallbackInvalid;
+  }
+
+  if (status != MpcStatus::kSolved) {
+    if (status != MpcStatus::kFallbackBudget) ++stats_.failures;
+    MpcResult r = fallback(in, in.contact, status);
+    r.iterations = qp_result_.iterations;
+    r.objective = plan_cost(params_, in, r.plan);
+    return finish(r);
+  }
+  // Remove Ipopt's bound relaxation so the plan satisfies its constraints exactly.
+  for (int k = 0; k < N; ++k) {
+    for (Leg leg : kAllLegs) {
+      if (in.contact[k][index(leg)]) plan[k][index(leg)] = clamp_stance_force(params_, plan[k][index(leg)]);
+    }
+  }
+  store_warm_start();
+  previous_plan_ = plan;
+  MpcResult r;
+  r.status = MpcStatus::kSolved;
+  r.plan = std::move(plan);
+  r.iterations = qp_result_.iterations;
+  r.objective = qp_result_.objective;
+  return finish(r);
+}
+
+}  // namespace quadsim::mpc

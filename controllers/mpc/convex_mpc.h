@@ -1,0 +1,123 @@
+// Convex MPC stance controller (thesis Sect. 3.1), solved with Ipopt.
+//
+// Cost over the horizon (steps k = 0..N-1, x_{k+1} = A_d x_k + B_d,k u_k):
+//   J = sum_k (x_{k+1} - x_ref,k)^T diag(w) (x_{k+1} - x_ref,k) + force_weight |u_k|^2
+// subject to, for each foot in stance at step k:
+//   fz_min <= fz <= fz_max,  |fx| <= mu fz,  |fy| <= mu fz   (four-sided pyramid)
+// and zero force on swing feet. The states are eliminated (condensed QP:
+// X = Aqp x0 + Bqp U) and only stance-foot forces are decision variables.
+// The model is linearised about the yaw of x0 for the whole horizon; the foot
+// positions may change from step to step (B_d,k = Gamma B_c(r_k)).
+//
+// solve() never throws on bad data and never returns NaN: when Ipopt fails,
+// returns garbage or overruns the budget (BudgetPolicy::kFallBack), the forces
+// come from the previous plan shifted one step, clamped to the constraints
+// (or, with no previous plan, the weight shared equally by the stance feet).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "controllers/mpc/ipopt_qp.h"
+#include "controllers/mpc/mpc_types.h"
+
+namespace quadsim::mpc {
+
+// One decision-variable block: the force of `leg` at horizon step `step`.
+struct ForceVariable {
+  int step = 0;
+  Leg leg = Leg::FR;
+};
+
+// The condensed QP: cost = 0.5 u^T H u + g^T u + constant, u = stacked
+// stance-foot forces in the order of `vars` (steps ascending, legs in order).
+struct CondensedQp {
+  std::vector<ForceVariable> vars;
+  Eigen::MatrixXd H;  // symmetric; only the lower triangle is guaranteed filled
+  Eigen::VectorXd g;
+  double constant = 0.0;
+  // Workspace kept between calls to avoid reallocation.
+  Eigen::MatrixXd M;  // weighted Bqp rows (zero-weight states dropped)
+  Eigen::VectorXd e;  // weighted Aqp x0 - X_ref rows
+};
+
+// Builds the condensed QP; out's storage is reused. Input must be valid.
+void condense(const MpcParams& params, const MpcInput& input, CondensedQp* out);
+// Turns it into Ipopt's form: fz bounds as variable bounds, 4 pyramid rows per stance foot.
+void to_qp_problem(const MpcParams& params, const CondensedQp& condensed, QpProblem* out);
+
+// The cost J of a force plan, by forward simulation of the discrete model
+// (independent of the condensing; used for fallback plans and in tests).
+double plan_cost(const MpcParams& params, const MpcInput& input, const ForcePlan& plan);
+
+// Largest violation of the plan's constraints, N (0 when feasible).
+double constraint_violation(const MpcParams& params, const std::vector<PerLeg<bool>>& contact,
+                            const ForcePlan& plan);
+// Clamps a force into a stance foot's constraints: fz into [fz_min, fz_max],
+// then fx and fy into [-mu fz, mu fz]. Non-finite components become the
+// nearest safe value (fz_min, 0).
+Vec3 clamp_stance_force(const MpcParams& params, const Vec3& f);
+// Weight shared equally by the stance feet (clamped); zero for swing feet.
+PerLeg<Vec3> static_weight_distribution(const MpcParams& params, const PerLeg<bool>& contact);
+// The previous plan shifted one step (last step repeated), clamped to the new
+// contacts; stance feet without a previous force get the static share.
+ForcePlan shifted_fallback_plan(const MpcParams& params, const ForcePlan& previous,
+                                const std::vector<PerLeg<bool>>& contact);
+
+// Test hook: a fault injected into the raw outcome of one solve. The
+// normal validation and fallback code then handles it.
+enum class InjectedFault {
+  kNone,
+  kSolverFailure,   // Ipopt's status is replaced by a failure
+  kBudgetOverrun,   // the wall clock seen by the budget check is advanced past the budget
+  kGarbage,         // the solution is overwritten with NaN
+};
+
+class ConvexMpc {
+ public:
+  explicit ConvexMpc(const MpcParams& params);  // throws std::invalid_argument (validate)
+  ~ConvexMpc();
+  ConvexMpc(const ConvexMpc&) = delete;
+  ConvexMpc& operator=(const ConvexMpc&) = delete;
+
+  MpcResult solve(const MpcInput& input);
+
+  const MpcParams& params() const { return params_; }
+  const MpcStats& stats() const { return stats_; }
+  // Forgets the previous plan (next solve starts cold).
+  void reset();
+
+  // Test hook, see InjectedFault; called with the 0-based solve index.
+  void set_fault_injector(std::function<InjectedFault(long solve_index)> injector);
+  // The last QP handed to Ipopt and its primal-dual solution (for KKT tests).
+  const QpProblem& last_qp() const { return qp_; }
+  const CondensedQp& last_condensed() const { return condensed_; }
+  const QpSolveResult& last_qp_result() const { return qp_result_; }
+
+ private:
+  struct WarmEntry {
+    bool valid = false;
+    Vec3 f = Vec3::Zero();
+    double z_l_fz = 0, z_u_fz = 0;
+    std::array<double, 4> lambda{};
+  };
+  MpcResult fallback(const MpcInput& input, const std::vector<PerLeg<bool>>& contact, MpcStatus status);
+  void build_warm_start(const MpcInput& input);
+  void store_warm_start();
+
+  MpcParams params_;
+  MpcStats stats_;
+  std::unique_ptr<IpoptQpSolver> solver_;
+  std::function<InjectedFault(long)> injector_;
+  ForcePlan previous_plan_;                      // empty: none yet
+  std::vector<PerLeg<WarmEntry>> warm_;          // per step, per leg: last solution
+  CondensedQp condensed_;
+  QpProblem qp_;
+  QpPoint start_;
+  QpSolveResult qp_result_;
+};
+
+}  // namespace quadsim::mpc

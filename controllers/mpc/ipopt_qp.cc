@@ -1,0 +1,260 @@
+#include "controllers/mpc/ipopt_qp.h"
+
+#include <algorithm>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+
+namespace quadsim::mpc {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// Debian's sequential MUMPS keeps state in a process-wide fake MPI layer, so
+// two Ipopt solves must not run at the same time in one process.
+std::mutex& ipopt_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// The TNLP view of one QpProblem. The problem and the start are borrowed for
+// the duration of one solve; the same object is reused so that
+// ReOptimizeTNLP (which insists on the same TNLP) can be used.
+class QpTnlp final : public Ipopt::TNLP {
+ public:
+  const QpProblem* qp = nullptr;
+  const QpPoint* start = nullptr;
+  const std::function<bool()>* keep_going = nullptr;
+  QpPoint solution;
+  double objective = 0.0;
+  Eigen::VectorXd Hx;  // H x at the last new x, shared by eval_f and eval_grad_f
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = qp->n;
+    m = qp->m;
+    nnz_jac_g = static_cast<Index>(qp->a_val.size());
+    nnz_h_lag = static_cast<Index>(qp->h_val.size());
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    std::copy_n(qp->x_l.data(), n, x_l);
+    std::copy_n(qp->x_u.data(), n, x_u);
+    std::copy_n(qp->c_l.data(), m, g_l);
+    std::copy_n(qp->c_u.data(), m, g_u);
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U, Index m,
+                          bool init_lambda, Number* lambda) override {
+    const auto fill = [](const Eigen::VectorXd& from, Index size, Number* to) {
+      if (from.size() == size) {
+        std::copy_n(from.data(), size, to);
+      } else {
+        std::fill_n(to, size, 0.0);
+      }
+    };
+    if (init_x) fill(start->x, n, x);
+    if (init_z) {
+      fill(start->z_l, n, z_L);
+      fill(start->z_u, n, z_U);
+    }
+    if (init_lambda) fill(start->lambda, m, lambda);
+    return true;
+  }
+
+  void update_Hx(const Number* x) {
+    Hx.setZero(qp->n);
+    for (std::size_t k = 0; k < qp->h_val.size(); ++k) {
+      const int r = qp->h_row[k], c = qp->h_col[k];
+      Hx[r] += qp->h_val[k] * x[c];
+      if (r != c) Hx[c] += qp->h_val[k] * x[r];
+    }
+  }
+
+  bool eval_f(Index n, const Number* x, bool new_x, Number& obj_value) override {
+    if (new_x || Hx.size() != n) update_Hx(x);
+    const Eigen::Map<const Eigen::VectorXd> xv(x, n);
+    obj_value = 0.5 * xv.dot(Hx) + qp->g.dot(xv);
+    return true;
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) override {
+    if (new_x || Hx.size() != n) update_Hx(x);
+    Eigen::Map<Eigen::VectorXd>(grad_f, n) = Hx + qp->g;
+    return true;
+  }
+
+  bool eval_g(Index n, const Number* x, bool new_x, Index m, Number* g) override {
+    std::fill_n(g, m, 0.0);
+    for (std::size_t k = 0; k < qp->a_val.size(); ++k) g[qp->a_row[k]] += qp->a_val[k] * x[qp->a_col[k]];
+    return true;
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool new_x, Index m, Index nele_jac, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (values == nullptr) {
+      std::copy(qp->a_row.begin(), qp->a_row.end(), iRow);
+      std::copy(qp->a_col.begin(), qp->a_col.end(), jCol);
+    } else {
+      std::copy(qp->a_val.begin(), qp->a_val.end(), values);
+    }
+    return true;
+  }
+
+  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m, const Number* lambda,
+              bool new_lambda, Index nele_hess, Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      std::copy(qp->h_row.begin(), qp->h_row.end(), iRow);
+      std::copy(qp->h_col.begin(), qp->h_col.end(), jCol);
+    } else {
+      // Linear constraints: the Hessian of the Lagrangian is obj_factor H.
+      for (std::size_t k = 0; k < qp->h_val.size(); ++k) values[k] = obj_factor * qp->h_val[k];
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number* g, const Number* lambda, Number obj_value,
+                         const Ipopt::IpoptData* ip_data, Ipopt::IpoptCalculatedQuantities* ip_cq) override {
+    solution.x = Eigen::Map<const Eigen::VectorXd>(x, n);
+    solution.z_l = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    solution.z_u = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+    solution.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    objective = obj_value;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj_value, Number inf_pr,
+                             Number inf_du, Number mu, Number d_norm, Number regularization_size,
+                             Number alpha_du, Number alpha_pr, Index ls_trials, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override {
+    return keep_going == nullptr || !*keep_going || (*keep_going)();
+  }
+};
+
+void set_option(Ipopt::IpoptApplication& app, const std::string& key, const std::string& value) {
+  if (!app.Options()->SetStringValue(key, value)) throw std::runtime_error("Ipopt rejected option " + key + "=" + value);
+}
+void set_option(Ipopt::IpoptApplication& app, const std::string& key, double value) {
+  if (!app.Options()->SetNumericValue(key, value)) {
+    throw std::runtime_error("Ipopt rejected option " + key + "=" + std::to_string(value));
+  }
+}
+void set_option(Ipopt::IpoptApplication& app, const std::string& key, int value) {
+  if (!app.Options()->SetIntegerValue(key, value)) {
+    throw std::runtime_error("Ipopt rejected option " + key + "=" + std::to_string(value));
+  }
+}
+
+bool same_pattern(const QpProblem& a, const QpProblem& b) {
+  return a.n == b.n && a.m == b.m && a.h_row == b.h_row && a.h_col == b.h_col && a.a_row == b.a_row &&
+         a.a_col == b.a_col;
+}
+
+}  // namespace
+
+struct IpoptQpSolver::Impl {
+  IpoptQpOptions options;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<QpTnlp> tnlp;
+  QpProblem last_pattern;  // pattern of the last solve (values unused)
+  bool has_solved = false;
+};
+
+IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  impl_->app = IpoptApplicationFactory();
+  impl_->tnlp = new QpTnlp();
+  auto& app = *impl_->app;
+  set_option(app, "sb", "yes");  // no banner
+  set_option(app, "print_level", 0);
+  set_option(app, "tol", options.tol);
+  set_option(app, "max_iter", options.max_iter);
+  // Measured on 300 closed-loop trot problems (docs/mpc.md has the figures).
+  if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");  // fewer iterations on a convex QP
+  if (options.tuning.mumps_tuned) {
+    set_option(app, "mumps_pivot_order", 0);     // AMD ordering: cheapest analysis at this size
+    set_option(app, "mumps_mem_percent", 100);   // no MUMPS re-allocation and re-factorisation
+  }
+  if (options.tuning.fast_step) set_option(app, "fast_step_computation", "yes");  // skip iterative refinement
+  if (options.tuning.constant_derivatives) {
+    // The QP's derivatives do not depend on x: Ipopt evaluates them once per solve.
+    set_option(app, "hessian_constant", "yes");
+    set_option(app, "jac_c_constant", "yes");
+    set_option(app, "jac_d_constant", "yes");
+  }
+  if (options.tuning.no_nlp_scaling) set_option(app, "nlp_scaling_method", "none");
+  if (options.warm_start) {
+    set_option(app, "warm_start_init_point", "yes");
+    // Keep the warm start where it is: the shifted plan is already interior.
+    set_option(app, "warm_start_bound_push", 1e-6);
+    set_option(app, "warm_start_bound_frac", 1e-6);
+    set_option(app, "warm_start_slack_bound_push", 1e-6);
+    set_option(app, "warm_start_slack_bound_frac", 1e-6);
+    set_option(app, "warm_start_mult_bound_push", 1e-6);
+  }
+  if (app.Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("IpoptApplication::Initialize failed");
+}
+
+IpoptQpSolver::~IpoptQpSolver() {
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  impl_->tnlp = nullptr;
+  impl_->app = nullptr;
+}
+
+QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& start,
+                                   const std::function<bool()>& keep_going) {
+  QpSolveResult result;
+  auto& tnlp = *impl_->tnlp;
+  tnlp.qp = &problem;
+  tnlp.start = &start;
+  tnlp.keep_going = &keep_going;
+  tnlp.Hx.resize(0);
+  tnlp.solution = QpPoint{};
+  const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_pattern(problem, impl_->last_pattern);
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+  {
+    std::lock_guard<std::mutex> lock(ipopt_mutex());
+    try {
+      status = reuse ? impl_->app->ReOptimizeTNLP(impl_->tnlp) : impl_->app->OptimizeTNLP(impl_->tnlp);
+    } catch (...) {
+      status = Ipopt::Internal_Error;
+    }
+    auto stats = impl_->app->Statistics();
+    if (Ipopt::IsValid(stats)) result.iterations = stats->IterationCount();
+  }
+  tnlp.qp = nullptr;
+  tnlp.start = nullptr;
+  tnlp.keep_going = nullptr;
+  result.reoptimized = reuse;
+  result.ipopt_status = static_cast<int>(status);
+  if (status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level) {
+    result.status = QpSolveStatus::kSolved;
+  } else if (status == Ipopt::User_Requested_Stop) {
+    result.status = QpSolveStatus::kStoppedByCallback;
+  } else {
+    result.status = QpSolveStatus::kFailed;
+  }
+  result.solution = std::move(tnlp.solution);
+  result.objective = tnlp.objective + problem.objective_constant;
+  // A failed solve may leave the application unfit for ReOptimizeTNLP.
+  impl_->has_solved = result.status == QpSolveStatus::kSolved;
+  if (impl_->has_solved) {
+    impl_->last_pattern.n = problem.n;
+    impl_->last_pattern.m = problem.m;
+    impl_->last_pattern.h_row = problem.h_row;
+    impl_->last_pattern.h_col = problem.h_col;
+    impl_->last_pattern.a_row = problem.a_row;
+    impl_->last_pattern.a_col = problem.a_col;
+  }
+  return result;
+}
+
+}  // namespace quadsim::mpc

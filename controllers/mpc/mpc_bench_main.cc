@@ -1,0 +1,33 @@
+// mpc_bench [problems] [seed] [switch...]: times the MPC on the benchmark's
+// trot problems and prints the JSON. Switches turn one tuning choice off (or
+// on) to measure what it buys: no-mehrotra, no-fast-step, no-mumps,
+// no-constant, no-reoptimize, no-warm, no-scaling.
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "controllers/mpc/mpc_benchmark.h"
+
+int main(int argc, char** argv) {
+  using quadsim::mpc::MpcParams;
+  const int problems = argc > 1 ? std::atoi(argv[1]) : 300;
+  const unsigned seed = argc > 2 ? static_cast<unsigned>(std::atoi(argv[2])) : 1;
+  MpcParams params;
+  auto& t = params.solver.tuning;
+  for (int i = 3; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "no-mehrotra") t.mehrotra = false;
+    else if (s == "no-fast-step") t.fast_step = false;
+    else if (s == "no-mumps") t.mumps_tuned = false;
+    else if (s == "no-constant") t.constant_derivatives = false;
+    else if (s == "no-reoptimize") t.reoptimize = false;
+    else if (s == "no-warm") params.solver.warm_start = false;
+    else if (s == "no-scaling") t.no_nlp_scaling = true;
+    else {
+      std::cerr << "mpc_bench: unknown switch '" << s << "'\n";
+      return 2;
+    }
+  }
+  std::cout << quadsim::mpc::run_mpc_benchmark(problems, seed, params).dump(2) << "\n";
+  return 0;
+}

@@ -1,0 +1,172 @@
+#include "controllers/mpc/mpc_benchmark.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "controllers/mpc/convex_mpc.h"
+#include "controllers/mpc/reference_trajectory.h"
+
+namespace quadsim::mpc {
+namespace {
+
+constexpr double kSimDt_s = 0.001;       // plant integration step
+constexpr double kStance_s = 0.3;        // trot stance duration
+constexpr double kDuty = 0.6;            // trot duty factor
+constexpr double kCycle_s = kStance_s / kDuty;
+constexpr double kHeight_m = 0.42;       // COM height above the ground (z = 0)
+constexpr double kVxCommand_mps = 0.5;
+constexpr double kRaibertGain_s = 0.03;  // foothold correction per m/s of velocity error
+// Per-leg trot phase and initial state (FR, FL, RR, RL): diagonal pairs.
+constexpr PerLeg<double> kPhase0 = {0.9, 0.0, 0.0, 0.9};
+constexpr PerLeg<bool> kStartsInStance = {false, true, true, false};
+// Laikago abduction joints (x front/rear, y), plus 5 cm lateral foot offset, body frame.
+const PerLeg<Vec3> kFootNominal_B = {Vec3(0.199095, -0.0817145 - 0.05, 0), Vec3(0.199095, 0.0817145 + 0.05, 0),
+                                     Vec3(-0.238195, -0.0817145 - 0.05, 0), Vec3(-0.238195, 0.0817145 + 0.05, 0)};
+// Standard deviations of the state perturbation added every MPC step.
+constexpr double kAngleNoise_rad = 0.003;
+constexpr double kRateNoise_rps = 0.03;
+constexpr double kVelocityNoise_mps = 0.01;
+
+// Gait state after ERRATA item 11: the leg keeps its initial state while phi < r.
+bool in_stance(Leg leg, double t) {
+  const std::size_t l = index(leg);
+  const double phi = std::fmod(t + kPhase0[l] * kCycle_s, kCycle_s) / kCycle_s;
+  const double r = kStartsInStance[l] ? kDuty : 1.0 - kDuty;
+  return phi < r ? kStartsInStance[l] : !kStartsInStance[l];
+}
+
+// Time of the next touchdown at or after t (the end of the swing containing t).
+double next_touchdown(Leg leg, double t) {
+  double tt = t;
+  while (!in_stance(leg, tt)) tt += kSimDt_s;
+  return tt;
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * v.size())) - 1);
+  return v[i];
+}
+
+}  // namespace
+
+nlohmann::json run_mpc_benchmark(int problems, unsigned seed) { return run_mpc_benchmark(problems, seed, MpcParams{}); }
+
+nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params) {
+  if (problems < 1) throw std::invalid_argument("run_mpc_benchmark: problems must be >= 1, got " + std::to_string(problems));
+  ConvexMpc mpc(params);
+  const SrbModel model{params.mass_kg, params.inertia_B};
+  const int N = params.horizon_steps;
+  const int sim_steps_per_mpc = static_cast<int>(std::lround(params.dt_s / kSimDt_s));
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+
+  Vector13 x = make_state(Vec3::Zero(), Vec3(0, 0, kHeight_m), Vec3::Zero(), Vec3::Zero());
+  PerLeg<Vec3> foothold_W;
+  for (Leg leg : kAllLegs) foothold_W[index(leg)] = kFootNominal_B[index(leg)];
+  PerLeg<bool> was_stance;
+  for (Leg leg : kAllLegs) was_stance[index(leg)] = in_stance(leg, 0.0);
+
+  std::vector<double> solve_ms;
+  long iterations = 0, variables = 0;
+  double z_err_sq = 0.0;
+  double t = 0.0;
+  const Command command{kVxCommand_mps, 0.0, 0.0};
+  for (int problem = 0; problem < problems; ++problem) {
+    // Perturb the state a little (a rough floor, model error).
+    for (int i : {kRoll, kPitch}) x[i] += kAngleNoise_rad * normal(rng);
+    for (int i : {kWx, kWy, kWz}) x[i] += kRateNoise_rps * normal(rng);
+    for (int i : {kVx, kVy, kVz}) x[i] += kVelocityNoise_mps * normal(rng);
+
+    const double yaw = x[kYaw];
+    const Mat3 Rz = rot_z(yaw);
+    const Vec3 p_W = x.segment<3>(kPx), v_W = x.segment<3>(kVx);
+    const Vec3 v_des_W = Rz * Vec3(command.vx_mps, command.vy_mps, 0);
+    MpcInput in;
+    in.x0 = x;
+    in.x_ref = make_reference(x, command, kHeight_m, N, params.dt_s);
+    in.contact.resize(N);
+    in.r_foot_W.resize(N);
+    for (int k = 0; k < N; ++k) {
+      const double tk = t + k * params.dt_s;
+      const Vec3 p_pred_W(p_W.x() + v_des_W.x() * k * params.dt_s, p_W.y() + v_des_W.y() * k * params.dt_s, kHeight_m);
+      for (Leg leg : kAllLegs) {
+        const std::size_t l = index(leg);
+        in.contact[k][l] = in_stance(leg, tk);
+        Vec3 foot_W = foothold_W[l];
+        // A foot that touches down later than now lands at its Raibert foothold.
+        const bool same_stance = in_stance(leg, t) && [&] {
+          for (double s = t; s <= tk; s += kSimDt_s) if (!in_stance(leg, s)) return false;
+          return true;
+        }();
+        if (!same_stance) {
+          const double t_td = next_touchdown(leg, t);
+          const Vec3 hip_W = p_W + v_des_W * (t_td - t) + Rz * kFootNominal_B[l];
+          foot_W = hip_W + v_W * (kStance_s / 2) - kRaibertGain_s * (v_des_W - v_W);
+          foot_W.z() = 0.0;
+        }
+        in.r_foot_W[k][l] = foot_W - p_pred_W;
+      }
+    }
+
+    const MpcResult result = mpc.solve(in);
+    solve_ms.push_back(1e3 * result.solve_time_s);
+    iterations += result.iterations;
+    variables += static_cast<long>(mpc.last_condensed().vars.size()) * kForceDim;
+
+    // Integrate the plant for one MPC period with the step-0 forces.
+    for (int s = 0; s < sim_steps_per_mpc; ++s) {
+      PerLeg<Vec3> r_W;
+      InputVector u = InputVector::Zero();
+      for (Leg leg : kAllLegs) {
+        const std::size_t l = index(leg);
+        const bool stance = in_stance(leg, t);
+        if (stance && !was_stance[l]) {
+          // Touchdown: Raibert foothold around the hip, on the ground.
+          const Vec3 v_now = x.segment<3>(kVx);
+          foothold_W[l] = x.segment<3>(kPx) + rot_z(x[kYaw]) * kFootNominal_B[l] + v_now * (kStance_s / 2) -
+                          kRaibertGain_s * (v_des_W - v_now);
+          foothold_W[l].z() = 0.0;
+        }
+        was_stance[l] = stance;
+        r_W[l] = foothold_W[l] - x.segment<3>(kPx);
+        if (stance) u.segment<3>(kForceDim * l) = result.f_W[l];
+      }
+      const DiscreteSystem sys = discretise(continuous_A(x[kYaw]), continuous_B(model, r_W, x[kYaw]), kSimDt_s);
+      x = sys.A_d * x + sys.B_d * u;
+      t += kSimDt_s;
+    }
+    z_err_sq += std::pow(x[kPz] - kHeight_m, 2);
+  }
+
+  const MpcStats& st = mpc.stats();
+  nlohmann::json j;
+  j["problems"] = problems;
+  j["seed"] = seed;
+  j["solve_ms_p50"] = percentile(solve_ms, 0.50);
+  j["solve_ms_p99"] = percentile(solve_ms, 0.99);
+  j["solve_ms_max"] = percentile(solve_ms, 1.0);
+  j["iterations_mean"] = static_cast<double>(iterations) / problems;
+  j["variables_mean"] = static_cast<double>(variables) / problems;
+  j["fallbacks"] = st.fallbacks;
+  j["failures"] = st.failures;
+  j["budget_overruns"] = st.budget_overruns;
+  j["reoptimizations"] = st.reoptimizations;
+  j["formulation"] =
+      "condensed QP (states eliminated), stance-foot forces only, fz bounds as variable bounds, "
+      "4 pyramid rows per stance foot, dense Hessian; Ipopt " +
+      std::string(params.solver.tuning.reoptimize ? "ReOptimizeTNLP on one application" : "OptimizeTNLP") +
+      (params.solver.warm_start ? ", warm start from the shifted previous solution" : ", cold start") +
+      (params.solver.tuning.mehrotra ? ", mehrotra" : "") + (params.solver.tuning.fast_step ? ", fast_step" : "") +
+      (params.solver.tuning.mumps_tuned ? ", mumps_pivot_order 0, mumps_mem_percent 100" : "") +
+      (params.solver.tuning.constant_derivatives ? ", constant derivatives" : "") +
+      (params.solver.tuning.no_nlp_scaling ? ", no NLP scaling" : "") +
+      ", tol " + std::to_string(params.solver.tol);
+  j["final_vx_mps"] = x[kVx];
+  j["height_rms_error_m"] = std::sqrt(z_err_sq / problems);
+  return j;
+}
+
+}  // namespace quadsim::mpc

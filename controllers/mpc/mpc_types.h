@@ -1,0 +1,96 @@
+// Inputs, outputs and parameters of the convex MPC, independent of any simulator.
+//
+// Sign convention: every force here is the ground reaction force ON the robot
+// at a foot, world axes, N. The foot pushes on the ground with -f; the
+// locomotion layer maps f to joint torques with tau = -J^T f.
+#pragma once
+
+#include <array>
+#include <string_view>
+#include <vector>
+
+#include "controllers/mpc/ipopt_qp.h"
+#include "controllers/mpc/srb_model.h"
+#include "controllers/types.h"
+
+namespace quadsim::mpc {
+
+// What to do when a solve exceeds MpcSolverOptions::wall_time_budget_s.
+enum class BudgetPolicy {
+  // Count the overrun, keep the solution. Results depend only on the inputs,
+  // so simulated runs stay bit-identical (the default: simulated time does not
+  // advance while the MPC solves).
+  kCountOnly,
+  // Stop Ipopt at the budget and use the fallback plan (a real-time loop).
+  // Results then depend on the machine's speed.
+  kFallBack,
+};
+
+struct MpcSolverOptions {
+  double tol = 1e-7;                  // Ipopt tol; 1e-4 gave wrong optima here (REFERENCE.md)
+  int max_iter = 100;                 // Ipopt max_iter; reaching it counts as a failure
+  double wall_time_budget_s = 0.020;  // wall time allowed for one solve, s
+  BudgetPolicy budget_policy = BudgetPolicy::kCountOnly;
+  bool warm_start = true;             // start from the previous plan shifted one step
+  IpoptTuning tuning;                 // Ipopt options, measured best by default
+};
+
+// Defaults are the reference controller's (motion_imitation convex MPC, Laikago).
+struct MpcParams {
+  double mass_kg = 21.94;
+  Mat3 inertia_B = Eigen::Vector3d(0.07335, 0.25068, 0.25447).asDiagonal();  // kg m^2
+  int horizon_steps = 10;   // N (ERRATA item 10: 10 x 0.025 s, not 0.25 s)
+  double dt_s = 0.025;      // planning step, s
+  // Weights on the squared state error, in state order (roll..vz, gravity state).
+  Vector13 state_weights = (Vector13() << 5, 5, 0.2, 0, 0, 10, 0, 0, 1, 1, 1, 0, 0).finished();
+  double force_weight = 1e-5;  // weight on the squared forces, 1/N^2
+  double mu = 0.45;            // friction coefficient of the four-sided pyramid
+  double fz_min_N = 0.1 * 21.94 * kGravity;   // normal force bounds of a stance foot
+  double fz_max_N = 10.0 * 21.94 * kGravity;
+  MpcSolverOptions solver;
+};
+
+// Throws std::invalid_argument naming the field and value if a parameter is out of range.
+void validate(const MpcParams& params);
+
+using ForcePlan = std::vector<PerLeg<Vec3>>;  // per horizon step, per leg, N
+
+struct MpcInput {
+  Vector13 x0 = Vector13::Zero();           // current state (see srb_model.h)
+  std::vector<Vector13> x_ref;              // N entries: desired state at steps 1..N
+  std::vector<PerLeg<bool>> contact;        // N entries: stance at steps 0..N-1
+  std::vector<PerLeg<Vec3>> r_foot_W;       // N entries: foot minus COM, world axes, m
+};
+
+enum class MpcStatus {
+  kSolved,                 // Ipopt converged; plan is its solution
+  kNoStance,               // no foot in stance at step 0..N-1: zero forces, nothing to solve
+  kFallbackSolverFailed,   // Ipopt returned an error or hit max_iter
+  kFallbackBudget,         // stopped at the wall-time budget (BudgetPolicy::kFallBack)
+  kFallbackInvalid,        // non-finite or constraint-violating solution
+  kFallbackBadInput,       // malformed input (sizes, NaN); forces from the fallback
+};
+std::string_view to_string(MpcStatus status);
+inline bool is_fallback(MpcStatus s) { return s != MpcStatus::kSolved && s != MpcStatus::kNoStance; }
+
+struct MpcResult {
+  PerLeg<Vec3> f_W{};       // ground reaction force on each foot at step 0, N; zero for swing
+  ForcePlan plan;           // N entries, the whole force plan
+  MpcStatus status = MpcStatus::kFallbackBadInput;
+  int iterations = 0;       // Ipopt iterations (0 when Ipopt did not run)
+  double solve_time_s = 0;  // wall time of solve(), s (informative only)
+  double objective = 0;     // cost of the plan (state error + force terms)
+};
+
+struct MpcStats {
+  long solves = 0;            // calls to solve()
+  long solved = 0;            // kSolved results
+  long failures = 0;          // solver failures, invalid solutions and bad inputs
+  long fallbacks = 0;         // results taken from the fallback plan
+  long budget_overruns = 0;   // solves longer than the wall-time budget (any policy)
+  long reoptimizations = 0;   // solves that reused the previous problem structure
+  long total_iterations = 0;
+  double max_solve_time_s = 0;
+};
+
+}  // namespace quadsim::mpc
