@@ -1,0 +1,22 @@
+# The application: configs, runs, logs, benchmarks and the quadsim executable.
+set(revision_cc ${CMAKE_CURRENT_BINARY_DIR}/revision.cc)
+add_custom_target(quadsim_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${QUADSIM_SOURCE_DIR} -DOUT=${revision_cc} -P ${CMAKE_CURRENT_SOURCE_DIR}/revision.cmake
+  BYPRODUCTS ${revision_cc}
+  COMMENT "Recording the git revision")
+
+add_library(quadsim_app
+  config_io.cc
+  run_config.cc
+  csv_log.cc
+  run.cc
+  bench.cc
+  ${revision_cc}
+)
+add_dependencies(quadsim_app quadsim_revision)
+target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
+target_compile_definitions(quadsim_app PRIVATE QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}")
+target_link_libraries(quadsim_app PUBLIC quadsim_sim quadsim_controllers yaml-cpp nlohmann_json::nlohmann_json)
+
+add_executable(quadsim main.cc)
+target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)

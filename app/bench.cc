@@ -1,0 +1,73 @@
+#include "app/bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <vector>
+
+#include "app/run_config.h"
+#include "controllers/stand_controller.h"
+#include "sim/quadruped.h"
+
+namespace quadsim::app {
+namespace {
+
+// Let the dropped robot land and settle before timing.
+constexpr int kWarmupSteps = 1000;
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::clamp(p * static_cast<double>(v.size() - 1), 0.0, double(v.size() - 1)));
+  return v[i];
+}
+
+nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_only, int steps) {
+  const sim::RobotConfig robot = load_robot(robot_yaml);
+  const sim::RobotDescription description = sim::load_urdf(robot.urdf);
+  sim::PhysicsOptions options;
+  options.feet_only_collision = feet_only;
+  sim::Quadruped quadruped(description, robot, options);
+  StandController controller(robot.standing_pose_rad, StandGains{});
+  quadruped.reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);
+  const Command command;
+  std::vector<double> step_us;
+  step_us.reserve(steps);
+  RobotState state = quadruped.state();
+  for (int i = 0; i < kWarmupSteps + steps; ++i) {
+    const RobotCommand cmd = controller.compute(state, command, state.time_s);
+    const auto t0 = std::chrono::steady_clock::now();
+    quadruped.step(cmd);
+    state = quadruped.state();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (i >= kWarmupSteps) step_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  double total_us = 0.0;
+  for (double us : step_us) total_us += us;
+  return {{"urdf", robot.urdf.string()},
+          {"collision", feet_only ? "feet only" : "all shapes"},
+          {"steps", steps},
+          {"step_us_median", percentile(step_us, 0.5)},
+          {"step_us_p99", percentile(step_us, 0.99)},
+          {"real_time_factor", options.dt_s * 1e6 * steps / total_us},
+          {"base_height_m", state.base.p_W.z()}};
+}
+
+}  // namespace
+
+nlohmann::json bench_physics(int steps) {
+  const std::filesystem::path source(QUADSIM_SOURCE_DIR);
+  nlohmann::json out;
+  out["benchmark"] = "physics: standing Laikago, 1 kHz, step + state read-out";
+  out["project"] = time_standing(source / "robots/laikago/laikago.yaml", false, steps);
+  out["project_feet_only"] = time_standing(source / "robots/laikago/laikago.yaml", true, steps);
+  const std::filesystem::path pybullet = source / "tests/data/laikago_pybullet.yaml";
+  if (std::filesystem::exists(source / "../shared/robots/laikago-pybullet/laikago_toes_zup.urdf")) {
+    out["pybullet"] = time_standing(pybullet, false, steps);
+    out["pybullet_feet_only"] = time_standing(pybullet, true, steps);
+  } else {
+    out["pybullet"] = "skipped: ../shared/robots/laikago-pybullet is absent";
+  }
+  return out;
+}
+
+}  // namespace quadsim::app

@@ -1,0 +1,186 @@
+// Strict YAML <-> plain structs.
+//
+// A config struct lists its fields once, in `template <class V> void visit(V& v)`,
+// calling v("key", field, range) for each. ConfigReader fills the struct from
+// YAML (unknown keys, wrong types and out-of-range values are InputErrors that
+// name file, key, value and what was expected); ConfigWriter emits every field,
+// defaults included. YAML keys therefore always equal the struct fields.
+#pragma once
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "controllers/types.h"
+#include "sim/input_error.h"
+
+namespace quadsim::config {
+
+// Allowed closed/open interval for a number. Finite values only.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  std::string describe() const;
+  bool contains(double x) const;
+};
+inline Range any() { return {}; }
+inline Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+inline Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+inline Range between(double lo, double hi) { return {lo, hi, false, false}; }
+inline Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+
+// A string field restricted to a set of names.
+struct Choice {
+  std::vector<std::string> allowed;
+};
+
+// A path written relative to the YAML file that names it; stored absolute.
+struct FilePath {
+  std::filesystem::path path;
+};
+
+std::string scalar_text(const YAML::Node& node);
+
+class ConfigReader {
+ public:
+  ConfigReader(YAML::Node node, std::filesystem::path file, std::string path);
+
+  // Parses a whole file into a visitable struct (throws InputError).
+  template <typename T>
+  static void read_file(const std::filesystem::path& file, T& out, const YAML::Node& root);
+
+  void operator()(const char* key, double& x, Range r = any());
+  void operator()(const char* key, int& x, Range r = any());
+  void operator()(const char* key, unsigned& x, Range r = any());
+  void operator()(const char* key, bool& x);
+  void operator()(const char* key, std::string& x);
+  void operator()(const char* key, std::string& x, const Choice& choice);
+  void operator()(const char* key, FilePath& x);
+  void operator()(const char* key, Vec3& x, Range r = any());
+  void operator()(const char* key, std::vector<double>& x, Range r = any());
+  void operator()(const char* key, std::vector<std::string>& x);
+
+  template <typename T>
+    requires requires(T t, ConfigReader& r) { t.visit(r); }
+  void operator()(const char* key, T& section) {
+    const YAML::Node child = take(key);
+    if (!child) return;
+    if (!child.IsMap()) throw error(key, child, "expected a mapping");
+    ConfigReader sub(child, file_, join(key));
+    section.visit(sub);
+    sub.finish();
+  }
+
+  template <typename T>
+    requires requires(T t, ConfigReader& r) { t.visit(r); }
+  void operator()(const char* key, std::vector<T>& items) {
+    const YAML::Node child = take(key);
+    if (!child) return;
+    if (!child.IsSequence()) throw error(key, child, "expected a list");
+    items.clear();
+    for (std::size_t i = 0; i < child.size(); ++i) {
+      if (!child[i].IsMap()) throw error(key, child[i], "expected a list of mappings");
+      T item;
+      ConfigReader sub(child[i], file_, join(key) + "[" + std::to_string(i) + "]");
+      item.visit(sub);
+      sub.finish();
+      items.push_back(std::move(item));
+    }
+  }
+
+  // Rejects keys no field consumed.
+  void finish() const;
+  const std::filesystem::path& file() const { return file_; }
+  std::string join(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  InputError error(const char* key, const YAML::Node& value, const std::string& expected) const;
+
+ private:
+  YAML::Node take(const char* key);
+  double number(const char* key, const YAML::Node& node, Range r) const;
+
+  YAML::Node node_;
+  std::filesystem::path file_;
+  std::string path_;
+  std::vector<std::string> known_;
+};
+
+class ConfigWriter {
+ public:
+  explicit ConfigWriter(YAML::Emitter& out) : out_(out) {}
+
+  template <typename T, typename... Constraint>
+  void operator()(const char* key, const T& x, const Constraint&...) {
+    out_ << YAML::Key << key << YAML::Value;
+    write(x);
+  }
+
+ private:
+  void write(double x) { out_ << x; }
+  void write(int x) { out_ << x; }
+  void write(unsigned x) { out_ << x; }
+  void write(bool x) { out_ << x; }
+  void write(const std::string& x) { out_ << YAML::DoubleQuoted << x; }
+  void write(const FilePath& x) { out_ << YAML::DoubleQuoted << x.path.string(); }
+  void write(const Vec3& x) { out_ << YAML::Flow << YAML::BeginSeq << x.x() << x.y() << x.z() << YAML::EndSeq; }
+  void write(const std::vector<double>& x) {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (double v : x) out_ << v;
+    out_ << YAML::EndSeq;
+  }
+  void write(const std::vector<std::string>& x) {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (const auto& v : x) out_ << v;
+    out_ << YAML::EndSeq;
+  }
+  template <typename T>
+    requires requires(T t, ConfigWriter& w) { t.visit(w); }
+  void write(const T& section) {
+    out_ << YAML::BeginMap;
+    const_cast<T&>(section).visit(*this);
+    out_ << YAML::EndMap;
+  }
+  template <typename T>
+    requires requires(T t, ConfigWriter& w) { t.visit(w); }
+  void write(const std::vector<T>& items) {
+    out_ << YAML::BeginSeq;
+    for (const auto& item : items) write(item);
+    out_ << YAML::EndSeq;
+  }
+
+  YAML::Emitter& out_;
+};
+
+// Loads a YAML file; a missing file or malformed YAML is an InputError.
+YAML::Node load_yaml(const std::filesystem::path& file);
+
+// Applies "a.b.c=value" overrides (value parsed as YAML) to a loaded tree.
+void apply_override(YAML::Node& root, const std::filesystem::path& file, const std::string& assignment);
+
+template <typename T>
+std::string to_yaml(const T& config) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  ConfigWriter w(out);
+  const_cast<T&>(config).visit(w);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+template <typename T>
+void ConfigReader::read_file(const std::filesystem::path& file, T& out, const YAML::Node& root) {
+  if (!root.IsMap()) throw input_error(file.string(), "(top level)", "expected a mapping of keys");
+  ConfigReader r(root, file, "");
+  out.visit(r);
+  r.finish();
+}
+
+}  // namespace quadsim::config

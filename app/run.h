@@ -1,0 +1,48 @@
+// One simulation run: config in, out directory filled.
+//
+// The out directory receives config.resolved.yaml (every value, defaults
+// included), log.csv (the time series) and summary.json (written last, so
+// its presence means the run finished; it says whether the run fell or
+// diverged and what produced it).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/run_config.h"
+#include "controllers/types.h"
+
+namespace quadsim::app {
+
+struct RunOptions {
+  std::filesystem::path config_path;  // for provenance
+  std::filesystem::path out_dir;
+  bool progress = true;               // on stderr, for runs longer than a few seconds
+};
+
+struct RunResult {
+  nlohmann::json summary;
+  bool diverged = false;
+  bool fell = false;
+};
+
+// Throws InputError for inputs that only turn out bad once loaded (URDF,
+// robot YAML); a diverging simulation is not an exception: it stops, and the
+// summary says when and where.
+RunResult run_scenario(const RunConfig& config, const RunOptions& options);
+
+// The log's channels for a robot state, names carrying their units.
+std::vector<std::string> state_channels();
+void append_state(const RobotState& state, std::vector<double>& row);
+
+// "where" if the state is not finite or has exploded, else nothing.
+std::optional<std::string> find_divergence(const RobotState& state, const sim::RobotConfig& robot);
+
+// Revision of the source tree the binary was built from.
+const char* git_revision();
+
+}  // namespace quadsim::app

@@ -1,0 +1,148 @@
+// The scenario and robot YAML files as plain structs (see config_io.h).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/config_io.h"
+#include "sim/quadruped.h"
+
+namespace quadsim::app {
+
+using config::between;
+using config::Choice;
+using config::FilePath;
+using config::non_negative;
+using config::positive;
+
+// ---- robot YAML ----
+struct LegNamesConfig {
+  std::vector<std::string> joints;  // abduction, hip, knee
+  std::string foot;
+  template <class V> void visit(V& v) {
+    v("joints", joints);
+    v("foot", foot);
+  }
+};
+
+struct LegsConfig {
+  LegNamesConfig FR, FL, RR, RL;
+  template <class V> void visit(V& v) {
+    v("FR", FR);
+    v("FL", FL);
+    v("RR", RR);
+    v("RL", RL);
+  }
+};
+
+struct ContactConfig {
+  double friction = 1.0;
+  double stiffness_N_per_m = 0.0;  // 0: rigid contact
+  double damping_Ns_per_m = 0.0;
+  double spinning_friction = 0.0;
+  template <class V> void visit(V& v) {
+    v("friction", friction, non_negative());
+    v("stiffness_N_per_m", stiffness_N_per_m, non_negative());
+    v("damping_Ns_per_m", damping_Ns_per_m, non_negative());
+    v("spinning_friction", spinning_friction, non_negative());
+  }
+};
+
+struct RobotFile {
+  FilePath urdf;
+  std::string base_link;
+  LegsConfig legs;
+  Vec3 standing_pose_rad = Vec3::Zero();
+  Vec3 torque_limit_Nm = Vec3::Constant(100.0);
+  Vec3 velocity_limit_rps = Vec3::Constant(100.0);
+  std::vector<double> position_limits_rad;  // empty, or lower/upper for abduction, hip, knee
+  double foot_radius_m = 0.0;
+  ContactConfig contact;
+  template <class V> void visit(V& v) {
+    v("urdf", urdf);
+    v("base_link", base_link);
+    v("legs", legs);
+    v("standing_pose_rad", standing_pose_rad);
+    v("torque_limit_Nm", torque_limit_Nm, positive());
+    v("velocity_limit_rps", velocity_limit_rps, positive());
+    v("position_limits_rad", position_limits_rad);
+    v("foot_radius_m", foot_radius_m, non_negative());
+    v("contact", contact);
+  }
+};
+
+// Reads and checks a robot YAML (throws InputError).
+sim::RobotConfig load_robot(const std::filesystem::path& file);
+
+// ---- scenario YAML ----
+struct PhysicsConfig {
+  double dt_s = 0.001;
+  int solver_iterations = 30;
+  bool feet_only_collision = false;
+  template <class V> void visit(V& v) {
+    v("dt_s", dt_s, between(1e-5, 0.01));
+    v("solver_iterations", solver_iterations, config::at_least(1));
+    v("feet_only_collision", feet_only_collision);
+  }
+};
+
+struct InitialConfig {
+  double base_height_m = 0.48;  // drop height of the base origin
+  template <class V> void visit(V& v) { v("base_height_m", base_height_m, between(0.05, 5.0)); }
+};
+
+struct StandConfig {
+  Vec3 kp_Nm_per_rad = Vec3::Constant(220.0);
+  Vec3 kd_Nms_per_rad = Vec3(1.0, 2.0, 2.0);
+  template <class V> void visit(V& v) {
+    v("kp_Nm_per_rad", kp_Nm_per_rad, non_negative());
+    v("kd_Nms_per_rad", kd_Nms_per_rad, non_negative());
+  }
+};
+
+struct LogConfig {
+  double rate_hz = 100.0;
+  template <class V> void visit(V& v) { v("rate_hz", rate_hz, between(1.0, 1000.0)); }
+};
+
+struct EvaluationConfig {
+  double settle_s = 1.0;            // statistics start after this time
+  double min_base_height_m = 0.2;   // below: fell
+  double max_tilt_rad = 0.8;        // above: fell
+  bool stop_on_fall = true;
+  template <class V> void visit(V& v) {
+    v("settle_s", settle_s, non_negative());
+    v("min_base_height_m", min_base_height_m, non_negative());
+    v("max_tilt_rad", max_tilt_rad, between(0.0, 3.1416));
+    v("stop_on_fall", stop_on_fall);
+  }
+};
+
+struct RunConfig {
+  FilePath robot;
+  std::string controller = "stand";
+  double duration_s = 10.0;
+  unsigned seed = 0;
+  PhysicsConfig physics;
+  InitialConfig initial;
+  StandConfig stand;
+  LogConfig log;
+  EvaluationConfig evaluation;
+  template <class V> void visit(V& v) {
+    v("robot", robot);
+    v("controller", controller, Choice{{"stand"}});
+    v("duration_s", duration_s, positive());
+    v("seed", seed);
+    v("physics", physics);
+    v("initial", initial);
+    v("stand", stand);
+    v("log", log);
+    v("evaluation", evaluation);
+  }
+};
+
+// Loads a scenario, applies --set overrides and checks cross-field rules (throws InputError).
+RunConfig load_run_config(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+}  // namespace quadsim::app

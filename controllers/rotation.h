@@ -1,0 +1,26 @@
+// Orientation helpers: Z-Y-X Euler angles (roll, pitch, yaw) as in thesis eq. 2.51,
+// R = Rz(yaw) Ry(pitch) Rx(roll), with the usual R_y of eq. 2.2 (not eq. 2.49, ERRATA 4).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "controllers/types.h"
+
+namespace quadsim {
+
+inline Vec3 rpy_from_rotation(const Mat3& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+}
+
+inline Mat3 rotation_from_rpy(const Vec3& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+// Angle between the body's z axis and the world's, rad.
+inline double tilt(const Mat3& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
+
+}  // namespace quadsim

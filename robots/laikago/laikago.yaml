@@ -1,0 +1,21 @@
+# The project's Laikago: robot description beside laikago.urdf.
+# Leg order is FR, FL, RR, RL; joints per leg are abduction, hip pitch, knee.
+urdf: laikago.urdf
+base_link: chassis
+legs:
+  FR: {joints: [FR_abduction, FR_hip, FR_knee], foot: FR_toe}
+  FL: {joints: [FL_abduction, FL_hip, FL_knee], foot: FL_toe}
+  RR: {joints: [RR_abduction, RR_hip, RR_knee], foot: RR_toe}
+  RL: {joints: [RL_abduction, RL_hip, RL_knee], foot: RL_toe}
+# Standing pose, URDF joint angles per leg (abduction, hip, knee), rad.
+standing_pose_rad: [0.0, 0.07, -0.59]
+# Joint limits applied by the simulator.
+torque_limit_Nm: [100.0, 100.0, 100.0]
+velocity_limit_rps: [100.0, 100.0, 100.0]
+position_limits_rad: []   # [] takes the URDF's limits; else lower, upper for abduction, hip, knee
+foot_radius_m: 0.03
+contact:
+  friction: 1.0
+  stiffness_N_per_m: 30000.0
+  damping_Ns_per_m: 1000.0
+  spinning_friction: 0.1

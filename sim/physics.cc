@@ -1,0 +1,507 @@
+#include "sim/physics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <assimp/cimport.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <btBulletDynamicsCommon.h>
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "sim/input_error.h"
+
+namespace quadsim::sim {
+namespace {
+
+// Collision groups: the ground collides with the robot; the robot's links do not
+// collide with each other (no self collision).
+constexpr int kGroundGroup = 1;
+constexpr int kRobotGroup = 2;
+// Convex margins: Bullet's 4 cm default would inflate every hull and cylinder.
+constexpr double kConvexMargin = 0.001;
+// Links without inertia would make the articulated-body inverse singular.
+constexpr double kMinPrincipalInertia = 1e-9;
+constexpr double kMinLinkMass = 1e-6;
+
+btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+btQuaternion bt(const Quat& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
+btTransform bt(const Eigen::Isometry3d& T) { return btTransform(bt(Quat(T.linear())), bt(Vec3(T.translation()))); }
+Eigen::Isometry3d eig(const btTransform& T) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = eig(T.getRotation()).normalized().toRotationMatrix();
+  out.translation() = eig(T.getOrigin());
+  return out;
+}
+
+// The frame Bullet simulates a link in: its COM with principal axes.
+struct PrincipalFrame {
+  Eigen::Isometry3d T_LB = Eigen::Isometry3d::Identity();  // URDF link frame to Bullet link frame
+  Vec3 inertia_diag = Vec3::Zero();
+  double mass = 0.0;
+};
+
+PrincipalFrame principal_frame(const LinkDescription& link) {
+  Eigen::SelfAdjointEigenSolver<Mat3> solver(link.inertia_I);
+  Mat3 axes = solver.eigenvectors();
+  if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
+  PrincipalFrame pf;
+  pf.T_LB = link.T_LI;
+  pf.T_LB.linear() = link.T_LI.linear() * axes;
+  pf.inertia_diag = solver.eigenvalues().cwiseMax(kMinPrincipalInertia);
+  pf.mass = std::max(link.mass_kg, kMinLinkMass);
+  return pf;
+}
+
+}  // namespace
+
+struct PhysicsWorld::Impl {
+  RobotDescription description;
+  PhysicsOptions options;
+  double time_s = 0.0;
+
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btMultiBody> body;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // index = description link
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> ground_objects;
+  std::vector<double> height_data;  // owned for btHeightfieldTerrainShape
+  std::map<int, std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;  // by joint
+
+  std::vector<PrincipalFrame> frames;  // by description link
+  std::vector<int> movable;            // movable joint -> description joint
+  Eigen::VectorXd tau;
+  Eigen::VectorXd last_tau;
+
+  // Description link i > 0 is Bullet link i - 1 (parents first); the root is the base.
+  static int bullet_link(int link) { return link - 1; }
+  int joint_link(int joint) const { return bullet_link(description.joints[movable[joint]].child_link); }
+
+  btCollisionShape* own(std::unique_ptr<btCollisionShape> s) {
+    shapes.push_back(std::move(s));
+    return shapes.back().get();
+  }
+
+  // One convex hull per mesh in the file, so a convex decomposition (V-HACD) stays one.
+  btCollisionShape* make_mesh_hulls(const Shape& shape) {
+    const aiScene* scene = aiImportFile(shape.mesh.c_str(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+    if (!scene || scene->mNumMeshes == 0)
+      throw input_error(description.source.string(), "mesh '" + shape.mesh.string() + "'",
+                        std::string("assimp cannot read it: ") + aiGetErrorString());
+    auto compound = std::make_unique<btCompoundShape>();
+    btTransform identity;
+    identity.setIdentity();
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      const aiMesh* mesh = scene->mMeshes[m];
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const aiVector3D& p = mesh->mVertices[v];
+        hull->addPoint(btVector3(p.x * shape.mesh_scale.x(), p.y * shape.mesh_scale.y(), p.z * shape.mesh_scale.z()),
+                       false);
+      }
+      hull->recalcLocalAabb();
+      hull->optimizeConvexHull();
+      hull->setMargin(kConvexMargin);
+      compound->addChildShape(identity, own(std::move(hull)));
+    }
+    aiReleaseImport(scene);
+    return own(std::move(compound));
+  }
+
+  btCollisionShape* make_shape(const Shape& shape) {
+    switch (shape.type) {
+      case Shape::Type::kBox: return own(std::make_unique<btBoxShape>(bt(Vec3(shape.box_size / 2.0))));
+      case Shape::Type::kCylinder: {
+        auto s = std::make_unique<btCylinderShapeZ>(btVector3(shape.radius, shape.radius, shape.length / 2.0));
+        s->setMargin(kConvexMargin);
+        return own(std::move(s));
+      }
+      case Shape::Type::kSphere: return own(std::make_unique<btSphereShape>(shape.radius));
+      case Shape::Type::kMesh: return make_mesh_hulls(shape);
+    }
+    return nullptr;
+  }
+
+  void build_ground() {
+    if (!options.ground) return;
+    auto add = [&](btCollisionShape* shape, const btTransform& pose) {
+      auto object = std::make_unique<btCollisionObject>();
+      object->setCollisionShape(shape);
+      object->setWorldTransform(pose);
+      object->setFriction(options.terrain.friction);
+      world->addCollisionObject(object.get(), kGroundGroup, kRobotGroup);
+      ground_objects.push_back(std::move(object));
+    };
+    btTransform identity;
+    identity.setIdentity();
+    const Terrain& t = options.terrain;
+    switch (t.type) {
+      case Terrain::Type::kFlat:
+        add(own(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0)), identity);
+        break;
+      case Terrain::Type::kStep: {
+        add(own(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0)), identity);
+        constexpr double kStepHalfExtent = 50.0;  // far beyond any run
+        btTransform pose = identity;
+        pose.setOrigin(btVector3(t.step_x_m + kStepHalfExtent, 0.0, t.step_height_m / 2.0));
+        add(own(std::make_unique<btBoxShape>(btVector3(kStepHalfExtent, kStepHalfExtent, t.step_height_m / 2.0))), pose);
+        break;
+      }
+      case Terrain::Type::kHeightField: {
+        height_data = t.heights_m;
+        const auto [lo, hi] = std::minmax_element(height_data.begin(), height_data.end());
+        auto shape = std::make_unique<btHeightfieldTerrainShape>(t.cols, t.rows, height_data.data(), *lo, *hi, 2, false);
+        shape->setLocalScaling(btVector3(t.spacing_m, t.spacing_m, 1.0));
+        // Bullet centres the field on its bounding box.
+        btTransform pose = identity;
+        pose.setOrigin(btVector3(0.0, 0.0, (*lo + *hi) / 2.0));
+        add(own(std::move(shape)), pose);
+        break;
+      }
+    }
+  }
+
+  void build_body() {
+    const int num_links = static_cast<int>(description.links.size());
+    frames.reserve(num_links);
+    for (const auto& link : description.links) frames.push_back(principal_frame(link));
+    for (int j = 0; j < static_cast<int>(description.joints.size()); ++j)
+      if (description.joints[j].type != JointDescription::Type::kFixed) movable.push_back(j);
+
+    const PrincipalFrame& base = frames[0];
+    body = std::make_unique<btMultiBody>(num_links - 1, base.mass, bt(base.inertia_diag), options.fixed_base, false);
+    for (int link = 1; link < num_links; ++link) {
+      const LinkDescription& ld = description.links[link];
+      const JointDescription& jd = description.joints[ld.parent_joint];
+      const PrincipalFrame& pf = frames[link];
+      const PrincipalFrame& parent = frames[jd.parent_link];
+      // Pivot offsets and rotation between the parent's and this link's Bullet frames at q = 0.
+      const Eigen::Isometry3d T_parentB_J = parent.T_LB.inverse() * jd.T_PJ;
+      const Eigen::Isometry3d T_B_J = pf.T_LB.inverse();
+      const Quat rot_parent_to_this = Quat(T_B_J.linear()) * Quat(T_parentB_J.linear()).conjugate();
+      const Vec3 parent_com_to_pivot = T_parentB_J.translation();
+      const Vec3 pivot_to_com = pf.T_LB.linear().transpose() * pf.T_LB.translation();
+      const int parent_index = bullet_link(jd.parent_link);
+      if (jd.type == JointDescription::Type::kFixed) {
+        body->setupFixed(bullet_link(link), pf.mass, bt(pf.inertia_diag), parent_index, bt(rot_parent_to_this),
+                         bt(parent_com_to_pivot), bt(pivot_to_com));
+      } else {
+        const Vec3 axis_B = T_B_J.linear() * jd.axis_J;
+        body->setupRevolute(bullet_link(link), pf.mass, bt(pf.inertia_diag), parent_index, bt(rot_parent_to_this),
+                            bt(axis_B), bt(parent_com_to_pivot), bt(pivot_to_com), true);
+      }
+    }
+    body->finalizeMultiDof();
+    body->setCanSleep(false);
+    body->setHasSelfCollision(false);
+    body->setUseGyroTerm(true);
+    body->setLinearDamping(0.0);
+    body->setAngularDamping(0.0);
+    world->addMultiBody(body.get());
+
+    colliders.resize(num_links);
+    for (int link = 0; link < num_links; ++link) attach_collider(link);
+
+    tau = Eigen::VectorXd::Zero(static_cast<int>(movable.size()));
+    last_tau = tau;
+    for (int j = 0; j < static_cast<int>(movable.size()); ++j) {
+      const JointDescription& jd = description.joints[movable[j]];
+      if (jd.has_position_limits) set_limits(j, jd.lower_rad, jd.upper_rad);
+    }
+  }
+
+  void attach_collider(int link) {
+    const LinkDescription& ld = description.links[link];
+    const bool is_foot = std::find(options.foot_links.begin(), options.foot_links.end(), link) != options.foot_links.end();
+    if (ld.collisions.empty() || (options.feet_only_collision && !is_foot)) return;
+    auto compound = std::make_unique<btCompoundShape>();
+    const Eigen::Isometry3d T_BL = frames[link].T_LB.inverse();
+    for (const Shape& s : ld.collisions) compound->addChildShape(bt(Eigen::Isometry3d(T_BL * s.T_LS)), make_shape(s));
+    btCollisionShape* shape = own(std::move(compound));
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), bullet_link(link));
+    collider->setCollisionShape(shape);
+    if (is_foot) {
+      const ContactParams& c = options.foot_contact;
+      collider->setFriction(c.friction);
+      collider->setSpinningFriction(c.spinning_friction);
+      if (c.stiffness_N_per_m > 0.0) collider->setContactStiffnessAndDamping(c.stiffness_N_per_m, c.damping_Ns_per_m);
+    } else {
+      collider->setFriction(options.link_friction);
+    }
+    world->addCollisionObject(collider.get(), kRobotGroup, kGroundGroup);
+    if (link == 0) {
+      body->setBaseCollider(collider.get());
+    } else {
+      body->getLink(bullet_link(link)).m_collider = collider.get();
+    }
+    colliders[link] = std::move(collider);
+  }
+
+  void set_limits(int joint, double lower, double upper) {
+    const int key = joint;
+    if (auto it = limits.find(key); it != limits.end()) {
+      world->removeMultiBodyConstraint(it->second.get());
+      limits.erase(it);
+    }
+    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(body.get(), joint_link(joint), lower, upper);
+    world->addMultiBodyConstraint(c.get());
+    limits[key] = std::move(c);
+  }
+
+  void sync_transforms() {
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    body->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+  }
+
+  Eigen::Isometry3d bullet_frame_pose(int link) const {
+    if (link == 0) return eig(body->getBaseWorldTransform());
+    const int b = bullet_link(link);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = eig(body->localPosToWorld(b, btVector3(0, 0, 0)));
+    // localFrameToWorld gives the link's rotation: world_to_local is stored inverted.
+    const btMatrix3x3 R = body->localFrameToWorld(b, btMatrix3x3::getIdentity());
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) T.linear()(r, c) = R[r][c];
+    return T;
+  }
+};
+
+PhysicsWorld::PhysicsWorld(const RobotDescription& description, const PhysicsOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.description = description;
+  m.options = options;
+  if (description.links.empty()) throw input_error(description.source.string(), "urdf", "no links");
+  m.collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  m.dispatcher = std::make_unique<btCollisionDispatcher>(m.collision_config.get());
+  m.broadphase = std::make_unique<btDbvtBroadphase>();
+  m.solver = std::make_unique<btMultiBodyConstraintSolver>();
+  m.world = std::make_unique<btMultiBodyDynamicsWorld>(m.dispatcher.get(), m.broadphase.get(), m.solver.get(),
+                                                        m.collision_config.get());
+  m.world->setGravity(bt(options.gravity_W));
+  m.world->getSolverInfo().m_numIterations = options.solver_iterations;
+  m.build_ground();
+  m.build_body();
+  reset(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(num_joints()));
+}
+
+PhysicsWorld::~PhysicsWorld() {
+  Impl& m = *impl_;
+  for (auto& [joint, c] : m.limits) m.world->removeMultiBodyConstraint(c.get());
+  for (auto& c : m.colliders)
+    if (c) m.world->removeCollisionObject(c.get());
+  for (auto& g : m.ground_objects) m.world->removeCollisionObject(g.get());
+  if (m.body) m.world->removeMultiBody(m.body.get());
+}
+
+const RobotDescription& PhysicsWorld::description() const { return impl_->description; }
+double PhysicsWorld::dt_s() const { return impl_->options.dt_s; }
+double PhysicsWorld::time_s() const { return impl_->time_s; }
+int PhysicsWorld::num_joints() const { return static_cast<int>(impl_->movable.size()); }
+
+int PhysicsWorld::joint_index(const std::string& joint_name) const {
+  for (int j = 0; j < num_joints(); ++j)
+    if (impl_->description.joints[impl_->movable[j]].name == joint_name) return j;
+  return -1;
+}
+
+const std::string& PhysicsWorld::joint_name(int joint) const {
+  return impl_->description.joints[impl_->movable[joint]].name;
+}
+
+void PhysicsWorld::set_position_limits(int joint, double lower_rad, double upper_rad) {
+  impl_->set_limits(joint, lower_rad, upper_rad);
+}
+
+void PhysicsWorld::reset(const Eigen::Isometry3d& T_WB, const Eigen::VectorXd& q) {
+  Impl& m = *impl_;
+  m.body->setBaseWorldTransform(bt(Eigen::Isometry3d(T_WB * m.frames[0].T_LB)));
+  m.body->setBaseVel(btVector3(0, 0, 0));
+  m.body->setBaseOmega(btVector3(0, 0, 0));
+  for (int j = 0; j < num_joints(); ++j) {
+    m.body->setJointPos(m.joint_link(j), q[j]);
+    m.body->setJointVel(m.joint_link(j), 0.0);
+  }
+  m.sync_transforms();
+}
+
+void PhysicsWorld::set_joint_velocities(const Eigen::VectorXd& qd) {
+  for (int j = 0; j < num_joints(); ++j) impl_->body->setJointVel(impl_->joint_link(j), qd[j]);
+}
+
+void PhysicsWorld::set_joint_torques(const Eigen::VectorXd& tau) { impl_->tau = tau; }
+
+void PhysicsWorld::apply_external_force(int link, const Vec3& force_W, const Vec3& point_W) {
+  Impl& m = *impl_;
+  const Eigen::Isometry3d T = m.bullet_frame_pose(link);
+  const Vec3 torque_W = (point_W - T.translation()).cross(force_W);
+  if (link == 0) {
+    m.body->addBaseForce(bt(force_W));
+    m.body->addBaseTorque(bt(torque_W));
+  } else {
+    m.body->addLinkForce(Impl::bullet_link(link), bt(force_W));
+    m.body->addLinkTorque(Impl::bullet_link(link), bt(torque_W));
+  }
+}
+
+void PhysicsWorld::step() {
+  Impl& m = *impl_;
+  for (int j = 0; j < num_joints(); ++j) m.body->addJointTorque(m.joint_link(j), m.tau[j]);
+  m.last_tau = m.tau;
+  // maxSubSteps = 0: exactly one step of dt, no interpolation.
+  m.world->stepSimulation(m.options.dt_s, 0, m.options.dt_s);
+  m.tau.setZero();
+  m.time_s += m.options.dt_s;
+}
+
+Eigen::Isometry3d PhysicsWorld::base_pose() const { return link_pose(0); }
+
+Vec3 PhysicsWorld::base_velocity_W() const {
+  const Impl& m = *impl_;
+  const Vec3 v_com = eig(m.body->getBaseVel());
+  const Eigen::Isometry3d T_com = m.bullet_frame_pose(0);
+  const Vec3 r = base_pose().translation() - T_com.translation();
+  return v_com + base_omega_W().cross(r);
+}
+
+Vec3 PhysicsWorld::base_omega_W() const { return eig(impl_->body->getBaseOmega()); }
+
+Eigen::VectorXd PhysicsWorld::joint_positions() const {
+  Eigen::VectorXd q(num_joints());
+  for (int j = 0; j < num_joints(); ++j) q[j] = impl_->body->getJointPos(impl_->joint_link(j));
+  return q;
+}
+
+Eigen::VectorXd PhysicsWorld::joint_velocities() const {
+  Eigen::VectorXd qd(num_joints());
+  for (int j = 0; j < num_joints(); ++j) qd[j] = impl_->body->getJointVel(impl_->joint_link(j));
+  return qd;
+}
+
+Eigen::VectorXd PhysicsWorld::applied_torques() const { return impl_->last_tau; }
+
+Eigen::Isometry3d PhysicsWorld::link_pose(int link) const {
+  return impl_->bullet_frame_pose(link) * impl_->frames[link].T_LB.inverse();
+}
+
+GroundContact PhysicsWorld::ground_contact(int link) const {
+  const Impl& m = *impl_;
+  GroundContact out;
+  const btCollisionObject* collider = m.colliders[link].get();
+  if (!collider) return out;
+  double weight = 0.0;
+  Vec3 weighted_point = Vec3::Zero();
+  const int n = m.dispatcher->getNumManifolds();
+  for (int i = 0; i < n; ++i) {
+    const btPersistentManifold* manifold = m.dispatcher->getManifoldByIndexInternal(i);
+    const bool link_is_a = manifold->getBody0() == collider;
+    if (!link_is_a && manifold->getBody1() != collider) continue;
+    const btCollisionObject* other = link_is_a ? manifold->getBody1() : manifold->getBody0();
+    if (btMultiBodyLinkCollider::upcast(other)) continue;  // only the ground
+    // Bullet's impulses act on body A along the normal (B towards A) and friction directions.
+    const double sign = link_is_a ? 1.0 : -1.0;
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& pt = manifold->getContactPoint(p);
+      if (pt.m_appliedImpulse <= 0.0) continue;
+      const Vec3 impulse = eig(pt.m_normalWorldOnB) * pt.m_appliedImpulse +
+                           eig(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                           eig(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2;
+      out.force_W += sign * impulse / m.options.dt_s;
+      weighted_point += pt.m_appliedImpulse * eig(pt.getPositionWorldOnB());
+      weight += pt.m_appliedImpulse;
+      out.touching = true;
+    }
+  }
+  if (weight > 0.0) out.point_W = weighted_point / weight;
+  return out;
+}
+
+double PhysicsWorld::terrain_height(double x, double y) const {
+  const Terrain& t = impl_->options.terrain;
+  switch (t.type) {
+    case Terrain::Type::kFlat: return 0.0;
+    case Terrain::Type::kStep: return x >= t.step_x_m ? t.step_height_m : 0.0;
+    case Terrain::Type::kHeightField: {
+      // Bilinear in the grid, as Bullet triangulates it closely enough for logging.
+      const double gx = x / t.spacing_m + (t.cols - 1) / 2.0;
+      const double gy = y / t.spacing_m + (t.rows - 1) / 2.0;
+      const int ix = std::clamp(static_cast<int>(std::floor(gx)), 0, t.cols - 2);
+      const int iy = std::clamp(static_cast<int>(std::floor(gy)), 0, t.rows - 2);
+      const double fx = std::clamp(gx - ix, 0.0, 1.0);
+      const double fy = std::clamp(gy - iy, 0.0, 1.0);
+      auto h = [&](int r, int c) { return t.heights_m[static_cast<std::size_t>(r) * t.cols + c]; };
+      return (1 - fy) * ((1 - fx) * h(iy, ix) + fx * h(iy, ix + 1)) + fy * ((1 - fx) * h(iy + 1, ix) + fx * h(iy + 1, ix + 1));
+    }
+  }
+  return 0.0;
+}
+
+Eigen::VectorXd PhysicsWorld::forward_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                               const Eigen::VectorXd& tau) {
+  Impl& m = *impl_;
+  if (!m.options.fixed_base) throw std::logic_error("PhysicsWorld::forward_dynamics needs a fixed base");
+  btMultiBody& b = *m.body;
+  const int n = num_joints();
+  const Eigen::VectorXd q0 = joint_positions();
+  const Eigen::VectorXd qd0 = joint_velocities();
+  for (int j = 0; j < n; ++j) {
+    b.setJointPos(m.joint_link(j), q[j]);
+    b.setJointVel(m.joint_link(j), qd[j]);
+  }
+  b.clearForcesAndTorques();
+  // Gravity as btMultiBodyDynamicsWorld applies it: m g on every body.
+  const btVector3 g = bt(m.options.gravity_W);
+  b.addBaseForce(g * b.getBaseMass());
+  for (int l = 0; l < b.getNumLinks(); ++l) b.addLinkForce(l, g * b.getLinkMass(l));
+  for (int j = 0; j < n; ++j) b.addJointTorque(m.joint_link(j), tau[j]);
+  // With dt = 1 the velocity update equals the acceleration; lift the velocity clamp meanwhile.
+  const double saved_max_velocity = b.getMaxCoordinateVelocity();
+  b.setMaxCoordinateVelocity(1e300);
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  b.computeAccelerationsArticulatedBodyAlgorithmMultiDof(1.0, scratch_r, scratch_v, scratch_m, false, false, false);
+  Eigen::VectorXd qdd(n);
+  for (int j = 0; j < n; ++j) qdd[j] = b.getJointVel(m.joint_link(j)) - qd[j];
+  b.setMaxCoordinateVelocity(saved_max_velocity);
+  b.clearForcesAndTorques();
+  for (int j = 0; j < n; ++j) {
+    b.setJointPos(m.joint_link(j), q0[j]);
+    b.setJointVel(m.joint_link(j), qd0[j]);
+  }
+  m.sync_transforms();
+  return qdd;
+}
+
+Eigen::MatrixXd PhysicsWorld::mass_matrix(const Eigen::VectorXd& q) {
+  const int n = num_joints();
+  const Vec3 g = impl_->options.gravity_W;
+  impl_->options.gravity_W.setZero();
+  Eigen::MatrixXd M_inv(n, n);
+  for (int j = 0; j < n; ++j)
+    M_inv.col(j) = forward_dynamics(q, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Unit(n, j));
+  impl_->options.gravity_W = g;
+  return M_inv.inverse();
+}
+
+Eigen::VectorXd PhysicsWorld::bias_forces(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  const int n = num_joints();
+  return -mass_matrix(q) * forward_dynamics(q, qd, Eigen::VectorXd::Zero(n));
+}
+
+}  // namespace quadsim::sim

@@ -1,0 +1,111 @@
+// A headless Bullet world holding one articulated robot (btMultiBody, double
+// precision) and the ground. Bullet types stay inside physics.cc.
+//
+// Joints are torque driven: no Bullet motors, zero link damping, no sleeping.
+// Joint indices here count the movable joints of the description in order.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "controllers/types.h"
+#include "sim/urdf.h"
+
+namespace quadsim::sim {
+
+struct ContactParams {
+  double friction = 1.0;             // Coulomb coefficient (Bullet multiplies both bodies')
+  double stiffness_N_per_m = 0.0;    // 0: Bullet's rigid contact (ERP/CFM defaults)
+  double damping_Ns_per_m = 0.0;
+  double spinning_friction = 0.0;
+};
+
+// What the ground is. A plane at z = 0 unless a height field or step is given.
+struct Terrain {
+  enum class Type { kFlat, kHeightField, kStep };
+  Type type = Type::kFlat;
+  // kHeightField: heights_m on a square grid of rows x cols, spacing_m apart,
+  // centred on the origin. kStep: height step_height_m for x >= step_x_m.
+  std::vector<double> heights_m;
+  int rows = 0;
+  int cols = 0;
+  double spacing_m = 0.0;
+  double step_x_m = 0.0;
+  double step_height_m = 0.0;
+  double friction = 1.0;
+};
+
+struct PhysicsOptions {
+  double dt_s = 0.001;
+  Vec3 gravity_W = Vec3(0.0, 0.0, -kGravity);
+  bool fixed_base = false;
+  int solver_iterations = 30;        // the reference controller's Bullet setting
+  bool ground = true;
+  Terrain terrain;
+  std::vector<int> foot_links;       // description link indices that get foot_contact
+  ContactParams foot_contact;
+  double link_friction = 1.0;        // every other robot link
+  // Only the feet collide with the ground: the cheap setting for benchmarks.
+  bool feet_only_collision = false;
+};
+
+struct GroundContact {
+  bool touching = false;
+  Vec3 force_W = Vec3::Zero();       // force of the ground on the link, N
+  Vec3 point_W = Vec3::Zero();       // force-weighted mean contact point, m
+};
+
+class PhysicsWorld {
+ public:
+  // Throws InputError when the description cannot be simulated (e.g. a mesh
+  // that assimp cannot read).
+  PhysicsWorld(const RobotDescription& description, const PhysicsOptions& options);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  const RobotDescription& description() const;
+  double dt_s() const;
+  double time_s() const;
+  int num_joints() const;
+  int joint_index(const std::string& joint_name) const;  // -1 if absent or fixed
+  const std::string& joint_name(int joint) const;
+
+  // Position limits enforced by a Bullet limit constraint (replaces any earlier one).
+  void set_position_limits(int joint, double lower_rad, double upper_rad);
+
+  // Teleports the robot; velocities are zeroed.
+  void reset(const Eigen::Isometry3d& T_WB, const Eigen::VectorXd& q);
+  void set_joint_velocities(const Eigen::VectorXd& qd);
+
+  // Held for the next step only.
+  void set_joint_torques(const Eigen::VectorXd& tau);
+  void apply_external_force(int link, const Vec3& force_W, const Vec3& point_W);
+  void step();
+
+  Eigen::Isometry3d base_pose() const;   // URDF root link frame in world
+  Vec3 base_velocity_W() const;          // of the root link frame's origin
+  Vec3 base_omega_W() const;
+  Eigen::VectorXd joint_positions() const;
+  Eigen::VectorXd joint_velocities() const;
+  Eigen::VectorXd applied_torques() const;  // as applied in the last step
+  Eigen::Isometry3d link_pose(int link) const;  // URDF link frame in world
+  GroundContact ground_contact(int link) const;  // from the last step
+  double terrain_height(double x, double y) const;
+
+  // Bullet's own articulated-body dynamics, for cross-checks (fixed base, no
+  // contacts; the world state is restored afterwards).
+  Eigen::VectorXd forward_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& tau);
+  Eigen::MatrixXd mass_matrix(const Eigen::VectorXd& q);
+  Eigen::VectorXd bias_forces(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);  // C qd + G
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace quadsim::sim

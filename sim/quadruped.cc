@@ -1,0 +1,115 @@
+#include "sim/quadruped.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/input_error.h"
+
+namespace quadsim::sim {
+namespace {
+
+PhysicsOptions with_feet(PhysicsOptions options, const RobotDescription& description, const RobotConfig& config) {
+  const PerLeg<int> feet = find_feet(description, config);
+  options.foot_links.assign(feet.begin(), feet.end());
+  options.foot_contact = config.contact;
+  return options;
+}
+
+}  // namespace
+
+PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& config) {
+  PerLeg<int> feet{};
+  for (Leg leg : kAllLegs) {
+    const std::string& foot = config.legs[index(leg)].foot;
+    feet[index(leg)] = description.find_link(foot);
+    if (feet[index(leg)] < 0)
+      throw input_error(config.source.string(), "legs." + std::string(name(leg)) + ".foot",
+                        "link '" + foot + "' is not in " + description.source.string());
+  }
+  return feet;
+}
+
+Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options)
+    : config_(config), physics_(description, with_feet(std::move(options), description, config)) {
+  foot_links_ = find_feet(description, config);
+  for (Leg leg : kAllLegs) {
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      const std::string& joint = config.legs[index(leg)].joints[k];
+      const std::string key = "legs." + std::string(name(leg)) + ".joints[" + std::to_string(k) + "]";
+      const int j = physics_.joint_index(joint);
+      if (j < 0)
+        throw input_error(config.source.string(), key,
+                          "joint '" + joint + "' is not a movable joint of " + description.source.string());
+      joints_[index(leg)][k] = j;
+      const JointDescription& jd = description.joints[description.find_joint(joint)];
+      if (config.position_limits_rad) {
+        const auto& lim = (*config.position_limits_rad)[k];
+        physics_.set_position_limits(j, lim[0], lim[1]);
+      } else if (!jd.has_position_limits) {
+        throw input_error(config.source.string(), "position_limits_rad",
+                          "joint '" + joint + "' has no limits in the URDF; expected [[lower, upper] x 3] here");
+      }
+    }
+  }
+}
+
+void Quadruped::reset(const Vec3& p_W, const Vec3& leg_q) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(physics_.num_joints());
+  for (Leg leg : kAllLegs)
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) q[joints_[index(leg)][k]] = leg_q[k];
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = p_W;
+  physics_.reset(T, q);
+}
+
+void Quadruped::step(const RobotCommand& command) {
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(physics_.num_joints());
+  const Eigen::VectorXd qd = physics_.joint_velocities();
+  for (Leg leg : kAllLegs) {
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      const int j = joints_[index(leg)][k];
+      const double limit = config_.torque_limit_Nm[k];
+      double t = std::clamp(command[index(leg)].tau[k], -limit, limit);
+      // A motor past its speed limit gives no torque that would speed it up further.
+      if (std::abs(qd[j]) > config_.velocity_limit_rps[k] && t * qd[j] > 0.0) t = 0.0;
+      tau[j] = t;
+    }
+  }
+  physics_.set_joint_torques(tau);
+  physics_.step();
+}
+
+void Quadruped::push(const Vec3& force_W, const Vec3& point_B) {
+  const Eigen::Isometry3d T_WB = physics_.base_pose();
+  physics_.apply_external_force(0, force_W, T_WB * point_B);
+}
+
+RobotState Quadruped::state() const {
+  RobotState s;
+  s.time_s = physics_.time_s();
+  const Eigen::Isometry3d T_WB = physics_.base_pose();
+  s.base.p_W = T_WB.translation();
+  s.base.R_WB = Quat(T_WB.linear());
+  s.base.v_W = physics_.base_velocity_W();
+  s.base.omega_W = physics_.base_omega_W();
+  const Eigen::VectorXd q = physics_.joint_positions();
+  const Eigen::VectorXd qd = physics_.joint_velocities();
+  const Eigen::VectorXd tau = physics_.applied_torques();
+  for (Leg leg : kAllLegs) {
+    LegState& ls = s.legs[index(leg)];
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      const int j = joints_[index(leg)][k];
+      ls.q[k] = q[j];
+      ls.qd[k] = qd[j];
+      ls.tau[k] = tau[j];
+    }
+    const GroundContact c = physics_.ground_contact(foot_links_[index(leg)]);
+    ls.contact = c.touching;
+    ls.f_contact_W = c.force_W;
+    ls.p_contact_W = c.point_W;
+    ls.p_foot_W = physics_.link_pose(foot_links_[index(leg)]).translation();
+  }
+  return s;
+}
+
+}  // namespace quadsim::sim

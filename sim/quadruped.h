@@ -1,0 +1,67 @@
+// The quadruped on top of PhysicsWorld: legs by name, torque limits, and the
+// RobotState read-out the controllers consume.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "controllers/types.h"
+#include "sim/physics.h"
+#include "sim/urdf.h"
+
+namespace quadsim::sim {
+
+struct LegNames {
+  std::array<std::string, kJointsPerLeg> joints;  // abduction, hip, knee
+  std::string foot;                               // link whose sphere touches the ground
+};
+
+// The robot YAML as plain data (parsed in app/config.cc).
+struct RobotConfig {
+  std::filesystem::path source;   // the robot YAML, for messages
+  std::filesystem::path urdf;     // absolute
+  std::string base_link;
+  PerLeg<LegNames> legs;
+  Vec3 standing_pose_rad = Vec3::Zero();
+  Vec3 torque_limit_Nm = Vec3::Constant(100.0);
+  Vec3 velocity_limit_rps = Vec3::Constant(100.0);
+  // Per joint of a leg, (lower, upper); when absent the URDF's limits apply.
+  std::optional<std::array<std::array<double, 2>, kJointsPerLeg>> position_limits_rad;
+  double foot_radius_m = 0.0;
+  ContactParams contact;
+};
+
+class Quadruped {
+ public:
+  // Throws InputError naming the robot YAML when a joint or link is missing
+  // from the URDF, or a joint has no position limits from either source.
+  Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options);
+
+  const RobotConfig& config() const { return config_; }
+  PhysicsWorld& physics() { return physics_; }
+  const PhysicsWorld& physics() const { return physics_; }
+
+  // Base at p_W, level, legs in the standing pose, at rest.
+  void reset(const Vec3& p_W, const Vec3& leg_q);
+  // Clamps torques to the limits (and to zero beyond the velocity limit in
+  // the direction of motion), then steps the physics once.
+  void step(const RobotCommand& command);
+  void push(const Vec3& force_W, const Vec3& point_B);  // for the next step
+
+  RobotState state() const;
+  double time_s() const { return physics_.time_s(); }
+  int foot_link(Leg leg) const { return foot_links_[index(leg)]; }
+
+ private:
+  RobotConfig config_;
+  PhysicsWorld physics_;
+  PerLeg<std::array<int, kJointsPerLeg>> joints_;  // PhysicsWorld joint indices
+  PerLeg<int> foot_links_;
+};
+
+// Description link indices of the feet named in the config (throws InputError).
+PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& config);
+
+}  // namespace quadsim::sim

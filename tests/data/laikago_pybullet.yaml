@@ -1,0 +1,19 @@
+# The PyBullet Laikago (third-party, in ../shared) described for quadsim. Its
+# joints are continuous, so the limits come from here (laikago_toes_limits.urdf).
+urdf: ../../../shared/robots/laikago-pybullet/laikago_toes_zup.urdf
+base_link: chassis
+legs:
+  FR: {joints: [FR_hip_motor_2_chassis_joint, FR_upper_leg_2_hip_motor_joint, FR_lower_leg_2_upper_leg_joint], foot: toeFR}
+  FL: {joints: [FL_hip_motor_2_chassis_joint, FL_upper_leg_2_hip_motor_joint, FL_lower_leg_2_upper_leg_joint], foot: toeFL}
+  RR: {joints: [RR_hip_motor_2_chassis_joint, RR_upper_leg_2_hip_motor_joint, RR_lower_leg_2_upper_leg_joint], foot: toeRR}
+  RL: {joints: [RL_hip_motor_2_chassis_joint, RL_upper_leg_2_hip_motor_joint, RL_lower_leg_2_upper_leg_joint], foot: toeRL}
+standing_pose_rad: [0.0, 0.07, -0.59]
+torque_limit_Nm: [100.0, 100.0, 100.0]
+velocity_limit_rps: [100.0, 100.0, 100.0]
+position_limits_rad: [-0.873, 1.0472, -1.3, 3.4, -2.164, 0.0]
+foot_radius_m: 0.03
+contact:
+  friction: 1.0
+  stiffness_N_per_m: 30000.0
+  damping_Ns_per_m: 1000.0
+  spinning_friction: 0.1
