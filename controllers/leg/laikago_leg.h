@@ -1,0 +1,88 @@
+// One Laikago leg with its hip fixed: exact kinematics and rigid-body dynamics.
+//
+// Frame H (the leg's frame 0): body axes (x forward, y left, z up), origin at
+// the abduction joint. Joint frames are body-aligned (no rotated joint
+// origins); joint angles equal those of the PyBullet model. At q = 0 the
+// thigh points down and back to the knee and the calf hangs down from it.
+//   q1 abduction about (abduction_axis_sign * x): -x for FR/RR, +x for FL/RL,
+//      so positive q1 moves the foot outward on both sides;
+//   q2 hip pitch about +y (positive swings the foot backward);
+//   q3 knee about +y (joint range [-2.164, 0]; negative folds the calf forward).
+// Each link's frame sits at its joint and is parallel to H at q = 0.
+//
+// The dynamics keeps the full rotational energy with full inertia tensors
+// (see rigid_chain.h), so it is exact for the rigid multibody.
+#pragma once
+
+#include <string>
+
+#include "controllers/leg/leg_model.h"
+#include "controllers/leg/rigid_chain.h"
+
+namespace quadsim {
+
+struct LaikagoLegParams {
+  Vec3 p_BH = Vec3::Zero();            // abduction joint in the body frame, m
+  double abduction_axis_sign = 1.0;    // abduction axis = sign * x (+1 or -1)
+  double hip_pitch_axis_sign = 1.0;    // hip-pitch axis = sign * y (+1 or -1)
+  double knee_axis_sign = 1.0;         // knee axis = sign * y (+1 or -1)
+  Vec3 p_hip_to_pitch = Vec3::Zero();  // hip-pitch joint from the abduction joint, hip-motor frame, m
+  Vec3 p_pitch_to_knee = Vec3::Zero(); // knee joint from the hip-pitch joint, thigh frame, m
+  Vec3 p_knee_to_toe = Vec3::Zero();   // toe (foot point) from the knee, calf frame, m
+  RigidBody hip_motor;                 // link moved by q1
+  RigidBody upper_leg;                 // thigh, moved by q1, q2
+  RigidBody lower_leg;                 // calf with the toe folded in, moved by q1, q2, q3
+};
+
+// Defaults from the PyBullet Laikago (laikago_toes_zup.urdf), rotated into body
+// axes; mirrored legs differ only by signs and the per-side numbers:
+//   p_BH = (0.199095 front / -0.238195 rear, +-0.0817145, -0.03);
+//   hip-pitch offset 0.055855 left / 0.053565 right, outward;
+//   knee (-0.1422, -+0.02069 inward, -0.20833); toe (-0.022, 0, -0.25);
+//   hip motor 1.095 kg, COM 0.02 inward, I = diag(0.001, 0.002, 0.002);
+//   upper leg 1.527 kg, COM (-0.04, 0, -0.04), I = diag(0.01, 0.015, 0.007) right,
+//     diag(0.011, 0.016, 0.007) left (the PyBullet file's per-side values);
+//   lower leg 0.241 kg, COM (-0.02, 0, -0.16), I = 0.002 * 1, plus the toe
+//     (0.1 kg sphere, I = 2.5e-5 * 1) at the foot point.
+LaikagoLegParams laikago_leg_params(Leg leg);
+
+class LaikagoLeg final : public LegModel {
+ public:
+  // Throws std::invalid_argument for an axis sign other than +-1, a
+  // non-positive mass or an inertia that is not symmetric positive semi-definite.
+  explicit LaikagoLeg(const LaikagoLegParams& params, std::string name = "Laikago leg");
+  explicit LaikagoLeg(Leg leg);
+
+  const LaikagoLegParams& params() const { return params_; }
+  const ChainGeometry& chain() const { return chain_; }
+  const std::string& name() const { return name_; }
+
+  Vec3 foot_position(const Vec3& q) const override;
+  Vec3 hip_pitch_position(const Vec3& q) const override;
+  Vec3 knee_position(const Vec3& q) const override;
+  Mat3 jacobian(const Vec3& q) const override;
+  Mat3 jacobian_dot(const Vec3& q, const Vec3& qd) const override;
+  KneeBranch knee_branch(const Vec3& q) const override;
+  Vec3 inverse_kinematics(const Vec3& p_H, KneeBranch branch) const override;
+
+  Mat3 mass_matrix(const Vec3& q) const override;
+  Mat3 coriolis(const Vec3& q, const Vec3& qd) const override;
+  Vec3 gravity_torque(const Vec3& q, const Vec3& g_H) const override;
+  double potential_energy(const Vec3& q, const Vec3& g_H) const override;
+
+ private:
+  // Angle between the calf vector (knee -> toe, rotated by q3) and the thigh
+  // vector (pitch -> knee) in the sagittal plane; sin > 0 on kBackward.
+  double knee_relative_angle(double q3) const;
+
+  LaikagoLegParams params_;
+  std::string name_;
+  ChainGeometry chain_;
+  // Sagittal-plane (x, z) lengths and angles atan2(z, x) of the thigh and calf vectors.
+  double thigh_length_ = 0.0, thigh_angle_ = 0.0;
+  double calf_length_ = 0.0, calf_angle_ = 0.0;
+  // Lateral (y) offset of the foot from the abduction axis, in the hip-motor frame.
+  double lateral_offset_ = 0.0;
+};
+
+}  // namespace quadsim

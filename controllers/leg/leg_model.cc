@@ -1,0 +1,54 @@
+#include "controllers/leg/leg_model.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <sstream>
+
+namespace quadsim {
+
+namespace {
+
+// Below this reciprocal condition number J is treated as singular: the rates
+// it would give are dominated by rounding.
+constexpr double kMinJacobianRcond = 1e-9;
+
+Vec3 solve_jacobian(const Mat3& J, const Vec3& rhs, const Vec3& q) {
+  const Eigen::PartialPivLU<Mat3> lu(J);
+  if (!(lu.rcond() > kMinJacobianRcond)) {
+    std::ostringstream msg;
+    msg << "leg Jacobian is singular at q = (" << q.x() << ", " << q.y() << ", " << q.z()
+        << ") rad (rcond " << lu.rcond() << " < " << kMinJacobianRcond << ")";
+    throw std::domain_error(msg.str());
+  }
+  return lu.solve(rhs);
+}
+
+}  // namespace
+
+double LegModel::kinetic_energy(const Vec3& q, const Vec3& qd) const {
+  return 0.5 * qd.dot(mass_matrix(q) * qd);
+}
+
+LegDynamics LegModel::dynamics(const Vec3& q, const Vec3& qd, const Vec3& g_0) const {
+  return {mass_matrix(q), coriolis(q, qd), gravity_torque(q, g_0)};
+}
+
+Vec3 LegModel::forward_dynamics(const Vec3& q, const Vec3& qd, const Vec3& tau, const Vec3& g_0) const {
+  const LegDynamics d = dynamics(q, qd, g_0);
+  return d.M.llt().solve(tau - d.C * qd - d.G);
+}
+
+Vec3 LegModel::inverse_dynamics(const Vec3& q, const Vec3& qd, const Vec3& qdd, const Vec3& g_0) const {
+  const LegDynamics d = dynamics(q, qd, g_0);
+  return d.M * qdd + d.C * qd + d.G;
+}
+
+Vec3 LegModel::joint_rates_from_foot_velocity(const Vec3& q, const Vec3& v_0) const {
+  return solve_jacobian(jacobian(q), v_0, q);
+}
+
+Vec3 LegModel::joint_accelerations(const Vec3& q, const Vec3& qd, const Vec3& a_0) const {
+  return solve_jacobian(jacobian(q), a_0 - jacobian_dot(q, qd) * qd, q);
+}
+
+}  // namespace quadsim
