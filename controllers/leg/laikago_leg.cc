@@ -80,7 +80,7 @@ LaikagoLegParams laikago_leg_params(Leg leg) {
 
   p.upper_leg.mass = 1.527;
   p.upper_leg.com = Vec3(-0.04, 0.0, -0.04);
-  p.upper_leg.inertia = (left ? Vec3(0.011, 0.016, 0.007) : Vec3(0.01, 0.015, 0.007)).asDiagonal();
+  p.upper_leg.inertia = Vec3(0.011, 0.016, 0.007).asDiagonal();
 
   RigidBody calf;
   calf.mass = 0.241;

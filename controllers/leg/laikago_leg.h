@@ -40,8 +40,9 @@ struct LaikagoLegParams {
 //   hip-pitch offset 0.055855 left / 0.053565 right, outward;
 //   knee (-0.1422, -+0.02069 inward, -0.20833); toe (-0.022, 0, -0.25);
 //   hip motor 1.095 kg, COM 0.02 inward, I = diag(0.001, 0.002, 0.002);
-//   upper leg 1.527 kg, COM (-0.04, 0, -0.04), I = diag(0.01, 0.015, 0.007) right,
-//     diag(0.011, 0.016, 0.007) left (the PyBullet file's per-side values);
+//   upper leg 1.527 kg, COM (-0.04, 0, -0.04), I = diag(0.011, 0.016, 0.007) on all
+//     legs (PyBullet's FL/RR/RL value, as robots/laikago/laikago.urdf; its FR has
+//     diag(0.01, 0.015, 0.007));
 //   lower leg 0.241 kg, COM (-0.02, 0, -0.16), I = 0.002 * 1, plus the toe
 //     (0.1 kg sphere, I = 2.5e-5 * 1) at the foot point.
 LaikagoLegParams laikago_leg_params(Leg leg);

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- The thesis leg (Table 3.3), isotropic inertias of eq. 2.35: m L^2/12 about all three axes.
-     Must stay identical to controllers/leg/thesis_leg.h (tests/leg/thesis_urdf_test.cc checks it).
+     Must stay identical to controllers/leg/thesis_leg.h (tests/leg/urdf_test.cc checks it).
      Frame of base = thesis frame 0 at the abduction joint. Every link frame sits at its joint and is
      parallel to base at q = 0; the link runs along its -z axis, centre of mass at half its length.
      At q = 0 the leg hangs straight down. joint1 turns about +x; joint2 and joint3 about -y, so that

@@ -2,6 +2,6 @@ quadsim_add_test(leg_tests
   kinematics_test.cc
   dynamics_test.cc
   thesis_errata_test.cc
-  thesis_urdf_test.cc
+  urdf_test.cc
 )
 target_link_libraries(leg_tests PRIVATE quadsim_legs)

@@ -21,7 +21,7 @@ constexpr double kMinEigenvalue = 1e-4;
 // Gravity vectors to test: the thesis's -z and a tilted one (the base pitched and rolled).
 const Vec3 kTiltedGravity_0 = kGravity * Vec3(0.3, -0.2, -0.93).normalized();
 
-TEST_CASE("M is symmetric positive definite", "[leg][dynamics]") {
+TEST_CASE("leg: M is symmetric positive definite", "[leg][dynamics]") {
   std::mt19937 rng(11);
   for (const LegCase& c : all_leg_cases()) {
     double min_eig = 1e9;
@@ -37,7 +37,7 @@ TEST_CASE("M is symmetric positive definite", "[leg][dynamics]") {
   }
 }
 
-TEST_CASE("M' - 2C is skew-symmetric along trajectories", "[leg][dynamics]") {
+TEST_CASE("leg: M' - 2C is skew-symmetric along trajectories", "[leg][dynamics]") {
   std::mt19937 rng(12);
   for (const LegCase& c : all_leg_cases()) {
     for (int n = 0; n < 50; ++n) {
@@ -59,7 +59,7 @@ TEST_CASE("M' - 2C is skew-symmetric along trajectories", "[leg][dynamics]") {
   }
 }
 
-TEST_CASE("Analytic dM/dq of the rigid chain matches finite differences", "[leg][dynamics]") {
+TEST_CASE("leg: Analytic dM/dq of the rigid chain matches finite differences", "[leg][dynamics]") {
   std::mt19937 rng(13);
   for (Leg leg : kAllLegs) {
     const LaikagoLeg model(leg);
@@ -76,7 +76,7 @@ TEST_CASE("Analytic dM/dq of the rigid chain matches finite differences", "[leg]
   }
 }
 
-TEST_CASE("G is the gradient of the potential energy", "[leg][dynamics]") {
+TEST_CASE("leg: G is the gradient of the potential energy", "[leg][dynamics]") {
   std::mt19937 rng(14);
   for (const LegCase& c : all_leg_cases()) {
     for (const Vec3& g : {kThesisGravity_0, kTiltedGravity_0}) {
@@ -94,7 +94,7 @@ TEST_CASE("G is the gradient of the potential energy", "[leg][dynamics]") {
   }
 }
 
-TEST_CASE("The Laikago mass matrix holds the full rigid-body kinetic energy", "[leg][dynamics]") {
+TEST_CASE("leg: The Laikago mass matrix holds the full rigid-body kinetic energy", "[leg][dynamics]") {
   // Independent of the link Jacobians: velocities of the link poses by differencing.
   std::mt19937 rng(15);
   for (Leg leg : kAllLegs) {
@@ -120,7 +120,7 @@ TEST_CASE("The Laikago mass matrix holds the full rigid-body kinetic energy", "[
   }
 }
 
-TEST_CASE("Forward and inverse dynamics are inverses", "[leg][dynamics]") {
+TEST_CASE("leg: Forward and inverse dynamics are inverses", "[leg][dynamics]") {
   // Solving with M's Cholesky factor loses about cond(M) ~ 1e3 times eps.
   constexpr double kInverseTol = 1e-11;
   std::mt19937 rng(16);
@@ -148,7 +148,7 @@ State rk4_step(const LegModel& leg, const State& s, double dt, const Vec3& g) {
   return {s.q + dt / 6 * (k1.q + 2 * k2.q + 2 * k3.q + k4.q), s.qd + dt / 6 * (k1.qd + 2 * k2.qd + 2 * k3.qd + k4.qd)};
 }
 
-TEST_CASE("The unforced model conserves energy under RK4 at 1 kHz for 10 s", "[leg][dynamics]") {
+TEST_CASE("leg: The unforced model conserves energy under RK4 at 1 kHz for 10 s", "[leg][dynamics]") {
   constexpr double kDt_s = 1e-3;
   constexpr int kSteps = 10000;
   // Measured worst relative drift of any leg is below 1e-8 (docs/legs.md); bound with two decades of margin.

@@ -38,7 +38,7 @@ Vec3 lateral_axis(const LegCase& c, const Vec3& q) {
   return Vec3(0.0, std::cos(sign * q[0]), std::sin(sign * q[0]));
 }
 
-TEST_CASE("FK(IK(p)) = p over the reachable workspace for both knee branches", "[leg][kinematics]") {
+TEST_CASE("leg: FK(IK(p)) = p over the reachable workspace for both knee branches", "[leg][kinematics]") {
   for (const LegCase& c : all_leg_cases()) {
     for (KneeBranch branch : {KneeBranch::kBackward, KneeBranch::kForward}) {
       const Range q3 = branch == KneeBranch::kBackward ? c.q3_backward : c.q3_forward;
@@ -60,7 +60,7 @@ TEST_CASE("FK(IK(p)) = p over the reachable workspace for both knee branches", "
   }
 }
 
-TEST_CASE("IK on a Cartesian grid either solves exactly or reports the target out of reach", "[leg][kinematics]") {
+TEST_CASE("leg: IK on a Cartesian grid either solves exactly or reports the target out of reach", "[leg][kinematics]") {
   constexpr double kHalfWidth_m = 0.5;  // covers every leg's reach (thesis 0.48 m, Laikago 0.47 m)
   constexpr int kCartesianPoints = 15;
   for (const LegCase& c : all_leg_cases()) {
@@ -87,7 +87,7 @@ TEST_CASE("IK on a Cartesian grid either solves exactly or reports the target ou
   }
 }
 
-TEST_CASE("IK throws UnreachableError naming the target and the reach", "[leg][kinematics]") {
+TEST_CASE("leg: IK throws UnreachableError naming the target and the reach", "[leg][kinematics]") {
   for (const LegCase& c : all_leg_cases()) {
     INFO(c.name);
     for (KneeBranch branch : {KneeBranch::kBackward, KneeBranch::kForward}) {
@@ -110,7 +110,7 @@ TEST_CASE("IK throws UnreachableError naming the target and the reach", "[leg][k
   }
 }
 
-TEST_CASE("Jacobian and its time derivative match central finite differences", "[leg][kinematics]") {
+TEST_CASE("leg: Jacobian and its time derivative match central finite differences", "[leg][kinematics]") {
   std::mt19937 rng(3);
   constexpr int kSamples = 50;
   for (const LegCase& c : all_leg_cases()) {
@@ -126,7 +126,7 @@ TEST_CASE("Jacobian and its time derivative match central finite differences", "
   }
 }
 
-TEST_CASE("IK reference derivatives: q' = J^-1 v and q'' = J^-1 (a - J' q')", "[leg][kinematics]") {
+TEST_CASE("leg: IK reference derivatives: q' = J^-1 v and q'' = J^-1 (a - J' q')", "[leg][kinematics]") {
   std::mt19937 rng(4);
   for (const LegCase& c : all_leg_cases()) {
     for (int n = 0; n < 20; ++n) {
@@ -154,7 +154,7 @@ TEST_CASE("IK reference derivatives: q' = J^-1 v and q'' = J^-1 (a - J' q')", "[
   CHECK_THROWS_AS(leg.joint_rates_from_foot_velocity(Vec3::Zero(), Vec3::UnitX()), std::domain_error);
 }
 
-TEST_CASE("Thesis closed forms equal the general rigid chain", "[leg][kinematics]") {
+TEST_CASE("leg: Thesis closed forms equal the general rigid chain", "[leg][kinematics]") {
   std::mt19937 rng(5);
   const ThesisLeg leg;
   for (int n = 0; n < 50; ++n) {
@@ -169,7 +169,7 @@ TEST_CASE("Thesis closed forms equal the general rigid chain", "[leg][kinematics
   }
 }
 
-TEST_CASE("Laikago geometry: zero pose, outward abduction, mirrored legs", "[leg][kinematics]") {
+TEST_CASE("leg: Laikago geometry: zero pose, outward abduction, mirrored legs", "[leg][kinematics]") {
   // At q = 0: hip-pitch offset, then the knee offset, then the toe, all in body axes.
   const LaikagoLeg fr(Leg::FR);
   const Vec3 expected_fr(-0.1422 - 0.022, -0.053565 + 0.02069, -0.20833 - 0.25);
@@ -205,7 +205,7 @@ TEST_CASE("Laikago geometry: zero pose, outward abduction, mirrored legs", "[leg
   }
 }
 
-TEST_CASE("Invalid leg parameters are rejected with the field and value", "[leg][kinematics]") {
+TEST_CASE("leg: Invalid leg parameters are rejected with the field and value", "[leg][kinematics]") {
   LaikagoLegParams p = laikago_leg_params(Leg::FL);
   p.knee_axis_sign = 0.5;
   CHECK_THROWS_WITH(LaikagoLeg(p), Catch::Contains("knee_axis_sign = 0.5"));

@@ -22,7 +22,7 @@ constexpr double kMisprintMin = 1e-3;
 
 Vec3 thesis_printed_figure_q() { return {0.4, 0.7, 0.9}; }
 
-TEST_CASE("ERRATA 1: eq. 2.12 entry (2,2) is 0, not 1", "[leg][errata]") {
+TEST_CASE("leg: ERRATA 1: eq. 2.12 entry (2,2) is 0, not 1", "[leg][errata]") {
   const ThesisLegParams p;
   const ThesisLeg leg(p);
   std::mt19937 rng(21);
@@ -44,7 +44,7 @@ TEST_CASE("ERRATA 1: eq. 2.12 entry (2,2) is 0, not 1", "[leg][errata]") {
   CHECK((T_printed.block<3, 1>(0, 3) - leg.foot_position(q)).norm() > kMisprintMin);
 }
 
-TEST_CASE("ERRATA 2: eq. 2.19 entry (3,2) is c1 (L2 s2 + L3 s23)", "[leg][errata]") {
+TEST_CASE("leg: ERRATA 2: eq. 2.19 entry (3,2) is c1 (L2 s2 + L3 s23)", "[leg][errata]") {
   const ThesisLegParams p;
   const ThesisLeg leg(p);
   std::mt19937 rng(22);
@@ -60,7 +60,7 @@ TEST_CASE("ERRATA 2: eq. 2.19 entry (3,2) is c1 (L2 s2 + L3 s23)", "[leg][errata
   CHECK(std::abs(printed_32 - J_fd(2, 1)) > kMisprintMin);
 }
 
-TEST_CASE("ERRATA 6: eq. 2.17 does not invert eq. 2.16; our closed form does", "[leg][errata]") {
+TEST_CASE("leg: ERRATA 6: eq. 2.17 does not invert eq. 2.16; our closed form does", "[leg][errata]") {
   const ThesisLegParams p;
   const ThesisLeg leg(p);
   const double L1 = p.L1, L2 = p.L2, L3 = p.L3;
@@ -79,7 +79,7 @@ TEST_CASE("ERRATA 6: eq. 2.17 does not invert eq. 2.16; our closed form does", "
   CHECK((leg.inverse_kinematics(P, KneeBranch::kBackward) - q_true).norm() < 1e-12);
 }
 
-TEST_CASE("Appendices D, E, F equal the exact rigid-body model for isotropic inertia (ERRATA 7)", "[leg][errata]") {
+TEST_CASE("leg: Appendices D, E, F equal the exact rigid-body model for isotropic inertia (ERRATA 7)", "[leg][errata]") {
   const ThesisLegParams p = thesis_leg_params_isotropic();
   const ThesisLeg appendix(thesis_leg_params_isotropic(ThesisDynamicsModel::kAppendix));
   const ChainGeometry& chain = appendix.chain();
@@ -101,7 +101,7 @@ TEST_CASE("Appendices D, E, F equal the exact rigid-body model for isotropic ine
   }
 }
 
-TEST_CASE("Appendix C prints U1 with the wrong sign: only -L1 g m1 c1 / 2 has Appendix F's gradient", "[leg][errata]") {
+TEST_CASE("leg: Appendix C prints U1 with the wrong sign: only -L1 g m1 c1 / 2 has Appendix F's gradient", "[leg][errata]") {
   const ThesisLegParams p;
   const Vec3 q = thesis_printed_figure_q();
   const auto U_printed = [&](const Vec3& x) {
@@ -116,7 +116,7 @@ TEST_CASE("Appendix C prints U1 with the wrong sign: only -L1 g m1 c1 / 2 has Ap
   CHECK(std::abs(dU1_printed - G1) > kMisprintMin);
 }
 
-TEST_CASE("ERRATA 7: with rod inertia, T_exact - T_appendix has the stated closed form", "[leg][errata]") {
+TEST_CASE("leg: ERRATA 7: with rod inertia, T_exact - T_appendix has the stated closed form", "[leg][errata]") {
   // The closed form -q1'^2 (L2^2 m2 s2^2 + L3^2 m3 (s2^2 + 2 s2 s3 c23 + s3^2)) / 24 is right:
   // s2^2 + 2 s2 s3 c23 + s3^2 = s23^2, the rod's missing spin about its own axis, q1' s23.
   const ThesisLeg exact(thesis_leg_params_rod(ThesisDynamicsModel::kExact));

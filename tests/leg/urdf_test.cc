@@ -1,5 +1,6 @@
-// robots/thesis_leg/*.urdf must describe exactly the ThesisLeg chain: the Bullet
-// cross-check compares the two at machine precision.
+// The robot descriptions the Bullet cross-check loads must describe exactly the
+// analytic legs: robots/thesis_leg/*.urdf = ThesisLeg, robots/laikago/laikago.urdf
+// = laikago_leg_params().
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -58,6 +59,17 @@ Vec3 vec3(const std::string& text) {
 
 double number(const std::string& text) { return std::stod(text); }
 
+RigidBody inertial_body(const std::string& link_xml) {
+  const std::string inertial = block(link_xml, "inertial");
+  REQUIRE(vec3(attribute(inertial, "origin", "rpy")) == Vec3::Zero());
+  RigidBody body;
+  body.mass = number(attribute(inertial, "mass", "value"));
+  body.com = vec3(attribute(inertial, "origin", "xyz"));
+  const auto I = [&](const char* a) { return number(attribute(inertial, "inertia", a)); };
+  body.inertia << I("ixx"), I("ixy"), I("ixz"), I("ixy"), I("iyy"), I("iyz"), I("ixz"), I("iyz"), I("izz");
+  return body;
+}
+
 ChainGeometry chain_from_urdf(const std::string& xml) {
   ChainGeometry chain;
   const std::array<std::string, 3> parents = {"base", "link1", "link2"};
@@ -72,13 +84,7 @@ ChainGeometry chain_from_urdf(const std::string& xml) {
     chain.joint_origin[j] = vec3(attribute(joint, "origin", "xyz"));
     chain.joint_axis[j] = vec3(attribute(joint, "axis", "xyz"));
 
-    const std::string inertial = block(element(xml, "link", "link" + index), "inertial");
-    REQUIRE(vec3(attribute(inertial, "origin", "rpy")) == Vec3::Zero());
-    RigidBody& body = chain.links[j];
-    body.mass = number(attribute(inertial, "mass", "value"));
-    body.com = vec3(attribute(inertial, "origin", "xyz"));
-    const auto I = [&](const char* a) { return number(attribute(inertial, "inertia", a)); };
-    body.inertia << I("ixx"), I("ixy"), I("ixz"), I("ixy"), I("iyy"), I("iyz"), I("ixz"), I("iyz"), I("izz");
+    chain.links[j] = inertial_body(element(xml, "link", "link" + index));
   }
   const std::string foot_joint = element(xml, "joint", "foot_joint");
   REQUIRE(attribute(foot_joint, "joint", "type") == "fixed");
@@ -103,7 +109,7 @@ void require_same_chain(const ChainGeometry& a, const ChainGeometry& b) {
   CHECK((a.foot - b.foot).cwiseAbs().maxCoeff() <= kUrdfTol);
 }
 
-TEST_CASE("Thesis-leg URDFs match ThesisLeg exactly", "[leg][urdf]") {
+TEST_CASE("leg: Thesis-leg URDFs match ThesisLeg exactly", "[leg][urdf]") {
   const std::map<std::string, ThesisLegParams> files = {
       {"thesis_leg_isotropic.urdf", thesis_leg_params_isotropic(ThesisDynamicsModel::kExact)},
       {"thesis_leg_rod.urdf", thesis_leg_params_rod(ThesisDynamicsModel::kExact)},
@@ -119,6 +125,42 @@ TEST_CASE("Thesis-leg URDFs match ThesisLeg exactly", "[leg][urdf]") {
     CHECK((chain_mass_matrix(urdf, f) - leg.mass_matrix(q)).cwiseAbs().maxCoeff() < kSameChainTol);
     CHECK((chain_foot_jacobian(f) - leg.jacobian(q)).cwiseAbs().maxCoeff() < kSameChainTol);
     CHECK((christoffel_coriolis(chain_mass_matrix_derivatives(urdf, f), qd) - leg.coriolis(q, qd)).cwiseAbs().maxCoeff() < kSameChainTol);
+  }
+}
+
+TEST_CASE("leg: Laikago defaults equal robots/laikago/laikago.urdf", "[leg][urdf]") {
+  // combine() re-adds the toe to the calf: a few roundings of O(0.01) numbers.
+  constexpr double kCombineTol = 1e-15;
+  const std::string xml = read_file(std::string(QUADSIM_SOURCE_DIR) + "/robots/laikago/laikago.urdf");
+  for (Leg leg : kAllLegs) {
+    const std::string prefix(name(leg));
+    INFO(prefix);
+    const LaikagoLegParams p = laikago_leg_params(leg);
+    const std::string abduction = element(xml, "joint", prefix + "_abduction");
+    const std::string hip = element(xml, "joint", prefix + "_hip");
+    const std::string knee = element(xml, "joint", prefix + "_knee");
+    const std::string toe = element(xml, "joint", prefix + "_toe_joint");
+    for (const std::string* joint : {&abduction, &hip, &knee, &toe})
+      REQUIRE(vec3(attribute(*joint, "origin", "rpy")) == Vec3::Zero());  // body-aligned joint frames
+    CHECK(vec3(attribute(abduction, "origin", "xyz")) == p.p_BH);
+    CHECK(vec3(attribute(abduction, "axis", "xyz")) == p.abduction_axis_sign * Vec3::UnitX());
+    CHECK(vec3(attribute(hip, "origin", "xyz")) == p.p_hip_to_pitch);
+    CHECK(vec3(attribute(hip, "axis", "xyz")) == p.hip_pitch_axis_sign * Vec3::UnitY());
+    CHECK(vec3(attribute(knee, "origin", "xyz")) == p.p_pitch_to_knee);
+    CHECK(vec3(attribute(knee, "axis", "xyz")) == p.knee_axis_sign * Vec3::UnitY());
+    CHECK(vec3(attribute(toe, "origin", "xyz")) == p.p_knee_to_toe);
+
+    const RigidBody hip_motor = inertial_body(element(xml, "link", prefix + "_hip_motor"));
+    const RigidBody upper_leg = inertial_body(element(xml, "link", prefix + "_upper_leg"));
+    RigidBody toe_body = inertial_body(element(xml, "link", prefix + "_toe"));
+    toe_body.com += p.p_knee_to_toe;  // into the calf frame
+    const RigidBody lower_leg = combine(inertial_body(element(xml, "link", prefix + "_lower_leg")), toe_body);
+    for (const auto& [urdf, model] : {std::pair{hip_motor, p.hip_motor}, std::pair{upper_leg, p.upper_leg},
+                                      std::pair{lower_leg, p.lower_leg}}) {
+      CHECK(std::abs(urdf.mass - model.mass) <= kCombineTol);
+      CHECK((urdf.com - model.com).cwiseAbs().maxCoeff() <= kCombineTol);
+      CHECK((urdf.inertia - model.inertia).cwiseAbs().maxCoeff() <= kCombineTol);
+    }
   }
 }
 
