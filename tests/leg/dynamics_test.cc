@@ -26,7 +26,7 @@ TEST_CASE("leg: M is symmetric positive definite", "[leg][dynamics]") {
   for (const LegCase& c : all_leg_cases()) {
     double min_eig = 1e9;
     for (int n = 0; n < 100; ++n) {
-      const Vec3 q = random_vector(rng, M_PI);
+      const Vec3 q = random_vector(rng, std::numbers::pi);
       const Mat3 M = c.model->mass_matrix(q);
       INFO(c.name << " q " << q.transpose());
       REQUIRE((M - M.transpose()).cwiseAbs().maxCoeff() < kSymmetryTol);
@@ -41,7 +41,7 @@ TEST_CASE("leg: M' - 2C is skew-symmetric along trajectories", "[leg][dynamics]"
   std::mt19937 rng(12);
   for (const LegCase& c : all_leg_cases()) {
     for (int n = 0; n < 50; ++n) {
-      const Vec3 q = random_vector(rng, M_PI);
+      const Vec3 q = random_vector(rng, std::numbers::pi);
       const Vec3 qd = random_vector(rng, 4.0);
       // M' along q(t) = q + t qd, by central differences.
       const Mat3 Md = (c.model->mass_matrix(q + kFdStep * qd) - c.model->mass_matrix(q - kFdStep * qd)) / (2.0 * kFdStep);
@@ -64,7 +64,7 @@ TEST_CASE("leg: Analytic dM/dq of the rigid chain matches finite differences", "
   for (Leg leg : kAllLegs) {
     const LaikagoLeg model(leg);
     for (int n = 0; n < 30; ++n) {
-      const Vec3 q = random_vector(rng, M_PI);
+      const Vec3 q = random_vector(rng, std::numbers::pi);
       const auto dM = chain_mass_matrix_derivatives(model.chain(), chain_frames(model.chain(), q));
       for (int k = 0; k < 3; ++k) {
         const Vec3 dq = kFdStep * Vec3::Unit(k);
@@ -81,7 +81,7 @@ TEST_CASE("leg: G is the gradient of the potential energy", "[leg][dynamics]") {
   for (const LegCase& c : all_leg_cases()) {
     for (const Vec3& g : {kThesisGravity_0, kTiltedGravity_0}) {
       for (int n = 0; n < 30; ++n) {
-        const Vec3 q = random_vector(rng, M_PI);
+        const Vec3 q = random_vector(rng, std::numbers::pi);
         Vec3 grad;
         for (int k = 0; k < 3; ++k) {
           const Vec3 dq = kFdStep * Vec3::Unit(k);
@@ -101,7 +101,7 @@ TEST_CASE("leg: The Laikago mass matrix holds the full rigid-body kinetic energy
     const LaikagoLeg model(leg);
     const ChainGeometry& chain = model.chain();
     for (int n = 0; n < 30; ++n) {
-      const Vec3 q = random_vector(rng, M_PI);
+      const Vec3 q = random_vector(rng, std::numbers::pi);
       const Vec3 qd = random_vector(rng, 4.0);
       const ChainFrames f = chain_frames(chain, q);
       const ChainFrames fp = chain_frames(chain, q + kFdStep * qd);
@@ -125,7 +125,7 @@ TEST_CASE("leg: Forward and inverse dynamics are inverses", "[leg][dynamics]") {
   constexpr double kInverseTol = 1e-11;
   std::mt19937 rng(16);
   for (const LegCase& c : all_leg_cases()) {
-    const Vec3 q = random_vector(rng, M_PI), qd = random_vector(rng, 4.0), qdd = random_vector(rng, 20.0);
+    const Vec3 q = random_vector(rng, std::numbers::pi), qd = random_vector(rng, 4.0), qdd = random_vector(rng, 20.0);
     const Vec3 tau = c.model->inverse_dynamics(q, qd, qdd, kTiltedGravity_0);
     INFO(c.name);
     CHECK((c.model->forward_dynamics(q, qd, tau, kTiltedGravity_0) - qdd).norm() < kInverseTol * qdd.norm());

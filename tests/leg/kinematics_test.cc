@@ -143,7 +143,7 @@ TEST_CASE("leg: IK reference derivatives: q' = J^-1 v and q'' = J^-1 (a - J' q')
   // Along a foot circle, the analytic rates equal the differentiated IK solution.
   const ThesisLeg leg;
   const Vec3 centre = leg.foot_position(Vec3(0.0, 0.3, 0.8));
-  constexpr double kRadius_m = 0.025, kOmega_rps = 2.0 * M_PI;
+  constexpr double kRadius_m = 0.025, kOmega_rps = 2.0 * std::numbers::pi;
   const auto p_of = [&](double t) { return Vec3(centre + kRadius_m * Vec3(std::cos(kOmega_rps * t), 0.0, std::sin(kOmega_rps * t))); };
   const auto v_of = [&](double t) { return Vec3(kRadius_m * kOmega_rps * Vec3(-std::sin(kOmega_rps * t), 0.0, std::cos(kOmega_rps * t))); };
   const auto q_of = [&](double t) { return leg.inverse_kinematics(p_of(t), KneeBranch::kBackward); };

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -17,7 +18,7 @@ struct Range {
 
 struct LegCase {
   std::string name;
-  std::shared_ptr<const LegModel> model;
+  std::unique_ptr<const LegModel> model;
   Range q1, q2;
   Range q3_backward, q3_forward;  // knee ranges strictly inside each branch
 };
@@ -26,19 +27,25 @@ inline std::vector<LegCase> all_leg_cases() {
   std::vector<LegCase> cases;
   const Range thesis_q1{-0.8, 0.8}, thesis_q2{-1.2, 1.2};
   cases.push_back({"thesis isotropic (appendix)",
-                   std::make_shared<ThesisLeg>(thesis_leg_params_isotropic(ThesisDynamicsModel::kAppendix)),
+                   std::make_unique<ThesisLeg>(thesis_leg_params_isotropic(ThesisDynamicsModel::kAppendix)),
                    thesis_q1, thesis_q2, {0.2, 2.6}, {-2.6, -0.2}});
   cases.push_back({"thesis rod (exact)",
-                   std::make_shared<ThesisLeg>(thesis_leg_params_rod(ThesisDynamicsModel::kExact)), thesis_q1,
+                   std::make_unique<ThesisLeg>(thesis_leg_params_rod(ThesisDynamicsModel::kExact)), thesis_q1,
                    thesis_q2, {0.2, 2.6}, {-2.6, -0.2}});
   cases.push_back({"thesis rod (appendix)",
-                   std::make_shared<ThesisLeg>(thesis_leg_params_rod(ThesisDynamicsModel::kAppendix)), thesis_q1,
+                   std::make_unique<ThesisLeg>(thesis_leg_params_rod(ThesisDynamicsModel::kAppendix)), thesis_q1,
                    thesis_q2, {0.2, 2.6}, {-2.6, -0.2}});
   for (Leg leg : kAllLegs) {
     // Backward branch: q3 in (-2.63, 0.51); the joint range is [-2.164, 0].
-    cases.push_back({"Laikago " + std::string(name(leg)), std::make_shared<LaikagoLeg>(leg), {-0.8, 0.9},
+    cases.push_back({"Laikago " + std::string(name(leg)), std::make_unique<LaikagoLeg>(leg), {-0.8, 0.9},
                      {-1.2, 2.0}, {-2.1, 0.3}, {0.8, 2.6}});
   }
+  // Mirrored joint senses (a description with pitch and knee about -y): the same leg with q2, q3 negated.
+  LaikagoLegParams flipped = laikago_leg_params(Leg::FR);
+  flipped.hip_pitch_axis_sign = -1.0;
+  flipped.knee_axis_sign = -1.0;
+  cases.push_back({"Laikago FR, pitch and knee about -y", std::make_unique<LaikagoLeg>(flipped), {-0.8, 0.9},
+                   {-2.0, 1.2}, {-0.3, 2.1}, {-2.6, -0.8}});
   return cases;
 }
 

@@ -19,8 +19,10 @@ constexpr double kFdStep = 1e-6;
 constexpr double kFdTol = 1e-8;
 // A misprint must show up far above the finite-difference noise.
 constexpr double kMisprintMin = 1e-3;
+// FK(IK(p)) and IK(FK(q)) are exact up to the rounding of a few trig calls.
+constexpr double kRoundTripTol = 1e-12;
 
-Vec3 thesis_printed_figure_q() { return {0.4, 0.7, 0.9}; }
+Vec3 probe_configuration() { return {0.4, 0.7, 0.9}; }
 
 TEST_CASE("leg: ERRATA 1: eq. 2.12 entry (2,2) is 0, not 1", "[leg][errata]") {
   const ThesisLegParams p;
@@ -37,7 +39,7 @@ TEST_CASE("leg: ERRATA 1: eq. 2.12 entry (2,2) is 0, not 1", "[leg][errata]") {
     CHECK((T.block<3, 3>(0, 0) - R_eq_2_16).cwiseAbs().maxCoeff() < kSameModelTol);
   }
   // As printed, A12 is not a rigid transform and the chain misses eq. 2.16.
-  const Vec3 q = thesis_printed_figure_q();
+  const Vec3 q = probe_configuration();
   const Eigen::Matrix4d T_printed = thesis::eq_2_15_transform(p, q, 1.0);
   const Mat3 R = T_printed.block<3, 3>(0, 0);
   CHECK((R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() > kMisprintMin);
@@ -54,7 +56,7 @@ TEST_CASE("leg: ERRATA 2: eq. 2.19 entry (3,2) is c1 (L2 s2 + L3 s23)", "[leg][e
     CHECK((thesis::eq_2_19_jacobian(p, q) - J_fd).cwiseAbs().maxCoeff() < kFdTol);
     CHECK((thesis::eq_2_19_jacobian(p, q) - leg.jacobian(q)).cwiseAbs().maxCoeff() < kSameModelTol);
   }
-  const Vec3 q = thesis_printed_figure_q();
+  const Vec3 q = probe_configuration();
   const double printed_32 = p.L2 * std::cos(q[0]) * std::sin(q[1]) - p.L3 * std::cos(q[0]) * std::sin(q[1] + q[2]);
   const Mat3 J_fd = central_difference_jacobian([&](const Vec3& x) { return leg.foot_position(x); }, q, kFdStep);
   CHECK(std::abs(printed_32 - J_fd(2, 1)) > kMisprintMin);
@@ -64,7 +66,7 @@ TEST_CASE("leg: ERRATA 6: eq. 2.17 does not invert eq. 2.16; our closed form doe
   const ThesisLegParams p;
   const ThesisLeg leg(p);
   const double L1 = p.L1, L2 = p.L2, L3 = p.L3;
-  const Vec3 q_true = thesis_printed_figure_q();
+  const Vec3 q_true = probe_configuration();
   const Vec3 P = leg.foot_position(q_true);
   // Eq. 2.17 with the body offsets L = W = H_B = 0 (the hip at frame 0).
   const double t1 = std::atan(P.y() / P.z());
@@ -76,7 +78,7 @@ TEST_CASE("leg: ERRATA 6: eq. 2.17 does not invert eq. 2.16; our closed form doe
   const double eq_2_17_error = (leg.foot_position(Vec3(t1, t2, t3)) - P).norm();
   CHECK_FALSE(eq_2_17_error <= kMisprintMin);
   CHECK((leg.foot_position(leg.inverse_kinematics(P, KneeBranch::kBackward)) - P).norm() < kSameModelTol);
-  CHECK((leg.inverse_kinematics(P, KneeBranch::kBackward) - q_true).norm() < 1e-12);
+  CHECK((leg.inverse_kinematics(P, KneeBranch::kBackward) - q_true).norm() < kRoundTripTol);
 }
 
 TEST_CASE("leg: Appendices D, E, F equal the exact rigid-body model for isotropic inertia (ERRATA 7)", "[leg][errata]") {
@@ -85,7 +87,7 @@ TEST_CASE("leg: Appendices D, E, F equal the exact rigid-body model for isotropi
   const ChainGeometry& chain = appendix.chain();
   std::mt19937 rng(23);
   for (int n = 0; n < 100; ++n) {
-    const Vec3 q = random_vector(rng, M_PI);
+    const Vec3 q = random_vector(rng, std::numbers::pi);
     const Vec3 qd = random_vector(rng, 5.0);
     const ChainFrames f = chain_frames(chain, q);
     INFO("q " << q.transpose() << " qd " << qd.transpose());
@@ -103,7 +105,7 @@ TEST_CASE("leg: Appendices D, E, F equal the exact rigid-body model for isotropi
 
 TEST_CASE("leg: Appendix C prints U1 with the wrong sign: only -L1 g m1 c1 / 2 has Appendix F's gradient", "[leg][errata]") {
   const ThesisLegParams p;
-  const Vec3 q = thesis_printed_figure_q();
+  const Vec3 q = probe_configuration();
   const auto U_printed = [&](const Vec3& x) {
     return thesis::appendix_c_potential(p, x, kGravity) + p.L1 * kGravity * p.m1 * std::cos(x[0]);  // flip U1
   };
