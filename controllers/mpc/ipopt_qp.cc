@@ -1,6 +1,7 @@
 #include "controllers/mpc/ipopt_qp.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -191,6 +192,25 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
     set_option(app, "jac_d_constant", "yes");
   }
   if (options.tuning.no_nlp_scaling) set_option(app, "nlp_scaling_method", "none");
+  if (options.tuning.mumps_no_scaling) {
+    // The KKT matrix is well scaled already; MUMPS's matching and scaling cost time.
+    set_option(app, "mumps_permuting_scaling", 0);
+    set_option(app, "mumps_scaling", 0);
+  }
+  for (const auto& [key, value] : options.tuning.extra) {
+    char* end = nullptr;
+    const long as_int = std::strtol(value.c_str(), &end, 10);
+    if (*end == '\0' && !value.empty()) {
+      set_option(app, key, static_cast<int>(as_int));
+      continue;
+    }
+    const double as_double = std::strtod(value.c_str(), &end);
+    if (*end == '\0' && !value.empty()) {
+      set_option(app, key, as_double);
+    } else {
+      set_option(app, key, value);
+    }
+  }
   if (options.warm_start) {
     set_option(app, "warm_start_init_point", "yes");
     // Keep the warm start where it is: the shifted plan is already interior.

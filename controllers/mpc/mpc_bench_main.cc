@@ -1,7 +1,8 @@
 // mpc_bench [problems] [seed] [switch...]: times the MPC on the benchmark's
 // trot problems and prints the JSON. Switches turn one tuning choice off (or
 // on) to measure what it buys: no-mehrotra, no-fast-step, no-mumps,
-// no-constant, no-reoptimize, no-warm, no-scaling.
+// no-constant, no-reoptimize, no-warm, no-scaling (nlp scaling off),
+// mumps-scaling (MUMPS scaling back on); key=value sets any Ipopt option.
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
     else if (s == "no-reoptimize") t.reoptimize = false;
     else if (s == "no-warm") params.solver.warm_start = false;
     else if (s == "no-scaling") t.no_nlp_scaling = true;
+    else if (s == "mumps-scaling") t.mumps_no_scaling = false;
+    else if (s.find('=') != std::string::npos) t.extra.emplace_back(s.substr(0, s.find('=')), s.substr(s.find('=') + 1));
     else {
       std::cerr << "mpc_bench: unknown switch '" << s << "'\n";
       return 2;

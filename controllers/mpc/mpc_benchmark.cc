@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <random>
 #include <stdexcept>
 
@@ -44,6 +45,12 @@ double next_touchdown(Leg leg, double t) {
   return tt;
 }
 
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * v.size())) - 1);
@@ -69,7 +76,7 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
   PerLeg<bool> was_stance;
   for (Leg leg : kAllLegs) was_stance[index(leg)] = in_stance(leg, 0.0);
 
-  std::vector<double> solve_ms;
+  std::vector<double> solve_ms, solve_cpu_ms;
   long iterations = 0, variables = 0;
   double z_err_sq = 0.0;
   double t = 0.0;
@@ -111,7 +118,9 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
       }
     }
 
+    const double cpu0_s = thread_cpu_s();
     const MpcResult result = mpc.solve(in);
+    solve_cpu_ms.push_back(1e3 * (thread_cpu_s() - cpu0_s));
     solve_ms.push_back(1e3 * result.solve_time_s);
     iterations += result.iterations;
     variables += static_cast<long>(mpc.last_condensed().vars.size()) * kForceDim;
@@ -148,6 +157,9 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
   j["solve_ms_p50"] = percentile(solve_ms, 0.50);
   j["solve_ms_p99"] = percentile(solve_ms, 0.99);
   j["solve_ms_max"] = percentile(solve_ms, 1.0);
+  // Thread CPU time: less disturbed by other processes on a shared machine.
+  j["solve_cpu_ms_p50"] = percentile(solve_cpu_ms, 0.50);
+  j["solve_cpu_ms_p99"] = percentile(solve_cpu_ms, 0.99);
   j["iterations_mean"] = static_cast<double>(iterations) / problems;
   j["variables_mean"] = static_cast<double>(variables) / problems;
   j["fallbacks"] = st.fallbacks;

@@ -1,0 +1,47 @@
+// AsyncMpc gives bit-identical results to solving synchronously.
+#include <catch2/catch.hpp>
+
+#include "controllers/mpc/async_mpc.h"
+#include "mpc_test_problems.h"
+
+using namespace quadsim;
+using namespace quadsim::mpc;
+
+TEST_CASE("AsyncMpc is bit-identical to ConvexMpc", "[mpc][async]") {
+  const MpcParams params;
+  const auto seq = testing::trot_sequence(params, 20, 6);
+  std::vector<MpcResult> sync;
+  {
+    ConvexMpc mpc(params);
+    for (const MpcInput& in : seq) sync.push_back(mpc.solve(in));
+  }
+  AsyncMpc async(params);
+  volatile double physics = 0.0;  // stands in for physics steps done meanwhile
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    const double t = 0.025 * static_cast<double>(i);
+    async.submit(seq[i], t + 0.025);
+    CHECK(async.pending());
+    CHECK(async.apply_time_s() == t + 0.025);
+    for (int s = 0; s < static_cast<int>(i % 3) * 20000; ++s) physics = physics + 1e-9 * s;
+    const MpcResult r = async.collect();
+    CHECK_FALSE(async.pending());
+    CHECK(r.status == sync[i].status);
+    CHECK(r.iterations == sync[i].iterations);
+    CHECK(r.objective == sync[i].objective);
+    for (int k = 0; k < params.horizon_steps; ++k) {
+      for (Leg leg : kAllLegs) CHECK(r.plan[k][index(leg)] == sync[i].plan[k][index(leg)]);
+    }
+  }
+  CHECK(async.stats().solves == 20);
+}
+
+TEST_CASE("AsyncMpc misuse is an error; destruction with a pending solve joins", "[mpc][async]") {
+  const MpcParams params;
+  const auto seq = testing::trot_sequence(params, 2, 1);
+  AsyncMpc async(params);
+  CHECK_THROWS_AS(async.collect(), std::logic_error);
+  async.submit(seq[0], 0.025);
+  CHECK_THROWS_AS(async.submit(seq[1], 0.05), std::logic_error);
+  { AsyncMpc dropped(params); dropped.submit(seq[0], 0.025); }  // must not hang or crash
+  CHECK(async.collect().status == MpcStatus::kSolved);
+}

@@ -1,0 +1,250 @@
+// The convex MPC: standing, constraints, optimality against independent solves.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include <Eigen/Cholesky>
+
+#include "controllers/mpc/convex_mpc.h"
+#include "controllers/mpc/reference_trajectory.h"
+#include "mpc_test_problems.h"
+
+using namespace quadsim;
+using namespace quadsim::mpc;
+using testing::nominal_feet_W;
+
+namespace {
+
+// Settled standing: what is left of the transient after 3 s (0.05% of m g).
+constexpr double kStandingForceTol_N = 0.1;
+// Same, for the moment on lever arms of about 0.4 m.
+constexpr double kStandingMomentTol_Nm = 0.04;
+// Steady height offset the force regularisation (1e-5 / N^2) buys against the z weight.
+constexpr double kStandingHeightTol_m = 0.03;
+// Constraint satisfaction after the final clamp: exact up to rounding of fz_max.
+constexpr double kConstraintTol_N = 1e-9;
+// Ipopt's gradient tolerance (1e-7) over the Hessian's smallest eigenvalue
+// (2 x force weight = 2e-5) is 5 mN; 10x margin for the other solve's scaling.
+constexpr double kForceAgreementTol_N = 5e-2;
+// Objectives agree to Ipopt's tolerance relative to the cost itself.
+constexpr double kRelativeObjectiveTol = 1e-6;
+// KKT residuals in Ipopt's units (tol 1e-7, multipliers of order 1e-3).
+constexpr double kKktTol = 1e-6;
+// A constraint counts as active below this slack (Ipopt ends ~1e-8 from an active bound), N.
+constexpr double kActiveSlack_N = 1e-5;
+// Position integration of the reference (exact for a constant heading).
+constexpr double kReferenceTol = 1e-12;
+
+Vec3 total_force(const PerLeg<Vec3>& f) {
+  Vec3 s = Vec3::Zero();
+  for (const Vec3& fi : f) s += fi;
+  return s;
+}
+
+Vec3 total_moment(const PerLeg<Vec3>& f, const PerLeg<Vec3>& r) {
+  Vec3 s = Vec3::Zero();
+  for (std::size_t i = 0; i < kNumLegs; ++i) s += r[i].cross(f[i]);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Standing at rest: forces carry the weight with no moment", "[mpc]") {
+  // Closed loop on the SRB model (exact discretisation at 1 ms, MPC every
+  // 25 ms), four feet fixed on the ground, desired state = standing at rest.
+  // The force regularisation makes the robot settle slightly below the
+  // desired height; once settled, it is at rest, so the forces must balance
+  // gravity and have no moment about the COM.
+  const MpcParams params;
+  ConvexMpc mpc(params);
+  const SrbModel model{params.mass_kg, params.inertia_B};
+  MpcInput in = testing::standing_problem(params);
+  const Vector13 x_des = in.x0;
+  const PerLeg<Vec3> feet_W = [&] {
+    PerLeg<Vec3> f = nominal_feet_W();
+    for (Vec3& p : f) p += x_des.segment<3>(kPx);
+    return f;
+  }();
+  Vector13 x = x_des;
+  MpcResult r;
+  for (int step = 0; step < 120; ++step) {  // 3 s
+    in.x0 = x;
+    for (Leg leg : kAllLegs) {
+      for (int k = 0; k < params.horizon_steps; ++k) {
+        in.r_foot_W[k][index(leg)] = feet_W[index(leg)] - x.segment<3>(kPx);
+      }
+    }
+    r = mpc.solve(in);
+    REQUIRE(r.status == MpcStatus::kSolved);
+    InputVector u;
+    for (Leg leg : kAllLegs) u.segment<3>(3 * index(leg)) = r.f_W[index(leg)];
+    for (int s = 0; s < 25; ++s) {
+      const DiscreteSystem d = discretise(continuous_A(x[kYaw]), continuous_B(model, in.r_foot_W[0], x[kYaw]), 0.001);
+      x = d.A_d * x + d.B_d * u;
+    }
+  }
+  const Vec3 F = total_force(r.f_W);
+  INFO("sum f = " << F.transpose() << ", m g = " << params.mass_kg * kGravity << ", height error "
+                  << x[kPz] - x_des[kPz] << " m");
+  CHECK(std::abs(F.z() - params.mass_kg * kGravity) < kStandingForceTol_N);
+  CHECK(std::abs(F.x()) < kStandingForceTol_N);
+  CHECK(std::abs(F.y()) < kStandingForceTol_N);
+  const Vec3 M = total_moment(r.f_W, in.r_foot_W[0]);
+  INFO("moment = " << M.transpose());
+  CHECK(M.cwiseAbs().maxCoeff() < kStandingMomentTol_Nm);
+  CHECK(std::abs(x[kPz] - x_des[kPz]) < kStandingHeightTol_m);
+  CHECK(mpc.stats().reoptimizations == 119);
+  CHECK(mpc.stats().fallbacks == 0);
+}
+
+TEST_CASE("Every solution satisfies its constraints (random batch)", "[mpc]") {
+  const MpcParams params;
+  ConvexMpc mpc(params);
+  std::mt19937 rng(11);
+  int solved = 0;
+  for (int i = 0; i < 60; ++i) {
+    const MpcInput in = testing::random_problem(params, rng);
+    const MpcResult r = mpc.solve(in);
+    REQUIRE(r.plan.size() == static_cast<std::size_t>(params.horizon_steps));
+    solved += r.status == MpcStatus::kSolved;
+    INFO("problem " << i << " status " << to_string(r.status));
+    CHECK(constraint_violation(params, in.contact, r.plan) <= kConstraintTol_N);
+    for (Leg leg : kAllLegs) {
+      CHECK(r.f_W[index(leg)].allFinite());
+      if (!in.contact[0][index(leg)]) CHECK(r.f_W[index(leg)].isZero(0.0));
+    }
+  }
+  CHECK(solved == 60);
+}
+
+TEST_CASE("Equality-only problem matches the closed-form solve of the condensed QP", "[mpc][optimality]") {
+  // Standing with a small height and pitch change, loose bounds: no bound or pyramid row is active.
+  MpcParams params;
+  params.fz_min_N = 1.0;
+  params.mu = 5.0;
+  ConvexMpc mpc(params);
+  MpcInput in = testing::standing_problem(params);
+  for (Vector13& x : in.x_ref) {
+    x[kPz] += 0.003;
+    x[kPitch] = 0.01;
+  }
+  const MpcResult r = mpc.solve(in);
+  REQUIRE(r.status == MpcStatus::kSolved);
+  const CondensedQp& c = mpc.last_condensed();
+  const Eigen::MatrixXd H = c.H.selfadjointView<Eigen::Lower>();
+  const Eigen::VectorXd u_star = H.ldlt().solve(-c.g);
+  for (std::size_t i = 0; i < c.vars.size(); ++i) {
+    const Vec3 f_star = u_star.segment<3>(3 * i);
+    const Vec3 f = r.plan[c.vars[i].step][index(c.vars[i].leg)];
+    // The closed-form optimum is strictly inside the constraints.
+    REQUIRE(f_star.z() > params.fz_min_N);
+    REQUIRE(std::abs(f_star.x()) < params.mu * f_star.z());
+    REQUIRE(std::abs(f_star.y()) < params.mu * f_star.z());
+    CHECK((f - f_star).cwiseAbs().maxCoeff() < kForceAgreementTol_N);
+  }
+  const double J_star = 0.5 * u_star.dot(H * u_star) + c.g.dot(u_star) + c.constant;
+  CHECK(std::abs(r.objective - J_star) <= kRelativeObjectiveTol * J_star);
+  // The condensing agrees with a forward simulation of the plan.
+  CHECK(std::abs(plan_cost(params, in, r.plan) - r.objective) <= kRelativeObjectiveTol * r.objective);
+}
+
+TEST_CASE("KKT conditions hold with Ipopt's multipliers (re-optimised sequence)", "[mpc][optimality]") {
+  const MpcParams params;
+  ConvexMpc mpc(params);
+  int active_seen = 0;
+  std::vector<MpcInput> problems = testing::trot_sequence(params, 15, 5);
+  std::mt19937 rng(17);
+  for (int i = 0; i < 15; ++i) problems.push_back(testing::random_problem(params, rng));
+  for (const MpcInput& in : problems) {
+    const MpcResult r = mpc.solve(in);
+    REQUIRE(r.status == MpcStatus::kSolved);
+    const QpProblem& qp = mpc.last_qp();
+    const QpPoint& s = mpc.last_qp_result().solution;
+    // Rebuild H and A from the triplets handed to Ipopt.
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(qp.n, qp.n), A = Eigen::MatrixXd::Zero(qp.m, qp.n);
+    for (std::size_t k = 0; k < qp.h_val.size(); ++k) {
+      H(qp.h_row[k], qp.h_col[k]) = qp.h_val[k];
+      H(qp.h_col[k], qp.h_row[k]) = qp.h_val[k];
+    }
+    for (std::size_t k = 0; k < qp.a_val.size(); ++k) A(qp.a_row[k], qp.a_col[k]) += qp.a_val[k];
+    const Eigen::VectorXd stationarity = H * s.x + qp.g + A.transpose() * s.lambda - s.z_l + s.z_u;
+    CHECK(stationarity.cwiseAbs().maxCoeff() < kKktTol);
+    const Eigen::VectorXd Ax = A * s.x;
+    for (int i = 0; i < qp.n; ++i) {
+      CHECK(s.z_l[i] >= 0);
+      CHECK(s.z_u[i] >= 0);
+      if (qp.x_l[i] > -kIpoptInfinity) {
+        CHECK(s.z_l[i] * (s.x[i] - qp.x_l[i]) < kKktTol);
+        active_seen += s.x[i] - qp.x_l[i] < kActiveSlack_N;
+      }
+      if (qp.x_u[i] < kIpoptInfinity) CHECK(s.z_u[i] * (qp.x_u[i] - s.x[i]) < kKktTol);
+    }
+    for (int j = 0; j < qp.m; ++j) {
+      CHECK(s.lambda[j] >= -kKktTol);  // rows are c(x) <= 0: lambda >= 0
+      CHECK(s.lambda[j] * (qp.c_u[j] - Ax[j]) < kKktTol);
+      active_seen += qp.c_u[j] - Ax[j] < kActiveSlack_N;
+    }
+  }
+  INFO("active bounds and rows: " << active_seen);
+  CHECK(active_seen > 0);  // the problems exercise active constraints
+  CHECK(mpc.stats().reoptimizations > 0);
+}
+
+TEST_CASE("Condensed and sparse (states as variables) formulations agree", "[mpc][optimality]") {
+  const MpcParams params;
+  ConvexMpc mpc(params);
+  std::mt19937 rng(21);
+  for (int i = 0; i < 6; ++i) {
+    const MpcInput in = testing::random_problem(params, rng);
+    const MpcResult r = mpc.solve(in);
+    const testing::SparseSolution s = testing::solve_sparse_formulation(params, in);
+    REQUIRE(r.status == MpcStatus::kSolved);
+    REQUIRE(s.solved);
+    INFO("problem " << i << ": condensed J = " << r.objective << ", sparse J = " << s.objective);
+    CHECK(std::abs(r.objective - s.objective) <= kRelativeObjectiveTol * std::max(1.0, s.objective));
+    for (int k = 0; k < params.horizon_steps; ++k) {
+      for (Leg leg : kAllLegs) {
+        CHECK((r.plan[k][index(leg)] - s.plan[k][index(leg)]).cwiseAbs().maxCoeff() < kForceAgreementTol_N);
+      }
+    }
+  }
+}
+
+TEST_CASE("Reference from a velocity command", "[mpc]") {
+  const Vector13 x0 = make_state(Vec3(0.1, -0.1, 0.5), Vec3(1, 2, 0.4), Vec3(0.3, 0.2, 0.1), Vec3::Zero());
+  SECTION("straight, heading frame") {
+    const auto ref = make_reference(x0, Command{0.5, 0.2, 0.0}, 0.42, 10, 0.025);
+    REQUIRE(ref.size() == 10);
+    const Vec3 v_W = rot_z(0.5) * Vec3(0.5, 0.2, 0);
+    for (int k = 0; k < 10; ++k) {
+      const double t = 0.025 * (k + 1);
+      CHECK(ref[k][kRoll] == 0);
+      CHECK(ref[k][kPitch] == 0);
+      CHECK(ref[k][kYaw] == 0.5);
+      CHECK(std::abs(ref[k][kPx] - (1 + v_W.x() * t)) < kReferenceTol);
+      CHECK(std::abs(ref[k][kPy] - (2 + v_W.y() * t)) < kReferenceTol);
+      CHECK(ref[k][kPz] == 0.42);
+      CHECK((ref[k].segment<3>(kVx) - v_W).cwiseAbs().maxCoeff() < kReferenceTol);
+      CHECK(ref[k].segment<3>(kWx).isZero(0.0));
+      CHECK(ref[k][kGravityState] == -kGravity);
+    }
+  }
+  SECTION("turning") {
+    const auto ref = make_reference(x0, Command{0.0, 0.0, 0.8}, 0.42, 10, 0.025);
+    CHECK(std::abs(ref[9][kYaw] - (0.5 + 0.8 * 0.25)) < kReferenceTol);
+    CHECK(ref[9][kWz] == 0.8);
+    CHECK(ref[9][kPx] == 1.0);
+  }
+}
+
+TEST_CASE("Parameters are validated with the field named", "[mpc]") {
+  MpcParams p;
+  p.mu = -1;
+  CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("MpcParams.mu"));
+  p = MpcParams{};
+  p.fz_max_N = p.fz_min_N;
+  CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("fz_max_N"));
+  p = MpcParams{};
+  p.inertia_B(0, 0) = -1;
+  CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("inertia_B"));
+}
