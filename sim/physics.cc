@@ -31,6 +31,7 @@ constexpr double kConvexMargin = 0.001;
 // Links without inertia would make the articulated-body inverse singular.
 constexpr double kMinPrincipalInertia = 1e-9;
 constexpr double kMinLinkMass = 1e-6;
+constexpr double kMaxCoordinateVelocity = 1e6;
 
 btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
 Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
@@ -211,6 +212,9 @@ struct PhysicsWorld::Impl {
     body->setUseGyroTerm(true);
     body->setLinearDamping(0.0);
     body->setAngularDamping(0.0);
+    // Bullet clamps every coordinate rate at 100 by default, which would hide an
+    // exploding simulation from the divergence check; keep only a far bound.
+    body->setMaxCoordinateVelocity(kMaxCoordinateVelocity);
     world->addMultiBody(body.get());
 
     colliders.resize(num_links);
@@ -295,6 +299,9 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& description, const PhysicsOpt
                                                         m.collision_config.get());
   m.world->setGravity(bt(options.gravity_W));
   m.world->getSolverInfo().m_numIterations = options.solver_iterations;
+  // Split impulse leaves multibody joint-limit penetration uncorrected (measured: a knee
+  // driven at 20 N m stayed 0.07 rad past its limit); Baumgarte correction holds it.
+  m.world->getSolverInfo().m_splitImpulse = false;
   m.build_ground();
   m.build_body();
   reset(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(num_joints()));

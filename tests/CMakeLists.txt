@@ -8,7 +8,8 @@ function(quadsim_add_test name)
     QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}"
     QUADSIM_SHARED_DIR="${QUADSIM_SHARED_DIR}"
     QUADSIM_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES SKIP_RETURN_CODE 77)
 endfunction()
 
 set(parts leg mpc)

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the Debian packages quadsim needs (only the missing ones, quietly),
+# then configures and builds it in Release under build/.
+# Usage: scripts/setup.sh            (as root when packages are missing)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake pkg-config git
+  libbullet-dev libeigen3-dev coinor-libipopt-dev liburdfdom-dev libassimp-dev
+  libosmesa6-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev catch2
+  ffmpeg python3 python3-matplotlib python3-numpy
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: missing Debian packages: ${missing[*]}" >&2
+    echo "setup: run this script as root (it uses apt-get), or install them yourself." >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
+fi
+
+mkdir -p build
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build/configure.log 2>&1 || { cat build/configure.log >&2; exit 1; }
+if ! cmake --build build -j "$(nproc)" > build/build.log 2>&1; then
+  grep -E "error|Error" -A3 build/build.log >&2 || tail -40 build/build.log >&2
+  exit 1
+fi
+echo "setup: built build/app/quadsim" >&2

@@ -1,0 +1,7 @@
+quadsim_add_test(app_tests
+  bad_input_test.cc
+  run_test.cc
+)
+target_link_libraries(app_tests PRIVATE quadsim_app)
+target_compile_definitions(app_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
+add_dependencies(app_tests quadsim)

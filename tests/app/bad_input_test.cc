@@ -1,0 +1,163 @@
+// Bad input: every case gets one InputError line naming file, key, value and
+// what was expected; the CLI exits non-zero and leaves no output behind.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "app/run.h"
+#include "app/run_config.h"
+#include "sim/quadruped.h"
+#include "sim/urdf.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+std::filesystem::path write(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const auto p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string robot_yaml_path() { return (test::source_dir() / "robots/laikago/laikago.yaml").string(); }
+
+std::string scenario(const std::string& extra) { return "robot: " + robot_yaml_path() + "\n" + extra; }
+
+// Runs f and returns the InputError's message; fails if nothing is thrown.
+template <typename F>
+std::string input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    CHECK(msg.find('\n') == std::string::npos);  // one line
+    return msg;
+  }
+  FAIL("expected an InputError");
+  return {};
+}
+
+const std::string kLaikagoUrdf = (test::source_dir() / "robots/laikago/laikago.urdf").string();
+
+}  // namespace
+
+TEST_CASE("missing config file", "[bad-input]") {
+  const auto msg = input_error_of([] { app::load_run_config("/nonexistent/dir/nope.yaml"); });
+  CHECK_THAT(msg, Catch::Contains("/nonexistent/dir/nope.yaml") && Catch::Contains("not found"));
+}
+
+TEST_CASE("missing URDF named by the robot YAML", "[bad-input]") {
+  const auto dir = test::scratch_dir("missing_urdf");
+  const auto robot = write(dir, "robot.yaml", "urdf: missing.urdf\nbase_link: chassis\n");
+  const auto msg = input_error_of([&] { app::load_robot(robot); });
+  CHECK_THAT(msg, Catch::Contains("robot.yaml") && Catch::Contains("urdf") && Catch::Contains("missing.urdf"));
+  const auto msg2 = input_error_of([&] { sim::load_urdf(dir / "missing.urdf"); });
+  CHECK_THAT(msg2, Catch::Contains("missing.urdf") && Catch::Contains("cannot open"));
+}
+
+TEST_CASE("malformed YAML", "[bad-input]") {
+  const auto dir = test::scratch_dir("malformed");
+  const auto file = write(dir, "bad.yaml", "duration_s: 3\nphysics: [1, 2\n");
+  const auto msg = input_error_of([&] { app::load_run_config(file); });
+  CHECK_THAT(msg, Catch::Contains("bad.yaml") && Catch::Contains("malformed YAML") && Catch::Contains("line"));
+}
+
+TEST_CASE("unknown key, also nested", "[bad-input]") {
+  const auto dir = test::scratch_dir("unknown");
+  auto msg = input_error_of([&] { app::load_run_config(write(dir, "a.yaml", scenario("duraton_s: 3\n"))); });
+  CHECK_THAT(msg, Catch::Contains("a.yaml") && Catch::Contains("duraton_s") && Catch::Contains("unknown key") &&
+                      Catch::Contains("duration_s"));
+  msg = input_error_of([&] { app::load_run_config(write(dir, "b.yaml", scenario("physics: {dt: 0.001}\n"))); });
+  CHECK_THAT(msg, Catch::Contains("physics.dt") && Catch::Contains("expected one of: dt_s"));
+}
+
+TEST_CASE("wrong type", "[bad-input]") {
+  const auto dir = test::scratch_dir("type");
+  auto msg = input_error_of([&] { app::load_run_config(write(dir, "a.yaml", scenario("duration_s: ten\n"))); });
+  CHECK_THAT(msg, Catch::Contains("duration_s") && Catch::Contains("'ten'") && Catch::Contains("expected a number"));
+  msg = input_error_of([&] { app::load_run_config(write(dir, "b.yaml", scenario("stand: 3\n"))); });
+  CHECK_THAT(msg, Catch::Contains("stand") && Catch::Contains("expected a mapping"));
+  msg = input_error_of([&] { app::load_run_config(write(dir, "c.yaml", scenario("evaluation: {stop_on_fall: maybe}\n"))); });
+  CHECK_THAT(msg, Catch::Contains("evaluation.stop_on_fall") && Catch::Contains("true or false"));
+}
+
+TEST_CASE("out-of-range values: dt <= 0, NaN gain, negative mass", "[bad-input]") {
+  const auto dir = test::scratch_dir("range");
+  auto msg = input_error_of([&] { app::load_run_config(write(dir, "a.yaml", scenario("physics: {dt_s: 0}\n"))); });
+  CHECK_THAT(msg, Catch::Contains("a.yaml") && Catch::Contains("physics.dt_s") && Catch::Contains("'0'") &&
+                      Catch::Contains("[1e-05, 0.01]"));
+  msg = input_error_of([&] { app::load_run_config(write(dir, "b.yaml", scenario("physics: {dt_s: -0.001}\n"))); });
+  CHECK_THAT(msg, Catch::Contains("physics.dt_s") && Catch::Contains("'-0.001'"));
+  msg = input_error_of(
+      [&] { app::load_run_config(write(dir, "c.yaml", scenario("stand: {kp_Nm_per_rad: [.nan, 1, 1]}\n"))); });
+  CHECK_THAT(msg, Catch::Contains("stand.kp_Nm_per_rad[0]") && Catch::Contains("'.nan'") && Catch::Contains(">= 0"));
+
+  std::ifstream in(kLaikagoUrdf);
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "<mass value=\"1.527\"/>";
+  urdf.replace(urdf.find(from), from.size(), "<mass value=\"-1.527\"/>");
+  const auto bad_urdf = write(dir, "negative_mass.urdf", urdf);
+  msg = input_error_of([&] { sim::load_urdf(bad_urdf); });
+  CHECK_THAT(msg, Catch::Contains("negative_mass.urdf") && Catch::Contains("_upper_leg") &&
+                      Catch::Contains("mass") && Catch::Contains("-1.527"));
+}
+
+TEST_CASE("robot YAML naming a joint the URDF lacks, through a run", "[bad-input]") {
+  const auto dir = test::scratch_dir("bad_joint");
+  std::ifstream in(robot_yaml_path());
+  std::string robot((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  robot.replace(robot.find("FL_knee"), 7, "FL_ankle");
+  robot.replace(robot.find("urdf: laikago.urdf"), 18, "urdf: " + kLaikagoUrdf);
+  const auto robot_file = write(dir, "robot.yaml", robot);
+  const auto cfg = app::load_run_config(write(dir, "run.yaml", "robot: robot.yaml\nduration_s: 0.1\n"));
+  app::RunOptions o;
+  o.out_dir = dir / "out";
+  const auto msg = input_error_of([&] { app::run_scenario(cfg, o); });
+  CHECK_THAT(msg, Catch::Contains("robot.yaml") && Catch::Contains("legs.FL.joints[2]") && Catch::Contains("FL_ankle"));
+  CHECK_FALSE(std::filesystem::exists(o.out_dir));  // nothing written for a run that never started
+}
+
+TEST_CASE("URDF with a broken joint tree", "[bad-input]") {
+  const auto dir = test::scratch_dir("broken_tree");
+  const std::string link = R"(<link name="%"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>)";
+  auto named = [&](const std::string& n) { std::string s = link; s.replace(s.find('%'), 1, n); return s; };
+  // A joint whose parent link does not exist.
+  auto file = write(dir, "dangling.urdf", "<robot name='r'>" + named("a") + named("b") +
+                                              "<joint name='j' type='revolute'><parent link='ghost'/><child link='b'/>"
+                                              "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
+  auto msg = input_error_of([&] { sim::load_urdf(file); });
+  CHECK_THAT(msg, Catch::Contains("dangling.urdf") && Catch::Contains("ghost"));
+  // Two links and no joint: two roots.
+  file = write(dir, "two_roots.urdf", "<robot name='r'>" + named("a") + named("b") + "</robot>");
+  msg = input_error_of([&] { sim::load_urdf(file); });
+  CHECK_THAT(msg, Catch::Contains("two_roots.urdf") && Catch::Contains("root"));
+  // Not XML at all.
+  file = write(dir, "garbage.urdf", "this is not a robot");
+  msg = input_error_of([&] { sim::load_urdf(file); });
+  CHECK_THAT(msg, Catch::Contains("garbage.urdf"));
+}
+
+TEST_CASE("CLI: bad input exits 2 with one line and writes nothing", "[bad-input][cli]") {
+  const auto dir = test::scratch_dir("cli_bad");
+  const auto cfg = write(dir, "run.yaml", scenario("physics: {dt_s: 0}\n"));
+  const auto out = dir / "out";
+  const auto err = dir / "stderr.txt";
+  const std::string cmd = std::string(QUADSIM_EXE) + " run '" + cfg.string() + "' --out '" + out.string() +
+                          "' --quiet > /dev/null 2> '" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  std::ifstream in(err);
+  std::string line, all;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    all += line;
+  }
+  CHECK(lines == 1);
+  CHECK_THAT(all, Catch::Contains("run.yaml") && Catch::Contains("physics.dt_s") && Catch::Contains("'0'"));
+  CHECK_FALSE(std::filesystem::exists(out));
+}

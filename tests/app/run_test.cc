@@ -1,0 +1,88 @@
+// Whole runs: outputs, determinism, overrides, divergence reporting.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "app/run.h"
+#include "app/run_config.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+app::RunResult run_stand(const std::filesystem::path& out, std::vector<std::string> overrides) {
+  app::RunOptions o;
+  o.config_path = test::source_dir() / "configs/stand.yaml";
+  o.out_dir = out;
+  o.progress = false;
+  return app::run_scenario(app::load_run_config(o.config_path, overrides), o);
+}
+
+}  // namespace
+
+TEST_CASE("stand run writes resolved config, log and summary", "[run]") {
+  const auto dir = test::scratch_dir("stand_outputs");
+  const auto r = run_stand(dir, {"duration_s=2", "log.rate_hz=50"});
+  CHECK_FALSE(r.fell);
+  CHECK_FALSE(r.diverged);
+  const auto summary = nlohmann::json::parse(read(dir / "summary.json"));
+  for (const char* key : {"sim_time_s", "wall_time_s", "real_time_factor", "fell", "base_height_mean_m",
+                          "base_height_std_m", "max_tilt_rad", "git_revision", "config_path"})
+    CHECK(summary.contains(key));
+  CHECK(summary["sim_time_s"].get<double>() == Approx(2.0));
+  // 50 Hz for 2 s: 101 rows (t = 0 included) plus the header.
+  const std::string log = read(dir / "log.csv");
+  CHECK(std::count(log.begin(), log.end(), '\n') == 102);
+  CHECK(log.rfind("time_s,base_x_m,", 0) == 0);
+  // The resolved config is itself a valid config, and resolves to the same text.
+  const auto resolved = dir / "config.resolved.yaml";
+  const app::RunConfig again = app::load_run_config(resolved);
+  const std::string text = read(resolved);
+  CHECK(text.substr(text.find('\n') + 1) == config::to_yaml(again));
+  CHECK(again.duration_s == 2.0);
+  CHECK(again.log.rate_hz == 50.0);
+}
+
+TEST_CASE("two identical runs give bit-identical logs", "[run][determinism]") {
+  const auto a = test::scratch_dir("determinism_a");
+  const auto b = test::scratch_dir("determinism_b");
+  run_stand(a, {"duration_s=2", "log.rate_hz=1000"});
+  run_stand(b, {"duration_s=2", "log.rate_hz=1000"});
+  const std::string la = read(a / "log.csv");
+  REQUIRE(la.size() > 100000);
+  CHECK(la == read(b / "log.csv"));
+}
+
+TEST_CASE("a diverging simulation stops and says when and where", "[run][divergence]") {
+  const auto dir = test::scratch_dir("divergence");
+  std::ifstream in(test::source_dir() / "robots/laikago/laikago.yaml");
+  std::string robot((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  robot.replace(robot.find("urdf: laikago.urdf"), 18, "urdf: " + (test::source_dir() / "robots/laikago/laikago.urdf").string());
+  robot.replace(robot.find("torque_limit_Nm: [100.0, 100.0, 100.0]"), 38, "torque_limit_Nm: [1e9, 1e9, 1e9]");
+  robot.replace(robot.find("velocity_limit_rps: [100.0, 100.0, 100.0]"), 41, "velocity_limit_rps: [1e9, 1e9, 1e9]");
+  std::ofstream(dir / "robot.yaml") << robot;
+  // Explicit joint damping far beyond the step's stability limit (kd dt / I >> 2) must blow up.
+  std::ofstream(dir / "run.yaml") << "robot: robot.yaml\nduration_s: 2\nphysics: {dt_s: 0.005}\n"
+                                     "stand: {kd_Nms_per_rad: [2000, 2000, 2000]}\nevaluation: {stop_on_fall: false}\n";
+  app::RunOptions o;
+  o.config_path = dir / "run.yaml";
+  o.out_dir = dir / "out";
+  o.progress = false;
+  const auto r = app::run_scenario(app::load_run_config(o.config_path), o);
+  REQUIRE(r.diverged);
+  CHECK(r.summary["diverged_at_s"].get<double>() < 2.0);
+  CHECK_THAT(r.summary["diverged_where"].get<std::string>(), Catch::Contains("joint") || Catch::Contains("base"));
+  // What was written stays readable: the summary parses and the log has whole rows.
+  CHECK(nlohmann::json::parse(read(o.out_dir / "summary.json"))["diverged"] == true);
+  const std::string log = read(o.out_dir / "log.csv");
+  CHECK(log.back() == '\n');
+}

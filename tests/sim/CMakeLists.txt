@@ -1,0 +1,5 @@
+quadsim_add_test(sim_tests
+  urdf_test.cc
+  standing_test.cc
+)
+target_link_libraries(sim_tests PRIVATE quadsim_app)
