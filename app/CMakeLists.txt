@@ -8,6 +8,8 @@ add_custom_target(quadsim_revision
 add_library(quadsim_app
   config_io.cc
   run_config.cc
+  run_common.cc
+  run_stand.cc
   csv_log.cc
   run.cc
   bench.cc

@@ -121,7 +121,7 @@ struct EvaluationConfig {
 
 struct RunConfig {
   FilePath robot;
-  std::string controller = "stand";
+  std::string scenario = "stand";
   double duration_s = 10.0;
   unsigned seed = 0;
   PhysicsConfig physics;
@@ -131,7 +131,7 @@ struct RunConfig {
   EvaluationConfig evaluation;
   template <class V> void visit(V& v) {
     v("robot", robot);
-    v("controller", controller, Choice{{"stand"}});
+    v("scenario", scenario, Choice{{"stand"}});
     v("duration_s", duration_s, positive());
     v("seed", seed);
     v("physics", physics);

@@ -1,6 +1,6 @@
 # The Laikago is dropped from 0.48 m and stands with joint PD to its standing pose.
 robot: ../robots/laikago/laikago.yaml
-controller: stand
+scenario: stand
 duration_s: 10.0
 seed: 0
 physics:

@@ -1,0 +1,72 @@
+#include "app/run_common.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace quadsim::app {
+namespace {
+constexpr double kProgressMinDuration_s = 3.0;
+}  // namespace
+
+void write_atomically(const std::filesystem::path& file, const std::string& text) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+void prepare_out_dir(const RunConfig& config, const RunOptions& options) {
+  std::filesystem::create_directories(options.out_dir);
+  std::filesystem::remove(options.out_dir / "summary.json");
+  write_atomically(options.out_dir / "config.resolved.yaml",
+                   "# Resolved configuration of " + options.config_path.string() + " (quadsim " + git_revision() +
+                       "): every value, defaults included.\n" + config::to_yaml(config));
+}
+
+void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions& options) {
+  s["scenario"] = config.scenario;
+  s["seed"] = config.seed;
+  s["config_path"] = std::filesystem::absolute(options.config_path).lexically_normal().string();
+  s["git_revision"] = git_revision();
+  write_atomically(options.out_dir / "summary.json", s.dump(2) + "\n");
+}
+
+void Stats::add(double x) {
+  ++n;
+  const double d = x - mean;
+  mean += d / static_cast<double>(n);
+  m2 += d * (x - mean);
+}
+
+double Stats::stddev() const { return n > 1 ? std::sqrt(m2 / static_cast<double>(n)) : 0.0; }
+
+Progress::Progress(bool enabled, double duration_s)
+    : enabled_(enabled && duration_s >= kProgressMinDuration_s), duration_s_(duration_s) {}
+
+double Progress::wall_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Progress::update(double sim_s) {
+  if (!enabled_) return;
+  const double wall = wall_s();
+  if (wall < next_wall_s_) return;
+  next_wall_s_ = wall + 1.0;
+  std::fprintf(stderr, "\r  t = %6.2f / %.2f s  (%3.0f%%)  %.1fx real time   ", sim_s, duration_s_,
+               100.0 * sim_s / duration_s_, sim_s / wall);
+  std::fflush(stderr);
+  printed_ = true;
+}
+
+void Progress::done() {
+  if (printed_) std::fprintf(stderr, "\n");
+}
+
+long log_decimation(double rate_hz, double dt_s) { return std::max(1L, std::lround(1.0 / (rate_hz * dt_s))); }
+
+}  // namespace quadsim::app

@@ -1,0 +1,54 @@
+// Pieces every scenario's run shares: out directory, progress, statistics,
+// provenance. Each scenario kind has its own run_<kind>.cc built from these.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/run.h"
+
+namespace quadsim::app {
+
+// Writes file via a temporary and a rename, so readers never see half a file.
+void write_atomically(const std::filesystem::path& file, const std::string& text);
+
+// Creates the out directory, removes a stale summary.json and writes
+// config.resolved.yaml. Call only once all inputs have been loaded.
+void prepare_out_dir(const RunConfig& config, const RunOptions& options);
+
+// Adds git revision, config path and seed to a summary; then writes it last.
+void finish_summary(nlohmann::json& summary, const RunConfig& config, const RunOptions& options);
+
+// Running mean and standard deviation (Welford).
+struct Stats {
+  long n = 0;
+  double mean = 0.0;
+  double m2 = 0.0;
+  void add(double x);
+  double stddev() const;
+};
+
+// "t = 3.2 / 10 s (32%) 45x real time" on stderr, once a wall second, for
+// runs of at least 3 simulated seconds.
+class Progress {
+ public:
+  Progress(bool enabled, double duration_s);
+  void update(double sim_s);
+  void done();
+  double wall_s() const;
+
+ private:
+  bool enabled_;
+  double duration_s_;
+  double next_wall_s_ = 1.0;
+  bool printed_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// Number of physics steps between two log rows.
+long log_decimation(double rate_hz, double dt_s);
+
+}  // namespace quadsim::app
