@@ -6,7 +6,7 @@ target_include_directories(quadsim_controllers PUBLIC ${QUADSIM_SOURCE_DIR})
 target_link_libraries(quadsim_controllers PUBLIC Eigen3::Eigen)
 
 foreach(part leg mpc)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt AND NOT part IN_LIST QUADSIM_SKIP_TESTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
 endforeach()

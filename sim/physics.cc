@@ -28,7 +28,7 @@ constexpr int kGroundGroup = 1;
 constexpr int kRobotGroup = 2;
 // Convex margins: Bullet's 4 cm default would inflate every hull and cylinder.
 constexpr double kConvexMargin = 0.001;
-// Links without inertia would make the articulated-body inverse singular.
+// Floors for bodies that need inertia but have none (see principal_frame).
 constexpr double kMinPrincipalInertia = 1e-9;
 constexpr double kMinLinkMass = 1e-6;
 constexpr double kMaxCoordinateVelocity = 1e6;
@@ -52,15 +52,21 @@ struct PrincipalFrame {
   double mass = 0.0;
 };
 
-PrincipalFrame principal_frame(const LinkDescription& link) {
+// Exact mass and inertia, except where Bullet's articulated-body algorithm would
+// divide by zero: a floating root, or a massless link on a movable joint.
+PrincipalFrame principal_frame(const LinkDescription& link, bool needs_inertia) {
   Eigen::SelfAdjointEigenSolver<Mat3> solver(link.inertia_I);
   Mat3 axes = solver.eigenvectors();
   if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
   PrincipalFrame pf;
   pf.T_LB = link.T_LI;
   pf.T_LB.linear() = link.T_LI.linear() * axes;
-  pf.inertia_diag = solver.eigenvalues().cwiseMax(kMinPrincipalInertia);
-  pf.mass = std::max(link.mass_kg, kMinLinkMass);
+  pf.inertia_diag = solver.eigenvalues().cwiseMax(0.0);
+  pf.mass = link.mass_kg;
+  if (needs_inertia && (pf.mass < kMinLinkMass || pf.inertia_diag.minCoeff() < kMinPrincipalInertia)) {
+    pf.mass = std::max(pf.mass, kMinLinkMass);
+    pf.inertia_diag = pf.inertia_diag.cwiseMax(kMinPrincipalInertia);
+  }
   return pf;
 }
 
@@ -179,7 +185,13 @@ struct PhysicsWorld::Impl {
   void build_body() {
     const int num_links = static_cast<int>(description.links.size());
     frames.reserve(num_links);
-    for (const auto& link : description.links) frames.push_back(principal_frame(link));
+    for (int link = 0; link < num_links; ++link) {
+      const LinkDescription& ld = description.links[link];
+      const bool root = link == 0;
+      const bool movable = !root && description.joints[ld.parent_joint].type != JointDescription::Type::kFixed;
+      const bool massless = ld.mass_kg <= 0.0 && ld.inertia_I.isZero();
+      frames.push_back(principal_frame(ld, (root && !options.fixed_base) || (movable && massless)));
+    }
     for (int j = 0; j < static_cast<int>(description.joints.size()); ++j)
       if (description.joints[j].type != JointDescription::Type::kFixed) movable.push_back(j);
 
