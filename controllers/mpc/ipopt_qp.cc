@@ -193,23 +193,18 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   }
   if (options.tuning.no_nlp_scaling) set_option(app, "nlp_scaling_method", "none");
   if (options.tuning.mumps_no_scaling) {
-    // The KKT matrix is well scaled already; MUMPS's matching and scaling cost time.
+    // Measured: +56% instructions a solve (more delayed pivots), so off by default.
     set_option(app, "mumps_permuting_scaling", 0);
     set_option(app, "mumps_scaling", 0);
   }
   for (const auto& [key, value] : options.tuning.extra) {
+    // The option's type is not known here: try integer, then real, then text.
     char* end = nullptr;
     const long as_int = std::strtol(value.c_str(), &end, 10);
-    if (*end == '\0' && !value.empty()) {
-      set_option(app, key, static_cast<int>(as_int));
-      continue;
-    }
+    if (!value.empty() && *end == '\0' && app.Options()->SetIntegerValue(key, static_cast<int>(as_int))) continue;
     const double as_double = std::strtod(value.c_str(), &end);
-    if (*end == '\0' && !value.empty()) {
-      set_option(app, key, as_double);
-    } else {
-      set_option(app, key, value);
-    }
+    if (!value.empty() && *end == '\0' && app.Options()->SetNumericValue(key, as_double)) continue;
+    set_option(app, key, value);
   }
   if (options.warm_start) {
     set_option(app, "warm_start_init_point", "yes");

@@ -58,7 +58,7 @@ struct IpoptTuning {
   bool constant_derivatives = true;  // hessian_constant, jac_c_constant, jac_d_constant yes
   bool reoptimize = true;            // ReOptimizeTNLP when the pattern is unchanged
   bool no_nlp_scaling = false;       // nlp_scaling_method none
-  bool mumps_no_scaling = true;      // mumps_permuting_scaling 0, mumps_scaling 0
+  bool mumps_no_scaling = false;     // mumps_permuting_scaling 0, mumps_scaling 0
   // Further Ipopt options as key, value text (for measurements); integer,
   // then numeric, then string values are tried.
   std::vector<std::pair<std::string, std::string>> extra;

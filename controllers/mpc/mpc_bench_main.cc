@@ -2,7 +2,7 @@
 // trot problems and prints the JSON. Switches turn one tuning choice off (or
 // on) to measure what it buys: no-mehrotra, no-fast-step, no-mumps,
 // no-constant, no-reoptimize, no-warm, no-scaling (nlp scaling off),
-// mumps-scaling (MUMPS scaling back on); key=value sets any Ipopt option.
+// no-mumps-scaling (MUMPS scaling off); key=value sets any Ipopt option.
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     else if (s == "no-reoptimize") t.reoptimize = false;
     else if (s == "no-warm") params.solver.warm_start = false;
     else if (s == "no-scaling") t.no_nlp_scaling = true;
-    else if (s == "mumps-scaling") t.mumps_no_scaling = false;
+    else if (s == "no-mumps-scaling") t.mumps_no_scaling = true;
     else if (s.find('=') != std::string::npos) t.extra.emplace_back(s.substr(0, s.find('=')), s.substr(s.find('=') + 1));
     else {
       std::cerr << "mpc_bench: unknown switch '" << s << "'\n";
