@@ -311,6 +311,7 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& description, const PhysicsOpt
                                                         m.collision_config.get());
   m.world->setGravity(bt(options.gravity_W));
   m.world->getSolverInfo().m_numIterations = options.solver_iterations;
+  m.world->getSolverInfo().m_leastSquaresResidualThreshold = options.solver_residual_threshold;
   // Split impulse leaves multibody joint-limit penetration uncorrected (measured: a knee
   // driven at 20 N m stayed 0.07 rad past its limit); Baumgarte correction holds it.
   m.world->getSolverInfo().m_splitImpulse = false;
@@ -330,6 +331,7 @@ PhysicsWorld::~PhysicsWorld() {
 
 const RobotDescription& PhysicsWorld::description() const { return impl_->description; }
 double PhysicsWorld::dt_s() const { return impl_->options.dt_s; }
+const PhysicsOptions& PhysicsWorld::options() const { return impl_->options; }
 double PhysicsWorld::time_s() const { return impl_->time_s; }
 int PhysicsWorld::num_joints() const { return static_cast<int>(impl_->movable.size()); }
 

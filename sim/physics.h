@@ -44,6 +44,9 @@ struct PhysicsOptions {
   Vec3 gravity_W = Vec3(0.0, 0.0, -kGravity);
   bool fixed_base = false;
   int solver_iterations = 30;        // the reference controller's Bullet setting
+  // The solver stops iterating once the squared residual falls below this
+  // (PyBullet's default solverResidualThreshold); 0 always runs every iteration.
+  double solver_residual_threshold = 1e-7;
   bool ground = true;
   Terrain terrain;
   std::vector<int> foot_links;       // description link indices that get foot_contact
@@ -70,6 +73,7 @@ class PhysicsWorld {
 
   const RobotDescription& description() const;
   double dt_s() const;
+  const PhysicsOptions& options() const;  // as constructed (terrain, ground, ...)
   double time_s() const;
   int num_joints() const;
   int joint_index(const std::string& joint_name) const;  // -1 if absent or fixed
