@@ -16,9 +16,15 @@ namespace {
 // (bound_relax_factor 1e-8 of the bound, about 2e-5 N at fz_max); anything
 // beyond this is treated as garbage, N.
 constexpr double kAcceptedViolation_N = 1e-3;
-// Starting value of a bound or pyramid multiplier with no previous solution;
-// the order of the cost gradient in N^-1 (chosen by the benchmark's iterations).
-constexpr double kDefaultMultiplier = 1e-3;
+// Warm start of a foot block with no previous solution: multipliers of its
+// bounds and rows. Benchmark iterations (mpc_bench, 300 problems, seeds 1/2):
+// 1e-1: 5.03, 1e-3: 4.68, 3e-5: 4.47/4.43, 3e-6: 4.52 (with the 3 N push below).
+constexpr double kDefaultMultiplier = 3e-5;
+
+// Warm start: the shifted previous solution sits on its active constraints,
+// which makes Ipopt's first steps short; keep this slack from each of them.
+// Iterations: 0 N: 5.40, 0.1 N: 5.31, 1 N: 4.81, 3 N: 4.45, 10 N: 4.88, 20 N: 5.02.
+constexpr double kWarmSlackPush_N = 3.0;
 
 using Clock = std::chrono::steady_clock;
 
@@ -132,12 +138,41 @@ void condense(const MpcParams& p, const MpcInput& in, CondensedQp* out) {
   out->constant = out->e.squaredNorm();
 }
 
+int variables_per_foot(QpFormulation f) { return f == QpFormulation::kConeEdges ? 4 : kForceDim; }
+int rows_per_foot(QpFormulation f) { return f == QpFormulation::kConeEdges ? 1 : 4; }
+
+namespace {
+
+// Edges of the four-sided pyramid as columns: f = E lambda.
+Eigen::Matrix<double, 3, 4> pyramid_edges(double mu) {
+  Eigen::Matrix<double, 3, 4> E;
+  E << mu, mu, -mu, -mu, mu, -mu, mu, -mu, 1, 1, 1, 1;
+  return E;
+}
+
+// Edge weights of a force inside the pyramid: lambda_{sx,sy} = fz a_sx b_sy with
+// a_+- = (1 +- fx / (mu fz)) / 2, b likewise; all >= 0 inside the pyramid.
+Eigen::Vector4d edge_weights(double mu, const Vec3& f) {
+  const double ax = std::clamp(f.x() / (mu * f.z()), -1.0, 1.0), ay = std::clamp(f.y() / (mu * f.z()), -1.0, 1.0);
+  const double ap = 0.5 * (1 + ax), am = 0.5 * (1 - ax), bp = 0.5 * (1 + ay), bm = 0.5 * (1 - ay);
+  return f.z() * Eigen::Vector4d(ap * bp, ap * bm, am * bp, am * bm);
+}
+
+}  // namespace
+
+Vec3 force_from_solution(const MpcParams& p, const Eigen::VectorXd& x, int i) {
+  if (p.solver.formulation == QpFormulation::kConeEdges) return pyramid_edges(p.mu) * x.segment<4>(4 * i);
+  return x.segment<3>(kForceDim * i);
+}
+
 void to_qp_problem(const MpcParams& p, const CondensedQp& c, QpProblem* out) {
+  const QpFormulation form = p.solver.formulation;
   const int nf = static_cast<int>(c.vars.size());
-  const int n = kForceDim * nf;
-  const int m = 4 * nf;
+  const int vpf = variables_per_foot(form);
+  const int n = vpf * nf;
+  const int m = rows_per_foot(form) * nf;
   const std::size_t nnz_h = static_cast<std::size_t>(n) * (n + 1) / 2;
-  // The pattern depends only on n: rebuild it only when n changes.
+  // The pattern depends only on n and the formulation: rebuild it only when n changes.
   if (out->n != n || out->h_row.size() != nnz_h) {
     out->h_row.clear();
     out->h_col.clear();
@@ -151,36 +186,66 @@ void to_qp_problem(const MpcParams& p, const CondensedQp& c, QpProblem* out) {
     out->a_row.clear();
     out->a_col.clear();
     out->a_val.clear();
-    // Pyramid rows of foot i: +-fx - mu fz <= 0, +-fy - mu fz <= 0.
-    for (int i = 0; i < nf; ++i) {
-      for (int axis = 0; axis < 2; ++axis) {
-        for (double sign : {1.0, -1.0}) {
-          const int row = 4 * i + 2 * axis + (sign > 0 ? 0 : 1);
-          out->a_row.push_back(row);
-          out->a_col.push_back(kForceDim * i + axis);
-          out->a_val.push_back(sign);
-          out->a_row.push_back(row);
-          out->a_col.push_back(kForceDim * i + 2);
-          out->a_val.push_back(-p.mu);
+    if (form == QpFormulation::kConeEdges) {
+      // Row of foot i: fz = sum of its edge weights, in [fz_min, fz_max].
+      for (int i = 0; i < nf; ++i) {
+        for (int j = 0; j < 4; ++j) {
+          out->a_row.push_back(i);
+          out->a_col.push_back(4 * i + j);
+          out->a_val.push_back(1.0);
         }
       }
+      out->x_l.setZero(n);
+      out->x_u.setConstant(n, kIpoptInfinity);
+      out->c_l.setConstant(m, p.fz_min_N);
+      out->c_u.setConstant(m, p.fz_max_N);
+    } else {
+      // Pyramid rows of foot i: +-fx - mu fz <= 0, +-fy - mu fz <= 0.
+      for (int i = 0; i < nf; ++i) {
+        for (int axis = 0; axis < 2; ++axis) {
+          for (double sign : {1.0, -1.0}) {
+            const int row = 4 * i + 2 * axis + (sign > 0 ? 0 : 1);
+            out->a_row.push_back(row);
+            out->a_col.push_back(kForceDim * i + axis);
+            out->a_val.push_back(sign);
+            out->a_row.push_back(row);
+            out->a_col.push_back(kForceDim * i + 2);
+            out->a_val.push_back(-p.mu);
+          }
+        }
+      }
+      out->x_l.resize(n);
+      out->x_u.resize(n);
+      for (int i = 0; i < nf; ++i) {
+        out->x_l.segment<3>(kForceDim * i) << -kIpoptInfinity, -kIpoptInfinity, p.fz_min_N;
+        out->x_u.segment<3>(kForceDim * i) << kIpoptInfinity, kIpoptInfinity, p.fz_max_N;
+      }
+      out->c_l.setConstant(m, -kIpoptInfinity);
+      out->c_u.setZero(m);
     }
-    out->x_l.resize(n);
-    out->x_u.resize(n);
-    for (int i = 0; i < nf; ++i) {
-      out->x_l.segment<3>(kForceDim * i) << -kIpoptInfinity, -kIpoptInfinity, p.fz_min_N;
-      out->x_u.segment<3>(kForceDim * i) << kIpoptInfinity, kIpoptInfinity, p.fz_max_N;
-    }
-    out->c_l.setConstant(m, -kIpoptInfinity);
-    out->c_u.setZero(m);
     out->n = n;
     out->m = m;
   }
   std::size_t k = 0;
-  for (int col = 0; col < n; ++col) {
-    for (int row = col; row < n; ++row) out->h_val[k++] = c.H(row, col);
+  if (form == QpFormulation::kConeEdges) {
+    // H_lambda = E^T H E and g_lambda = E^T g, block by block (E is block diagonal).
+    const Eigen::Matrix<double, 3, 4> E = pyramid_edges(p.mu);
+    const Eigen::MatrixXd H = c.H.selfadjointView<Eigen::Lower>();
+    Eigen::MatrixXd HE(H.rows(), n);
+    for (int j = 0; j < nf; ++j) HE.middleCols<4>(4 * j).noalias() = H.middleCols<3>(3 * j) * E;
+    Eigen::MatrixXd Hl(n, n);
+    for (int i = 0; i < nf; ++i) Hl.middleRows<4>(4 * i).noalias() = E.transpose() * HE.middleRows<3>(3 * i);
+    for (int col = 0; col < n; ++col) {
+      for (int row = col; row < n; ++row) out->h_val[k++] = Hl(row, col);
+    }
+    out->g.resize(n);
+    for (int i = 0; i < nf; ++i) out->g.segment<4>(4 * i) = E.transpose() * c.g.segment<3>(3 * i);
+  } else {
+    for (int col = 0; col < n; ++col) {
+      for (int row = col; row < n; ++row) out->h_val[k++] = c.H(row, col);
+    }
+    out->g = c.g;
   }
-  out->g = c.g;
   out->objective_constant = c.constant;
 }
 
@@ -278,6 +343,8 @@ void ConvexMpc::set_fault_injector(std::function<InjectedFault(long)> injector) 
 
 void ConvexMpc::build_warm_start(const MpcInput& in) {
   const int N = params_.horizon_steps;
+  const QpFormulation form = params_.solver.formulation;
+  const int vpf = variables_per_foot(form), rpf = rows_per_foot(form);
   start_.x.resize(qp_.n);
   start_.z_l.setZero(qp_.n);
   start_.z_u.setZero(qp_.n);
@@ -289,30 +356,52 @@ void ConvexMpc::build_warm_start(const MpcInput& in) {
     const int src = std::min(var.step + 1, N - 1);
     const WarmEntry* w = have_warm && warm_[src][index(var.leg)].valid ? &warm_[src][index(var.leg)] : nullptr;
     if (w != nullptr) {
-      start_.x.segment<3>(kForceDim * i) = clamp_stance_force(params_, w->f);
-      start_.z_l[kForceDim * i + 2] = w->z_l_fz;
-      start_.z_u[kForceDim * i + 2] = w->z_u_fz;
-      for (int r = 0; r < 4; ++r) start_.lambda[4 * i + r] = w->lambda[r];
+      for (int j = 0; j < vpf; ++j) {
+        start_.x[vpf * i + j] = w->x[j];
+        start_.z_l[vpf * i + j] = w->z_l[j];
+        start_.z_u[vpf * i + j] = w->z_u[j];
+      }
+      for (int r = 0; r < rpf; ++r) start_.lambda[rpf * i + r] = w->lambda[r];
+      if (form == QpFormulation::kPyramidRows) {
+        // Move the point off the constraints it was sitting on.
+        const double push = std::min(kWarmSlackPush_N, 0.25 * (params_.fz_max_N - params_.fz_min_N));
+        Vec3 f = start_.x.segment<3>(kForceDim * i);
+        f.z() = std::clamp(f.z(), params_.fz_min_N + push, params_.fz_max_N - push);
+        const double lim = std::max(0.0, params_.mu * f.z() - push);
+        f.x() = std::clamp(f.x(), -lim, lim);
+        f.y() = std::clamp(f.y(), -lim, lim);
+        start_.x.segment<3>(kForceDim * i) = f;
+      }
+      continue;
+    }
+    const Vec3 f = static_weight_distribution(params_, in.contact[var.step])[index(var.leg)];
+    if (form == QpFormulation::kConeEdges) {
+      start_.x.segment<4>(4 * i) = edge_weights(params_.mu, f);
+      start_.z_l.segment<4>(4 * i).setConstant(kDefaultMultiplier);
     } else {
-      start_.x.segment<3>(kForceDim * i) = static_weight_distribution(params_, in.contact[var.step])[index(var.leg)];
+      start_.x.segment<3>(kForceDim * i) = f;
       start_.z_l[kForceDim * i + 2] = kDefaultMultiplier;
       start_.z_u[kForceDim * i + 2] = kDefaultMultiplier;
-      for (int r = 0; r < 4; ++r) start_.lambda[4 * i + r] = kDefaultMultiplier;
     }
+    for (int r = 0; r < rpf; ++r) start_.lambda[rpf * i + r] = kDefaultMultiplier;
   }
 }
 
 void ConvexMpc::store_warm_start() {
+  const QpFormulation form = params_.solver.formulation;
+  const int vpf = variables_per_foot(form), rpf = rows_per_foot(form);
   warm_.assign(params_.horizon_steps, PerLeg<WarmEntry>{});
   const QpPoint& s = qp_result_.solution;
   for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
     const ForceVariable& var = condensed_.vars[i];
     WarmEntry& w = warm_[var.step][index(var.leg)];
     w.valid = true;
-    w.f = s.x.segment<3>(kForceDim * i);
-    w.z_l_fz = s.z_l[kForceDim * i + 2];
-    w.z_u_fz = s.z_u[kForceDim * i + 2];
-    for (int r = 0; r < 4; ++r) w.lambda[r] = s.lambda[4 * i + r];
+    for (int j = 0; j < vpf; ++j) {
+      w.x[j] = s.x[vpf * i + j];
+      w.z_l[j] = s.z_l[vpf * i + j];
+      w.z_u[j] = s.z_u[vpf * i + j];
+    }
+    for (int r = 0; r < rpf; ++r) w.lambda[r] = s.lambda[rpf * i + r];
   }
 }
 
@@ -395,7 +484,7 @@ MpcResult ConvexMpc::solve(const MpcInput& in) {
     plan.assign(N, PerLeg<Vec3>{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
       const ForceVariable& var = condensed_.vars[i];
-      plan[var.step][index(var.leg)] = qp_result_.solution.x.segment<3>(kForceDim * i);
+      plan[var.step][index(var.leg)] = force_from_solution(params_, qp_result_.solution.x, static_cast<int>(i));
     }
     if (constraint_violation(params_, in.contact, plan) > kAcceptedViolation_N) status = MpcStatus::kFallbackInvalid;
   }

@@ -46,8 +46,14 @@ struct CondensedQp {
 
 // Builds the condensed QP; out's storage is reused. Input must be valid.
 void condense(const MpcParams& params, const MpcInput& input, CondensedQp* out);
-// Turns it into Ipopt's form: fz bounds as variable bounds, 4 pyramid rows per stance foot.
+// Turns it into Ipopt's form (params.solver.formulation). kPyramidRows: the
+// force blocks themselves; kConeEdges: 4 edge weights per force block.
 void to_qp_problem(const MpcParams& params, const CondensedQp& condensed, QpProblem* out);
+// Variables and rows per stance foot of a formulation.
+int variables_per_foot(QpFormulation formulation);
+int rows_per_foot(QpFormulation formulation);
+// The force of foot block i of a QP solution x.
+Vec3 force_from_solution(const MpcParams& params, const Eigen::VectorXd& x, int i);
 
 // The cost J of a force plan, by forward simulation of the discrete model
 // (independent of the condensing; used for fallback plans and in tests).
@@ -98,11 +104,10 @@ class ConvexMpc {
   const QpSolveResult& last_qp_result() const { return qp_result_; }
 
  private:
+  // One foot block of the last QP solution, in the formulation's layout.
   struct WarmEntry {
     bool valid = false;
-    Vec3 f = Vec3::Zero();
-    double z_l_fz = 0, z_u_fz = 0;
-    std::array<double, 4> lambda{};
+    std::array<double, 4> x{}, z_l{}, z_u{}, lambda{};
   };
   MpcResult fallback(const MpcInput& input, const std::vector<PerLeg<bool>>& contact, MpcStatus status);
   void build_warm_start(const MpcInput& input);

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
     else if (s == "no-reoptimize") t.reoptimize = false;
     else if (s == "no-warm") params.solver.warm_start = false;
     else if (s == "no-scaling") t.no_nlp_scaling = true;
+    else if (s == "edges") params.solver.formulation = quadsim::mpc::QpFormulation::kConeEdges;
+    else if (s == "rows") params.solver.formulation = quadsim::mpc::QpFormulation::kPyramidRows;
     else if (s == "no-mumps-scaling") t.mumps_no_scaling = true;
     else if (s.find('=') != std::string::npos) t.extra.emplace_back(s.substr(0, s.find('=')), s.substr(s.find('=') + 1));
     else {

@@ -26,11 +26,22 @@ enum class BudgetPolicy {
   kFallBack,
 };
 
+// How the friction pyramid enters the QP handed to Ipopt (both are exact).
+enum class QpFormulation {
+  // Variables (fx, fy, fz) per stance foot; fz bounds as variable bounds;
+  // 4 rows +-fx - mu fz <= 0, +-fy - mu fz <= 0.
+  kPyramidRows,
+  // f = sum_j lambda_j e_j over the pyramid's 4 edges e_j = (+-mu, +-mu, 1),
+  // lambda_j >= 0 as variable bounds; 1 row fz_min <= sum_j lambda_j <= fz_max.
+  kConeEdges,
+};
+
 struct MpcSolverOptions {
   double tol = 1e-7;                  // Ipopt tol; 1e-4 gave wrong optima here (REFERENCE.md)
   int max_iter = 100;                 // Ipopt max_iter; reaching it counts as a failure
   double wall_time_budget_s = 0.020;  // wall time allowed for one solve, s
   BudgetPolicy budget_policy = BudgetPolicy::kCountOnly;
+  QpFormulation formulation = QpFormulation::kPyramidRows;
   bool warm_start = true;             // start from the previous plan shifted one step
   IpoptTuning tuning;                 // Ipopt options, measured best by default
 };
