@@ -10,6 +10,7 @@ add_library(quadsim_app
   run_config.cc
   run_common.cc
   run_stand.cc
+  run_swing_leg.cc
   csv_log.cc
   run.cc
   bench.cc
@@ -18,7 +19,7 @@ add_library(quadsim_app
 add_dependencies(quadsim_app quadsim_revision)
 target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
 target_compile_definitions(quadsim_app PRIVATE QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}")
-target_link_libraries(quadsim_app PUBLIC quadsim_sim quadsim_controllers yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(quadsim_app PUBLIC quadsim_sim quadsim_controllers quadsim_swing yaml-cpp nlohmann_json::nlohmann_json)
 
 add_executable(quadsim main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)

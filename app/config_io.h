@@ -128,7 +128,11 @@ class ConfigWriter {
   void write(unsigned x) { out_ << x; }
   void write(bool x) { out_ << x; }
   void write(const std::string& x) { out_ << YAML::DoubleQuoted << x; }
-  void write(const FilePath& x) { out_ << YAML::DoubleQuoted << x.path.string(); }
+  // An unset path is written as null, which reads back as unset.
+  void write(const FilePath& x) {
+    if (x.path.empty()) out_ << YAML::Null;
+    else out_ << YAML::DoubleQuoted << x.path.string();
+  }
   void write(const Vec3& x) { out_ << YAML::Flow << YAML::BeginSeq << x.x() << x.y() << x.z() << YAML::EndSeq; }
   void write(const std::vector<double>& x) {
     out_ << YAML::Flow << YAML::BeginSeq;

@@ -7,6 +7,7 @@
 #include "app/bench.h"
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/scenarios.h"
 #include "sim/input_error.h"
 
 namespace {
@@ -23,6 +24,9 @@ Examples:
   quadsim run configs/stand.yaml                 stand for 10 s, outputs in out/stand/
   quadsim run configs/stand.yaml --out /tmp/s --duration 3 --set stand.kp_Nm_per_rad=[200,200,200]
   quadsim validate configs/stand.yaml            check a config without running it
+  quadsim run configs/swing_leg.yaml             thesis Sect. 3.2: one leg's foot on a 2.5 cm circle
+                                                 (Bullet plant; _analytic, _jt, _fast, _faster, _large vary it);
+                                                 log, summary with foot_error_max_m, PNG plots in out/swing_leg/
   quadsim bench physics                          physics speed, as JSON
 
 Outputs of a run (in --out, default out/<config name>/):
@@ -77,6 +81,10 @@ int main(int argc, char** argv) {
     if (*run || *validate) {
       if (*run && duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
       const app::RunConfig config = app::load_run_config(config_file, overrides);
+      if (*validate && config.scenario == "swing_leg") {
+        std::printf("%s: ok (%s)\n", config_file.c_str(), app::validate_swing_leg(config, config_file).c_str());
+        return kExitOk;
+      }
       if (*validate) {
         const sim::RobotConfig robot = app::load_robot(config.robot.path);
         const sim::RobotDescription description = sim::load_urdf(robot.urdf);

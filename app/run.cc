@@ -83,6 +83,7 @@ std::optional<std::string> find_divergence(const RobotState& s, const sim::Robot
 RunResult run_scenario(const RunConfig& config, const RunOptions& options) {
   // scenario is a Choice, so one of these matches.
   if (config.scenario == "stand") return run_stand(config, options);
+  if (config.scenario == "swing_leg") return run_swing_leg(config, options);
   throw input_error(options.config_path.string(), "scenario", "value '" + config.scenario + "' has no runner");
 }
 

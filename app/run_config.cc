@@ -51,7 +51,9 @@ RunConfig load_run_config(const std::filesystem::path& file, const std::vector<s
   for (const auto& o : overrides) config::apply_override(root, file, o);
   RunConfig rc;
   config::ConfigReader::read_file(file, rc, root);
-  if (rc.robot.path.empty()) throw input_error(file.string(), "robot", "missing; expected the robot YAML's path");
+  // The single-leg swing experiment has no quadruped (its leg is in swing_leg).
+  if (rc.scenario != "swing_leg" && rc.robot.path.empty())
+    throw input_error(file.string(), "robot", "missing; expected the robot YAML's path");
   if (rc.log.rate_hz * rc.physics.dt_s > 1.0 + 1e-12)
     throw input_error(file.string(), "log.rate_hz", "faster than the physics step; expected <= 1 / physics.dt_s");
   return rc;

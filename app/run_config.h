@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/config_io.h"
+#include "app/swing_leg_config.h"
 #include "sim/quadruped.h"
 
 namespace quadsim::app {
@@ -129,9 +130,10 @@ struct RunConfig {
   StandConfig stand;
   LogConfig log;
   EvaluationConfig evaluation;
+  SwingLegConfig swing_leg;  // scenario swing_leg only
   template <class V> void visit(V& v) {
     v("robot", robot);
-    v("scenario", scenario, Choice{{"stand"}});
+    v("scenario", scenario, Choice{{"stand", "swing_leg"}});
     v("duration_s", duration_s, positive());
     v("seed", seed);
     v("physics", physics);
@@ -139,6 +141,7 @@ struct RunConfig {
     v("stand", stand);
     v("log", log);
     v("evaluation", evaluation);
+    v("swing_leg", swing_leg);
   }
 };
 

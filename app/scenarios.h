@@ -13,4 +13,11 @@ sim::Quadruped load_quadruped(const RunConfig& config, sim::RobotConfig& robot);
 // The quadruped dropped from the initial height, joint PD to the standing pose.
 RunResult run_stand(const RunConfig& config, const RunOptions& options);
 
+// One thesis leg on a fixed base tracks a circle with a swing law (Sect. 3.2);
+// plant analytic (RK4) or Bullet. Writes log.csv, plots, summary.json.
+RunResult run_swing_leg(const RunConfig& config, const RunOptions& options);
+// Loads and checks everything run_swing_leg needs without running; returns a
+// one-line description (throws InputError).
+std::string validate_swing_leg(const RunConfig& config, const std::filesystem::path& config_file);
+
 }  // namespace quadsim::app

@@ -1,0 +1,92 @@
+// The `swing_leg` section of a scenario YAML: the single-leg swing experiment
+// of thesis Sect. 3.2 (see docs/swing_leg.md). Keys equal the fields.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/config_io.h"
+
+namespace quadsim::app {
+
+struct SwingReferenceConfig {
+  double radius_m = 0.025;                         // thesis: 2.5 cm
+  double period_s = 1.0;                           // thesis: about 1 s
+  Vec3 centre_m = Vec3(0.0, 0.0, -0.40);           // frame 0; knee bent 1.29 rad, far from singularities
+  double start_angle_rad = -1.5707963267948966;    // -pi/2: the bottom of the circle
+  std::string knee_branch = "backward";            // KneeBranch of the inverse kinematics
+  template <class V> void visit(V& v) {
+    v("radius_m", radius_m, config::non_negative());
+    v("period_s", period_s, config::between(0.01, 100.0));
+    v("centre_m", centre_m);
+    v("start_angle_rad", start_angle_rad, config::between(-7.0, 7.0));
+    v("knee_branch", knee_branch, config::Choice{{"backward", "forward"}});
+  }
+};
+
+// Law (ii): tau = M (Kp e + Kd e') + FFT; Table 3.4.
+struct SwingProposedGainsConfig {
+  Vec3 kp_per_s2 = Vec3(400.0, 700.0, 350.0);
+  Vec3 kd_per_s = Vec3(180.0, 190.0, 250.0);
+  template <class V> void visit(V& v) {
+    v("kp_per_s2", kp_per_s2, config::non_negative());
+    v("kd_per_s", kd_per_s, config::non_negative());
+  }
+};
+
+// Law (i): tau = J^T (feedback) + FFT, with joint errors (as the thesis) or Cartesian (as its ref. [6]).
+struct SwingJacobianTransposeConfig {
+  std::string error_space = "joint";
+  Vec3 kp_N_per_rad = Vec3(400.0, 700.0, 350.0);
+  Vec3 kd_Ns_per_rad = Vec3(180.0, 190.0, 250.0);
+  Vec3 kp_N_per_m = Vec3::Constant(2000.0);
+  Vec3 kd_Ns_per_m = Vec3::Constant(50.0);
+  template <class V> void visit(V& v) {
+    v("error_space", error_space, config::Choice{{"joint", "cartesian"}});
+    v("kp_N_per_rad", kp_N_per_rad, config::non_negative());
+    v("kd_Ns_per_rad", kd_Ns_per_rad, config::non_negative());
+    v("kp_N_per_m", kp_N_per_m, config::non_negative());
+    v("kd_Ns_per_m", kd_Ns_per_m, config::non_negative());
+  }
+};
+
+struct SwingLegConfig {
+  std::string plant = "analytic";        // analytic: RK4 of M q'' + C q' + G = tau; bullet: the URDF in Bullet
+  config::FilePath urdf;                         // the leg, for plant bullet (relative to the config)
+  std::vector<std::string> joints = {"joint1", "joint2", "joint3"};  // URDF joints: abduction, hip, knee
+  std::string foot_link = "foot";        // URDF link whose origin is the foot point
+  std::string inertia = "isotropic";     // ThesisLeg params: isotropic (eq. 2.35) or rod
+  std::string controller_dynamics = "appendix";  // the controller's model: appendix (D-F) or exact
+  std::string controller = "proposed";   // proposed (law ii) or jacobian_transpose (law i)
+  std::string feedback_sign = "corrected";  // corrected, or printed (eqs. 3.4 / Fig. 3.19: -Kp, -Kd)
+  std::string feedforward = "corrected";    // corrected (J' q'), or printed (eq. 3.5: J q'')
+  SwingReferenceConfig reference;
+  SwingProposedGainsConfig gains;
+  SwingJacobianTransposeConfig jacobian_transpose;
+  Vec3 torque_limit_Nm = Vec3::Constant(20.0);
+  double singular_sigma_m = 0.01;        // smallest singular value of J below which the step is near-singular
+  double singular_damping = 0.01;        // damping of the Lambda inverse there, relative to its largest eigenvalue
+  double diverged_foot_error_m = 0.1;    // foot error beyond which the run has diverged (stops)
+  bool plots = true;                     // run scripts/plot_swing_leg.py on the log at the end
+  template <class V> void visit(V& v) {
+    v("plant", plant, config::Choice{{"analytic", "bullet"}});
+    v("urdf", urdf);
+    v("joints", joints);
+    v("foot_link", foot_link);
+    v("inertia", inertia, config::Choice{{"isotropic", "rod"}});
+    v("controller_dynamics", controller_dynamics, config::Choice{{"appendix", "exact"}});
+    v("controller", controller, config::Choice{{"proposed", "jacobian_transpose"}});
+    v("feedback_sign", feedback_sign, config::Choice{{"corrected", "printed"}});
+    v("feedforward", feedforward, config::Choice{{"corrected", "printed"}});
+    v("reference", reference);
+    v("gains", gains);
+    v("jacobian_transpose", jacobian_transpose);
+    v("torque_limit_Nm", torque_limit_Nm, config::positive());
+    v("singular_sigma_m", singular_sigma_m, config::non_negative());
+    v("singular_damping", singular_damping, config::between(1e-6, 1.0));
+    v("diverged_foot_error_m", diverged_foot_error_m, config::positive());
+    v("plots", plots);
+  }
+};
+
+}  // namespace quadsim::app

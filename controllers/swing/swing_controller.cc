@@ -1,0 +1,91 @@
+#include "controllers/swing/swing_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace quadsim::swing {
+namespace {
+
+double sign_of(FeedbackSign s) { return s == FeedbackSign::kCorrected ? 1.0 : -1.0; }
+
+// Adds the feedback, clamps, flags saturation.
+SwingTorque finish(SwingTorque out, const Vec3& tau_feedback, const SwingLawOptions& options) {
+  out.tau_feedback = tau_feedback;
+  const Vec3 raw = out.tau_feedback + out.tau_feedforward;
+  out.tau = raw.cwiseMax(-options.torque_limit_Nm).cwiseMin(options.torque_limit_Nm);
+  out.saturated = (out.tau.array() != raw.array()).any();
+  return out;
+}
+
+}  // namespace
+
+OperationalInertia operational_space_inertia(const Mat3& J, const Mat3& M, const SwingLawOptions& options) {
+  OperationalInertia out;
+  // sigma_min(J) = sqrt(l_min(J^T J)).
+  const Eigen::SelfAdjointEigenSolver<Mat3> jtj(J.transpose() * J, Eigen::EigenvaluesOnly);
+  out.jacobian_sigma_min_m = std::sqrt(std::max(0.0, jtj.eigenvalues().minCoeff()));
+  const Mat3 A = J * M.llt().solve(J.transpose());
+  if (out.jacobian_sigma_min_m >= options.singular_sigma_m) {
+    out.Lambda = A.llt().solve(Mat3::Identity());
+    return out;
+  }
+  // Damped inverse: bounded as an eigenvalue of A goes to zero.
+  out.near_singular = true;
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (A + A.transpose()));
+  const Vec3 l = eig.eigenvalues();
+  const double rho = options.singular_damping * l.cwiseAbs().maxCoeff();
+  const Vec3 inv = l.array() / (l.array().square() + rho * rho);
+  out.Lambda = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  return out;
+}
+
+SwingTorque swing_feedforward(const LegModel& model, const SwingInput& in, const SwingLawOptions& options) {
+  const LegDynamics d = model.dynamics(in.q, in.qd, in.g_0);
+  const Mat3 J = model.jacobian(in.q);
+  const OperationalInertia oi = operational_space_inertia(J, d.M, options);
+  // ERRATA 9: the operational-space bias is J' q'; eq. 3.5 prints J q''.
+  const Vec3 bias = options.feedforward == Feedforward::kCorrected ? Vec3(model.jacobian_dot(in.q, in.qd) * in.qd)
+                                                                   : Vec3(J * in.qdd_measured);
+  SwingTorque out;
+  out.tau_feedforward = J.transpose() * oi.Lambda * (in.ref.foot.a_0 - bias) + d.C * in.qd + d.G;
+  out.jacobian_sigma_min_m = oi.jacobian_sigma_min_m;
+  out.near_singular = oi.near_singular;
+  return out;
+}
+
+SwingTorque proposed_swing_torque(const LegModel& model, const SwingInput& in, const ProposedGains& gains,
+                                  const SwingLawOptions& options) {
+  SwingTorque out = swing_feedforward(model, in, options);
+  const Vec3 e = in.ref.joint.q - in.q;
+  const Vec3 ed = in.ref.joint.qd - in.qd;
+  // ERRATA 8: eq. 3.4 prints M (-Kp e - Kd e'), positive feedback.
+  const Vec3 pd = gains.kp_per_s2.cwiseProduct(e) + gains.kd_per_s.cwiseProduct(ed);
+  return finish(out, sign_of(options.feedback_sign) * (model.mass_matrix(in.q) * pd), options);
+}
+
+SwingTorque jacobian_transpose_swing_torque(const LegModel& model, const SwingInput& in,
+                                            const JacobianTransposeGains& gains, const SwingLawOptions& options) {
+  SwingTorque out = swing_feedforward(model, in, options);
+  const Mat3 J = model.jacobian(in.q);
+  Vec3 force = Vec3::Zero();
+  if (gains.error_space == ErrorSpace::kJoint) {
+    // As the thesis applied it: joint errors mapped through J^T.
+    force = gains.kp_N_per_rad.cwiseProduct(in.ref.joint.q - in.q) +
+            gains.kd_Ns_per_rad.cwiseProduct(in.ref.joint.qd - in.qd);
+  } else {
+    // As ref. [6] defines it: a Cartesian spring-damper on the foot.
+    force = gains.kp_N_per_m.cwiseProduct(in.ref.foot.p_0 - model.foot_position(in.q)) +
+            gains.kd_Ns_per_m.cwiseProduct(in.ref.foot.v_0 - J * in.qd);
+  }
+  return finish(out, sign_of(options.feedback_sign) * (J.transpose() * force), options);
+}
+
+SwingTorque swing_torque(const LegModel& model, const SwingInput& in, const SwingParams& params) {
+  if (params.law == SwingLaw::kProposed) return proposed_swing_torque(model, in, params.proposed, params.options);
+  return jacobian_transpose_swing_torque(model, in, params.jacobian_transpose, params.options);
+}
+
+}  // namespace quadsim::swing
