@@ -463,7 +463,9 @@ MpcResult ConvexMpc::solve(const MpcInput& in) {
 
   condense(params_, in, &condensed_);
   to_qp_problem(params_, condensed_, &qp_);
-  if (params_.solver.warm_start) build_warm_start(in);
+  // Without warm start only the primal point (static weight share) is used.
+  if (!params_.solver.warm_start) warm_.clear();
+  build_warm_start(in);
   std::function<bool()> keep_going;
   if (params_.solver.budget_policy == BudgetPolicy::kFallBack) keep_going = [&] { return elapsed_s() <= budget_s; };
   qp_result_ = solver_->solve(qp_, start_, keep_going);
