@@ -1,4 +1,6 @@
 # The application: configs, runs, logs, benchmarks and the quadsim executable.
+add_subdirectory(render)
+
 set(revision_cc ${CMAKE_CURRENT_BINARY_DIR}/revision.cc)
 add_custom_target(quadsim_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${QUADSIM_SOURCE_DIR} -DOUT=${revision_cc} -P ${CMAKE_CURRENT_SOURCE_DIR}/revision.cmake
@@ -10,16 +12,19 @@ add_library(quadsim_app
   run_config.cc
   run_common.cc
   run_stand.cc
+  run_locomotion.cc
   run_swing_leg.cc
   csv_log.cc
   run.cc
   bench.cc
+  bench_render.cc
+  render_figures.cc
   ${revision_cc}
 )
 add_dependencies(quadsim_app quadsim_revision)
 target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
 target_compile_definitions(quadsim_app PRIVATE QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}")
-target_link_libraries(quadsim_app PUBLIC quadsim_sim quadsim_controllers quadsim_swing yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_controllers quadsim_swing quadsim_locomotion yaml-cpp nlohmann_json::nlohmann_json)
 
 add_executable(quadsim main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)

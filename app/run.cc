@@ -84,6 +84,7 @@ RunResult run_scenario(const RunConfig& config, const RunOptions& options) {
   // scenario is a Choice, so one of these matches.
   if (config.scenario == "stand") return run_stand(config, options);
   if (config.scenario == "swing_leg") return run_swing_leg(config, options);
+  if (config.scenario == "locomotion") return run_locomotion(config, options);
   throw input_error(options.config_path.string(), "scenario", "value '" + config.scenario + "' has no runner");
 }
 

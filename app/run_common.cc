@@ -4,11 +4,41 @@
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace quadsim::app {
 namespace {
 constexpr double kProgressMinDuration_s = 3.0;
+constexpr const char* kPython = "/usr/bin/python3";
+// The plot scripts exit with this when matplotlib cannot be imported.
+constexpr int kPlotNoMatplotlib = 3;
 }  // namespace
+
+std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title) {
+  const std::string path = std::string(QUADSIM_SOURCE_DIR) + "/scripts/" + script;
+  if (access(kPython, X_OK) != 0) return std::string(kPython) + " not found; install python3-matplotlib";
+  std::vector<std::string> args = {kPython, path, out_dir.string(), "--title", title};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = fork();
+  if (pid < 0) return "cannot fork the plot script";
+  if (pid == 0) {
+    execv(kPython, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return "lost the plot script";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kPlotNoMatplotlib)
+    return std::string(kPython) + " has no matplotlib; install python3-matplotlib";
+  return path + " failed (status " + std::to_string(status) + ")";
+}
 
 void write_atomically(const std::filesystem::path& file, const std::string& text) {
   const std::filesystem::path tmp = file.string() + ".tmp";

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "app/config_io.h"
+#include "app/locomotion_config.h"
+#include "app/render/render_config.h"
 #include "app/swing_leg_config.h"
 #include "sim/quadruped.h"
 
@@ -130,10 +132,14 @@ struct RunConfig {
   StandConfig stand;
   LogConfig log;
   EvaluationConfig evaluation;
+  render::VideoConfig video;  // off unless enabled, --video, --frames or snapshot times
   SwingLegConfig swing_leg;  // scenario swing_leg only
+  LocomotionConfig locomotion;  // scenario locomotion only
+  TerrainConfig terrain;        // scenario locomotion only
+  EstimationConfig estimation;  // scenario locomotion only
   template <class V> void visit(V& v) {
     v("robot", robot);
-    v("scenario", scenario, Choice{{"stand", "swing_leg"}});
+    v("scenario", scenario, Choice{{"stand", "swing_leg", "locomotion"}});
     v("duration_s", duration_s, positive());
     v("seed", seed);
     v("physics", physics);
@@ -141,7 +147,11 @@ struct RunConfig {
     v("stand", stand);
     v("log", log);
     v("evaluation", evaluation);
+    v("video", video);
     v("swing_leg", swing_leg);
+    v("locomotion", locomotion);
+    v("terrain", terrain);
+    v("estimation", estimation);
   }
 };
 

@@ -20,4 +20,7 @@ RunResult run_swing_leg(const RunConfig& config, const RunOptions& options);
 // one-line description (throws InputError).
 std::string validate_swing_leg(const RunConfig& config, const std::filesystem::path& config_file);
 
+// The Laikago walks: gait scheduler, MPC stance, proposed swing law (run_locomotion.cc).
+RunResult run_locomotion(const RunConfig& config, const RunOptions& options);
+
 }  // namespace quadsim::app

@@ -1,0 +1,306 @@
+#include "controllers/locomotion/locomotion_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controllers/mpc/reference_trajectory.h"
+#include "controllers/mpc/srb_model.h"
+#include "controllers/rotation.h"
+
+namespace quadsim {
+namespace {
+
+// Shrink factor and tries when a swing target lies out of the leg's reach.
+constexpr double kReachShrink = 0.97;
+constexpr int kReachTries = 12;
+// A schedule time this close to an MPC instant counts as that instant.
+constexpr double kTimeEpsilon_s = 1e-9;
+
+Mat3 yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
+
+}  // namespace
+
+LocomotionController::LocomotionController(const LocomotionParams& params, Gait initial_gait)
+    : params_(params),
+      scheduler_(std::move(initial_gait)),
+      legs_{LaikagoLeg(Leg::FR), LaikagoLeg(Leg::FL), LaikagoLeg(Leg::RR), LaikagoLeg(Leg::RL)} {
+  mpc::validate(params_.mpc);
+  if (params_.mpc_async)
+    async_mpc_ = std::make_unique<mpc::AsyncMpc>(params_.mpc);
+  else
+    mpc_ = std::make_unique<mpc::ConvexMpc>(params_.mpc);
+}
+
+LocomotionController::~LocomotionController() = default;
+
+void LocomotionController::request_gait(const Gait& gait, double t) { scheduler_.request(gait, t); }
+
+mpc::MpcStats LocomotionController::mpc_stats() { return async_mpc_ ? async_mpc_->stats() : mpc_->stats(); }
+
+Vec3 LocomotionController::command_velocity_W(const Command& command, double yaw) const {
+  return yaw_rotation(yaw) * Vec3(command.vx_mps, command.vy_mps, 0.0);
+}
+
+Vec3 LocomotionController::nominal_foot_W(Leg leg, const RobotState& state, const Vec3& p_com_W, double yaw) const {
+  // Under the hip, out by the thigh's lateral offset.
+  const LaikagoLegParams& p = legs_[index(leg)].params();
+  Vec3 nominal_B = p.p_BH;
+  nominal_B.y() += p.p_hip_to_pitch.y() + p.p_pitch_to_knee.y();
+  nominal_B.z() = 0.0;
+  (void)state;
+  return p_com_W + yaw_rotation(yaw) * nominal_B;
+}
+
+Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Command& command, double t_td) const {
+  const double yaw = rpy_from_rotation(state.base.R_WB.toRotationMatrix()).z();
+  const double ahead_s = std::max(0.0, t_td - state.time_s);
+  const Vec3 v_des = command_velocity_W(command, yaw);
+  const Vec3 p_com_td = state.base.p_W + v_des * ahead_s;
+  const Vec3 nominal = nominal_foot_W(leg, state, p_com_td, yaw + command.wz_rps * ahead_s);
+  Vec3 v = state.base.v_W;
+  v.z() = 0.0;
+  return raibert_foothold(nominal, v, v_des, scheduler_.gait_at(t_td).stance_duration_s,
+                          ground_height_m_ + params_.foot_radius_m, params_.foothold);
+}
+
+void LocomotionController::update_phases(const RobotState& state, const Command& command, double t) {
+  for (Leg leg : kAllLegs) {
+    LegControl& c = control_[index(leg)];
+    LegDiagnostics& d = diag_.legs[index(leg)];
+    const LegState& ls = state.legs[index(leg)];
+    const LegSchedule sched = scheduler_.at(leg, t);
+    const bool lift_off_due = c.last_scheduled == LegPhase::kStance && sched.phase == LegPhase::kSwing;
+    c.last_scheduled = sched.phase;
+    d.early_contact_event = false;
+    d.lost_contact_event = false;
+    d.scheduled = sched.phase;
+
+    auto touch_down = [&] {
+      c.phase = LegPhase::kStance;
+      c.searching = false;
+      c.no_contact_since_s = -1.0;
+      c.stance_foot_W = ls.p_foot_W;
+    };
+    auto start_search = [&](const Vec3& from) {
+      c.phase = LegPhase::kSwing;
+      c.searching = true;
+      c.search_start_s = t;
+      c.search_from_W = from;
+      d.lost_contact_event = true;
+      ++diag_.lost_contacts;
+    };
+
+    if (c.phase == LegPhase::kStance) {
+      if (lift_off_due) {
+        c.phase = LegPhase::kSwing;
+        c.searching = false;
+        c.swing_start_s = t;
+        c.swing_duration_s = sched.remaining_s;
+        c.liftoff_W = ls.p_foot_W;
+        c.foothold_W = foothold(leg, state, command, t + sched.remaining_s);
+      } else if (!ls.contact) {
+        if (c.no_contact_since_s < 0.0) c.no_contact_since_s = t;
+        if (t - c.no_contact_since_s >= params_.lost_contact_grace_s) start_search(ls.p_foot_W);
+      } else {
+        c.no_contact_since_s = -1.0;
+      }
+    } else if (c.searching) {
+      if (ls.contact) touch_down();
+    } else {
+      const double progress = (t - c.swing_start_s) / c.swing_duration_s;
+      if (ls.contact && progress >= params_.early_contact_progress && progress < 1.0) {
+        touch_down();
+        d.early_contact_event = true;
+        ++diag_.early_contacts;
+      } else if (progress >= 1.0 - kTimeEpsilon_s) {
+        if (ls.contact)
+          touch_down();
+        else
+          start_search(c.foothold_W);
+      } else {
+        // Re-plan the foothold with the current velocity while the foot is in the air.
+        c.foothold_W = foothold(leg, state, command, c.swing_start_s + c.swing_duration_s);
+      }
+    }
+    if (c.phase == LegPhase::kStance && ls.contact) {
+      // The ground the robot stands on, from the feet that carry it.
+      c.stance_foot_W = ls.p_foot_W;
+    }
+    d.phase = c.phase;
+    d.searching = c.searching;
+    d.foothold_W = c.foothold_W;
+  }
+  // Ground height: mean of the supporting feet's contact heights.
+  double sum = 0.0;
+  int n = 0;
+  for (Leg leg : kAllLegs) {
+    if (control_[index(leg)].phase == LegPhase::kStance && state.legs[index(leg)].contact) {
+      sum += state.legs[index(leg)].p_foot_W.z() - params_.foot_radius_m;
+      ++n;
+    }
+  }
+  if (n > 0) ground_height_m_ = sum / n;
+}
+
+void LocomotionController::plan_mpc(const RobotState& state, const Command& command, double t) {
+  const int N = params_.mpc.horizon_steps;
+  const double dt = params_.mpc.dt_s;
+  const Mat3 R = state.base.R_WB.toRotationMatrix();
+  mpc::MpcInput in;
+  in.x0 = mpc::make_state(mpc::rpy_from_rotation(R), state.base.p_W, state.base.omega_W, state.base.v_W);
+  diag_.height_ref_m = ground_height_m_ + params_.body_height_m;
+  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m, N, dt);
+
+  in.contact.resize(N);
+  in.r_foot_W.resize(N);
+  for (Leg leg : kAllLegs) {
+    const LegControl& c = control_[index(leg)];
+    const LegSchedule now = scheduler_.at(leg, t);
+    const bool early = c.phase == LegPhase::kStance && now.phase == LegPhase::kSwing;
+    bool swung = false;  // the foot has left its current stance point inside the horizon
+    for (int k = 0; k < N; ++k) {
+      const double tk = t + k * dt;
+      bool stance;
+      if (k == 0)
+        stance = c.phase == LegPhase::kStance;
+      else if (c.searching)
+        stance = false;
+      else if (early && tk < t + now.remaining_s)
+        stance = true;  // landed early: keep the actual contact until the scheduled swing would end
+      else
+        stance = scheduler_.at(leg, tk + kTimeEpsilon_s).phase == LegPhase::kStance;
+      if (!stance && k > 0) swung = true;
+      in.contact[k][index(leg)] = stance;
+      const Vec3 p_com = k == 0 ? state.base.p_W : Vec3(in.x_ref[k - 1].segment<3>(mpc::kPx));
+      const Vec3 foot = (c.phase == LegPhase::kStance && !swung) ? c.stance_foot_W : c.foothold_W;
+      in.r_foot_W[k][index(leg)] = foot - p_com;
+    }
+  }
+
+  mpc::MpcResult result;
+  if (async_mpc_) {
+    // The first plan is solved at once; later ones are applied one period after they were asked for.
+    if (!async_mpc_->pending()) {
+      async_mpc_->submit(in, t);
+    }
+    result = async_mpc_->collect();
+    async_mpc_->submit(in, t + 1.0 / params_.mpc_rate_hz);
+  } else {
+    result = mpc_->solve(in);
+  }
+  forces_W_ = result.f_W;
+  diag_.mpc_solved_this_step = true;
+  diag_.mpc_solve_time_s = result.solve_time_s;
+  diag_.mpc_solve_times_s.push_back(result.solve_time_s);
+}
+
+Vec3 LocomotionController::stance_torque(Leg leg, const RobotState& state) const {
+  const LegState& ls = state.legs[index(leg)];
+  const Mat3 R = state.base.R_WB.toRotationMatrix();
+  const Vec3 f_H = R.transpose() * forces_W_[index(leg)];
+  // The foot pushes on the ground with -f; the joints also hold up the leg's own links,
+  // whose weight the single-rigid-body MPC counts in the body (tau = G(q) - J^T f, statics).
+  const LaikagoLeg& model = legs_[index(leg)];
+  Vec3 tau = -model.jacobian(ls.q).transpose() * f_H - params_.stance_kd_Nms_per_rad.cwiseProduct(ls.qd);
+  if (params_.stance_leg_gravity_compensation)
+    tau += model.gravity_torque(ls.q, R.transpose() * Vec3(0.0, 0.0, -kGravity));
+  return tau;
+}
+
+Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W) {
+  const LaikagoLeg& model = legs_[index(leg)];
+  const LegState& ls = state.legs[index(leg)];
+  const Mat3 R = state.base.R_WB.toRotationMatrix();
+  const Vec3& w = state.base.omega_W;
+  const Vec3 p_hip_W = state.base.p_W + R * model.params().p_BH;
+  // The reference relative to the moving hip frame; the base's acceleration is not fed forward.
+  swing::FootReference foot;
+  foot.p_0 = R.transpose() * (ref_W.p - p_hip_W);
+  foot.v_0 = R.transpose() * (ref_W.v - state.base.v_W - w.cross(ref_W.p - state.base.p_W));
+  foot.a_0 = R.transpose() * ref_W.a;
+
+  swing::SwingReference ref;
+  const Vec3 pitch_origin = model.hip_pitch_position(ls.q);
+  bool solved = false;
+  for (int i = 0; i < kReachTries && !solved; ++i) {
+    try {
+      ref = swing::reference_from_foot(model, foot, KneeBranch::kBackward);
+      solved = true;
+    } catch (const std::exception&) {
+      // Out of reach (or at full stretch): pull the target towards the hip, slow it down.
+      foot.p_0 = pitch_origin + kReachShrink * (foot.p_0 - pitch_origin);
+      foot.v_0 *= kReachShrink;
+      foot.a_0 *= kReachShrink;
+      ++diag_.swing_ik_clamped;
+    }
+  }
+  if (!solved) {
+    ref.joint.q = ls.q;
+    ref.joint.qd.setZero();
+    ref.joint.qdd.setZero();
+    ref.foot.p_0 = model.foot_position(ls.q);
+  }
+  swing::SwingInput in;
+  in.q = ls.q;
+  in.qd = ls.qd;
+  in.ref = ref;
+  in.g_0 = R.transpose() * Vec3(0.0, 0.0, -kGravity);
+  swing::SwingLawOptions options;
+  options.torque_limit_Nm = params_.torque_limit_Nm;
+  const swing::SwingTorque out = swing::proposed_swing_torque(model, in, params_.swing_gains, options);
+  LegDiagnostics& d = diag_.legs[index(leg)];
+  d.p_ref_W = ref_W.p;
+  d.q_ref = ref.joint.q;
+  d.near_singular = out.near_singular;
+  return out.tau;
+}
+
+RobotCommand LocomotionController::compute(const RobotState& state, const Command& command, double t) {
+  if (!started_) {
+    for (Leg leg : kAllLegs) {
+      LegControl& c = control_[index(leg)];
+      c.phase = LegPhase::kStance;
+      c.last_scheduled = LegPhase::kStance;
+      c.stance_foot_W = state.legs[index(leg)].p_foot_W;
+      c.foothold_W = c.stance_foot_W;
+    }
+    double sum = 0.0;
+    for (const LegState& ls : state.legs) sum += ls.p_foot_W.z() - params_.foot_radius_m;
+    ground_height_m_ = sum / static_cast<double>(kNumLegs);
+    next_mpc_s_ = t;
+    started_ = true;
+  }
+  diag_.mpc_solved_this_step = false;
+  update_phases(state, command, t);
+  if (t >= next_mpc_s_ - kTimeEpsilon_s) {
+    plan_mpc(state, command, t);
+    next_mpc_s_ += 1.0 / params_.mpc_rate_hz;
+  }
+  diag_.gait = scheduler_.gait_at(t).name;
+
+  RobotCommand out;
+  for (Leg leg : kAllLegs) {
+    const LegControl& c = control_[index(leg)];
+    LegDiagnostics& d = diag_.legs[index(leg)];
+    if (c.phase == LegPhase::kStance) {
+      d.f_W = forces_W_[index(leg)];
+      out[index(leg)].tau = stance_torque(leg, state);
+      continue;
+    }
+    d.f_W.setZero();
+    FootSample ref;
+    if (c.searching) {
+      // Straight down from where the ground was expected, at the search speed, to the search depth.
+      const double depth = std::min(params_.search_speed_mps * (t - c.search_start_s), params_.search_depth_m);
+      ref.p = c.search_from_W - Vec3::UnitZ() * depth;
+      if (depth < params_.search_depth_m) ref.v = -Vec3::UnitZ() * params_.search_speed_mps;
+    } else {
+      const SwingTrajectory traj{c.liftoff_W, c.foothold_W, params_.swing_apex_m, c.swing_duration_s};
+      ref = traj.at(t - c.swing_start_s);
+    }
+    out[index(leg)].tau = swing_torque(leg, state, ref);
+  }
+  return out;
+}
+
+}  // namespace quadsim

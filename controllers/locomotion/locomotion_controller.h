@@ -1,0 +1,125 @@
+// The locomotion controller: a gait scheduler switches each leg between the
+// convex MPC in stance (forces mapped to torques through the leg Jacobian)
+// and the thesis's proposed swing law (eqs. 3.4-3.6, corrected) in swing, on
+// the analytic Laikago leg models. Early touch-down and lost contact are
+// handled and reported.
+//
+// Per leg, the actual phase follows the schedule except:
+//   - early touch-down: contact in the second part of a swing -> stance at once;
+//   - lost contact: no contact when stance is due (or for a while during
+//     stance) -> the foot is driven down to search for the ground until it
+//     touches, then stance.
+// The MPC's contact plan takes the actual phases at step 0 and the schedule
+// after, with footholds predicted for feet that land inside the horizon.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "controllers/controller.h"
+#include "controllers/leg/laikago_leg.h"
+#include "controllers/locomotion/gait.h"
+#include "controllers/locomotion/swing_trajectory.h"
+#include "controllers/mpc/async_mpc.h"
+#include "controllers/mpc/convex_mpc.h"
+#include "controllers/swing/swing_controller.h"
+
+namespace quadsim {
+
+struct LocomotionParams {
+  double body_height_m = 0.42;         // desired COM height above the ground, m
+  mpc::MpcParams mpc;
+  double mpc_rate_hz = 40.0;           // one solve per planning step by default
+  // Solve on a second thread and apply the forces one MPC period later (in
+  // simulated time): both cores work, runs stay bit-identical, and a real
+  // robot's compute latency is modelled.
+  bool mpc_async = false;
+  swing::ProposedGains swing_gains;    // Table 3.4
+  double swing_apex_m = 0.10;          // above the higher end of the swing
+  FootholdParams foothold;
+  double early_contact_progress = 0.5; // contact after this swing fraction counts as touch-down
+  double lost_contact_grace_s = 0.02;  // stance without contact this long -> lost contact
+  double search_speed_mps = 0.5;       // how fast a searching foot descends
+  double search_depth_m = 0.15;        // how far below the expected ground it searches
+  Vec3 stance_kd_Nms_per_rad = Vec3::Constant(0.0);  // optional joint damping in stance
+  bool stance_leg_gravity_compensation = true;        // add the stance leg's own G(q)
+  Vec3 torque_limit_Nm = Vec3::Constant(100.0);
+  double foot_radius_m = 0.03;         // toe sphere: foot points are its centre
+};
+
+// Per-leg and whole-robot diagnostics of the last compute(), for logging.
+struct LegDiagnostics {
+  LegPhase phase = LegPhase::kStance;           // actual
+  LegPhase scheduled = LegPhase::kStance;
+  bool searching = false;                       // lost contact, searching for ground
+  bool early_contact_event = false;             // happened in this step
+  bool lost_contact_event = false;              // happened in this step
+  Vec3 f_W = Vec3::Zero();                      // MPC force in use (stance), N
+  Vec3 p_ref_W = Vec3::Zero();                  // foot reference (swing), m
+  Vec3 foothold_W = Vec3::Zero();               // planned touch-down point, m
+  Vec3 q_ref = Vec3::Zero();                    // joint reference (swing), rad
+  bool near_singular = false;
+};
+
+struct LocomotionDiagnostics {
+  PerLeg<LegDiagnostics> legs;
+  double height_ref_m = 0.0;
+  long early_contacts = 0;
+  long lost_contacts = 0;
+  long swing_ik_clamped = 0;       // swing targets out of reach, pulled in
+  bool mpc_solved_this_step = false;
+  double mpc_solve_time_s = 0.0;   // of the last solve
+  std::vector<double> mpc_solve_times_s;  // every solve, for percentiles
+  std::string gait;
+};
+
+class LocomotionController final : public Controller {
+ public:
+  LocomotionController(const LocomotionParams& params, Gait initial_gait);
+  ~LocomotionController() override;
+
+  RobotCommand compute(const RobotState& state, const Command& command, double time_s) override;
+
+  // In-phase gait change (see GaitScheduler::request).
+  void request_gait(const Gait& gait, double time_s);
+  const LocomotionDiagnostics& diagnostics() const { return diag_; }
+  mpc::MpcStats mpc_stats();
+
+ private:
+  struct LegControl {
+    LegPhase phase = LegPhase::kStance;
+    LegPhase last_scheduled = LegPhase::kStance;  // lift-off happens on the schedule's stance -> swing edge
+    bool searching = false;
+    double swing_start_s = 0.0;
+    double swing_duration_s = 0.0;
+    Vec3 liftoff_W = Vec3::Zero();
+    Vec3 foothold_W = Vec3::Zero();
+    Vec3 stance_foot_W = Vec3::Zero();
+    double no_contact_since_s = -1.0;
+    double search_start_s = 0.0;
+    Vec3 search_from_W = Vec3::Zero();
+  };
+
+  void update_phases(const RobotState& state, const Command& command, double t);
+  void plan_mpc(const RobotState& state, const Command& command, double t);
+  Vec3 nominal_foot_W(Leg leg, const RobotState& state, const Vec3& p_com_W, double yaw) const;
+  Vec3 foothold(Leg leg, const RobotState& state, const Command& command, double t_touchdown) const;
+  Vec3 stance_torque(Leg leg, const RobotState& state) const;
+  Vec3 swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W);
+  Vec3 command_velocity_W(const Command& command, double yaw) const;
+
+  LocomotionParams params_;
+  GaitScheduler scheduler_;
+  PerLeg<LaikagoLeg> legs_;
+  PerLeg<LegControl> control_;
+  std::unique_ptr<mpc::ConvexMpc> mpc_;
+  std::unique_ptr<mpc::AsyncMpc> async_mpc_;
+  PerLeg<Vec3> forces_W_{};
+  double next_mpc_s_ = 0.0;
+  double ground_height_m_ = 0.0;
+  bool started_ = false;
+  LocomotionDiagnostics diag_;
+};
+
+}  // namespace quadsim
