@@ -61,6 +61,9 @@ void validate(const MpcParams& p) {
   if (!(p.fz_max_N > p.fz_min_N && std::isfinite(p.fz_max_N))) bad_param("fz_max_N", p.fz_max_N, "> fz_min_N");
   if (!(p.solver.tol > 0)) bad_param("solver.tol", p.solver.tol, "> 0");
   if (p.solver.max_iter < 1) bad_param("solver.max_iter", p.solver.max_iter, ">= 1");
+  if (p.solver.shift_steps < 0 || p.solver.shift_steps > p.horizon_steps) {
+    bad_param("solver.shift_steps", p.solver.shift_steps, "0..horizon_steps");
+  }
   if (!(p.solver.wall_time_budget_s > 0)) bad_param("solver.wall_time_budget_s", p.solver.wall_time_budget_s, "> 0 s");
 }
 
@@ -103,7 +106,8 @@ void condense(const MpcParams& p, const MpcInput& in, CondensedQp* out) {
   const int n = kForceDim * static_cast<int>(out->vars.size());
 
   // P[d] = A_d^d Gamma: the response of x_{k+1} to a unit input at step k - d.
-  std::vector<Matrix13> P(N);
+  std::vector<Matrix13>& P = out->powers;
+  P.resize(N);
   P[0] = flow.Gamma;
   for (int d = 1; d < N; ++d) P[d].noalias() = flow.A_d * P[d - 1];
 
@@ -312,7 +316,7 @@ ForcePlan shifted_fallback_plan(const MpcParams& p, const ForcePlan& previous,
       }
       Vec3 f = share[l];
       if (!previous.empty()) {
-        const Vec3& old = previous[std::min(k + 1, previous.size() - 1)][l];
+        const Vec3& old = previous[std::min(k + static_cast<std::size_t>(p.solver.shift_steps), previous.size() - 1)][l];
         // A foot that was in swing in the old plan has no force to keep.
         if (old.allFinite() && old.z() > 0) f = old;
       }
@@ -352,8 +356,8 @@ void ConvexMpc::build_warm_start(const MpcInput& in) {
   const bool have_warm = static_cast<int>(warm_.size()) == N;
   for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
     const ForceVariable& var = condensed_.vars[i];
-    // Step k of this plan is step k + 1 of the previous one; the last step repeats.
-    const int src = std::min(var.step + 1, N - 1);
+    // Step k of this plan is step k + shift of the previous one; the last step repeats.
+    const int src = std::min(var.step + params_.solver.shift_steps, N - 1);
     const WarmEntry* w = have_warm && warm_[src][index(var.leg)].valid ? &warm_[src][index(var.leg)] : nullptr;
     if (w != nullptr) {
       for (int j = 0; j < vpf; ++j) {

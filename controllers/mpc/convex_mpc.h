@@ -11,7 +11,7 @@
 //
 // solve() never throws on bad data and never returns NaN: when Ipopt fails,
 // returns garbage or overruns the budget (BudgetPolicy::kFallBack), the forces
-// come from the previous plan shifted one step, clamped to the constraints
+// come from the previous plan shifted (solver.shift_steps), clamped to the constraints
 // (or, with no previous plan, the weight shared equally by the stance feet).
 #pragma once
 
@@ -42,6 +42,7 @@ struct CondensedQp {
   // Workspace kept between calls to avoid reallocation.
   Eigen::MatrixXd M;  // weighted Bqp rows (zero-weight states dropped)
   Eigen::VectorXd e;  // weighted Aqp x0 - X_ref rows
+  std::vector<Matrix13> powers;  // A_d^d Gamma, d = 0..N-1
 };
 
 // Builds the condensed QP; out's storage is reused. Input must be valid.
@@ -68,7 +69,7 @@ double constraint_violation(const MpcParams& params, const std::vector<PerLeg<bo
 Vec3 clamp_stance_force(const MpcParams& params, const Vec3& f);
 // Weight shared equally by the stance feet (clamped); zero for swing feet.
 PerLeg<Vec3> static_weight_distribution(const MpcParams& params, const PerLeg<bool>& contact);
-// The previous plan shifted one step (last step repeated), clamped to the new
+// The previous plan shifted params.solver.shift_steps steps (last step repeated), clamped to the new
 // contacts; stance feet without a previous force get the static share.
 ForcePlan shifted_fallback_plan(const MpcParams& params, const ForcePlan& previous,
                                 const std::vector<PerLeg<bool>>& contact);

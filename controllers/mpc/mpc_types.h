@@ -42,7 +42,10 @@ struct MpcSolverOptions {
   double wall_time_budget_s = 0.020;  // wall time allowed for one solve, s
   BudgetPolicy budget_policy = BudgetPolicy::kCountOnly;
   QpFormulation formulation = QpFormulation::kPyramidRows;
-  bool warm_start = true;             // start from the previous plan shifted one step
+  bool warm_start = true;             // start from the previous solution, shifted
+  // Planning steps between two solves: the shift of the warm start and of the
+  // fallback plan. 1 when the MPC runs every dt (40 Hz); 0 at 100 Hz with dt 25 ms.
+  int shift_steps = 1;
   IpoptTuning tuning;                 // Ipopt options, measured best by default
 };
 

@@ -73,6 +73,21 @@ TEST_CASE("Injected failure after good solves: previous plan shifted one step", 
   CHECK(mpc.stats().solved == 7);
 }
 
+TEST_CASE("At 100 Hz (no shift) a fallback repeats the previous plan", "[mpc][fallback]") {
+  MpcParams params;
+  params.solver.shift_steps = 0;
+  ConvexMpc mpc(params);
+  const MpcInput in = testing::standing_problem(params);
+  mpc.set_fault_injector([](long i) { return i == 1 ? InjectedFault::kSolverFailure : InjectedFault::kNone; });
+  const MpcResult first = mpc.solve(in);
+  const MpcResult second = mpc.solve(in);
+  REQUIRE(second.status == MpcStatus::kFallbackSolverFailed);
+  for (int k = 0; k < params.horizon_steps; ++k) {
+    for (Leg leg : kAllLegs) CHECK(second.plan[k][index(leg)] == first.plan[k][index(leg)]);
+  }
+  CHECK(mpc.solve(in).status == MpcStatus::kSolved);
+}
+
 TEST_CASE("Injected garbage (NaN) is caught and never reaches the forces", "[mpc][fallback]") {
   const MpcParams params;
   ConvexMpc mpc(params);
