@@ -88,7 +88,7 @@ std::string_view to_string(MpcStatus status);
 inline bool is_fallback(MpcStatus s) { return s != MpcStatus::kSolved && s != MpcStatus::kNoStance; }
 
 struct MpcResult {
-  PerLeg<Vec3> f_W{};       // ground reaction force on each foot at step 0, N; zero for swing
+  PerLeg<Vec3> f_W = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // step 0, N; zero for swing
   ForcePlan plan;           // N entries, the whole force plan
   MpcStatus status = MpcStatus::kFallbackBadInput;
   int iterations = 0;       // Ipopt iterations (0 when Ipopt did not run)

@@ -15,6 +15,8 @@ namespace {
 
 // Rounding of a few 3x3 products of unit-size entries.
 constexpr double kRoundingTol = 1e-12;
+// asin/atan2 at pitch up to 1.4 rad amplify rounding by about 1/cos(pitch).
+constexpr double kEulerRoundTripTol = 1e-9;
 // Central finite differences with h = 1e-6: truncation ~h^2, rounding ~1e-16/h.
 constexpr double kFiniteDiffTol = 1e-8;
 // RK4 with 2500 steps is exact for this polynomial flow (A_c^3 = 0, constant
@@ -60,7 +62,7 @@ TEST_CASE("rotation_from_rpy is R_z R_y R_x and inverts", "[mpc][model]") {
                            Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
                               .toRotationMatrix();
     CHECK((rotation_from_rpy(rpy) - expected).cwiseAbs().maxCoeff() < kRoundingTol);
-    CHECK((rpy_from_rotation(expected) - rpy).cwiseAbs().maxCoeff() < 1e3 * kRoundingTol);
+    CHECK((rpy_from_rotation(expected) - rpy).cwiseAbs().maxCoeff() < kEulerRoundTripTol);
   }
 }
 
@@ -136,7 +138,7 @@ TEST_CASE("State packing and gravity state", "[mpc][model]") {
   base.omega_W = Vec3(0.5, 0.6, 0.7);
   base.v_W = Vec3(-1, -2, -3);
   const Vector13 x = state_from_base(base);
-  CHECK((x.segment<3>(kRoll) - Vec3(0.1, -0.2, 0.3)).cwiseAbs().maxCoeff() < 1e3 * kRoundingTol);
+  CHECK((x.segment<3>(kRoll) - Vec3(0.1, -0.2, 0.3)).cwiseAbs().maxCoeff() < kEulerRoundTripTol);
   CHECK(x.segment<3>(kPx) == base.p_W);
   CHECK(x.segment<3>(kWx) == base.omega_W);
   CHECK(x.segment<3>(kVx) == base.v_W);
