@@ -27,6 +27,9 @@ if(QUADSIM_WITH_SIM)
   pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
   pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
   pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+  # Off-screen rendering: OSMesa alone, never libGL or GLU beside it (see ../shared/REFERENCE.md).
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  find_package(PNG REQUIRED)
 endif()
 
 # Where the tests find the project's data and the shared reference models.

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/bench.h"
+#include "app/render_tools.h"
 #include "app/run.h"
 #include "app/run_config.h"
 #include "app/scenarios.h"
@@ -17,6 +18,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
 constexpr int kExitFell = 4;
+constexpr int kExitVideoFailed = 5;
 constexpr int kExitInternal = 70;
 
 constexpr const char* kFooter = R"(
@@ -28,6 +30,9 @@ Examples:
                                                  (Bullet plant; _analytic, _jt, _fast, _faster, _large vary it);
                                                  log, summary with foot_error_max_m, PNG plots in out/swing_leg/
   quadsim bench physics                          physics speed, as JSON
+  quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
+  quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
+  quadsim bench render                           frame cost and real-time factor with video
 
 Outputs of a run (in --out, default out/<config name>/):
   config.resolved.yaml  every value used, defaults included (a valid config itself)
@@ -36,7 +41,8 @@ Outputs of a run (in --out, default out/<config name>/):
                         base height statistics, tilt, git revision and config path
 
 Exit codes: 0 ok, 2 bad input (message names file, key, value, expectation),
-            3 simulation diverged (summary says when and where), 4 robot fell.
+            3 simulation diverged (summary says when and where), 4 robot fell,
+            5 the video failed (ffmpeg missing or failing; the other outputs are written).
 )";
 
 std::filesystem::path default_out_dir(const std::filesystem::path& config) {
@@ -64,6 +70,19 @@ int main(int argc, char** argv) {
   run->add_option("--duration", duration_s, "Simulated seconds; overrides duration_s")->check(CLI::PositiveNumber);
   run->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
   run->add_flag("--quiet", quiet, "No progress on stderr");
+  std::string video_file;
+  std::string frames_dir;
+  run->add_option("--video", video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
+  run->add_option("--frames", frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
+
+  std::vector<double> figure_times;
+  std::string strip_file;
+  CLI::App* figures = cli.add_subcommand("render-figures", "Render a strip of frames of a scenario at given times (PNG).");
+  figures->add_option("config", config_file, "Scenario YAML")->required();
+  figures->add_option("--times", figure_times, "Simulated times of the frames, s")->required()->expected(1, -1);
+  figures->add_option("--out", out_dir, "Output directory (default out/figures/<config name>)");
+  figures->add_option("--strip", strip_file, "Strip PNG (default <out>/strip.png)");
+  figures->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
 
   CLI::App* validate = cli.add_subcommand("validate", "Check a scenario (and its robot and URDF) without running it.");
   validate->add_option("config", config_file, "Scenario YAML")->required();
@@ -72,7 +91,7 @@ int main(int argc, char** argv) {
   std::string bench_what;
   int bench_steps = 5000;
   CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
-  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics"}));
+  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "render"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
 
   CLI11_PARSE(cli, argc, argv);
@@ -80,7 +99,13 @@ int main(int argc, char** argv) {
   try {
     if (*run || *validate) {
       if (*run && duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
-      const app::RunConfig config = app::load_run_config(config_file, overrides);
+      app::RunConfig config = app::load_run_config(config_file, overrides);
+      // Paths from the command line are the user's, relative to the working directory.
+      if (!video_file.empty()) {
+        config.video.enabled = true;
+        config.video.file = std::filesystem::absolute(video_file).string();
+      }
+      if (!frames_dir.empty()) config.video.frames_dir = std::filesystem::absolute(frames_dir).string();
       if (*validate && config.scenario == "swing_leg") {
         std::printf("%s: ok (%s)\n", config_file.c_str(), app::validate_swing_leg(config, config_file).c_str());
         return kExitOk;
@@ -105,10 +130,24 @@ int main(int argc, char** argv) {
                      result.summary["diverged_at_s"].get<double>(), result.summary["diverged_where"].get<std::string>().c_str());
         return kExitDiverged;
       }
-      return result.fell ? kExitFell : kExitOk;
+      if (result.fell) return kExitFell;
+      return result.video_failed ? kExitVideoFailed : kExitOk;
+    }
+    if (*figures) {
+      const app::RunConfig config = app::load_run_config(config_file, overrides);
+      app::RunOptions options;
+      options.config_path = config_file;
+      options.out_dir = out_dir.empty() ? std::filesystem::path("out/figures") / std::filesystem::path(config_file).stem()
+                                        : std::filesystem::path(out_dir);
+      options.progress = false;
+      const std::filesystem::path strip = strip_file.empty() ? options.out_dir / "strip.png" : std::filesystem::path(strip_file);
+      app::render_strip(config, options, figure_times, strip);
+      std::printf("%s\n", strip.string().c_str());
+      return kExitOk;
     }
     if (*bench) {
-      std::printf("%s\n", app::bench_physics(bench_steps).dump(2).c_str());
+      const nlohmann::json figures_json = bench_what == "render" ? app::bench_render() : app::bench_physics(bench_steps);
+      std::printf("%s\n", figures_json.dump(2).c_str());
       return kExitOk;
     }
   } catch (const InputError& e) {

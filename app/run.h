@@ -28,6 +28,7 @@ struct RunResult {
   nlohmann::json summary;
   bool diverged = false;
   bool fell = false;
+  bool video_failed = false;  // a video was asked for and ffmpeg failed; the other outputs are written
 };
 
 // Throws InputError for inputs that only turn out bad once loaded (URDF,

@@ -56,6 +56,9 @@ RunConfig load_run_config(const std::filesystem::path& file, const std::vector<s
     throw input_error(file.string(), "robot", "missing; expected the robot YAML's path");
   if (rc.log.rate_hz * rc.physics.dt_s > 1.0 + 1e-12)
     throw input_error(file.string(), "log.rate_hz", "faster than the physics step; expected <= 1 / physics.dt_s");
+  for (const auto& [key, px] : {std::pair{"video.width", rc.video.width}, std::pair{"video.height", rc.video.height}})
+    if (px % 2 != 0)
+      throw input_error(file.string(), key, "value " + std::to_string(px) + " is odd; expected an even number (H.264 yuv420p)");
   return rc;
 }
 

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "app/csv_log.h"
+#include "app/render/recorder.h"
 #include "app/run_common.h"
 #include "app/scenarios.h"
 #include "controllers/rotation.h"
@@ -35,6 +36,7 @@ RunResult run_stand(const RunConfig& config, const RunOptions& options) {
                              StandGains{config.stand.kp_Nm_per_rad, config.stand.kd_Nms_per_rad});
   prepare_out_dir(config, options);
   CsvLog log(options.out_dir / "log.csv", state_channels());
+  render::Recorder recorder(config.video, options.out_dir, quadruped.physics(), config.duration_s);
 
   quadruped.reset(Vec3(0.0, 0.0, config.initial.base_height_m), robot.standing_pose_rad);
   const long steps = std::lround(config.duration_s / config.physics.dt_s);
@@ -63,6 +65,7 @@ RunResult run_stand(const RunConfig& config, const RunOptions& options) {
       append_state(state, row);
       log.write(row);
     }
+    recorder.on_step(state.time_s, quadruped, {.gait = "stand", .command = command});
     if (auto where = find_divergence(state, robot)) {
       diverged_at = state.time_s;
       diverged_where = *where;
@@ -113,6 +116,8 @@ RunResult run_stand(const RunConfig& config, const RunOptions& options) {
   s["robot_path"] = robot.source.string();
   s["urdf_path"] = robot.urdf.string();
   s["state_source"] = "simulator ground truth";
+  s["video"] = recorder.finish();
+  result.video_failed = recorder.video_failed();
   finish_summary(s, config, options);
   return result;
 }

@@ -1,0 +1,90 @@
+// `quadsim bench render`: what a frame costs and how fast a run with video goes.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <unistd.h>
+
+#include "app/render/renderer.h"
+#include "app/render_tools.h"
+#include "app/run_config.h"
+#include "controllers/stand_controller.h"
+#include "sim/quadruped.h"
+
+namespace quadsim::app {
+namespace {
+
+constexpr int kSettleSteps = 1000;
+constexpr int kWarmupFrames = 5;
+constexpr int kTimedFrames = 60;
+constexpr double kVideoRunDuration_s = 5.0;
+constexpr double kDegPerFrame = 3.0;  // the camera orbits so no two frames are alike
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Median milliseconds per frame (render + read-out + text) of a standing robot.
+double time_frames(const std::filesystem::path& robot_yaml, int width, int height) {
+  const sim::RobotConfig robot = load_robot(robot_yaml);
+  const sim::RobotDescription description = sim::load_urdf(robot.urdf);
+  sim::Quadruped quadruped(description, robot, sim::PhysicsOptions{});
+  StandController controller(robot.standing_pose_rad, StandGains{});
+  quadruped.reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);
+  for (int i = 0; i < kSettleSteps; ++i) quadruped.step(controller.compute(quadruped.state(), Command{}, quadruped.time_s()));
+  render::SceneRenderer renderer(description, render::SceneOptions{}, width, height);
+  render::CameraConfig camera;
+  camera.mode = "orbit";
+  camera.orbit_rate_deg_per_s = kDegPerFrame;
+  const auto poses = render::link_poses(quadruped.physics());
+  render::Overlay overlay;
+  overlay.text = {"t   1.00 s", "gait stand"};
+  std::vector<double> ms;
+  for (int f = 0; f < kWarmupFrames + kTimedFrames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer.render(poses, render::resolve_camera(camera, f, quadruped.state().base.p_W), overlay);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (f >= kWarmupFrames) ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  return median(ms);
+}
+
+}  // namespace
+
+nlohmann::json bench_render() {
+  const std::filesystem::path source(QUADSIM_SOURCE_DIR);
+  const std::filesystem::path laikago = source / "robots/laikago/laikago.yaml";
+  nlohmann::json out;
+  out["benchmark"] = "render: OSMesa (llvmpipe) frames of the standing Laikago, median of " +
+                     std::to_string(kTimedFrames) + " (render, read-out, text)";
+  out["frame_ms_640x480"] = time_frames(laikago, 640, 480);
+  out["frame_ms_1280x720"] = time_frames(laikago, 1280, 720);
+  const std::filesystem::path pybullet = source / "tests/data/laikago_pybullet.yaml";
+  if (std::filesystem::exists(source / "../shared/robots/laikago-pybullet/laikago_toes_zup.urdf"))
+    out["frame_ms_640x480_pybullet_meshes"] = time_frames(pybullet, 640, 480);
+
+  // A whole run with video: physics, control, rendering and the pipe to ffmpeg (x264 ultrafast).
+  RunConfig config = load_run_config(source / "configs/stand.yaml",
+                                     {"duration_s=" + std::to_string(kVideoRunDuration_s), "video.enabled=true"});
+  RunOptions options;
+  options.config_path = source / "configs/stand.yaml";
+  options.out_dir = std::filesystem::temp_directory_path() / ("quadsim_bench_render_" + std::to_string(getpid()));
+  options.progress = false;
+  const RunResult result = run_scenario(config, options);
+  std::filesystem::remove_all(options.out_dir);
+  const nlohmann::json& s = result.summary;
+  out["real_time_factor_with_video"] = s["real_time_factor"];
+  out["video_run"] = {
+      {"scenario", "stand (to be switched to trot once locomotion lands)"},
+      {"duration_s", kVideoRunDuration_s},
+      {"video", std::to_string(config.video.width) + "x" + std::to_string(config.video.height) + " at " +
+                    std::to_string(static_cast<int>(config.video.fps)) + " fps, libx264 ultrafast"},
+      {"frames", s["video"]["frames"]},
+      {"wall_time_s", s["wall_time_s"]},
+      {"render_and_encode_wall_s", s["video"]["render_wall_s"]},
+      {"error", s["video"]["error"]}};
+  out["targets"] = {{"frame_ms_640x480", "<= 10"}, {"real_time_factor_with_video", ">= 2"}};
+  return out;
+}
+
+}  // namespace quadsim::app

@@ -1,0 +1,13 @@
+# Off-screen rendering (OSMesa), video export (ffmpeg), PNG frames, the run recorder.
+# Links OSMesa only: libGL or GLU beside it sends the calls to GLVND and frames come back empty.
+add_library(quadsim_render
+  font.cc
+  image.cc
+  renderer.cc
+  video_writer.cc
+  recorder.cc
+)
+target_include_directories(quadsim_render PUBLIC ${QUADSIM_SOURCE_DIR})
+target_link_libraries(quadsim_render
+  PUBLIC quadsim_sim yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::OSMESA PkgConfig::ASSIMP PNG::PNG)

@@ -1,0 +1,139 @@
+#include "app/render/video_writer.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+extern char** environ;
+
+namespace quadsim::render {
+namespace {
+
+constexpr std::size_t kLogTailChars = 400;
+
+std::string fps_text(double fps) {
+  std::ostringstream s;
+  s.precision(10);
+  s << fps;
+  return s.str();
+}
+
+std::string tail(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string text = s.str();
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  if (text.size() > kLogTailChars) text = "..." + text.substr(text.size() - kLogTailChars);
+  for (char& c : text)
+    if (c == '\n') c = ' ';
+  return text;
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(const VideoSettings& settings) : settings_(settings) {
+  if (settings.width % 2 != 0 || settings.height % 2 != 0)
+    throw VideoError("video size " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                     " must be even in both directions for yuv420p");
+  std::signal(SIGPIPE, SIG_IGN);
+  log_ = settings.file;
+  log_ += ".ffmpeg.log";
+
+  int pipe_fds[2];
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw VideoError(std::string("cannot create a pipe: ") + std::strerror(errno));
+  const std::string size = std::to_string(settings.width) + "x" + std::to_string(settings.height);
+  const std::string rate = fps_text(settings.fps);
+  std::vector<std::string> args = {settings.ffmpeg, "-hide_banner", "-loglevel", "error", "-y",
+                                   "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-r", rate, "-i", "-",
+                                   "-an", "-c:v", "libx264", "-preset", "ultrafast", "-pix_fmt", "yuv420p",
+                                   "-movflags", "+faststart", "-f", "mp4", "--", settings.file.string()};
+  // "--" ends the options: a file name starting with '-' is still a file name.
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int rc = posix_spawnp(&pid_, settings.ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(pipe_fds[0]);
+  if (rc != 0) {
+    ::close(pipe_fds[1]);
+    pid_ = -1;
+    throw VideoError("cannot start ffmpeg '" + settings.ffmpeg + "': " + std::strerror(rc) +
+                     (rc == ENOENT ? " (install ffmpeg, or set video.ffmpeg to its path)" : ""));
+  }
+  fd_ = pipe_fds[1];
+}
+
+VideoWriter::~VideoWriter() {
+  try {
+    close();
+  } catch (const VideoError&) {
+  }
+}
+
+std::string VideoWriter::failure(const std::string& what) const {
+  const std::string log = tail(log_);
+  return "ffmpeg '" + settings_.ffmpeg + "' " + what + " writing '" + settings_.file.string() + "'" +
+         (log.empty() ? "" : ": " + log);
+}
+
+void VideoWriter::write(const Image& frame) {
+  if (fd_ < 0) throw VideoError("video '" + settings_.file.string() + "' is already closed");
+  if (frame.width != settings_.width || frame.height != settings_.height)
+    throw VideoError("frame of " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                     " for a video of " + std::to_string(settings_.width) + "x" + std::to_string(settings_.height));
+  const std::uint8_t* p = frame.rgba.data();
+  std::size_t left = frame.rgba.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd_, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd_);
+      fd_ = -1;
+      int status = 0;
+      waitpid(pid_, &status, 0);
+      pid_ = -1;
+      throw VideoError(failure(std::string("stopped (") + std::strerror(err) + ") after " +
+                               std::to_string(frames_) + " frames"));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  ++frames_;
+}
+
+void VideoWriter::close() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  if (pid_ < 0) return;
+  int status = 0;
+  pid_t r;
+  do {
+    r = waitpid(pid_, &status, 0);
+  } while (r < 0 && errno == EINTR);
+  pid_ = -1;
+  if (r < 0) throw VideoError(failure("could not be waited for"));
+  if (WIFSIGNALED(status)) throw VideoError(failure("was killed by signal " + std::to_string(WTERMSIG(status))));
+  if (WEXITSTATUS(status) != 0) throw VideoError(failure("exited with status " + std::to_string(WEXITSTATUS(status))));
+  std::error_code ignored;
+  if (std::filesystem::file_size(log_, ignored) == 0) std::filesystem::remove(log_, ignored);  // nothing to say
+}
+
+}  // namespace quadsim::render

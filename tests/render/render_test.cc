@@ -1,0 +1,179 @@
+// The renderer: frames of a fixed scene are not empty, are reproducible, need
+// no display; the built-in font; the single-leg figure.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+
+#include "app/render/image.h"
+#include "app/render/renderer.h"
+#include "app/run_config.h"
+#include "sim/quadruped.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+constexpr double kStandHeight_m = 0.45;
+// A channel differing by more than this is a different colour, not rounding.
+constexpr int kPixelTolerance = 8;
+
+// The project Laikago, standing pose, base at kStandHeight_m, and a camera from its front right.
+struct Scene {
+  sim::RobotDescription description;
+  std::vector<Eigen::Isometry3d> poses;
+  render::Camera camera;
+  Scene() {
+    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+    const sim::RobotConfig robot = app::load_robot(test::source_dir() / "robots/laikago/laikago.yaml");
+    description = sim::load_urdf(robot.urdf);
+    sim::Quadruped q(description, robot, sim::PhysicsOptions{});
+    q.reset(Vec3(0.0, 0.0, kStandHeight_m), robot.standing_pose_rad);
+    poses = render::link_poses(q.physics());
+    camera.eye_W = Vec3(1.2, -1.4, 0.8);
+    camera.target_W = Vec3(0.0, 0.0, 0.3);
+  }
+};
+
+bool differs(const std::uint8_t* a, const std::uint8_t* b) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(int(a[k]) - int(b[k])) > kPixelTolerance) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("a frame of a fixed scene shows the robot where it projects", "[render]") {
+  Scene scene;
+  render::SceneRenderer renderer(scene.description, render::SceneOptions{}, kWidth, kHeight);
+  const render::Image robot = renderer.render(scene.poses, scene.camera);
+  // The same scene without the robot: the background alone.
+  sim::RobotDescription empty = scene.description;
+  for (auto& link : empty.links) link.visuals.clear();
+  render::SceneRenderer background_renderer(empty, render::SceneOptions{}, kWidth, kHeight);
+  const render::Image background = background_renderer.render(scene.poses, scene.camera);
+  render::write_png(test::scratch_dir("render_frame") / "robot.png", robot);
+
+  long changed = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) changed += differs(robot.pixel(x, y), background.pixel(x, y));
+  INFO("pixels that differ: " << changed);
+  CHECK(changed > kWidth * kHeight / 50);   // the robot covers a good part of the frame
+  CHECK(changed < kWidth * kHeight / 2);    // but not all of it
+  // The chassis centre and each foot are robot pixels.
+  std::vector<Vec3> points = {scene.poses[0].translation()};
+  for (const char* foot : {"FR_toe", "FL_toe", "RR_toe", "RL_toe"})
+    points.push_back(scene.poses[scene.description.find_link(foot)].translation());
+  for (const Vec3& p_W : points) {
+    const auto px = render::project(scene.camera, kWidth, kHeight, p_W);
+    REQUIRE(px);
+    const int x = static_cast<int>(px->x()), y = static_cast<int>(px->y());
+    INFO("point " << p_W.transpose() << " at pixel " << x << ", " << y);
+    REQUIRE((x >= 0 && x < kWidth && y >= 0 && y < kHeight));
+    CHECK(differs(robot.pixel(x, y), background.pixel(x, y)));
+  }
+  // Opaque everywhere, so PNGs and video frames look the same.
+  for (std::size_t i = 3; i < robot.rgba.size(); i += 4) REQUIRE(robot.rgba[i] == 255);
+}
+
+TEST_CASE("the same scene renders to the same image hash", "[render][determinism]") {
+  Scene scene;
+  render::Overlay overlay;
+  overlay.arrows.push_back({scene.poses[0].translation(), scene.poses[0].translation() + Vec3(0, 0, 0.2)});
+  overlay.markers.push_back({render::Marker::Kind::kRing, Vec3(0.2, 0.1, 0.0)});
+  overlay.text = {"t 1.00 s", "gait trot"};
+  render::SceneRenderer a(scene.description, render::SceneOptions{}, kWidth, kHeight);
+  render::SceneRenderer b(scene.description, render::SceneOptions{}, kWidth, kHeight);
+  const std::uint64_t first = render::image_hash(a.render(scene.poses, scene.camera, overlay));
+  CHECK(render::image_hash(a.render(scene.poses, scene.camera, overlay)) == first);
+  CHECK(render::image_hash(b.render(scene.poses, scene.camera, overlay)) == first);
+}
+
+TEST_CASE("rendering needs no display", "[render]") {
+  unsetenv("DISPLAY");
+  unsetenv("WAYLAND_DISPLAY");
+  Scene scene;
+  render::SceneRenderer renderer(scene.description, render::SceneOptions{}, kWidth, kHeight);
+  const render::Image image = renderer.render(scene.poses, scene.camera);
+  const auto px = render::project(scene.camera, kWidth, kHeight, scene.poses[0].translation());
+  REQUIRE(px);
+  const std::uint8_t* chassis = image.pixel(static_cast<int>(px->x()), static_cast<int>(px->y()));
+  const std::uint8_t* corner = image.pixel(0, 0);  // sky
+  CHECK(differs(chassis, corner));
+}
+
+TEST_CASE("ground, step and height field render, with overlays", "[render]") {
+  Scene scene;
+  const auto dir = test::scratch_dir("render_terrain");
+  sim::Terrain step;
+  step.type = sim::Terrain::Type::kStep;
+  step.step_x_m = 0.5;
+  step.step_height_m = 0.1;
+  sim::Terrain field;
+  field.type = sim::Terrain::Type::kHeightField;
+  field.rows = field.cols = 41;
+  field.spacing_m = 0.1;
+  for (int r = 0; r < field.rows; ++r)
+    for (int c = 0; c < field.cols; ++c) field.heights_m.push_back(0.04 * std::sin(0.5 * r) * std::cos(0.4 * c));
+  render::Overlay overlay;
+  overlay.text = {"overlay: forces, contacts, footholds"};
+  for (const char* foot : {"FR_toe", "FL_toe", "RR_toe", "RL_toe"}) {
+    const Vec3 p = scene.poses[scene.description.find_link(foot)].translation() - Vec3(0, 0, 0.03);
+    overlay.arrows.push_back({p, p + Vec3(5, 0, 62) * 0.0015});
+    overlay.markers.push_back({render::Marker::Kind::kRing, p, 0.045});
+    overlay.markers.push_back({render::Marker::Kind::kDisc, p + Vec3(0.15, 0, 0), 0.035, render::Rgba(0.98, 0.8, 0.1, 1)});
+  }
+  for (const auto& [name, terrain] : {std::pair{"flat", sim::Terrain{}}, std::pair{"step", step}, std::pair{"field", field}}) {
+    render::SceneOptions options;
+    options.terrain = terrain;
+    render::SceneRenderer renderer(scene.description, options, 640, 480);
+    const render::Image image = renderer.render(scene.poses, scene.camera, overlay);
+    render::write_png(dir / (std::string(name) + ".png"), image);
+    CHECK(render::image_hash(image) != 0);
+  }
+}
+
+TEST_CASE("the built-in font draws every printable character", "[render][font]") {
+  render::Image image(400, 40);
+  std::string all;
+  for (char c = ' '; c <= '~'; ++c) all += c;
+  const std::uint8_t white[4] = {255, 255, 255, 255};
+  render::draw_text(image, 0, 0, all.substr(0, 48), 1, white);
+  render::draw_text(image, 0, 14, all.substr(48), 1, white);
+  long lit = 0;
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) lit += image.rgba[i] == 255;
+  CHECK(lit > 500);
+  CHECK(render::text_width_px("abc", 2) == (3 * 6 - 1 + 4) * 2);
+  render::write_png(test::scratch_dir("render_font") / "font.png", image);
+}
+
+TEST_CASE("the single leg and its foot path render (Figs. 3.15, 3.27)", "[render][leg]") {
+  setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+  const sim::RobotDescription leg = sim::load_urdf(test::source_dir() / "robots/thesis_leg/thesis_leg_rod.urdf");
+  sim::PhysicsOptions options;
+  options.fixed_base = true;
+  options.ground = false;
+  sim::PhysicsWorld world(leg, options);
+  Eigen::VectorXd q(world.num_joints());
+  q << 0.1, 0.6, -1.1;
+  Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
+  T_WB.translation() = Vec3(0, 0, 0.5);
+  world.reset(T_WB, q);
+  std::vector<Vec3> path;
+  const Vec3 foot = world.link_pose(leg.find_link("foot")).translation();
+  for (int i = 0; i <= 64; ++i) {
+    const double a = 2.0 * 3.14159265358979 * i / 64;
+    path.push_back(foot + 0.05 * Vec3(std::cos(a), 0.0, std::sin(a)) - Vec3(0.05, 0, 0));
+  }
+  render::Camera camera;
+  camera.eye_W = Vec3(0.2, -1.0, 0.4);
+  camera.target_W = Vec3(0.0, 0.0, 0.32);
+  const render::Image image = render::render_robot_with_path(leg, render::link_poses(world), path, camera, 400, 400);
+  render::write_png(test::scratch_dir("render_leg") / "leg.png", image);
+  const auto px = render::project(camera, 400, 400, path[16]);
+  REQUIRE(px);
+  const std::uint8_t* on_path = image.pixel(static_cast<int>(px->x()), static_cast<int>(px->y()));
+  CHECK(on_path[2] > on_path[0] + 60);  // the path is drawn blue
+}
