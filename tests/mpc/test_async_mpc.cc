@@ -7,7 +7,7 @@
 using namespace quadsim;
 using namespace quadsim::mpc;
 
-TEST_CASE("AsyncMpc is bit-identical to ConvexMpc", "[mpc][async]") {
+TEST_CASE("MPC: AsyncMpc is bit-identical to ConvexMpc", "[mpc][async]") {
   const MpcParams params;
   const auto seq = testing::trot_sequence(params, 20, 6);
   std::vector<MpcResult> sync;
@@ -35,7 +35,7 @@ TEST_CASE("AsyncMpc is bit-identical to ConvexMpc", "[mpc][async]") {
   CHECK(async.stats().solves == 20);
 }
 
-TEST_CASE("AsyncMpc misuse is an error; destruction with a pending solve joins", "[mpc][async]") {
+TEST_CASE("MPC: AsyncMpc misuse is an error; destruction with a pending solve joins", "[mpc][async]") {
   const MpcParams params;
   const auto seq = testing::trot_sequence(params, 2, 1);
   AsyncMpc async(params);

@@ -5,7 +5,7 @@
 
 using namespace quadsim::mpc;
 
-TEST_CASE("MPC benchmark reports the required fields", "[mpc][bench]") {
+TEST_CASE("MPC: benchmark reports the required fields", "[mpc][bench]") {
   const nlohmann::json j = run_mpc_benchmark(40, 1);
   for (const char* key : {"solve_ms_p50", "solve_ms_p99", "iterations_mean", "fallbacks", "problems", "formulation"}) {
     INFO(key);

@@ -50,7 +50,7 @@ Vec3 total_moment(const PerLeg<Vec3>& f, const PerLeg<Vec3>& r) {
 
 }  // namespace
 
-TEST_CASE("Standing at rest: forces carry the weight with no moment", "[mpc]") {
+TEST_CASE("MPC: Standing at rest: forces carry the weight with no moment", "[mpc]") {
   // Closed loop on the SRB model (exact discretisation at 1 ms, MPC every
   // 25 ms), four feet fixed on the ground, desired state = standing at rest.
   // The force regularisation makes the robot settle slightly below the
@@ -98,7 +98,7 @@ TEST_CASE("Standing at rest: forces carry the weight with no moment", "[mpc]") {
   CHECK(mpc.stats().fallbacks == 0);
 }
 
-TEST_CASE("Every solution satisfies its constraints (random batch)", "[mpc]") {
+TEST_CASE("MPC: Every solution satisfies its constraints (random batch)", "[mpc]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   std::mt19937 rng(11);
@@ -118,7 +118,7 @@ TEST_CASE("Every solution satisfies its constraints (random batch)", "[mpc]") {
   CHECK(solved == 60);
 }
 
-TEST_CASE("Equality-only problem matches the closed-form solve of the condensed QP", "[mpc][optimality]") {
+TEST_CASE("MPC: Equality-only problem matches the closed-form solve of the condensed QP", "[mpc][optimality]") {
   // Standing with a small height and pitch change, loose bounds: no bound or pyramid row is active.
   MpcParams params;
   params.fz_min_N = 1.0;
@@ -149,7 +149,7 @@ TEST_CASE("Equality-only problem matches the closed-form solve of the condensed 
   CHECK(std::abs(plan_cost(params, in, r.plan) - r.objective) <= kRelativeObjectiveTol * r.objective);
 }
 
-TEST_CASE("KKT conditions hold with Ipopt's multipliers (re-optimised sequence)", "[mpc][optimality]") {
+TEST_CASE("MPC: KKT conditions hold with Ipopt's multipliers (re-optimised sequence)", "[mpc][optimality]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   int active_seen = 0;
@@ -191,7 +191,7 @@ TEST_CASE("KKT conditions hold with Ipopt's multipliers (re-optimised sequence)"
   CHECK(mpc.stats().reoptimizations > 0);
 }
 
-TEST_CASE("Condensed and sparse (states as variables) formulations agree", "[mpc][optimality]") {
+TEST_CASE("MPC: Condensed and sparse (states as variables) formulations agree", "[mpc][optimality]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   std::mt19937 rng(21);
@@ -211,7 +211,7 @@ TEST_CASE("Condensed and sparse (states as variables) formulations agree", "[mpc
   }
 }
 
-TEST_CASE("Reference from a velocity command", "[mpc]") {
+TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
   const Vector13 x0 = make_state(Vec3(0.1, -0.1, 0.5), Vec3(1, 2, 0.4), Vec3(0.3, 0.2, 0.1), Vec3::Zero());
   SECTION("straight, heading frame") {
     const auto ref = make_reference(x0, Command{0.5, 0.2, 0.0}, 0.42, 10, 0.025);
@@ -238,7 +238,7 @@ TEST_CASE("Reference from a velocity command", "[mpc]") {
   }
 }
 
-TEST_CASE("Parameters are validated with the field named", "[mpc]") {
+TEST_CASE("MPC: Parameters are validated with the field named", "[mpc]") {
   MpcParams p;
   p.mu = -1;
   CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("MpcParams.mu"));

@@ -26,7 +26,7 @@ void check_safe(const MpcParams& params, const MpcInput& in, const MpcResult& r)
 
 }  // namespace
 
-TEST_CASE("Injected solver failure without a previous plan: static weight share", "[mpc][fallback]") {
+TEST_CASE("MPC: Injected solver failure without a previous plan: static weight share", "[mpc][fallback]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   mpc.set_fault_injector([](long) { return InjectedFault::kSolverFailure; });
@@ -42,7 +42,7 @@ TEST_CASE("Injected solver failure without a previous plan: static weight share"
   CHECK(mpc.stats().fallbacks == 1);
 }
 
-TEST_CASE("Injected failure after good solves: previous plan shifted one step", "[mpc][fallback]") {
+TEST_CASE("MPC: Injected failure after good solves: previous plan shifted one step", "[mpc][fallback]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   const auto seq = testing::trot_sequence(params, 8, 2);
@@ -73,7 +73,7 @@ TEST_CASE("Injected failure after good solves: previous plan shifted one step", 
   CHECK(mpc.stats().solved == 7);
 }
 
-TEST_CASE("At 100 Hz (no shift) a fallback repeats the previous plan", "[mpc][fallback]") {
+TEST_CASE("MPC: At 100 Hz (no shift) a fallback repeats the previous plan", "[mpc][fallback]") {
   MpcParams params;
   params.solver.shift_steps = 0;
   ConvexMpc mpc(params);
@@ -88,7 +88,7 @@ TEST_CASE("At 100 Hz (no shift) a fallback repeats the previous plan", "[mpc][fa
   CHECK(mpc.solve(in).status == MpcStatus::kSolved);
 }
 
-TEST_CASE("Injected garbage (NaN) is caught and never reaches the forces", "[mpc][fallback]") {
+TEST_CASE("MPC: Injected garbage (NaN) is caught and never reaches the forces", "[mpc][fallback]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   mpc.set_fault_injector([](long i) { return i % 2 == 1 ? InjectedFault::kGarbage : InjectedFault::kNone; });
@@ -100,7 +100,7 @@ TEST_CASE("Injected garbage (NaN) is caught and never reaches the forces", "[mpc
   CHECK(mpc.stats().failures == 3);
 }
 
-TEST_CASE("Budget overruns: fall back in real-time mode, count only by default", "[mpc][fallback]") {
+TEST_CASE("MPC: Budget overruns: fall back in real-time mode, count only by default", "[mpc][fallback]") {
   const auto seq = testing::trot_sequence(MpcParams{}, 4, 4);
   const auto overrun_at_2 = [](long i) { return i == 2 ? InjectedFault::kBudgetOverrun : InjectedFault::kNone; };
   SECTION("kFallBack stops Ipopt at the budget") {
@@ -129,7 +129,7 @@ TEST_CASE("Budget overruns: fall back in real-time mode, count only by default",
   }
 }
 
-TEST_CASE("Malformed input falls back instead of throwing", "[mpc][fallback]") {
+TEST_CASE("MPC: Malformed input falls back instead of throwing", "[mpc][fallback]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   MpcInput in = testing::standing_problem(params);
@@ -145,7 +145,7 @@ TEST_CASE("Malformed input falls back instead of throwing", "[mpc][fallback]") {
   CHECK(mpc.stats().fallbacks == 2);
 }
 
-TEST_CASE("Random faults over a long run: always finite and feasible", "[mpc][fallback]") {
+TEST_CASE("MPC: Random faults over a long run: always finite and feasible", "[mpc][fallback]") {
   MpcParams params;
   params.solver.budget_policy = BudgetPolicy::kFallBack;
   params.solver.wall_time_budget_s = 1.0;  // only injected overruns, even on a loaded machine
@@ -164,7 +164,7 @@ TEST_CASE("Random faults over a long run: always finite and feasible", "[mpc][fa
   CHECK(mpc.stats().solves == 40);
 }
 
-TEST_CASE("Flight phase (no stance foot): zero forces, no solve", "[mpc][fallback]") {
+TEST_CASE("MPC: Flight phase (no stance foot): zero forces, no solve", "[mpc][fallback]") {
   const MpcParams params;
   ConvexMpc mpc(params);
   MpcInput in = testing::standing_problem(params);

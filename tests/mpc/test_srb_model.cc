@@ -41,7 +41,7 @@ Vector13 rk4_integrate(const Matrix13& A, const InputMatrix& B, const Vector13& 
 
 }  // namespace
 
-TEST_CASE("R_y has the usual sin signs (eq. 2.49 is printed as R_y(-theta), ERRATA 4)", "[mpc][model]") {
+TEST_CASE("MPC: R_y has the usual sin signs (eq. 2.49 is printed as R_y(-theta), ERRATA 4)", "[mpc][model]") {
   for (double theta : {0.3, -0.7, 1.2}) {
     const Mat3 expected = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix();
     CHECK((rot_y(theta) - expected).cwiseAbs().maxCoeff() < kRoundingTol);
@@ -53,7 +53,7 @@ TEST_CASE("R_y has the usual sin signs (eq. 2.49 is printed as R_y(-theta), ERRA
   CHECK(rot_y(0.2) * Vec3::UnitX() == Vec3(std::cos(0.2), 0, -std::sin(0.2)));
 }
 
-TEST_CASE("rotation_from_rpy is R_z R_y R_x and inverts", "[mpc][model]") {
+TEST_CASE("MPC: rotation_from_rpy is R_z R_y R_x and inverts", "[mpc][model]") {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.4, 1.4);
   for (int i = 0; i < 50; ++i) {
@@ -66,7 +66,7 @@ TEST_CASE("rotation_from_rpy is R_z R_y R_x and inverts", "[mpc][model]") {
   }
 }
 
-TEST_CASE("World inverse inertia is R_z I_B^-1 R_z^T (eq. 2.59 prints I_W, ERRATA 5)", "[mpc][model]") {
+TEST_CASE("MPC: World inverse inertia is R_z I_B^-1 R_z^T (eq. 2.59 prints I_W, ERRATA 5)", "[mpc][model]") {
   for (double yaw : {0.0, 0.4, -2.0}) {
     const Mat3 I_W = world_inertia(kInertia, yaw);
     const Mat3 I_W_inv = world_inertia_inverse(kInertia, yaw);
@@ -89,7 +89,7 @@ TEST_CASE("World inverse inertia is R_z I_B^-1 R_z^T (eq. 2.59 prints I_W, ERRAT
   CHECK((B.middleRows<3>(kVx) * f - f / model.mass_kg).cwiseAbs().maxCoeff() < kRoundingTol);
 }
 
-TEST_CASE("Euler angle rates are R_z(yaw)^T omega at zero roll and pitch", "[mpc][model]") {
+TEST_CASE("MPC: Euler angle rates are R_z(yaw)^T omega at zero roll and pitch", "[mpc][model]") {
   // Appendix G prints R_z(yaw) instead of its transpose; this test tells them apart.
   const double h = 1e-6;
   for (double yaw : {0.0, 0.7, -2.5}) {
@@ -105,7 +105,7 @@ TEST_CASE("Euler angle rates are R_z(yaw)^T omega at zero roll and pitch", "[mpc
   }
 }
 
-TEST_CASE("Exact discretisation agrees with a fine RK4 integration", "[mpc][model]") {
+TEST_CASE("MPC: Exact discretisation agrees with a fine RK4 integration", "[mpc][model]") {
   const SrbModel model{21.94, kInertia};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -131,7 +131,7 @@ TEST_CASE("Exact discretisation agrees with a fine RK4 integration", "[mpc][mode
   }
 }
 
-TEST_CASE("State packing and gravity state", "[mpc][model]") {
+TEST_CASE("MPC: State packing and gravity state", "[mpc][model]") {
   BaseState base;
   base.p_W = Vec3(1, 2, 0.4);
   base.R_WB = Quat(rotation_from_rpy(Vec3(0.1, -0.2, 0.3)));
