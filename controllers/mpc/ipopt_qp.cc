@@ -178,15 +178,19 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   set_option(app, "print_level", 0);
   set_option(app, "tol", options.tol);
   set_option(app, "max_iter", options.max_iter);
-  // Measured on 300 closed-loop trot problems (docs/mpc.md has the figures).
-  if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");  // fewer iterations on a convex QP
+  // Each figure: instructions per MPC solve without the option, against
+  // 28.4 M with all of them (callgrind over mpc_bench, docs/mpc.md).
+  // Mehrotra: without it the warm-started solves hit max_iter (100) every time.
+  if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");
   if (options.tuning.mumps_tuned) {
-    set_option(app, "mumps_pivot_order", 0);     // AMD ordering: cheapest analysis at this size
-    set_option(app, "mumps_mem_percent", 100);   // no MUMPS re-allocation and re-factorisation
+    // AMD ordering (vs QAMD/AMF/PORD: +0.2/+3/+8 %), no re-allocation: 28.5 M.
+    set_option(app, "mumps_pivot_order", 0);
+    set_option(app, "mumps_mem_percent", 100);
   }
-  if (options.tuning.fast_step) set_option(app, "fast_step_computation", "yes");  // skip iterative refinement
+  // No iterative refinement or residual checks: 33.1 M.
+  if (options.tuning.fast_step) set_option(app, "fast_step_computation", "yes");
   if (options.tuning.constant_derivatives) {
-    // The QP's derivatives do not depend on x: Ipopt evaluates them once per solve.
+    // The QP's derivatives do not depend on x (evaluated once a solve): 28.5 M.
     set_option(app, "hessian_constant", "yes");
     set_option(app, "jac_c_constant", "yes");
     set_option(app, "jac_d_constant", "yes");
@@ -208,7 +212,8 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   }
   if (options.warm_start) {
     set_option(app, "warm_start_init_point", "yes");
-    // Keep the warm start where it is: the shifted plan is already interior.
+    // Keep the warm start where it is (ConvexMpc moves it off the constraints
+    // itself); as REFERENCE.md found best, though no count changed here.
     set_option(app, "warm_start_bound_push", 1e-6);
     set_option(app, "warm_start_bound_frac", 1e-6);
     set_option(app, "warm_start_slack_bound_push", 1e-6);
@@ -233,6 +238,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   tnlp.keep_going = &keep_going;
   tnlp.Hx.resize(0);
   tnlp.solution = QpPoint{};
+  // ReOptimizeTNLP needs the previous structure; it saves the set-up: 29.0 M -> 28.4 M a solve.
   const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_pattern(problem, impl_->last_pattern);
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {
