@@ -10,6 +10,7 @@
 
 #include "app/csv_log.h"
 #include "app/locomotion_config.h"
+#include "app/render/recorder.h"
 #include "app/run_common.h"
 #include "app/scenarios.h"
 #include "controllers/rotation.h"
@@ -232,6 +233,8 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
 
   prepare_out_dir(config, options);
   CsvLog log(options.out_dir / "log.csv", locomotion_channels());
+  render::Recorder recorder(config.video, options.out_dir, quadruped.physics(), config.duration_s);
+  std::string gait_name = gait_changes.front().gait.name;  // for the video's text overlay
 
   const Vec3 start(0.0, 0.0, quadruped.physics().terrain_height(0.0, 0.0) + config.initial.base_height_m);
   quadruped.reset(start, robot.standing_pose_rad);
@@ -275,14 +278,22 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
     }
     if (step == steps) break;
 
-    while (next_gait < gait_changes.size() && gait_changes[next_gait].t_s <= t + 1e-12)
+    while (next_gait < gait_changes.size() && gait_changes[next_gait].t_s <= t + 1e-12) {
+      gait_name = gait_changes[next_gait].gait.name;
       controller.request_gait(gait_changes[next_gait++].gait, t);
+    }
     const Command cmd = command_at(lc.commands, t);
 
     auto c0 = Clock::now();
     const RobotCommand torques = controller.compute(estimate(state, config.estimation, noise_rng), cmd, t);
     controller_s += seconds_since(c0);
     const LocomotionDiagnostics& diag = controller.diagnostics();
+    if (recorder.due(t)) {
+      render::OverlayInfo info{.gait = gait_name, .command = cmd};
+      for (const LegDiagnostics& l : diag.legs)
+        if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
+      recorder.on_step(t, quadruped, info);
+    }
 
     if (t >= config.evaluation.settle_s) max_tilt = std::max(max_tilt, tilt(R));
     if (t >= eval_from) {
@@ -378,6 +389,8 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
     if (const std::string err = run_plot_script("plot_locomotion.py", options.out_dir, title); !err.empty())
       std::fprintf(stderr, "quadsim: plots skipped: %s\n", err.c_str());
   }
+  s["video"] = recorder.finish();
+  result.video_failed = recorder.video_failed();
   finish_summary(s, config, options);
   return result;
 }
