@@ -116,8 +116,13 @@ void ConfigReader::operator()(const char* key, std::string& x, const Choice& cho
 
 void ConfigReader::operator()(const char* key, FilePath& x) {
   const YAML::Node n = take(key);
-  if (!n) return;
-  if (!n.IsScalar() || n.Scalar().empty()) throw error(key, n, "expected a file path");
+  if (!n || n.IsNull()) return;  // null: unset (how ConfigWriter writes an unset path)
+  if (!n.IsScalar()) throw error(key, n, "expected a file path");
+  // "" is an unset path (as the writer emits one); whoever needs it says so.
+  if (n.Scalar().empty()) {
+    x.path.clear();
+    return;
+  }
   std::filesystem::path p(n.Scalar());
   if (p.is_relative()) p = file_.parent_path() / p;
   x.path = std::filesystem::absolute(p).lexically_normal();

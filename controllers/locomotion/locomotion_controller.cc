@@ -57,9 +57,12 @@ Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Comm
   const Vec3 v_des = command_velocity_W(command, yaw);
   const Vec3 p_com_td = state.base.p_W + v_des * ahead_s;
   const Vec3 nominal = nominal_foot_W(leg, state, p_com_td, yaw + command.wz_rps * ahead_s);
-  Vec3 v = state.base.v_W;
+  // Raibert on the hip's velocity, so that turning places the feet along the hip's arc.
+  const Vec3 r_hip_W = nominal_foot_W(leg, state, Vec3::Zero(), yaw);
+  Vec3 v = state.base.v_W + state.base.omega_W.cross(r_hip_W);
+  const Vec3 v_hip_des = v_des + Vec3(0.0, 0.0, command.wz_rps).cross(r_hip_W);
   v.z() = 0.0;
-  return raibert_foothold(nominal, v, v_des, scheduler_.gait_at(t_td).stance_duration_s,
+  return raibert_foothold(nominal, v, v_hip_des, scheduler_.gait_at(t_td).stance_duration_s,
                           ground_height_m_ + params_.foot_radius_m, params_.foothold);
 }
 

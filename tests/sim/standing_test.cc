@@ -83,17 +83,22 @@ TEST_CASE("ground forces carry the weight and oppose a horizontal push", "[close
   CHECK(std::abs(f.z() - weight) < kForceBalanceFraction * weight);
   CHECK(f.head<2>().norm() < kForceBalanceFraction * weight);
 
-  // A steady 30 N push along +y at the COM: once the robot stops moving the feet's friction takes it all.
+  // A steady 30 N push along +y at the COM. The robot sways on its PD legs, so compare the
+  // time-averaged ground force (momentum changes average out over 2 s) with the push.
   const Vec3 push(0.0, 30.0, 0.0);
-  for (int i = 0; i < 1500; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     st.quadruped.push(push, Vec3::Zero());
     st.step();
   }
-  st.quadruped.push(push, Vec3::Zero());
-  st.step();
-  f = total_force();
-  INFO("total ground force under push " << f.transpose() << " N");
-  CHECK(std::abs(f.y() + push.y()) < kForceBalanceFraction * weight);
+  Vec3 mean = Vec3::Zero();
+  constexpr int kAveragingSteps = 2000;
+  for (int i = 0; i < kAveragingSteps; ++i) {
+    st.quadruped.push(push, Vec3::Zero());
+    st.step();
+    mean += total_force() / kAveragingSteps;
+  }
+  INFO("mean ground force under push " << mean.transpose() << " N");
+  CHECK(std::abs(mean.y() + push.y()) < kForceBalanceFraction * weight);
 }
 
 TEST_CASE("PyBullet Laikago stands too", "[closed-loop][stand][shared]") {

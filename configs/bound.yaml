@@ -1,0 +1,14 @@
+# Stand for 1 s, then bound at vx 0.3 m/s. Bound: front pair and rear pair alternate, half a cycle apart.
+robot: ../robots/laikago/laikago.yaml
+scenario: locomotion
+duration_s: 10.0
+locomotion:
+  gaits:
+    - {t_s: 0.0, gait: gaits/stand.yaml}
+    - {t_s: 1.0, gait: gaits/bound.yaml}
+  commands:
+    - {t_s: 0.0, vx_mps: 0.0}
+    - {t_s: 1.0, vx_mps: 0.3}
+  mpc:
+    mass_kg: 25.567          # the whole robot: the stance legs also hold up their own links
+    force_weight: 1.0e-7     # 1e-5 (reference) let the body sag 2-3 cm: see docs/locomotion.md

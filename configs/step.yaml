@@ -1,0 +1,18 @@
+# Trot at 0.3 m/s up a 4 cm step 1 m ahead.
+robot: ../robots/laikago/laikago.yaml
+scenario: locomotion
+duration_s: 10.0
+terrain:
+  type: step
+  step_x_m: 1.0
+  step_height_m: 0.04
+locomotion:
+  gaits:
+    - {t_s: 0.0, gait: gaits/stand.yaml}
+    - {t_s: 1.0, gait: gaits/trot.yaml}
+  commands:
+    - {t_s: 0.0}
+    - {t_s: 1.0, vx_mps: 0.3}
+  mpc:
+    mass_kg: 25.567
+    force_weight: 1.0e-7

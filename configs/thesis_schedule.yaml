@@ -1,0 +1,19 @@
+# The thesis's 30 s command schedule (a change every 5 s, Sect. 3.1): stand, turn left,
+# forward, turn right, sideways, stop; trotting from 5 s.
+robot: ../robots/laikago/laikago.yaml
+scenario: locomotion
+duration_s: 30.0
+locomotion:
+  gaits:
+    - {t_s: 0.0, gait: gaits/stand.yaml}
+    - {t_s: 5.0, gait: gaits/trot.yaml}
+  commands:
+    - {t_s: 0.0}
+    - {t_s: 5.0, wz_rps: 0.8}
+    - {t_s: 10.0, vx_mps: 0.6}
+    - {t_s: 15.0, wz_rps: -0.8}
+    - {t_s: 20.0, vy_mps: -0.2}
+    - {t_s: 25.0}
+  mpc:
+    mass_kg: 25.567
+    force_weight: 1.0e-7
