@@ -225,11 +225,11 @@ std::vector<std::string> swing_channels() {
 }
 
 // Runs the plot script on the out directory; returns an error text or "".
-std::string make_plots(const std::filesystem::path& out_dir, const std::string& title) {
+std::string make_plots(const std::filesystem::path& out_dir, const std::string& title, double stats_from_s) {
   const std::string script = std::string(QUADSIM_SOURCE_DIR) + "/scripts/plot_swing_leg.py";
   if (access(kPython, X_OK) != 0) return std::string(kPython) + " not found; install python3-matplotlib";
   const std::string dir = out_dir.string();
-  std::vector<std::string> args = {kPython, script, dir, "--title", title};
+  std::vector<std::string> args = {kPython, script, dir, "--title", title, "--stats-from-s", std::to_string(stats_from_s)};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -372,7 +372,7 @@ RunResult run_swing_leg(const RunConfig& config, const RunOptions& options) {
   s["state_source"] = c.plant == "bullet" ? "Bullet ground truth" : "analytic plant state";
 
   if (c.plots) {
-    const std::string problem = make_plots(options.out_dir, setup.title);
+    const std::string problem = make_plots(options.out_dir, setup.title, stats_from_s);
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
     s["plots_error"] = problem;
   }
