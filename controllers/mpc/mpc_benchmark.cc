@@ -78,6 +78,7 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
 
   std::vector<double> solve_ms, solve_cpu_ms;
   long iterations = 0, variables = 0;
+  std::vector<double> iteration_counts;
   double z_err_sq = 0.0;
   double t = 0.0;
   const Command command{kVxCommand_mps, 0.0, 0.0};
@@ -123,6 +124,7 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
     solve_cpu_ms.push_back(1e3 * (thread_cpu_s() - cpu0_s));
     solve_ms.push_back(1e3 * result.solve_time_s);
     iterations += result.iterations;
+    iteration_counts.push_back(result.iterations);
     variables += static_cast<long>(mpc.last_condensed().vars.size()) * kForceDim;
 
     // Integrate the plant for one MPC period with the step-0 forces.
@@ -161,6 +163,8 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
   j["solve_cpu_ms_p50"] = percentile(solve_cpu_ms, 0.50);
   j["solve_cpu_ms_p99"] = percentile(solve_cpu_ms, 0.99);
   j["iterations_mean"] = static_cast<double>(iterations) / problems;
+  j["iterations_p99"] = percentile(iteration_counts, 0.99);
+  j["iterations_max"] = percentile(iteration_counts, 1.0);
   j["variables_mean"] = static_cast<double>(variables) / problems;
   j["fallbacks"] = st.fallbacks;
   j["failures"] = st.failures;
