@@ -17,6 +17,7 @@ constexpr int kSettleSteps = 1000;
 constexpr int kWarmupFrames = 5;
 constexpr int kTimedFrames = 60;
 constexpr double kVideoRunDuration_s = 5.0;
+constexpr double kTrotRunDuration_s = 4.0;  // configs/trot.yaml: stand 1 s, then trot
 constexpr double kDegPerFrame = 3.0;  // the camera orbits so no two frames are alike
 
 double median(std::vector<double> v) {
@@ -49,6 +50,29 @@ double time_frames(const std::filesystem::path& robot_yaml, int width, int heigh
   return median(ms);
 }
 
+// A run of a config in a scratch out directory, removed afterwards.
+nlohmann::json timed_run(const std::filesystem::path& config_file, std::vector<std::string> overrides) {
+  const RunConfig config = load_run_config(config_file, overrides);
+  RunOptions options;
+  options.config_path = config_file;
+  options.out_dir = std::filesystem::temp_directory_path() / ("quadsim_bench_render_" + std::to_string(getpid()));
+  options.progress = false;
+  const RunResult result = run_scenario(config, options);
+  std::filesystem::remove_all(options.out_dir);
+  const nlohmann::json& s = result.summary;
+  return {{"config", config_file.filename().string()},
+          {"duration_s", s["sim_time_s"]},
+          {"video", config.video.enabled ? std::to_string(config.video.width) + "x" + std::to_string(config.video.height) +
+                                               " at " + std::to_string(static_cast<int>(config.video.fps)) +
+                                               " fps, libx264 ultrafast"
+                                         : "none"},
+          {"frames", s["video"]["frames"]},
+          {"wall_time_s", s["wall_time_s"]},
+          {"render_and_encode_wall_s", s["video"]["render_wall_s"]},
+          {"real_time_factor", s["real_time_factor"]},
+          {"error", s["video"]["error"]}};
+}
+
 }  // namespace
 
 nlohmann::json bench_render() {
@@ -63,26 +87,19 @@ nlohmann::json bench_render() {
   if (std::filesystem::exists(source / "../shared/robots/laikago-pybullet/laikago_toes_zup.urdf"))
     out["frame_ms_640x480_pybullet_meshes"] = time_frames(pybullet, 640, 480);
 
-  // A whole run with video: physics, control, rendering and the pipe to ffmpeg (x264 ultrafast).
-  RunConfig config = load_run_config(source / "configs/stand.yaml",
-                                     {"duration_s=" + std::to_string(kVideoRunDuration_s), "video.enabled=true"});
-  RunOptions options;
-  options.config_path = source / "configs/stand.yaml";
-  options.out_dir = std::filesystem::temp_directory_path() / ("quadsim_bench_render_" + std::to_string(getpid()));
-  options.progress = false;
-  const RunResult result = run_scenario(config, options);
-  std::filesystem::remove_all(options.out_dir);
-  const nlohmann::json& s = result.summary;
-  out["real_time_factor_with_video"] = s["real_time_factor"];
-  out["video_run"] = {
-      {"scenario", "stand (to be switched to trot once locomotion lands)"},
-      {"duration_s", kVideoRunDuration_s},
-      {"video", std::to_string(config.video.width) + "x" + std::to_string(config.video.height) + " at " +
-                    std::to_string(static_cast<int>(config.video.fps)) + " fps, libx264 ultrafast"},
-      {"frames", s["video"]["frames"]},
-      {"wall_time_s", s["wall_time_s"]},
-      {"render_and_encode_wall_s", s["video"]["render_wall_s"]},
-      {"error", s["video"]["error"]}};
+  // Whole runs with video: physics, control, rendering and the pipe to ffmpeg (x264 ultrafast).
+  const std::string duration = "duration_s=" + std::to_string(kTrotRunDuration_s);
+  const nlohmann::json trot = timed_run(source / "configs/trot.yaml", {duration, "video.enabled=true"});
+  const nlohmann::json trot_plain = timed_run(source / "configs/trot.yaml", {duration});
+  const nlohmann::json stand =
+      timed_run(source / "configs/stand.yaml", {"duration_s=" + std::to_string(kVideoRunDuration_s), "video.enabled=true"});
+  out["real_time_factor_with_video"] = trot["real_time_factor"];
+  out["real_time_factor_with_video_note"] =
+      "configs/trot.yaml (1 s stand, then trot) with 30 fps 640x480 video; the same run without video and the "
+      "standing run with video show what the controller and the video each cost";
+  out["trot_with_video"] = trot;
+  out["trot_without_video"] = trot_plain;
+  out["stand_with_video"] = stand;
   out["targets"] = {{"frame_ms_640x480", "<= 10"}, {"real_time_factor_with_video", ">= 2"}};
   return out;
 }
