@@ -4,6 +4,7 @@
 #include <cmath>
 #include <ctime>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include "controllers/mpc/convex_mpc.h"
@@ -170,16 +171,20 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
   j["failures"] = st.failures;
   j["budget_overruns"] = st.budget_overruns;
   j["reoptimizations"] = st.reoptimizations;
-  j["formulation"] =
-      "condensed QP (states eliminated), stance-foot forces only, fz bounds as variable bounds, "
-      "4 pyramid rows per stance foot, dense Hessian; Ipopt " +
-      std::string(params.solver.tuning.reoptimize ? "ReOptimizeTNLP on one application" : "OptimizeTNLP") +
-      (params.solver.warm_start ? ", warm start from the shifted previous solution" : ", cold start") +
-      (params.solver.tuning.mehrotra ? ", mehrotra" : "") + (params.solver.tuning.fast_step ? ", fast_step" : "") +
-      (params.solver.tuning.mumps_tuned ? ", mumps_pivot_order 0, mumps_mem_percent 100" : "") +
-      (params.solver.tuning.constant_derivatives ? ", constant derivatives" : "") +
-      (params.solver.tuning.no_nlp_scaling ? ", no NLP scaling" : "") +
-      ", tol " + std::to_string(params.solver.tol);
+  const IpoptTuning& tuning = params.solver.tuning;
+  std::ostringstream form;
+  form << "condensed QP (states eliminated), stance-foot forces only, "
+       << (params.solver.formulation == QpFormulation::kConeEdges
+               ? "forces as pyramid-edge weights >= 0, 1 fz row per stance foot"
+               : "fz bounds as variable bounds, 4 pyramid rows per stance foot")
+       << ", dense Hessian; Ipopt " << (tuning.reoptimize ? "ReOptimizeTNLP on one application" : "OptimizeTNLP")
+       << (params.solver.warm_start ? ", warm start from the shifted previous solution" : ", cold start")
+       << (tuning.mehrotra ? ", mehrotra_algorithm" : "") << (tuning.fast_step ? ", fast_step_computation" : "")
+       << (tuning.mumps_tuned ? ", mumps_pivot_order 0, mumps_mem_percent 100" : "")
+       << (tuning.constant_derivatives ? ", constant derivatives" : "")
+       << (tuning.mumps_no_scaling ? ", MUMPS scaling off" : "") << (tuning.no_nlp_scaling ? ", no NLP scaling" : "")
+       << ", tol " << params.solver.tol;
+  j["formulation"] = form.str();
   j["final_vx_mps"] = x[kVx];
   j["height_rms_error_m"] = std::sqrt(z_err_sq / problems);
   return j;
