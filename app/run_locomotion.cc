@@ -108,11 +108,12 @@ LocomotionParams make_params(const LocomotionConfig& lc, const sim::RobotConfig&
   return p;
 }
 
-Command command_at(const std::vector<CommandSegment>& commands, double t) {
-  Command c;
+// The segment in force at t (a default one before the first).
+CommandSegment segment_at(const std::vector<CommandSegment>& commands, double t) {
+  CommandSegment c;
   for (const CommandSegment& s : commands) {
     if (s.t_s > t + 1e-12) break;
-    c = Command{s.vx_mps, s.vy_mps, s.wz_rps};
+    c = s;
   }
   return c;
 }
@@ -282,7 +283,9 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
       gait_name = gait_changes[next_gait].gait.name;
       controller.request_gait(gait_changes[next_gait++].gait, t);
     }
-    const Command cmd = command_at(lc.commands, t);
+    const CommandSegment segment = segment_at(lc.commands, t);
+    const Command cmd{segment.vx_mps, segment.vy_mps, segment.wz_rps};
+    controller.set_body_height(segment.body_height_m > 0.0 ? segment.body_height_m : lc.body_height_m);
 
     auto c0 = Clock::now();
     const RobotCommand torques = controller.compute(estimate(state, config.estimation, noise_rng), cmd, t);

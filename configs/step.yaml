@@ -15,4 +15,4 @@ locomotion:
     - {t_s: 1.0, vx_mps: 0.3}
   mpc:
     mass_kg: 25.567
-    force_weight: 1.0e-7
+    force_weight: 1.0e-6

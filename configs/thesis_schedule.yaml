@@ -16,4 +16,4 @@ locomotion:
     - {t_s: 25.0}
   mpc:
     mass_kg: 25.567
-    force_weight: 1.0e-7
+    force_weight: 1.0e-6

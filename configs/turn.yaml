@@ -11,4 +11,4 @@ locomotion:
     - {t_s: 1.0, wz_rps: 0.8}
   mpc:
     mass_kg: 25.567
-    force_weight: 1.0e-7
+    force_weight: 1.0e-6

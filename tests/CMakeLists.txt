@@ -14,7 +14,7 @@ endfunction()
 
 set(parts leg mpc swing)
 if(QUADSIM_WITH_SIM)
-  list(APPEND parts sim app render)
+  list(APPEND parts sim app render locomotion)
 endif()
 foreach(part ${parts})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt AND NOT part IN_LIST QUADSIM_SKIP_TESTS)

@@ -83,6 +83,8 @@ class LocomotionController final : public Controller {
 
   // In-phase gait change (see GaitScheduler::request).
   void request_gait(const Gait& gait, double time_s);
+  // Desired COM height above the ground from now on, m.
+  void set_body_height(double height_m) { params_.body_height_m = height_m; }
   const LocomotionDiagnostics& diagnostics() const { return diag_; }
   mpc::MpcStats mpc_stats();
 

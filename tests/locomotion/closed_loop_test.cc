@@ -1,0 +1,212 @@
+// Closed loop: the Laikago in Bullet under the gait scheduler, the Ipopt MPC in
+// stance and the proposed swing law. Bounds are issue 6's acceptance criteria.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "app/run.h"
+#include "app/run_config.h"
+#include "golden_log.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+struct Run {
+  nlohmann::json summary;
+  test::CsvTable log;
+  std::vector<double> column(const std::string& name) const {
+    const auto it = std::find(log.channels.begin(), log.channels.end(), name);
+    REQUIRE(it != log.channels.end());
+    const auto i = static_cast<std::size_t>(it - log.channels.begin());
+    std::vector<double> out;
+    for (const auto& r : log.rows) out.push_back(r[i]);
+    return out;
+  }
+};
+
+Run run(const std::string& config, std::vector<std::string> overrides, const std::string& scratch) {
+  overrides.push_back("locomotion.plots=false");
+  app::RunOptions o;
+  o.config_path = test::source_dir() / "configs" / config;
+  o.out_dir = test::scratch_dir(scratch);
+  o.progress = false;
+  Run r;
+  r.summary = app::run_scenario(app::load_run_config(o.config_path, overrides), o).summary;
+  r.log = test::read_csv(o.out_dir / "log.csv");
+  return r;
+}
+
+// Lift-off times of a leg after t_from: actual contact 1 -> 0 followed by at least
+// kMinSwingSamples samples in the air (a swing, not a contact flicker while rocking).
+constexpr std::size_t kMinSwingSamples = 4;  // 40 ms at the log's 100 Hz; swings last >= 60 ms
+std::vector<double> lift_offs(const Run& r, const std::string& leg, double t_from) {
+  const auto t = r.column("time_s");
+  const auto c = r.column(leg + "_contact_bool");
+  std::vector<double> out;
+  for (std::size_t i = 1; i + kMinSwingSamples < t.size(); ++i) {
+    if (!(t[i] > t_from && c[i - 1] > 0.5 && c[i] < 0.5)) continue;
+    bool airborne = true;
+    for (std::size_t k = 0; k < kMinSwingSamples; ++k) airborne &= c[i + k] < 0.5;
+    if (airborne) out.push_back(t[i]);
+  }
+  return out;
+}
+
+// Mean phase offset of `leg`'s lift-offs after FR's, as a fraction of the cycle.
+double phase_offset(const Run& r, const std::string& leg, double cycle_s, double t_from) {
+  const auto fr = lift_offs(r, "FR", t_from);
+  const auto other = lift_offs(r, leg, t_from);
+  REQUIRE(fr.size() >= 4);
+  REQUIRE(other.size() >= 4);
+  // Circular mean of (t_leg - t_FR) / T over all lift-offs.
+  double s = 0.0, c = 0.0;
+  for (double t_leg : other) {
+    const double phase = 2 * M_PI * std::fmod(t_leg - fr.front() + 100 * cycle_s, cycle_s) / cycle_s;
+    s += std::sin(phase);
+    c += std::cos(phase);
+  }
+  double mean = std::atan2(s, c) / (2 * M_PI);
+  return mean < -1e-9 ? mean + 1.0 : mean;
+}
+
+double circular_distance(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 1.0);
+  return std::min(d, 1.0 - d);
+}
+
+// Issue 6's bounds.
+constexpr double kVelocityFraction = 0.10;     // mean vx within 10 % of the command
+constexpr double kHeightBand_m = 0.02;         // base height within +-2 cm of desired
+constexpr double kYawDrift_rad = 0.1;
+constexpr double kYawRateFraction = 0.15;
+// Lift-offs follow the schedule (the log samples at 100 Hz): 0.05 cycle covers a 10 ms sample.
+constexpr double kPhaseOffsetTolerance = 0.05;
+
+}  // namespace
+
+TEST_CASE("trot at 0.5 m/s for 10 s: speed, height, heading", "[closed-loop][trot]") {
+  const Run r = run("trot.yaml", {}, "trot");
+  const auto& s = r.summary;
+  INFO(s.dump(2));
+  REQUIRE_FALSE(s["fell"].get<bool>());
+  CHECK(std::abs(s["vx_mean_mps"].get<double>() - 0.5) < kVelocityFraction * 0.5);
+  CHECK(std::abs(s["base_height_mean_m"].get<double>() - s["height_ref_mean_m"].get<double>()) < kHeightBand_m);
+  // And at every logged instant of the evaluation window.
+  const auto t = r.column("time_s"), z = r.column("base_z_m"), zr = r.column("height_ref_m");
+  double worst = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= 5.0) worst = std::max(worst, std::abs(z[i] - zr[i]));
+  INFO("worst height error over the last 5 s: " << worst << " m");
+  CHECK(worst < kHeightBand_m);
+  CHECK(std::abs(s["yaw_change_rad"].get<double>()) < kYawDrift_rad);
+  CHECK(s["mpc_fallbacks"].get<long>() == 0);  // Ipopt solved every plan
+}
+
+TEST_CASE("turning in place at 0.8 rad/s", "[closed-loop][turn]") {
+  const Run r = run("turn.yaml", {}, "turn");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  CHECK(std::abs(r.summary["yaw_rate_mean_rps"].get<double>() - 0.8) < kYawRateFraction * 0.8);
+}
+
+TEST_CASE("pace, pronk and gallop for 10 s: no fall, Table 3.2's phase offsets", "[closed-loop][gaits]") {
+  struct Case {
+    const char* config;
+    double fl, rr, rl;  // lift-off offsets after FR, cycles (Table 3.2)
+  };
+  for (const Case& c : {Case{"pace.yaml", 0.5, 0.0, 0.5}, Case{"pronk.yaml", 0.0, 0.0, 0.0},
+                        Case{"gallop.yaml", 0.0, 0.63, 0.63}}) {
+    const Run r = run(c.config, {}, std::string("gait_") + c.config);
+    INFO(c.config << "\n" << r.summary.dump(2));
+    CHECK_FALSE(r.summary["fell"].get<bool>());
+    const double duty = std::string(c.config) == "pronk.yaml" ? 0.8 : std::string(c.config) == "gallop.yaml" ? 0.73 : 0.6;
+    const double cycle = 0.3 / duty;
+    const double fl = phase_offset(r, "FL", cycle, 2.0), rr = phase_offset(r, "RR", cycle, 2.0),
+                 rl = phase_offset(r, "RL", cycle, 2.0);
+    INFO("measured offsets FL " << fl << ", RR " << rr << ", RL " << rl);
+    CHECK(circular_distance(fl, c.fl) < kPhaseOffsetTolerance);
+    CHECK(circular_distance(rr, c.rr) < kPhaseOffsetTolerance);
+    CHECK(circular_distance(rl, c.rl) < kPhaseOffsetTolerance);
+  }
+}
+
+TEST_CASE("a 100 N lateral push during trot: no fall, velocity back within 1 s", "[closed-loop][push]") {
+  const Run r = run("push.yaml", {}, "push");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  // Push over [5.0, 5.1) s. Velocity averaged over one gait cycle (0.5 s) ending 1 s after it.
+  const auto t = r.column("time_s"), vx = r.column("base_vx_mps"), vy = r.column("base_vy_mps"),
+             yaw = r.column("base_yaw_rad");
+  double sx = 0.0, sy = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < 5.6 || t[i] >= 6.1) continue;
+    sx += std::cos(yaw[i]) * vx[i] + std::sin(yaw[i]) * vy[i];
+    sy += -std::sin(yaw[i]) * vx[i] + std::cos(yaw[i]) * vy[i];
+    ++n;
+  }
+  INFO("mean heading-frame velocity over [5.6, 6.1) s: " << sx / n << ", " << sy / n << " m/s");
+  CHECK(std::abs(sx / n - 0.5) < kVelocityFraction * 0.5);
+  CHECK(std::abs(sy / n) < kVelocityFraction * 0.5);
+}
+
+TEST_CASE("trot over 3 cm random bumps: no fall, early and lost contacts handled", "[closed-loop][rough]") {
+  const Run r = run("rough.yaml", {}, "rough");
+  INFO(r.summary.dump(2));
+  CHECK_FALSE(r.summary["fell"].get<bool>());
+  CHECK(r.summary["early_contacts"].get<long>() > 0);
+  CHECK(r.summary["lost_contacts"].get<long>() > 0);
+  // Every lost contact ends in a touch-down: no foot is still searching at the end.
+  for (const char* leg : {"FR", "FL", "RR", "RL"}) {
+    const auto searching = r.column(std::string(leg) + "_searching_bool");
+    CHECK(searching.back() < 0.5);
+  }
+}
+
+TEST_CASE("the thesis's 30 s command schedule: no fall", "[closed-loop][schedule]") {
+  const Run r = run("thesis_schedule.yaml", {}, "thesis_schedule");
+  INFO(r.summary.dump(2));
+  CHECK_FALSE(r.summary["fell"].get<bool>());
+  CHECK_FALSE(r.summary["diverged"].get<bool>());
+}
+
+TEST_CASE("MPC with all four feet in stance holds the height for 10 s and rejects a 50 N push",
+          "[closed-loop][mpc-stand]") {
+  const Run r = run("trot.yaml",
+                    {"locomotion.gaits=[{t_s: 0, gait: gaits/stand.yaml}]", "locomotion.commands=[]",
+                     "locomotion.pushes=[{t_s: 5.0, duration_s: 0.1, force_N: [0, 50, 0]}]", "duration_s=10"},
+                    "mpc_stand");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  const auto t = r.column("time_s"), z = r.column("base_z_m"), zr = r.column("height_ref_m"),
+             y = r.column("base_y_m"), vy = r.column("base_vy_mps");
+  constexpr double kStandHeightBand_m = 0.01;  // issue 5: +-1 cm of the desired height
+  double worst = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= 1.0) worst = std::max(worst, std::abs(z[i] - zr[i]));
+  INFO("worst height error after 1 s: " << worst << " m; final lateral offset " << y.back() << " m");
+  CHECK(worst < kStandHeightBand_m);
+  // Recovered: at rest again within 2 s of the push.
+  constexpr double kAtRest_mps = 0.02;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= 7.1) CHECK(std::abs(vy[i]) < kAtRest_mps);
+}
+
+TEST_CASE("MPC tracks a body-height step while standing", "[closed-loop][mpc-stand]") {
+  const Run r = run("trot.yaml",
+                    {"locomotion.gaits=[{t_s: 0, gait: gaits/stand.yaml}]",
+                     "locomotion.commands=[{t_s: 0}, {t_s: 2.0, body_height_m: 0.38}]", "duration_s=4"},
+                    "mpc_height_step");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  const auto t = r.column("time_s"), z = r.column("base_z_m"), zr = r.column("height_ref_m");
+  constexpr double kStepBand_m = 0.01;  // within 1 cm of the new height 1 s after the step
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < 3.0) continue;
+    INFO("t " << t[i] << " z " << z[i] << " ref " << zr[i]);
+    CHECK(std::abs(z[i] - zr[i]) < kStepBand_m);
+    CHECK(zr[i] < 0.39);  // the reference did step down
+  }
+}

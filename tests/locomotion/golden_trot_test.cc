@@ -1,0 +1,110 @@
+// Golden regression of 3 s of trot (tests/golden/cases.txt, regenerated only by
+// scripts/regenerate_golden.sh) and bit-identical repeat runs, MPC on one thread or two.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "app/run.h"
+#include "app/run_config.h"
+#include "golden_log.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+// Per-channel tolerances by unit suffix. The run is deterministic on one machine
+// (the determinism test below demands bit-identical logs); these absorb another
+// compiler's or libm's rounding, which the closed loop (contacts, Ipopt) amplifies
+// over 3 s, while a changed controller or model moves these channels by far more.
+constexpr double kTimeTol_s = 1e-9;
+constexpr double kPositionTol_m = 2e-3;
+constexpr double kAngleTol_rad = 1e-2;
+constexpr double kRateTol_rps = 0.1;       // joint and body rates, also m/s for *_mps
+constexpr double kTorqueTol_Nm = 2.0;
+constexpr double kForceTol_N = 10.0;
+constexpr double kSolveTimeTol_ms = 1e9;   // wall time: informative only
+constexpr double kFlagTol = 0.5;           // contact and phase flags must agree
+
+double tolerance(const std::string& channel) {
+  auto ends = [&](const char* s) {
+    const std::string suffix(s);
+    return channel.size() >= suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (channel == "time_s") return kTimeTol_s;
+  if (ends("_ms")) return kSolveTimeTol_ms;
+  if (ends("_rad")) return kAngleTol_rad;
+  if (ends("_rps") || ends("_mps")) return kRateTol_rps;
+  if (ends("_Nm")) return kTorqueTol_Nm;
+  if (ends("_N")) return kForceTol_N;
+  if (ends("_m")) return kPositionTol_m;
+  if (ends("_bool")) return kFlagTol;
+  return 0.0;  // an unknown channel must match exactly
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The log without the wall-time channel, which no two runs share.
+std::string without_solve_times(const std::string& log) {
+  std::stringstream in(log), out;
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
+  const auto skip = static_cast<std::size_t>(std::find(header.begin(), header.end(), "mpc_solve_ms") - header.begin());
+  for (bool first = true; first || std::getline(in, line); first = false) {
+    std::stringstream cells(line);
+    std::size_t i = 0;
+    for (std::string c; std::getline(cells, c, ','); ++i)
+      if (i != skip) out << c << ',';
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string run_log(const std::string& scratch, std::vector<std::string> overrides) {
+  app::RunOptions o;
+  o.config_path = test::source_dir() / "configs/trot.yaml";
+  o.out_dir = test::scratch_dir(scratch);
+  o.progress = false;
+  overrides.push_back("locomotion.plots=false");
+  app::run_scenario(app::load_run_config(o.config_path, overrides), o);
+  return without_solve_times(read(o.out_dir / "log.csv"));
+}
+
+}  // namespace
+
+TEST_CASE("trot: golden log of 3 s", "[closed-loop][golden]") {
+  const test::GoldenCase c = test::golden_case("trot_3s");
+  app::RunOptions o;
+  o.config_path = c.config;
+  o.out_dir = test::scratch_dir("trot_golden");
+  o.progress = false;
+  const app::RunResult r = app::run_scenario(app::load_run_config(c.config, c.overrides), o);
+  REQUIRE_FALSE(r.fell);
+  const auto golden_file = test::source_dir() / "tests/golden" / (c.name + ".csv");
+  REQUIRE(std::filesystem::exists(golden_file));
+  const auto problems =
+      test::compare_logs(test::read_csv(o.out_dir / "log.csv"), test::read_csv(golden_file), tolerance);
+  for (const auto& p : problems) UNSCOPED_INFO(p);
+  CHECK(problems.empty());
+}
+
+TEST_CASE("trot: identical runs give bit-identical logs, also with the MPC on a second thread",
+          "[closed-loop][determinism]") {
+  const std::vector<std::string> args = {"duration_s=2", "log.rate_hz=1000"};
+  const std::string a = run_log("trot_det_a", args);
+  CHECK(a == run_log("trot_det_b", args));
+  std::vector<std::string> async = args;
+  async.push_back("locomotion.mpc.async=true");
+  const std::string c = run_log("trot_det_async_a", async);
+  CHECK(c == run_log("trot_det_async_b", async));
+  CHECK(c != a);  // the one-period latency does change the motion
+}
