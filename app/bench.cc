@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <vector>
 
+#include "app/run.h"
 #include "app/run_config.h"
+#include "controllers/mpc/mpc_benchmark.h"
 #include "controllers/stand_controller.h"
 #include "sim/quadruped.h"
 
@@ -67,6 +69,48 @@ nlohmann::json bench_physics(int steps) {
   } else {
     out["pybullet"] = "skipped: ../shared/robots/laikago-pybullet is absent";
   }
+  return out;
+}
+
+nlohmann::json bench_mpc(int problems) {
+  constexpr unsigned kSeed = 1;
+  nlohmann::json out = mpc::run_mpc_benchmark(problems, kSeed);
+  out["benchmark"] = "mpc: condensed convex MPC on Ipopt, seeded closed-loop trot problems on the SRB model";
+  return out;
+}
+
+nlohmann::json bench_trot(double duration_s) {
+  const std::filesystem::path source(QUADSIM_SOURCE_DIR);
+  const std::filesystem::path config = source / "configs/trot.yaml";
+  nlohmann::json out;
+  out["benchmark"] = "trot: configs/trot.yaml, no video, no plots";
+  for (const bool async : {false, true}) {
+    RunOptions o;
+    o.config_path = config;
+    o.out_dir = std::filesystem::temp_directory_path() / ("quadsim_bench_trot_" + std::string(async ? "async" : "sync"));
+    o.progress = false;
+    const RunConfig c = load_run_config(
+        config, {"duration_s=" + std::to_string(duration_s), "locomotion.plots=false", "video.enabled=false",
+                 std::string("locomotion.mpc.async=") + (async ? "true" : "false")});
+    const RunResult r = run_scenario(c, o);
+    const nlohmann::json& s = r.summary;
+    const nlohmann::json& t = s["wall_s_per_sim_s"];
+    nlohmann::json entry = {{"real_time_factor", s["real_time_factor"]},
+                            {"sim_time_s", s["sim_time_s"]},
+                            {"fell", s["fell"]},
+                            {"mpc_solve_ms_p50", s["mpc_solve_ms_p50"]},
+                            {"mpc_solve_ms_p99", s["mpc_solve_ms_p99"]},
+                            {"wall_s_per_sim_s",
+                             {{"physics", t["physics"]},
+                              {"mpc", t["mpc"]},
+                              {"swing_and_scheduling", t["controller"].get<double>() - t["mpc"].get<double>()},
+                              {"logging", t["logging"]}}}};
+    if (async) entry["note"] = "MPC solved on a second thread; its time overlaps physics, so the parts exceed the total";
+    out[async ? "mpc_async" : "mpc_sync"] = entry;
+    std::filesystem::remove_all(o.out_dir);
+  }
+  out["real_time_factor"] = out["mpc_sync"]["real_time_factor"];
+  out["real_time_factor_async"] = out["mpc_async"]["real_time_factor"];
   return out;
 }
 

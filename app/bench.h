@@ -9,4 +9,12 @@ namespace quadsim::app {
 // ../shared is present), each with all collision shapes and with feet only.
 nlohmann::json bench_physics(int steps);
 
+// The MPC alone on a fixed, seeded sequence of trot problems (>= 300).
+nlohmann::json bench_mpc(int problems);
+
+// A 20 s trot (configs/trot.yaml, no video, no plots): real-time factor and wall
+// time per simulated second in physics, MPC, the rest of the controller (swing,
+// scheduling) and logging; with the MPC on this thread and on a second one.
+nlohmann::json bench_trot(double duration_s);
+
 }  // namespace quadsim::app

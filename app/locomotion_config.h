@@ -107,16 +107,20 @@ struct EstimationConfig {
   }
 };
 
-// MPC settings; defaults are the reference controller's (REFERENCE.md).
+// MPC settings. Defaults are the reference controller's (REFERENCE.md) except
+// three, measured on the project's Laikago (docs/locomotion.md): the whole
+// robot's mass (reference 21.94 kg), height weight 30 (reference 10: 1.1 cm
+// standing offset) and force weight 1e-6 (reference 1e-5: 2-3 cm sag in trot;
+// 1e-7 made Ipopt fail at times).
 struct MpcConfig {
-  double mass_kg = 21.94;
+  double mass_kg = 25.567;
   Vec3 inertia_diag_kgm2 = Vec3(0.07335, 0.25068, 0.25447);
   int horizon_steps = 10;
   double dt_s = 0.025;
-  std::vector<double> state_weights = {5, 5, 0.2, 0, 0, 10, 0, 0, 1, 1, 1, 0, 0};
-  double force_weight = 1e-5;
+  std::vector<double> state_weights = {5, 5, 0.2, 0, 0, 30, 0, 0, 1, 1, 1, 0, 0};
+  double force_weight = 1e-6;
   double mu = 0.45;
-  double fz_min_N = 0.1 * 21.94 * kGravity;
+  double fz_min_N = 0.1 * 21.94 * kGravity;   // the reference's [0.1 mg, 10 mg]
   double fz_max_N = 10.0 * 21.94 * kGravity;
   double rate_hz = 40.0;
   bool async = false;

@@ -30,6 +30,8 @@ Examples:
                                                  (Bullet plant; _analytic, _jt, _fast, _faster, _large vary it);
                                                  log, summary with foot_error_max_m, PNG plots in out/swing_leg/
   quadsim bench physics                          physics speed, as JSON
+  quadsim bench mpc                              MPC solve times on 300 seeded trot problems
+  quadsim bench trot                             real-time factor of a 20 s trot and where the time goes
   quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
   quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
   quadsim bench render                           frame cost and real-time factor with video
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
   std::string bench_what;
   int bench_steps = 5000;
   CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
-  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "render"}));
+  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
 
   CLI11_PARSE(cli, argc, argv);
@@ -146,7 +148,12 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (*bench) {
-      const nlohmann::json figures_json = bench_what == "render" ? app::bench_render() : app::bench_physics(bench_steps);
+      constexpr int kMpcProblems = 300;      // issue 5: at least 300 trot problems
+      constexpr double kTrotDuration_s = 20.0;  // issue 6: a 20 s trot
+      const nlohmann::json figures_json = bench_what == "render" ? app::bench_render()
+                                          : bench_what == "mpc"  ? app::bench_mpc(kMpcProblems)
+                                          : bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
+                                                                 : app::bench_physics(bench_steps);
       std::printf("%s\n", figures_json.dump(2).c_str());
       return kExitOk;
     }

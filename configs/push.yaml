@@ -11,6 +11,3 @@ locomotion:
     - {t_s: 1.0, vx_mps: 0.5}
   pushes:
     - {t_s: 5.0, duration_s: 0.1, force_N: [0.0, 100.0, 0.0], point_B_m: [0.0, 0.0, 0.0]}
-  mpc:
-    mass_kg: 25.567
-    force_weight: 1.0e-6

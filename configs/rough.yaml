@@ -16,6 +16,3 @@ locomotion:
   commands:
     - {t_s: 0.0}
     - {t_s: 1.0, vx_mps: 0.3}
-  mpc:
-    mass_kg: 25.567
-    force_weight: 1.0e-6

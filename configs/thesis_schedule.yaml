@@ -14,6 +14,3 @@ locomotion:
     - {t_s: 15.0, wz_rps: -0.8}
     - {t_s: 20.0, vy_mps: -0.2}
     - {t_s: 25.0}
-  mpc:
-    mass_kg: 25.567
-    force_weight: 1.0e-6

@@ -20,6 +20,3 @@ locomotion:
     - {t_s: 0.0, vx_mps: 0.0}
     - {t_s: 1.0, vx_mps: 0.5}
   evaluation_window_s: 5.0
-  mpc:
-    mass_kg: 25.567          # the whole robot: the stance legs also hold up their own links
-    force_weight: 1.0e-6     # 1e-5 (reference) let the body sag 2-3 cm; 1e-7 made Ipopt fail at times

@@ -112,12 +112,15 @@ TEST_CASE("gait: a change happens in phase, with no leg switching at the switch"
     REQUIRE(s.switch_time());
     const double ts = *s.switch_time();
     CHECK(ts >= 0.1);
+    // At the switch every leg is in stance under both gaits (the window may open
+    // right at ts, as the last foot of the old gait touches down).
+    constexpr double kJustAfter_s = 1e-6;
     for (Leg leg : kAllLegs) {
-      CHECK(s.at(leg, ts - 1e-6).phase == ST);  // old gait: all in stance just before
-      CHECK(s.at(leg, ts + 1e-6).phase == ST);  // new gait: all in stance just after
+      CHECK(schedule(table_3_2("trot"), 0.0, leg, ts + kJustAfter_s).phase == ST);  // old gait
+      CHECK(s.at(leg, ts + kJustAfter_s).phase == ST);                             // new gait
     }
-    CHECK(s.gait_at(ts + 1e-6).name == next);
-    CHECK(s.gait_at(ts - 1e-6).name == "trot");
+    CHECK(s.gait_at(ts + kJustAfter_s).name == next);
+    CHECK(s.gait_at(ts - kJustAfter_s).name == "trot");
   }
 }
 
