@@ -99,13 +99,19 @@ nlohmann::json bench_trot(double duration_s) {
                             {"sim_time_s", s["sim_time_s"]},
                             {"fell", s["fell"]},
                             {"mpc_solve_ms_p50", s["mpc_solve_ms_p50"]},
-                            {"mpc_solve_ms_p99", s["mpc_solve_ms_p99"]},
-                            {"wall_s_per_sim_s",
-                             {{"physics", t["physics"]},
-                              {"mpc", t["mpc"]},
-                              {"swing_and_scheduling", t["controller"].get<double>() - t["mpc"].get<double>()},
-                              {"logging", t["logging"]}}}};
-    if (async) entry["note"] = "MPC solved on a second thread; its time overlaps physics, so the parts exceed the total";
+                            {"mpc_solve_ms_p99", s["mpc_solve_ms_p99"]}};
+    if (async) {
+      // The solves run on the worker; the controller's time is its own work plus waiting for them.
+      entry["wall_s_per_sim_s"] = {{"physics", t["physics"]},
+                                   {"mpc_on_second_thread", t["mpc"]},
+                                   {"controller_including_wait", t["controller"]},
+                                   {"logging", t["logging"]}};
+    } else {
+      entry["wall_s_per_sim_s"] = {{"physics", t["physics"]},
+                                   {"mpc", t["mpc"]},
+                                   {"swing_and_scheduling", t["controller"].get<double>() - t["mpc"].get<double>()},
+                                   {"logging", t["logging"]}};
+    }
     out[async ? "mpc_async" : "mpc_sync"] = entry;
     std::filesystem::remove_all(o.out_dir);
   }

@@ -124,6 +124,7 @@ struct MpcConfig {
   double fz_max_N = 10.0 * 21.94 * kGravity;
   double rate_hz = 40.0;
   bool async = false;
+  double async_latency_s = 0.01;  // simulated compute latency of the async MPC, <= 1 / rate_hz
   double tol = 1e-7;
   int max_iter = 100;
   double wall_time_budget_s = 0.02;
@@ -139,6 +140,7 @@ struct MpcConfig {
     v("fz_max_N", fz_max_N, config::positive());
     v("rate_hz", rate_hz, config::between(1.0, 1000.0));
     v("async", async);
+    v("async_latency_s", async_latency_s, config::between(0.0, 1.0));
     v("tol", tol, config::between(1e-12, 1e-2));
     v("max_iter", max_iter, config::between(1, 10000));
     v("wall_time_budget_s", wall_time_budget_s, config::positive());

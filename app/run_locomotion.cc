@@ -92,6 +92,10 @@ LocomotionParams make_params(const LocomotionConfig& lc, const sim::RobotConfig&
   m.solver.wall_time_budget_s = lc.mpc.wall_time_budget_s;
   p.mpc_rate_hz = lc.mpc.rate_hz;
   p.mpc_async = lc.mpc.async;
+  p.mpc_async_latency_s = lc.mpc.async_latency_s;
+  if (lc.mpc.async_latency_s > 1.0 / lc.mpc.rate_hz + 1e-12)
+    throw input_error(file.string(), "locomotion.mpc.async_latency_s",
+                      "longer than one MPC period; expected <= 1 / locomotion.mpc.rate_hz");
   p.swing_gains.kp_per_s2 = lc.swing_kp_per_s2;
   p.swing_gains.kd_per_s = lc.swing_kd_per_s;
   p.swing_apex_m = lc.swing_apex_m;

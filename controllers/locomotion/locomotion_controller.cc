@@ -180,18 +180,29 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
     }
   }
 
-  mpc::MpcResult result;
   if (async_mpc_) {
-    // The first plan is solved at once; later ones are applied one period after they were asked for.
-    if (!async_mpc_->pending()) {
-      async_mpc_->submit(in, t);
+    // Solved on the worker while physics goes on; applied mpc_async_latency_s later
+    // (collect_async). The very first plan is applied at once.
+    if (async_mpc_->pending()) apply(async_mpc_->collect(), params_.mpc_async_latency_s);
+    async_mpc_->submit(in, t + params_.mpc_async_latency_s);
+    if (!started_async_) {
+      apply(async_mpc_->collect(), 0.0);
+      started_async_ = true;
     }
-    result = async_mpc_->collect();
-    async_mpc_->submit(in, t + 1.0 / params_.mpc_rate_hz);
   } else {
-    result = mpc_->solve(in);
+    apply(mpc_->solve(in), 0.0);
   }
-  forces_W_ = result.f_W;
+}
+
+void LocomotionController::collect_async(double t) {
+  if (!async_mpc_ || !async_mpc_->pending() || t < async_mpc_->apply_time_s() - kTimeEpsilon_s) return;
+  apply(async_mpc_->collect(), params_.mpc_async_latency_s);
+}
+
+void LocomotionController::apply(const mpc::MpcResult& result, double latency_s) {
+  // A plan applied late uses the force it planned for the moment it is applied.
+  const auto k = static_cast<std::size_t>(std::floor(latency_s / params_.mpc.dt_s + kTimeEpsilon_s));
+  forces_W_ = (k == 0 || result.plan.empty()) ? result.f_W : result.plan[std::min(k, result.plan.size() - 1)];
   diag_.mpc_solved_this_step = true;
   diag_.mpc_solve_time_s = result.solve_time_s;
   diag_.mpc_solve_times_s.push_back(result.solve_time_s);
@@ -274,6 +285,7 @@ RobotCommand LocomotionController::compute(const RobotState& state, const Comman
     started_ = true;
   }
   diag_.mpc_solved_this_step = false;
+  collect_async(t);
   update_phases(state, command, t);
   if (t >= next_mpc_s_ - kTimeEpsilon_s) {
     plan_mpc(state, command, t);

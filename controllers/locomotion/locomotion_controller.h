@@ -31,10 +31,12 @@ struct LocomotionParams {
   double body_height_m = 0.42;         // desired COM height above the ground, m
   mpc::MpcParams mpc;
   double mpc_rate_hz = 40.0;           // one solve per planning step by default
-  // Solve on a second thread and apply the forces one MPC period later (in
-  // simulated time): both cores work, runs stay bit-identical, and a real
-  // robot's compute latency is modelled.
+  // Solve on a second thread while physics continues and apply the forces
+  // mpc_async_latency_s later in simulated time: both cores work, runs stay
+  // bit-identical, and a real robot's compute latency is modelled. A full
+  // 40 Hz period (25 ms) of latency made the standing robot pitch over.
   bool mpc_async = false;
+  double mpc_async_latency_s = 0.01;
   swing::ProposedGains swing_gains;    // Table 3.4
   double swing_apex_m = 0.10;          // above the higher end of the swing
   FootholdParams foothold;
@@ -105,6 +107,8 @@ class LocomotionController final : public Controller {
 
   void update_phases(const RobotState& state, const Command& command, double t);
   void plan_mpc(const RobotState& state, const Command& command, double t);
+  void collect_async(double t);
+  void apply(const mpc::MpcResult& result, double latency_s);
   Vec3 nominal_foot_W(Leg leg, const RobotState& state, const Vec3& p_com_W, double yaw) const;
   Vec3 foothold(Leg leg, const RobotState& state, const Command& command, double t_touchdown) const;
   Vec3 stance_torque(Leg leg, const RobotState& state) const;
@@ -121,6 +125,7 @@ class LocomotionController final : public Controller {
   double next_mpc_s_ = 0.0;
   double ground_height_m_ = 0.0;
   bool started_ = false;
+  bool started_async_ = false;
   LocomotionDiagnostics diag_;
 };
 
