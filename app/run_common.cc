@@ -17,10 +17,12 @@ constexpr const char* kPython = "/usr/bin/python3";
 constexpr int kPlotNoMatplotlib = 3;
 }  // namespace
 
-std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title) {
+std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title,
+                            const std::vector<std::string>& extra_args) {
   const std::string path = std::string(QUADSIM_SOURCE_DIR) + "/scripts/" + script;
   if (access(kPython, X_OK) != 0) return std::string(kPython) + " not found; install python3-matplotlib";
   std::vector<std::string> args = {kPython, path, out_dir.string(), "--title", title};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

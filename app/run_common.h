@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -48,10 +49,12 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-// Runs /usr/bin/python3 scripts/<script> OUT_DIR --title TITLE without a shell
-// (Debian's matplotlib; the pyenv python3 on PATH lacks it). Returns "" on
-// success, else what went wrong, for a message; the run's outputs stay.
-std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title);
+// Runs /usr/bin/python3 scripts/<script> OUT_DIR --title TITLE [EXTRA...]
+// without a shell (Debian's matplotlib; the pyenv python3 on PATH lacks it).
+// Returns "" on success, else what went wrong, for a message; the run's
+// outputs stay. A script exits 3 when it cannot import matplotlib.
+std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title,
+                            const std::vector<std::string>& extra_args = {});
 
 // Number of physics steps between two log rows.
 long log_decimation(double rate_hz, double dt_s);

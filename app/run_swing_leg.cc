@@ -1,7 +1,5 @@
 // The single-leg swing experiment of thesis Sect. 3.2: the thesis leg on a
 // fixed base, the foot on a circle, law (i) or (ii), plant analytic or Bullet.
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -27,10 +25,6 @@ constexpr std::array<const char*, kJointsPerLeg> kJointLabels = {"abduction", "h
 constexpr int kReachSamples = 3600;
 // Beyond this rate the simulation has exploded, whatever the controller.
 constexpr double kMaxJointRate_rps = 1e3;
-// The interpreter with Debian's matplotlib (the pyenv python3 on PATH lacks it).
-constexpr const char* kPython = "/usr/bin/python3";
-// plot_swing_leg.py's exit code when matplotlib cannot be imported.
-constexpr int kPlotNoMatplotlib = 3;
 
 std::string vec_text(const Vec3& v) {
   std::ostringstream s;
@@ -224,30 +218,6 @@ std::vector<std::string> swing_channels() {
   return c;
 }
 
-// Runs the plot script on the out directory; returns an error text or "".
-std::string make_plots(const std::filesystem::path& out_dir, const std::string& title, double stats_from_s) {
-  const std::string script = std::string(QUADSIM_SOURCE_DIR) + "/scripts/plot_swing_leg.py";
-  if (access(kPython, X_OK) != 0) return std::string(kPython) + " not found; install python3-matplotlib";
-  const std::string dir = out_dir.string();
-  std::vector<std::string> args = {kPython, script, dir, "--title", title, "--stats-from-s", std::to_string(stats_from_s)};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = fork();
-  if (pid < 0) return "cannot fork the plot script";
-  if (pid == 0) {
-    execv(kPython, argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return "lost the plot script";
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
-  if (WIFEXITED(status) && WEXITSTATUS(status) == kPlotNoMatplotlib)
-    return std::string(kPython) + " has no matplotlib; install python3-matplotlib";
-  return script + " failed (status " + std::to_string(status) + ")";
-}
 
 }  // namespace
 
@@ -372,7 +342,7 @@ RunResult run_swing_leg(const RunConfig& config, const RunOptions& options) {
   s["state_source"] = c.plant == "bullet" ? "Bullet ground truth" : "analytic plant state";
 
   if (c.plots) {
-    const std::string problem = make_plots(options.out_dir, setup.title, stats_from_s);
+    const std::string problem = run_plot_script("plot_swing_leg.py", options.out_dir, setup.title, {"--stats-from-s", std::to_string(stats_from_s)});
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
     s["plots_error"] = problem;
   }

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Sets up (packages, configure, build) and runs the main scenario.
-# Usage: scripts/demo.sh [CONFIG]    (default configs/stand.yaml; outputs in out/<config name>/)
+# Sets up (packages, configure, build) and runs the main job: the Laikago stands,
+# then trots at 0.5 m/s for 10 s, with video, log, plots and summary.
+# Usage: scripts/demo.sh [CONFIG]    (default configs/trot.yaml; outputs in out/<config name>/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-config="${1:-configs/stand.yaml}"
-build/app/quadsim run "$config"
-echo "demo: outputs in out/$(basename "${config%.*}")/" >&2
+config="${1:-configs/trot.yaml}"
+out="out/$(basename "${config%.*}")"
+build/app/quadsim run "$config" --out "$out" --video "$out/video.mp4"
+echo "demo: outputs in $out/ (video.mp4, log.csv, summary.json, plots)" >&2
