@@ -16,6 +16,9 @@
 #include "controllers/swing/swing_controller.h"
 #include "sim/physics.h"
 #include "sim/urdf.h"
+#include "app/render/image.h"
+#include "app/render/renderer.h"
+#include "sim/physics.h"
 
 namespace quadsim::app {
 namespace {
@@ -219,6 +222,38 @@ std::vector<std::string> swing_channels() {
 }
 
 
+// Figs. 3.15 / 3.27: the leg in its final pose and the path its foot traced, seen
+// from -y (the X-Z plane of frame 0). Returns "" or what went wrong; the run goes on.
+std::string render_leg_figure(const SwingLegConfig& c, const Vec3& q, const std::vector<Vec3>& path,
+                              const std::filesystem::path& file) {
+  constexpr int kWidth_px = 640, kHeight_px = 480;
+  try {
+    const std::filesystem::path urdf = c.urdf.path.empty()
+                                           ? std::filesystem::path(QUADSIM_SOURCE_DIR) / "robots/thesis_leg/thesis_leg_isotropic.urdf"
+                                           : c.urdf.path;
+    sim::PhysicsOptions o;
+    o.fixed_base = true;
+    o.ground = false;
+    sim::PhysicsWorld world(sim::load_urdf(urdf), o);
+    Eigen::VectorXd Q = Eigen::VectorXd::Zero(world.num_joints());
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      const int j = world.joint_index(c.joints[k]);
+      if (j >= 0) Q[j] = q[k];
+    }
+    world.reset(Eigen::Isometry3d::Identity(), Q);
+    render::Camera camera;
+    camera.target_W = Vec3(0.0, 0.0, -0.25);
+    camera.eye_W = Vec3(0.25, -1.1, -0.15);
+    camera.fov_deg = 35.0;
+    render::write_png(file, render::render_robot_with_path(world.description(), render::link_poses(world), path, camera,
+                                                           kWidth_px, kHeight_px));
+    return "";
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadsim: leg figure skipped: %s\n", e.what());
+    return e.what();
+  }
+}
+
 }  // namespace
 
 std::string validate_swing_leg(const RunConfig& config, const std::filesystem::path& config_file) {
@@ -249,6 +284,7 @@ RunResult run_swing_leg(const RunConfig& config, const RunOptions& options) {
   std::string diverged_where;
   Vec3 qd_prev = Vec3::Zero();
   std::vector<double> row;
+  std::vector<Vec3> foot_path;  // frame 0 = world of the fixed-base leg, at the log rate
   Progress progress(options.progress, config.duration_s);
 
   long step = 0;
@@ -300,6 +336,7 @@ RunResult run_swing_leg(const RunConfig& config, const RunOptions& options) {
       for (int k = 0; k < 3; ++k)
         for (double v : {x.q[k], x.qd[k], u.tau[k], ref.joint.q[k], ref.joint.qd[k], ref.joint.qdd[k]}) row.push_back(v);
       for (int k = 0; k < 3; ++k) row.push_back(p_foot[k]);
+      foot_path.push_back(p_foot);
       for (int k = 0; k < 3; ++k) row.push_back(ref.foot.p_0[k]);
       for (double v : {err, u.jacobian_sigma_min_m, u.near_singular ? 1.0 : 0.0, u.saturated ? 1.0 : 0.0})
         row.push_back(v);
@@ -342,6 +379,7 @@ RunResult run_swing_leg(const RunConfig& config, const RunOptions& options) {
   s["state_source"] = c.plant == "bullet" ? "Bullet ground truth" : "analytic plant state";
 
   if (c.plots) {
+    s["figure_error"] = render_leg_figure(c, plant.state().q, foot_path, options.out_dir / "leg_foot_path.png");
     const std::string problem = run_plot_script("plot_swing_leg.py", options.out_dir, setup.title, {"--stats-from-s", std::to_string(stats_from_s)});
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
     s["plots_error"] = problem;

@@ -172,4 +172,7 @@ TEST_CASE("swing: the run writes the plots of Figs. 3.17-3.28 with /usr/bin/pyth
     INFO(png);
     CHECK(std::filesystem::file_size(r.out_dir / png) > 1000);
   }
+  // Figs. 3.15 / 3.27: the rendered leg and its foot path.
+  CHECK(r.summary["figure_error"] == "");
+  CHECK(std::filesystem::file_size(r.out_dir / "leg_foot_path.png") > 1000);
 }
