@@ -7,7 +7,7 @@
 
 #include "app/run.h"
 #include "app/run_config.h"
-#include "golden_log.h"
+#include "golden_run.h"
 #include "test_paths.h"
 
 using namespace quadsim;
@@ -28,19 +28,12 @@ constexpr double kSolveTimeTol_ms = 1e9;   // wall time: informative only
 constexpr double kFlagTol = 0.5;           // contact and phase flags must agree
 
 double tolerance(const std::string& channel) {
-  auto ends = [&](const char* s) {
-    const std::string suffix(s);
-    return channel.size() >= suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
   if (channel == "time_s") return kTimeTol_s;
-  if (ends("_ms")) return kSolveTimeTol_ms;
-  if (ends("_rad")) return kAngleTol_rad;
-  if (ends("_rps") || ends("_mps")) return kRateTol_rps;
-  if (ends("_Nm")) return kTorqueTol_Nm;
-  if (ends("_N")) return kForceTol_N;
-  if (ends("_m")) return kPositionTol_m;
-  if (ends("_bool")) return kFlagTol;
-  return 0.0;  // an unknown channel must match exactly
+  return test::tolerance_by_suffix(channel,
+                                   {{"_ms", kSolveTimeTol_ms}, {"_rad", kAngleTol_rad}, {"_rps", kRateTol_rps},
+                                    {"_mps", kRateTol_rps}, {"_Nm", kTorqueTol_Nm}, {"_N", kForceTol_N},
+                                    {"_m", kPositionTol_m}, {"_bool", kFlagTol}},
+                                   0.0);  // an unknown channel must match exactly
 }
 
 std::string read(const std::filesystem::path& p) {
@@ -82,19 +75,10 @@ std::string run_log(const std::string& scratch, std::vector<std::string> overrid
 }  // namespace
 
 TEST_CASE("trot: golden log of 3 s", "[closed-loop][golden]") {
-  const test::GoldenCase c = test::golden_case("trot_3s");
-  app::RunOptions o;
-  o.config_path = c.config;
-  o.out_dir = test::scratch_dir("trot_golden");
-  o.progress = false;
-  const app::RunResult r = app::run_scenario(app::load_run_config(c.config, c.overrides), o);
-  REQUIRE_FALSE(r.fell);
-  const auto golden_file = test::source_dir() / "tests/golden" / (c.name + ".csv");
-  REQUIRE(std::filesystem::exists(golden_file));
-  const auto problems =
-      test::compare_logs(test::read_csv(o.out_dir / "log.csv"), test::read_csv(golden_file), tolerance);
-  for (const auto& p : problems) UNSCOPED_INFO(p);
-  CHECK(problems.empty());
+  const test::GoldenOutcome g = test::run_golden_case("trot_3s", "trot_golden", tolerance);
+  REQUIRE_FALSE(g.result.fell);
+  for (const auto& p : g.problems) UNSCOPED_INFO(p);
+  CHECK(g.problems.empty());
 }
 
 TEST_CASE("trot: identical runs give bit-identical logs, also with the MPC on a second thread",

@@ -2,7 +2,7 @@
 // regenerated only by scripts/regenerate_golden.sh).
 #include <catch2/catch.hpp>
 
-#include "golden/golden_log.h"
+#include "golden/golden_run.h"
 #include "swing_run.h"
 
 using namespace quadsim;
@@ -21,33 +21,18 @@ constexpr double kFlagTol = 0.5;            // booleans must agree exactly
 constexpr double kTimeTol_s = 1e-12;
 
 double tolerance(const std::string& channel) {
-  auto ends = [&](const char* s) {
-    const std::string suffix(s);
-    return channel.size() >= suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
   if (channel == "time_s") return kTimeTol_s;
-  if (ends("_rps2")) return kAccelTol_rps2;
-  if (ends("_rad")) return kAngleTol_rad;
-  if (ends("_rps")) return kRateTol_rps;
-  if (ends("_Nm")) return kTorqueTol_Nm;
-  if (ends("_m")) return kPositionTol_m;
-  if (ends("_bool")) return kFlagTol;
-  return 0.0;  // an unknown channel must match exactly
+  return test::tolerance_by_suffix(channel,
+                                   {{"_rps2", kAccelTol_rps2}, {"_rad", kAngleTol_rad}, {"_rps", kRateTol_rps},
+                                    {"_Nm", kTorqueTol_Nm}, {"_m", kPositionTol_m}, {"_bool", kFlagTol}},
+                                   0.0);  // an unknown channel must match exactly
 }
 
 }  // namespace
 
 TEST_CASE("swing: golden log of law (ii) on the analytic plant, 2 s", "[swing][golden]") {
-  const test::GoldenCase c = test::golden_case("swing_leg_analytic");
-  app::RunOptions o;
-  o.config_path = c.config;
-  o.out_dir = test::scratch_dir("swing_golden");
-  o.progress = false;
-  const app::RunResult r = app::run_scenario(app::load_run_config(c.config, c.overrides), o);
-  REQUIRE_FALSE(r.diverged);
-  const auto golden_file = test::source_dir() / "tests/golden" / (c.name + ".csv");
-  REQUIRE(std::filesystem::exists(golden_file));
-  const auto problems = test::compare_logs(test::read_csv(o.out_dir / "log.csv"), test::read_csv(golden_file), tolerance);
-  for (const auto& p : problems) UNSCOPED_INFO(p);
-  CHECK(problems.empty());
+  const test::GoldenOutcome g = test::run_golden_case("swing_leg_analytic", "swing_golden", tolerance);
+  REQUIRE_FALSE(g.result.diverged);
+  for (const auto& p : g.problems) UNSCOPED_INFO(p);
+  CHECK(g.problems.empty());
 }
