@@ -68,6 +68,21 @@ void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions
   write_atomically(options.out_dir / "summary.json", s.dump(2) + "\n");
 }
 
+void record_outcome(const RunOutcome& o, RunResult& result) {
+  result.fell = o.fell_at_s >= 0.0;
+  result.diverged = o.diverged_at_s >= 0.0;
+  nlohmann::json& s = result.summary;
+  s["sim_time_s"] = o.sim_time_s;
+  s["wall_time_s"] = o.wall_time_s;
+  s["real_time_factor"] = o.wall_time_s > 0.0 ? o.sim_time_s / o.wall_time_s : 0.0;
+  s["steps"] = o.steps;
+  s["fell"] = result.fell;
+  s["fell_at_s"] = result.fell ? nlohmann::json(o.fell_at_s) : nlohmann::json(nullptr);
+  s["diverged"] = result.diverged;
+  s["diverged_at_s"] = result.diverged ? nlohmann::json(o.diverged_at_s) : nlohmann::json(nullptr);
+  s["diverged_where"] = o.diverged_where;
+}
+
 void Stats::add(double x) {
   ++n;
   const double d = x - mean;

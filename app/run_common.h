@@ -23,6 +23,18 @@ void prepare_out_dir(const RunConfig& config, const RunOptions& options);
 // Adds git revision, config path and seed to a summary; then writes it last.
 void finish_summary(nlohmann::json& summary, const RunConfig& config, const RunOptions& options);
 
+// How a run ended: when it stopped and whether it fell or diverged (times < 0: it did not).
+struct RunOutcome {
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  long steps = 0;
+  double fell_at_s = -1.0;
+  double diverged_at_s = -1.0;
+  std::string diverged_where;
+};
+// Fills result.fell / diverged and the summary's timing and outcome keys.
+void record_outcome(const RunOutcome& outcome, RunResult& result);
+
 // Running mean and standard deviation (Welford).
 struct Stats {
   long n = 0;

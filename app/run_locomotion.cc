@@ -257,7 +257,6 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
   double max_tilt = 0.0, fell_at = -1.0, diverged_at = -1.0;
   std::string diverged_where;
   std::vector<double> row;
-  const double yaw0 = 0.0;
   double yaw_unwrapped = 0.0, last_yaw = 0.0;
 
   RobotState state = quadruped.state();
@@ -335,22 +334,11 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
   const double wall = progress.wall_s();
   const LocomotionDiagnostics& diag = controller.diagnostics();
   const mpc::MpcStats mpc_stats = controller.mpc_stats();
-  (void)yaw0;
 
   RunResult result;
-  result.diverged = diverged_at >= 0.0;
-  result.fell = fell_at >= 0.0;
-  nlohmann::json& s = result.summary;
   const double sim_s = state.time_s;
-  s["sim_time_s"] = sim_s;
-  s["wall_time_s"] = wall;
-  s["real_time_factor"] = wall > 0.0 ? sim_s / wall : 0.0;
-  s["steps"] = step;
-  s["fell"] = result.fell;
-  s["fell_at_s"] = result.fell ? nlohmann::json(fell_at) : nlohmann::json(nullptr);
-  s["diverged"] = result.diverged;
-  s["diverged_at_s"] = result.diverged ? nlohmann::json(diverged_at) : nlohmann::json(nullptr);
-  s["diverged_where"] = diverged_where;
+  record_outcome({sim_s, wall, step, fell_at, diverged_at, diverged_where}, result);
+  nlohmann::json& s = result.summary;
   s["evaluation_from_s"] = eval_from;
   s["vx_mean_mps"] = vx.mean;
   s["vx_cmd_mps"] = vx_cmd.mean;

@@ -96,18 +96,8 @@ RunResult run_stand(const RunConfig& config, const RunOptions& options) {
   progress.done();
   const double wall = progress.wall_s();
 
-  result.diverged = diverged_at >= 0.0;
-  result.fell = fell_at >= 0.0;
+  record_outcome({state.time_s, wall, step, fell_at, diverged_at, diverged_where}, result);
   nlohmann::json& s = result.summary;
-  s["sim_time_s"] = state.time_s;
-  s["wall_time_s"] = wall;
-  s["real_time_factor"] = wall > 0.0 ? state.time_s / wall : 0.0;
-  s["steps"] = step;
-  s["fell"] = result.fell;
-  s["fell_at_s"] = result.fell ? nlohmann::json(fell_at) : nlohmann::json(nullptr);
-  s["diverged"] = result.diverged;
-  s["diverged_at_s"] = result.diverged ? nlohmann::json(diverged_at) : nlohmann::json(nullptr);
-  s["diverged_where"] = diverged_where;
   s["base_height_mean_m"] = height.mean;
   s["base_height_std_m"] = height.stddev();
   s["max_tilt_rad"] = max_tilt;
