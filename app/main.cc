@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
         std::printf("%s: ok (%s)\n", config_file.c_str(), app::validate_swing_leg(config, config_file).c_str());
         return kExitOk;
       }
+      if (*validate && config.scenario == "locomotion") {
+        std::printf("%s: ok (%s)\n", config_file.c_str(), app::validate_locomotion(config, config_file).c_str());
+        return kExitOk;
+      }
       if (*validate) {
         const sim::RobotConfig robot = app::load_robot(config.robot.path);
         const sim::RobotDescription description = sim::load_urdf(robot.urdf);

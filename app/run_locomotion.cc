@@ -215,26 +215,57 @@ Gait load_gait(const std::filesystem::path& file) {
   return g;
 }
 
-RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
+namespace {
+
+// Every input of a locomotion run, loaded and checked (throws InputError).
+struct LocomotionSetup {
+  sim::RobotConfig robot;
+  std::unique_ptr<sim::Quadruped> quadruped;
+  std::vector<GaitChange> gait_changes;
+  std::unique_ptr<LocomotionController> controller;
+};
+
+LocomotionSetup load_locomotion(const RunConfig& config, const std::filesystem::path& config_path) {
   const LocomotionConfig& lc = config.locomotion;
-  const std::string file = options.config_path.string();
-  // Load and check every input before touching the out directory.
-  sim::RobotConfig robot = load_robot(config.robot.path);
-  const sim::RobotDescription description = sim::load_urdf(robot.urdf);
+  const std::string file = config_path.string();
+  LocomotionSetup s;
+  s.robot = load_robot(config.robot.path);
   sim::PhysicsOptions physics = physics_options(config.physics);
   physics.terrain = make_terrain(config.terrain, config.seed);
-  sim::Quadruped quadruped(description, robot, physics);
+  s.quadruped = std::make_unique<sim::Quadruped>(sim::load_urdf(s.robot.urdf), s.robot, physics);
   if (lc.gaits.empty() || lc.gaits.front().t_s != 0.0)
     throw input_error(file, "locomotion.gaits", "expected a list whose first entry has t_s 0");
-  std::vector<GaitChange> gait_changes;
-  for (const GaitSegment& g : lc.gaits) gait_changes.push_back({g.t_s, load_gait(g.gait.path)});
-  for (std::size_t i = 1; i < gait_changes.size(); ++i)
-    if (!(gait_changes[i].t_s > gait_changes[i - 1].t_s))
+  for (const GaitSegment& g : lc.gaits) s.gait_changes.push_back({g.t_s, load_gait(g.gait.path)});
+  for (std::size_t i = 1; i < s.gait_changes.size(); ++i)
+    if (!(s.gait_changes[i].t_s > s.gait_changes[i - 1].t_s))
       throw input_error(file, "locomotion.gaits[" + std::to_string(i) + "].t_s", "expected increasing times");
   for (std::size_t i = 1; i < lc.commands.size(); ++i)
     if (!(lc.commands[i].t_s > lc.commands[i - 1].t_s))
       throw input_error(file, "locomotion.commands[" + std::to_string(i) + "].t_s", "expected increasing times");
-  LocomotionController controller(make_params(lc, robot, options.config_path), gait_changes.front().gait);
+  s.controller = std::make_unique<LocomotionController>(make_params(lc, s.robot, config_path),
+                                                        s.gait_changes.front().gait);
+  return s;
+}
+
+}  // namespace
+
+std::string validate_locomotion(const RunConfig& config, const std::filesystem::path& config_path) {
+  const LocomotionSetup s = load_locomotion(config, config_path);
+  std::string gaits;
+  for (const GaitChange& g : s.gait_changes) gaits += (gaits.empty() ? "" : " -> ") + g.gait.name;
+  return "robot " + s.robot.source.string() + ", gaits " + gaits + ", " +
+         std::to_string(config.locomotion.commands.size()) + " command segments, " +
+         std::to_string(config.locomotion.pushes.size()) + " pushes, terrain " + config.terrain.type;
+}
+
+RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
+  const LocomotionConfig& lc = config.locomotion;
+  // Load and check every input before touching the out directory.
+  LocomotionSetup setup = load_locomotion(config, options.config_path);
+  const sim::RobotConfig& robot = setup.robot;
+  sim::Quadruped& quadruped = *setup.quadruped;
+  LocomotionController& controller = *setup.controller;
+  const std::vector<GaitChange>& gait_changes = setup.gait_changes;
 
   prepare_out_dir(config, options);
   CsvLog log(options.out_dir / "log.csv", locomotion_channels());

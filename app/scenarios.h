@@ -22,5 +22,7 @@ std::string validate_swing_leg(const RunConfig& config, const std::filesystem::p
 
 // The Laikago walks: gait scheduler, MPC stance, proposed swing law (run_locomotion.cc).
 RunResult run_locomotion(const RunConfig& config, const RunOptions& options);
+// Loads and checks all of a locomotion run's inputs; returns a one-line description.
+std::string validate_locomotion(const RunConfig& config, const std::filesystem::path& config_path);
 
 }  // namespace quadsim::app

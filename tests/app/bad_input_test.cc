@@ -8,6 +8,7 @@
 
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/scenarios.h"
 #include "sim/quadruped.h"
 #include "sim/urdf.h"
 #include "test_paths.h"
@@ -160,4 +161,40 @@ TEST_CASE("CLI: bad input exits 2 with one line and writes nothing", "[bad-input
   CHECK(lines == 1);
   CHECK_THAT(all, Catch::Contains("run.yaml") && Catch::Contains("physics.dt_s") && Catch::Contains("'0'"));
   CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("locomotion: bad gait files and schedules", "[bad-input][locomotion]") {
+  const auto dir = test::scratch_dir("bad_locomotion");
+  auto run_config = [&](const std::string& name, const std::string& locomotion) {
+    return write(dir, name, scenario("scenario: locomotion\nlocomotion:\n" + locomotion));
+  };
+  auto validate = [&](const std::filesystem::path& file) {
+    app::validate_locomotion(app::load_run_config(file), file);
+  };
+  // A gait file that does not exist.
+  auto msg = input_error_of([&] { validate(run_config("a.yaml", "  gaits: [{t_s: 0, gait: nowhere.yaml}]\n")); });
+  CHECK_THAT(msg, Catch::Contains("nowhere.yaml") && Catch::Contains("not found"));
+  // Three duty factors for four legs.
+  write(dir, "three.yaml", "duty_factor: [0.6, 0.6, 0.6]\ninitial_phase: [0, 0, 0, 0]\n"
+                           "initial_state: [stance, stance, stance, stance]\n");
+  msg = input_error_of([&] { validate(run_config("b.yaml", "  gaits: [{t_s: 0, gait: three.yaml}]\n")); });
+  CHECK_THAT(msg, Catch::Contains("three.yaml") && Catch::Contains("duty_factor") && Catch::Contains("expected 4"));
+  // An initial state that is neither swing nor stance.
+  write(dir, "flying.yaml", "duty_factor: [0.6, 0.6, 0.6, 0.6]\ninitial_phase: [0, 0, 0, 0]\n"
+                            "initial_state: [stance, flying, stance, stance]\n");
+  msg = input_error_of([&] { validate(run_config("c.yaml", "  gaits: [{t_s: 0, gait: flying.yaml}]\n")); });
+  CHECK_THAT(msg, Catch::Contains("flying.yaml") && Catch::Contains("initial_state[1]") && Catch::Contains("'flying'"));
+  // The schedule must start at 0 and run forward.
+  const std::string trot = (test::source_dir() / "configs/gaits/trot.yaml").string();
+  msg = input_error_of([&] { validate(run_config("d.yaml", "  gaits: [{t_s: 1, gait: " + trot + "}]\n")); });
+  CHECK_THAT(msg, Catch::Contains("locomotion.gaits") && Catch::Contains("t_s 0"));
+  msg = input_error_of([&] {
+    validate(run_config("e.yaml", "  gaits: [{t_s: 0, gait: " + trot + "}]\n  commands: [{t_s: 2}, {t_s: 1}]\n"));
+  });
+  CHECK_THAT(msg, Catch::Contains("locomotion.commands[1].t_s") && Catch::Contains("increasing"));
+  // Terrain type outside the choice.
+  msg = input_error_of([&] {
+    app::load_run_config(write(dir, "f.yaml", scenario("scenario: locomotion\nterrain: {type: lava}\n")));
+  });
+  CHECK_THAT(msg, Catch::Contains("terrain.type") && Catch::Contains("'lava'") && Catch::Contains("flat, heightfield, step"));
 }
