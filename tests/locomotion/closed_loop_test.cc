@@ -212,3 +212,26 @@ TEST_CASE("MPC tracks a body-height step while standing", "[closed-loop][mpc-sta
     CHECK(zr[i] < 0.39);  // the reference did step down
   }
 }
+
+TEST_CASE("trot with the MPC at 100 Hz (the reference controller's rate) walks too", "[closed-loop][trot]") {
+  const Run r = run("trot.yaml", {"locomotion.mpc.rate_hz=100", "duration_s=8", "locomotion.evaluation_window_s=4"},
+                    "trot_100hz");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  CHECK(std::abs(r.summary["vx_mean_mps"].get<double>() - 0.5) < kVelocityFraction * 0.5);
+  CHECK(r.summary["mpc_solves"].get<long>() == 800);  // one solve per 10 ms
+}
+
+TEST_CASE("trot with noisy state estimates: marked in the summary, seeded, still walking", "[closed-loop][estimation]") {
+  const std::vector<std::string> noisy = {"duration_s=4", "estimation.velocity_noise_mps=0.02",
+                                          "estimation.joint_rate_noise_rps=0.05", "locomotion.evaluation_window_s=2"};
+  const Run a = run("trot.yaml", noisy, "trot_noise_a");
+  INFO(a.summary.dump(2));
+  CHECK_FALSE(a.summary["fell"].get<bool>());
+  CHECK_THAT(a.summary["state_source"].get<std::string>(), Catch::Contains("noise"));
+  const Run b = run("trot.yaml", noisy, "trot_noise_b");
+  CHECK(a.summary["final_position_m"] == b.summary["final_position_m"]);  // the noise is seeded
+  const Run truth = run("trot.yaml", {"duration_s=4"}, "trot_truth");
+  CHECK(truth.summary["state_source"] == "simulator ground truth");
+  CHECK(truth.summary["final_position_m"] != a.summary["final_position_m"]);
+}
