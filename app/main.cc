@@ -23,6 +23,10 @@ constexpr int kExitInternal = 70;
 
 constexpr const char* kFooter = R"(
 Examples:
+  quadsim run configs/trot.yaml                  stand 1 s, then trot at 0.5 m/s: log, plots, summary in out/trot/
+  quadsim run configs/trot.yaml --video trot.mp4 the same with a video (also pace, pronk, gallop, walk,
+                                                 bound, turn, push, rough, step, thesis_schedule)
+  quadsim run configs/trot.yaml --set locomotion.mpc.rate_hz=100 --set locomotion.mpc.async=true
   quadsim run configs/stand.yaml                 stand for 10 s, outputs in out/stand/
   quadsim run configs/stand.yaml --out /tmp/s --duration 3 --set stand.kp_Nm_per_rad=[200,200,200]
   quadsim validate configs/stand.yaml            check a config without running it
