@@ -235,3 +235,16 @@ TEST_CASE("trot with noisy state estimates: marked in the summary, seeded, still
   CHECK(truth.summary["state_source"] == "simulator ground truth");
   CHECK(truth.summary["final_position_m"] != a.summary["final_position_m"]);
 }
+
+TEST_CASE("walk, bound and the step: the shipped scenarios run without a fall", "[closed-loop][gaits]") {
+  for (const char* config : {"walk.yaml", "bound.yaml", "step.yaml"}) {
+    const Run r = run(config, {}, std::string("shipped_") + config);
+    INFO(config << "\n" << r.summary.dump(2));
+    CHECK_FALSE(r.summary["fell"].get<bool>());
+    CHECK_FALSE(r.summary["diverged"].get<bool>());
+    // It went forward: more than half of the 2.7 m that 9 s at the commanded 0.3 m/s would cover
+    // (and, for step.yaml, well past the step's edge at 1 m).
+    constexpr double kMinDistance_m = 1.35;
+    CHECK(r.summary["final_position_m"][0].get<double>() > kMinDistance_m);
+  }
+}
