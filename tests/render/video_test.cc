@@ -197,3 +197,15 @@ TEST_CASE("VideoWriter rejects odd sizes and wrong frames", "[video]") {
   CHECK(w.frames_written() == 1);
   CHECK(ffprobe(dir / "ok.mp4").frames == 1);
 }
+
+TEST_CASE("a video in a place that cannot be written says so, not that ffmpeg is missing", "[video]") {
+  // /proc takes no new files, even as root.
+  try {
+    render::VideoWriter w({"/proc/quadsim_test.mp4", 64, 48, 30.0, "ffmpeg"});
+    FAIL("expected a VideoError");
+  } catch (const render::VideoError& e) {
+    const std::string msg = e.what();
+    CHECK_THAT(msg, Catch::Contains("/proc/quadsim_test.mp4") && Catch::Contains("cannot write"));
+    CHECK_THAT(msg, !Catch::Contains("install ffmpeg"));
+  }
+}
