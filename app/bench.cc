@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/run.h"
+#include "app/run_common.h"
 #include "app/run_config.h"
 #include "controllers/mpc/mpc_benchmark.h"
 #include "controllers/stand_controller.h"
@@ -16,12 +17,6 @@ namespace {
 
 // Let the dropped robot land and settle before timing.
 constexpr int kWarmupSteps = 1000;
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::clamp(p * static_cast<double>(v.size() - 1), 0.0, double(v.size() - 1)));
-  return v[i];
-}
 
 nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_only, int steps) {
   const sim::RobotConfig robot = load_robot(robot_yaml);

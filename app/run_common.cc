@@ -1,5 +1,6 @@
 #include "app/run_common.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -112,6 +113,13 @@ void Progress::update(double sim_s) {
 
 void Progress::done() {
   if (printed_) std::fprintf(stderr, "\n");
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double last = static_cast<double>(v.size() - 1);
+  return v[static_cast<std::size_t>(std::clamp(p * last, 0.0, last))];
 }
 
 long log_decimation(double rate_hz, double dt_s) { return std::max(1L, std::lround(1.0 / (rate_hz * dt_s))); }

@@ -68,6 +68,9 @@ class Progress {
 std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title,
                             const std::vector<std::string>& extra_args = {});
 
+// The p-quantile (0..1, nearest rank below) of samples; 0 for none.
+double percentile(std::vector<double> samples, double p);
+
 // Number of physics steps between two log rows.
 long log_decimation(double rate_hz, double dt_s);
 

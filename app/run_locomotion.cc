@@ -22,12 +22,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::clamp(p * static_cast<double>(v.size() - 1), 0.0, double(v.size() - 1)))];
-}
-
 // A seeded height field of bumps up to amplitude_m, smoothed over neighbours,
 // flat around the start.
 sim::Terrain make_terrain(const TerrainConfig& tc, unsigned seed) {

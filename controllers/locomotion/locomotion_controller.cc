@@ -41,13 +41,12 @@ Vec3 LocomotionController::command_velocity_W(const Command& command, double yaw
   return yaw_rotation(yaw) * Vec3(command.vx_mps, command.vy_mps, 0.0);
 }
 
-Vec3 LocomotionController::nominal_foot_W(Leg leg, const RobotState& state, const Vec3& p_com_W, double yaw) const {
+Vec3 LocomotionController::nominal_foot_W(Leg leg, const Vec3& p_com_W, double yaw) const {
   // Under the hip, out by the thigh's lateral offset.
   const LaikagoLegParams& p = legs_[index(leg)].params();
   Vec3 nominal_B = p.p_BH;
   nominal_B.y() += p.p_hip_to_pitch.y() + p.p_pitch_to_knee.y();
   nominal_B.z() = 0.0;
-  (void)state;
   return p_com_W + yaw_rotation(yaw) * nominal_B;
 }
 
@@ -56,9 +55,9 @@ Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Comm
   const double ahead_s = std::max(0.0, t_td - state.time_s);
   const Vec3 v_des = command_velocity_W(command, yaw);
   const Vec3 p_com_td = state.base.p_W + v_des * ahead_s;
-  const Vec3 nominal = nominal_foot_W(leg, state, p_com_td, yaw + command.wz_rps * ahead_s);
+  const Vec3 nominal = nominal_foot_W(leg, p_com_td, yaw + command.wz_rps * ahead_s);
   // Raibert on the hip's velocity, so that turning places the feet along the hip's arc.
-  const Vec3 r_hip_W = nominal_foot_W(leg, state, Vec3::Zero(), yaw);
+  const Vec3 r_hip_W = nominal_foot_W(leg, Vec3::Zero(), yaw);
   Vec3 v = state.base.v_W + state.base.omega_W.cross(r_hip_W);
   const Vec3 v_hip_des = v_des + Vec3(0.0, 0.0, command.wz_rps).cross(r_hip_W);
   v.z() = 0.0;
@@ -148,9 +147,8 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
 void LocomotionController::plan_mpc(const RobotState& state, const Command& command, double t) {
   const int N = params_.mpc.horizon_steps;
   const double dt = params_.mpc.dt_s;
-  const Mat3 R = state.base.R_WB.toRotationMatrix();
   mpc::MpcInput in;
-  in.x0 = mpc::make_state(mpc::rpy_from_rotation(R), state.base.p_W, state.base.omega_W, state.base.v_W);
+  in.x0 = mpc::state_from_base(state.base);
   diag_.height_ref_m = ground_height_m_ + params_.body_height_m;
   in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m, N, dt);
 

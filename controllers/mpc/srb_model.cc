@@ -28,16 +28,6 @@ Mat3 rot_z(double a) {
   return R;
 }
 
-Mat3 rotation_from_rpy(const Vec3& rpy) { return rot_z(rpy.z()) * rot_y(rpy.y()) * rot_x(rpy.x()); }
-
-Vec3 rpy_from_rotation(const Mat3& R) {
-  // R(2,0) = -sin(pitch); clamp guards rounding just outside [-1, 1].
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  const double roll = std::atan2(R(2, 1), R(2, 2));
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
-  return {roll, pitch, yaw};
-}
-
 Mat3 skew(const Vec3& r) {
   Mat3 S;
   S << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "controllers/rotation.h"
 #include "controllers/types.h"
 
 namespace quadsim::mpc {
@@ -47,10 +48,10 @@ using InputVector = Eigen::Matrix<double, kInputDim, 1>;
 Mat3 rot_x(double angle_rad);
 Mat3 rot_y(double angle_rad);
 Mat3 rot_z(double angle_rad);
-// R_WB = R_z(yaw) R_y(pitch) R_x(roll) (eq. 2.51), rpy = [roll, pitch, yaw].
-Mat3 rotation_from_rpy(const Vec3& rpy);
-// Inverse of rotation_from_rpy with pitch in [-pi/2, pi/2].
-Vec3 rpy_from_rotation(const Mat3& R_WB);
+// R_WB = R_z(yaw) R_y(pitch) R_x(roll) (eq. 2.51) and back: the project's one
+// Z-Y-X conversion (controllers/rotation.h).
+using quadsim::rotation_from_rpy;
+using quadsim::rpy_from_rotation;
 // Skew matrix [r]x such that [r]x f = r x f (eq. 2.60).
 Mat3 skew(const Vec3& r);
 
