@@ -128,6 +128,9 @@ struct MpcConfig {
   double tol = 1e-7;
   int max_iter = 100;
   double wall_time_budget_s = 0.02;
+  // Ipopt's linear solver: the sparse LDL^T of controllers/mpc/sparse_ldl.h
+  // (p50 about 2x faster, docs/mpc.md) or Debian's MUMPS.
+  std::string linear_solver = "sparse_ldl";
   template <class V> void visit(V& v) {
     v("mass_kg", mass_kg, config::positive());
     v("inertia_diag_kgm2", inertia_diag_kgm2, config::positive());
@@ -144,6 +147,7 @@ struct MpcConfig {
     v("tol", tol, config::between(1e-12, 1e-2));
     v("max_iter", max_iter, config::between(1, 10000));
     v("wall_time_budget_s", wall_time_budget_s, config::positive());
+    v("linear_solver", linear_solver, config::Choice{{"sparse_ldl", "mumps"}});
   }
 };
 

@@ -84,6 +84,7 @@ LocomotionParams make_params(const LocomotionConfig& lc, const sim::RobotConfig&
   m.solver.tol = lc.mpc.tol;
   m.solver.max_iter = lc.mpc.max_iter;
   m.solver.wall_time_budget_s = lc.mpc.wall_time_budget_s;
+  m.solver.tuning.sparse_ldl = lc.mpc.linear_solver == "sparse_ldl";
   p.mpc_rate_hz = lc.mpc.rate_hz;
   p.mpc_async = lc.mpc.async;
   p.mpc_async_latency_s = lc.mpc.async_latency_s;

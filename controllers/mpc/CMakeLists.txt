@@ -2,6 +2,7 @@
 add_library(quadsim_mpc
   srb_model.cc
   reference_trajectory.cc
+  sparse_ldl.cc
   ipopt_qp.cc
   convex_mpc.cc
   async_mpc.cc

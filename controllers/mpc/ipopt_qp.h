@@ -52,6 +52,7 @@ struct QpSolveResult {
 
 // Ipopt's tuning switches; the defaults are the measured best (docs/mpc.md).
 struct IpoptTuning {
+  bool sparse_ldl = true;            // linear_solver ma27 = our sparse LDL^T (sparse_ldl.h), else MUMPS
   bool mehrotra = true;              // mehrotra_algorithm yes
   bool fast_step = true;             // fast_step_computation yes
   bool mumps_tuned = true;           // mumps_pivot_order 0, mumps_mem_percent 100

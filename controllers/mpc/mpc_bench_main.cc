@@ -1,6 +1,7 @@
 // mpc_bench [problems] [seed] [switch...]: times the MPC on the benchmark's
 // trot problems and prints the JSON. Switches turn one tuning choice off (or
-// on) to measure what it buys: no-mehrotra, no-fast-step, no-mumps,
+// on) to measure what it buys: mumps (MUMPS instead of the sparse LDL^T),
+// no-mehrotra, no-fast-step, no-mumps,
 // no-constant, no-reoptimize, no-warm, no-scaling (nlp scaling off),
 // no-mumps-scaling (MUMPS scaling off); key=value sets any Ipopt option.
 #include <cstdlib>
@@ -17,7 +18,8 @@ int main(int argc, char** argv) {
   auto& t = params.solver.tuning;
   for (int i = 3; i < argc; ++i) {
     const std::string s = argv[i];
-    if (s == "no-mehrotra") t.mehrotra = false;
+    if (s == "mumps") t.sparse_ldl = false;
+    else if (s == "no-mehrotra") t.mehrotra = false;
     else if (s == "no-fast-step") t.fast_step = false;
     else if (s == "no-mumps") t.mumps_tuned = false;
     else if (s == "no-constant") t.constant_derivatives = false;

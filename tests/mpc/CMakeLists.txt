@@ -4,6 +4,7 @@ quadsim_add_test(mpc_tests
   test_fallback.cc
   test_async_mpc.cc
   test_benchmark.cc
+  test_sparse_ldl.cc
   mpc_test_problems.cc
 )
 target_link_libraries(mpc_tests PRIVATE quadsim_mpc)

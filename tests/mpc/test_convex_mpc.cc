@@ -27,6 +27,8 @@ constexpr double kConstraintTol_N = 1e-9;
 // Ipopt's gradient tolerance (1e-7) over the Hessian's smallest eigenvalue
 // (2 x force weight = 2e-5) is 5 mN; 10x margin for the other solve's scaling.
 constexpr double kForceAgreementTol_N = 5e-2;
+// Two linear solvers under the same Ipopt iterations: rounding only (measured 2e-11 N), N.
+constexpr double kSolverAgreementTol_N = 1e-6;
 // Objectives agree to Ipopt's tolerance relative to the cost itself.
 constexpr double kRelativeObjectiveTol = 1e-6;
 // KKT residuals in Ipopt's units (tol 1e-7, multipliers of order 1e-3).
@@ -209,6 +211,28 @@ TEST_CASE("MPC: Condensed and sparse (states as variables) formulations agree", 
       }
     }
   }
+}
+
+TEST_CASE("MPC: the sparse LDL^T and MUMPS give the same plans along a trot", "[mpc][optimality][sparse_ldl]") {
+  // Same Ipopt iterations on the same KKT systems; only the factorisation
+  // differs, so plans agree far inside Ipopt's own tolerance.
+  MpcParams with_ldl, with_mumps;
+  with_mumps.solver.tuning.sparse_ldl = false;
+  ConvexMpc a(with_ldl), b(with_mumps);
+  double worst_N = 0.0;
+  for (const MpcInput& in : testing::trot_sequence(with_ldl, 40, 5)) {
+    const MpcResult ra = a.solve(in), rb = b.solve(in);
+    REQUIRE(ra.status == MpcStatus::kSolved);
+    REQUIRE(rb.status == MpcStatus::kSolved);
+    CHECK(ra.iterations == rb.iterations);
+    for (int k = 0; k < with_ldl.horizon_steps; ++k) {
+      for (Leg leg : kAllLegs) {
+        worst_N = std::max(worst_N, (ra.plan[k][index(leg)] - rb.plan[k][index(leg)]).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  INFO("largest force difference " << worst_N << " N");
+  CHECK(worst_N < kSolverAgreementTol_N);
 }
 
 TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
