@@ -71,6 +71,16 @@ nlohmann::json bench_mpc(int problems) {
   constexpr unsigned kSeed = 1;
   nlohmann::json out = mpc::run_mpc_benchmark(problems, kSeed);
   out["benchmark"] = "mpc: condensed convex MPC on Ipopt, seeded closed-loop trot problems on the SRB model";
+  // The same problems with Debian's MUMPS as Ipopt's linear solver, for the ratio.
+  mpc::MpcParams with_mumps;
+  with_mumps.solver.tuning.sparse_ldl = false;
+  const nlohmann::json mumps = mpc::run_mpc_benchmark(problems, kSeed, with_mumps);
+  out["mumps"] = {{"solve_ms_p50", mumps["solve_ms_p50"]},
+                  {"solve_ms_p99", mumps["solve_ms_p99"]},
+                  {"iterations_mean", mumps["iterations_mean"]},
+                  {"fallbacks", mumps["fallbacks"]}};
+  out["speedup_p50_vs_mumps"] = mumps["solve_ms_p50"].get<double>() / out["solve_ms_p50"].get<double>();
+  out["speedup_p99_vs_mumps"] = mumps["solve_ms_p99"].get<double>() / out["solve_ms_p99"].get<double>();
   return out;
 }
 

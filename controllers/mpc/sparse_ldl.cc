@@ -54,13 +54,30 @@ struct IntLayout {
 
 // Real work array A: Ipopt's values first, then ours.
 struct RealLayout {
-  int n, nz, nnz_l;
-  int values() const { return nz; }        // nz: permuted upper CSC
-  int diag() const { return 2 * nz; }      // n: D
-  int work() const { return diag() + n; }  // n
-  int l_val() const { return work() + n; } // nnz(L)
-  int size() const { return l_val() + nnz_l; }
+  int n, nz, nnz_l, n_dense;  // n_dense: order of the dense trailing block
+  int values() const { return nz; }                        // nz: permuted upper CSC
+  int diag() const { return 2 * nz; }                      // n: D
+  int work() const { return diag() + n; }                  // n
+  int l_val() const { return work() + n; }                 // nnz(L)
+  int dense() const { return l_val() + nnz_l; }            // n_dense^2, column-major
+  int dense_work() const { return dense() + n_dense * n_dense; }  // 2 n_dense
+  int size() const { return dense_work() + 2 * n_dense; }
 };
+
+// Below this order the trailing dense block is left to the sparse loop.
+constexpr int kMinDenseBlock = 8;
+
+// First column of the trailing block whose L columns are full (every row
+// below the diagonal), or n if that block is too small to pay off.
+int dense_block_begin(int n, const int* l_count) {
+  int begin = n;
+  while (begin > 0 && l_count[begin - 1] == n - begin) --begin;
+  return n - begin >= kMinDenseBlock ? begin : n;
+}
+
+bool is_cancellation(double pivot, double magnitude) {
+  return !std::isfinite(pivot) || pivot == 0.0 || std::abs(pivot) <= kPivotCancellation * magnitude;
+}
 
 // The permuted matrix's upper triangle as CSC (row <= column in the new
 // numbering), from 1-based triplets; values summed later, duplicates kept.
@@ -99,12 +116,40 @@ void symbolic(int n, const int* col_ptr, const int* row_idx, int* l_ptr, int* pa
   for (int k = 0; k < n; ++k) l_ptr[k + 1] = l_ptr[k] + l_count[k];
 }
 
-// Up-looking LDL^T, one row of L at a time. Returns the number of pivots
-// computed; fewer than n means pivot k was (numerically) zero.
-int numeric(int n, const int* col_ptr, const int* row_idx, const double* values, const int* l_ptr,
+// Left-looking LDL^T of the dense trailing block s (order m, lower triangle,
+// column-major; L overwrites the strict lower part) with 1x1 pivots in
+// order. magnitude[j] carries the size of the terms pivot j was already
+// reduced by. Returns the number of pivots computed.
+int dense_ldl(int m, double* s_data, double* d, double* magnitude, double* v_data) {
+  Eigen::Map<Eigen::MatrixXd> s(s_data, m, m);
+  Eigen::Map<Eigen::VectorXd> v(v_data, m);
+  for (int j = 0; j < m; ++j) {
+    v.head(j) = s.row(j).head(j).transpose().cwiseProduct(Eigen::Map<const Eigen::VectorXd>(d, j));
+    const double dj = s(j, j) - s.row(j).head(j).dot(v.head(j));
+    const double size = magnitude[j] + s.row(j).head(j).cwiseAbs().dot(v.head(j).cwiseAbs());
+    if (is_cancellation(dj, size)) return j;
+    d[j] = dj;
+    const int below = m - j - 1;
+    if (below > 0) {
+      s.col(j).tail(below).noalias() -= s.block(j + 1, 0, below, j) * v.head(j);
+      s.col(j).tail(below) /= dj;
+    }
+  }
+  return m;
+}
+
+// Up-looking LDL^T, one row of L at a time (T. A. Davis's LDL), for the
+// columns before dense_begin; the rows from dense_begin on only collect their
+// Schur complement into the dense block, which dense_ldl factorises and which
+// is then copied into L's columns. Returns the number of pivots computed;
+// fewer than n means pivot k was (numerically) zero.
+int numeric(int n, int dense_begin, const int* col_ptr, const int* row_idx, const double* values, const int* l_ptr,
             const int* parent, int* l_count, int* flag, int* pattern, int* l_idx, double* l_val, double* d,
-            double* y) {
+            double* y, double* dense, double* dense_work) {
+  const int m = n - dense_begin;
   std::fill_n(y, n, 0.0);
+  std::fill_n(dense, m * m, 0.0);
+  double* magnitude = dense_work;
   for (int k = 0; k < n; ++k) {
     int top = n;
     flag[k] = k;
@@ -113,14 +158,14 @@ int numeric(int n, const int* col_ptr, const int* row_idx, const double* values,
       int i = row_idx[p];
       y[i] += values[p];
       int len = 0;
-      for (; flag[i] != k; i = parent[i]) {
+      for (; i < dense_begin && flag[i] != k; i = parent[i]) {
         pattern[len++] = i;
         flag[i] = k;
       }
       while (len > 0) pattern[--top] = pattern[--len];
     }
     double dk = y[k];
-    double magnitude = std::abs(dk);
+    double size = std::abs(dk);
     y[k] = 0.0;
     for (; top < n; ++top) {
       const int i = pattern[top];
@@ -130,13 +175,35 @@ int numeric(int n, const int* col_ptr, const int* row_idx, const double* values,
       for (int p = l_ptr[i]; p < end; ++p) y[l_idx[p]] -= l_val[p] * yi;
       const double l_ki = yi / d[i];
       dk -= l_ki * yi;
-      magnitude += std::abs(l_ki * yi);
+      size += std::abs(l_ki * yi);
       l_idx[end] = k;
       l_val[end] = l_ki;
       ++l_count[i];
     }
-    d[k] = dk;
-    if (!std::isfinite(dk) || std::abs(dk) <= kPivotCancellation * magnitude || dk == 0.0) return k;
+    if (k < dense_begin) {
+      d[k] = dk;
+      if (is_cancellation(dk, size)) return k;
+      continue;
+    }
+    // Row k of the dense block: its Schur complement after the sparse columns.
+    const int row = k - dense_begin;
+    dense[row + row * m] = dk;
+    magnitude[row] = size;
+    for (int r = dense_begin; r < k; ++r) {
+      dense[row + (r - dense_begin) * m] = y[r];
+      y[r] = 0.0;
+    }
+  }
+  if (m == 0) return n;
+  const int dense_pivots = dense_ldl(m, dense, d + dense_begin, magnitude, dense_work + m);
+  if (dense_pivots < m) return dense_begin + dense_pivots;
+  for (int j = 0; j < m; ++j) {
+    const int column = dense_begin + j, base = l_ptr[column];
+    for (int r = j + 1; r < m; ++r) {
+      l_idx[base + r - j - 1] = dense_begin + r;
+      l_val[base + r - j - 1] = dense[r + j * m];
+    }
+    l_count[column] = m - j - 1;
   }
   return n;
 }
@@ -262,7 +329,8 @@ void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /
   build_upper_csc(size, count, irn, icn, new_of_old, col_ptr.data(), row_idx.data(), flag.data(), nullptr, nullptr);
   symbolic(size, col_ptr.data(), row_idx.data(), l_ptr.data(), parent.data(), l_count.data(), flag.data());
   const int nnz_l = l_ptr[size];
-  info[kInfoRealsNeeded] = RealLayout{size, count, nnz_l}.size();
+  const int n_dense = size - dense_block_begin(size, l_count.data());
+  info[kInfoRealsNeeded] = RealLayout{size, count, nnz_l, n_dense}.size();
   info[kInfoIntsNeeded] = IntLayout{size, count, nnz_l}.size();
   double flops = 0.0;
   for (int k = 0; k < size; ++k) flops += static_cast<double>(l_count[k]) * l_count[k];
@@ -277,7 +345,7 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la,
   const int* new_of_old = ikeep + size;
   // Everything before L's entries first; nnz(L) is known after the symbolic step.
   IntLayout ints{size, count, 0};
-  RealLayout reals{size, count, 0};
+  RealLayout reals{size, count, 0, 0};
   if (*liw < ints.size() || *la < reals.size()) {
     info[kInfoFlag] = *liw < ints.size() ? kFlagIwTooSmall : kFlagATooSmall;
     info[kInfoError] = *liw < ints.size() ? ints.size() : reals.size();
@@ -288,6 +356,8 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la,
   symbolic(size, iw + ints.col_ptr(), iw + ints.row_idx(), iw + ints.l_ptr(), iw + ints.parent(), iw + ints.l_count(),
            iw + ints.flag());
   ints.nnz_l = reals.nnz_l = iw[ints.l_ptr() + size];
+  const int dense_begin = dense_block_begin(size, iw + ints.l_count());
+  reals.n_dense = size - dense_begin;
   if (*liw < ints.size() || *la < reals.size()) {
     info[kInfoFlag] = *liw < ints.size() ? kFlagIwTooSmall : kFlagATooSmall;
     info[kInfoError] = *liw < ints.size() ? ints.size() : reals.size();
@@ -297,9 +367,10 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la,
   iw[1] = count;
   iw[2] = ints.nnz_l;
   std::copy_n(ikeep, size, iw + ints.order());
-  const int pivots = numeric(size, iw + ints.col_ptr(), iw + ints.row_idx(), a + reals.values(), iw + ints.l_ptr(),
-                             iw + ints.parent(), iw + ints.l_count(), iw + ints.flag(), iw + ints.pattern(),
-                             iw + ints.l_idx(), a + reals.l_val(), a + reals.diag(), a + reals.work());
+  const int pivots = numeric(size, dense_begin, iw + ints.col_ptr(), iw + ints.row_idx(), a + reals.values(),
+                             iw + ints.l_ptr(), iw + ints.parent(), iw + ints.l_count(), iw + ints.flag(),
+                             iw + ints.pattern(), iw + ints.l_idx(), a + reals.l_val(), a + reals.diag(),
+                             a + reals.work(), a + reals.dense(), a + reals.dense_work());
   info[kInfoRealsUsed] = reals.size();
   info[kInfoIntsUsed] = ints.size();
   info[kInfoRealCompressions] = 0;
@@ -318,20 +389,41 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la,
 void ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/, double* rhs,
             int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
   const IntLayout ints{iw[0], iw[1], iw[2]};
-  const RealLayout reals{iw[0], iw[1], iw[2]};
+  const RealLayout reals{iw[0], iw[1], iw[2], 0};
   const int size = *n;
   const int* order = iw + ints.order();
   const int* l_ptr = iw + ints.l_ptr();
   const int* l_idx = iw + ints.l_idx();
   const double* l_val = a + reals.l_val();
   const double* d = a + reals.diag();
+  // Columns whose rows are consecutive (the dense block) take the contiguous
+  // loops, which the compiler vectorises.
+  const auto consecutive = [&](int j) {
+    const int begin = l_ptr[j], end = l_ptr[j + 1];
+    return end > begin && l_idx[end - 1] - l_idx[begin] == end - 1 - begin;
+  };
   for (int k = 0; k < size; ++k) w[k] = rhs[order[k]];
   for (int j = 0; j < size; ++j) {
-    for (int p = l_ptr[j]; p < l_ptr[j + 1]; ++p) w[l_idx[p]] -= l_val[p] * w[j];
+    const int begin = l_ptr[j], end = l_ptr[j + 1];
+    const double wj = w[j];
+    if (consecutive(j)) {
+      double* w_rows = w + l_idx[begin];
+      for (int q = 0; q < end - begin; ++q) w_rows[q] -= l_val[begin + q] * wj;
+    } else {
+      for (int p = begin; p < end; ++p) w[l_idx[p]] -= l_val[p] * wj;
+    }
   }
   for (int j = 0; j < size; ++j) w[j] /= d[j];
   for (int j = size - 1; j >= 0; --j) {
-    for (int p = l_ptr[j]; p < l_ptr[j + 1]; ++p) w[j] -= l_val[p] * w[l_idx[p]];
+    const int begin = l_ptr[j], end = l_ptr[j + 1];
+    double sum = 0.0;
+    if (consecutive(j)) {
+      const double* w_rows = w + l_idx[begin];
+      for (int q = 0; q < end - begin; ++q) sum += l_val[begin + q] * w_rows[q];
+    } else {
+      for (int p = begin; p < end; ++p) sum += l_val[p] * w[l_idx[p]];
+    }
+    w[j] -= sum;
   }
   for (int k = 0; k < size; ++k) rhs[order[k]] = w[k];
 }

@@ -221,6 +221,26 @@ TEST_CASE("Sparse LDL: indefinite diagonal pivots give the inertia", "[mpc][spar
   CHECK((run.x - t.dense().fullPivLu().solve(b)).norm() < kSolutionTol);
 }
 
+TEST_CASE("Sparse LDL: a dense indefinite block keeps its inertia", "[mpc][sparse_ldl]") {
+  // A full symmetric matrix goes through the dense trailing-block path whole.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 24;
+  Triplets t;
+  t.n = n;
+  for (int j = 0; j < n; ++j) {
+    t.add(j, j, (j % 3 == 0 ? -1.0 : 1.0) * (n + 4.0 * u(rng)));  // dominant, mixed signs
+    for (int i = j + 1; i < n; ++i) t.add(i, j, u(rng));
+  }
+  const Eigen::MatrixXd k = t.dense();
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+  const Ma27Run run = factor_and_solve(t, b);
+  REQUIRE(run.flag == 0);
+  CHECK(run.negative_pivots == negative_eigenvalues(k));
+  CHECK(run.negative_pivots == n / 3);
+  CHECK(backward_error(k, run.x, b) < kBackwardErrorTol);
+}
+
 TEST_CASE("Sparse LDL: singular matrices are reported as rank deficient", "[mpc][sparse_ldl]") {
   SECTION("a zero row") {
     Triplets t;
