@@ -148,7 +148,7 @@ struct GaitChange {
 
 std::vector<std::string> locomotion_channels() {
   std::vector<std::string> c = state_channels();
-  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "mpc_solve_ms"}) c.emplace_back(k);
+  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "mpc_iterations_count"}) c.emplace_back(k);
   for (Leg leg : kAllLegs) {
     const std::string l(name(leg));
     for (const char* k : {"_stance_bool", "_scheduled_stance_bool", "_searching_bool", "_early_contact_bool",
@@ -167,7 +167,7 @@ void append_diagnostics(const Command& cmd, const LocomotionDiagnostics& d, std:
   row.push_back(cmd.vy_mps);
   row.push_back(cmd.wz_rps);
   row.push_back(d.height_ref_m);
-  row.push_back(d.mpc_solved_this_step ? 1e3 * d.mpc_solve_time_s : 0.0);
+  row.push_back(d.mpc_solved_this_step ? d.mpc_iterations : 0.0);
   for (const LegDiagnostics& l : d.legs) {
     row.push_back(l.phase == LegPhase::kStance);
     row.push_back(l.scheduled == LegPhase::kStance);
@@ -321,7 +321,9 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
     controller_s += seconds_since(c0);
     const LocomotionDiagnostics& diag = controller.diagnostics();
     if (recorder.due(t)) {
-      render::OverlayInfo info{.gait = gait_name, .command = cmd};
+      render::OverlayInfo info;
+      info.gait = gait_name;
+      info.command = cmd;
       for (const LegDiagnostics& l : diag.legs)
         if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
       recorder.on_step(t, quadruped, info);

@@ -49,7 +49,7 @@ RunResult run_stand(const RunConfig& config, const RunOptions& options) {
   double fell_at = -1.0;
   double diverged_at = -1.0;
   std::string diverged_where;
-  PerLeg<Vec3> foot_at_settle;
+  PerLeg<Vec3> foot_at_settle = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   bool settled = false;
   double max_foot_slide = 0.0;
   std::vector<double> row;
@@ -65,7 +65,10 @@ RunResult run_stand(const RunConfig& config, const RunOptions& options) {
       append_state(state, row);
       log.write(row);
     }
-    recorder.on_step(state.time_s, quadruped, {.gait = "stand", .command = command});
+    render::OverlayInfo info;
+    info.gait = "stand";
+    info.command = command;
+    recorder.on_step(state.time_s, quadruped, info);
     if (auto where = find_divergence(state, robot)) {
       diverged_at = state.time_s;
       diverged_where = *where;

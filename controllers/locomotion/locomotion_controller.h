@@ -71,7 +71,8 @@ struct LocomotionDiagnostics {
   long lost_contacts = 0;
   long swing_ik_clamped = 0;       // swing targets out of reach, pulled in
   bool mpc_solved_this_step = false;
-  double mpc_solve_time_s = 0.0;   // of the last solve
+  int mpc_iterations = 0;          // Ipopt iterations of the last solve
+  double mpc_solve_time_s = 0.0;   // wall time of the last solve (not logged: logs are bit-identical)
   std::vector<double> mpc_solve_times_s;  // every solve, for percentiles
   std::string gait;
 };

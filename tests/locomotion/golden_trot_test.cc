@@ -24,13 +24,13 @@ constexpr double kAngleTol_rad = 1e-2;
 constexpr double kRateTol_rps = 0.1;       // joint and body rates, also m/s for *_mps
 constexpr double kTorqueTol_Nm = 2.0;
 constexpr double kForceTol_N = 10.0;
-constexpr double kSolveTimeTol_ms = 1e9;   // wall time: informative only
+constexpr double kIterationTol = 3.0;      // Ipopt iterations: rounding can cost a few
 constexpr double kFlagTol = 0.5;           // contact and phase flags must agree
 
 double tolerance(const std::string& channel) {
   if (channel == "time_s") return kTimeTol_s;
   return test::tolerance_by_suffix(channel,
-                                   {{"_ms", kSolveTimeTol_ms}, {"_rad", kAngleTol_rad}, {"_rps", kRateTol_rps},
+                                   {{"_count", kIterationTol}, {"_rad", kAngleTol_rad}, {"_rps", kRateTol_rps},
                                     {"_mps", kRateTol_rps}, {"_Nm", kTorqueTol_Nm}, {"_N", kForceTol_N},
                                     {"_m", kPositionTol_m}, {"_bool", kFlagTol}},
                                    0.0);  // an unknown channel must match exactly
@@ -43,25 +43,6 @@ std::string read(const std::filesystem::path& p) {
   return s.str();
 }
 
-// The log without the wall-time channel, which no two runs share.
-std::string without_solve_times(const std::string& log) {
-  std::stringstream in(log), out;
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
-  const auto skip = static_cast<std::size_t>(std::find(header.begin(), header.end(), "mpc_solve_ms") - header.begin());
-  for (bool first = true; first || std::getline(in, line); first = false) {
-    std::stringstream cells(line);
-    std::size_t i = 0;
-    for (std::string c; std::getline(cells, c, ','); ++i)
-      if (i != skip) out << c << ',';
-    out << '\n';
-  }
-  return out.str();
-}
-
 std::string run_log(const std::string& scratch, std::vector<std::string> overrides) {
   app::RunOptions o;
   o.config_path = test::source_dir() / "configs/trot.yaml";
@@ -69,7 +50,7 @@ std::string run_log(const std::string& scratch, std::vector<std::string> overrid
   o.progress = false;
   overrides.push_back("locomotion.plots=false");
   app::run_scenario(app::load_run_config(o.config_path, overrides), o);
-  return without_solve_times(read(o.out_dir / "log.csv"));
+  return read(o.out_dir / "log.csv");
 }
 
 }  // namespace
