@@ -58,12 +58,16 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-}  // namespace
+// One pass over the closed-loop problem sequence, fresh MPC.
+struct Pass {
+  std::vector<double> solve_ms, solve_cpu_ms, iteration_counts;
+  long iterations = 0, variables = 0;
+  MpcStats stats;
+  Vector13 x_final;
+  double z_err_sq = 0.0;
+};
 
-nlohmann::json run_mpc_benchmark(int problems, unsigned seed) { return run_mpc_benchmark(problems, seed, MpcParams{}); }
-
-nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params) {
-  if (problems < 1) throw std::invalid_argument("run_mpc_benchmark: problems must be >= 1, got " + std::to_string(problems));
+Pass run_pass(int problems, unsigned seed, const MpcParams& params) {
   ConvexMpc mpc(params);
   const SrbModel model{params.mass_kg, params.inertia_B};
   const int N = params.horizon_steps;
@@ -77,10 +81,7 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
   PerLeg<bool> was_stance;
   for (Leg leg : kAllLegs) was_stance[index(leg)] = in_stance(leg, 0.0);
 
-  std::vector<double> solve_ms, solve_cpu_ms;
-  long iterations = 0, variables = 0;
-  std::vector<double> iteration_counts;
-  double z_err_sq = 0.0;
+  Pass pass;
   double t = 0.0;
   const Command command{kVxCommand_mps, 0.0, 0.0};
   for (int problem = 0; problem < problems; ++problem) {
@@ -122,11 +123,11 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
 
     const double cpu0_s = thread_cpu_s();
     const MpcResult result = mpc.solve(in);
-    solve_cpu_ms.push_back(1e3 * (thread_cpu_s() - cpu0_s));
-    solve_ms.push_back(1e3 * result.solve_time_s);
-    iterations += result.iterations;
-    iteration_counts.push_back(result.iterations);
-    variables += static_cast<long>(mpc.last_condensed().vars.size()) * kForceDim;
+    pass.solve_cpu_ms.push_back(1e3 * (thread_cpu_s() - cpu0_s));
+    pass.solve_ms.push_back(1e3 * result.solve_time_s);
+    pass.iterations += result.iterations;
+    pass.iteration_counts.push_back(result.iterations);
+    pass.variables += static_cast<long>(mpc.last_condensed().vars.size()) * kForceDim;
 
     // Integrate the plant for one MPC period with the step-0 forces.
     for (int s = 0; s < sim_steps_per_mpc; ++s) {
@@ -150,23 +151,63 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
       x = sys.A_d * x + sys.B_d * u;
       t += kSimDt_s;
     }
-    z_err_sq += std::pow(x[kPz] - kHeight_m, 2);
+    pass.z_err_sq += std::pow(x[kPz] - kHeight_m, 2);
   }
+  pass.stats = mpc.stats();
+  pass.x_final = x;
+  return pass;
+}
 
-  const MpcStats& st = mpc.stats();
+// Per problem, the median over the passes.
+std::vector<double> median_over_passes(const std::vector<Pass>& passes, std::vector<double> Pass::*times) {
+  std::vector<double> out((passes.front().*times).size());
+  std::vector<double> samples(passes.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (std::size_t r = 0; r < passes.size(); ++r) samples[r] = (passes[r].*times)[i];
+    std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
+    out[i] = samples[samples.size() / 2];
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json run_mpc_benchmark(int problems, unsigned seed) { return run_mpc_benchmark(problems, seed, MpcParams{}); }
+
+nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params, int passes) {
+  if (problems < 1) throw std::invalid_argument("run_mpc_benchmark: problems must be >= 1, got " + std::to_string(problems));
+  if (passes < 1) throw std::invalid_argument("run_mpc_benchmark: passes must be >= 1, got " + std::to_string(passes));
+  std::vector<Pass> runs;
+  for (int r = 0; r < passes; ++r) runs.push_back(run_pass(problems, seed, params));
+  for (const Pass& p : runs) {
+    // The passes solve the same problems; anything else would make the medians meaningless.
+    if (p.iteration_counts != runs.front().iteration_counts)
+      throw std::logic_error("run_mpc_benchmark: passes over the same problems took different iterations");
+  }
+  const Pass& first = runs.front();
+  const std::vector<double> solve_ms = median_over_passes(runs, &Pass::solve_ms);
+  const std::vector<double> solve_cpu_ms = median_over_passes(runs, &Pass::solve_cpu_ms);
+  double worst_pass_p99 = 0.0;
+  for (const Pass& p : runs) worst_pass_p99 = std::max(worst_pass_p99, percentile(p.solve_ms, 0.99));
+  const MpcStats& st = first.stats;
+  const Vector13& x = first.x_final;
   nlohmann::json j;
   j["problems"] = problems;
   j["seed"] = seed;
+  j["passes"] = passes;
+  // Each problem's time is its median over the passes: a host scheduling
+  // spike hits one pass, not the solver. The worst single pass is kept too.
   j["solve_ms_p50"] = percentile(solve_ms, 0.50);
   j["solve_ms_p99"] = percentile(solve_ms, 0.99);
   j["solve_ms_max"] = percentile(solve_ms, 1.0);
+  j["solve_ms_p99_worst_pass"] = worst_pass_p99;
   // Thread CPU time: less disturbed by other processes on a shared machine.
   j["solve_cpu_ms_p50"] = percentile(solve_cpu_ms, 0.50);
   j["solve_cpu_ms_p99"] = percentile(solve_cpu_ms, 0.99);
-  j["iterations_mean"] = static_cast<double>(iterations) / problems;
-  j["iterations_p99"] = percentile(iteration_counts, 0.99);
-  j["iterations_max"] = percentile(iteration_counts, 1.0);
-  j["variables_mean"] = static_cast<double>(variables) / problems;
+  j["iterations_mean"] = static_cast<double>(first.iterations) / problems;
+  j["iterations_p99"] = percentile(first.iteration_counts, 0.99);
+  j["iterations_max"] = percentile(first.iteration_counts, 1.0);
+  j["variables_mean"] = static_cast<double>(first.variables) / problems;
   j["fallbacks"] = st.fallbacks;
   j["failures"] = st.failures;
   j["budget_overruns"] = st.budget_overruns;
@@ -190,7 +231,7 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
   j["formulation"] = form.str();
   j["linear_solver"] = tuning.sparse_ldl ? "sparse_ldl" : "mumps";
   j["final_vx_mps"] = x[kVx];
-  j["height_rms_error_m"] = std::sqrt(z_err_sq / problems);
+  j["height_rms_error_m"] = std::sqrt(first.z_err_sq / problems);
   return j;
 }
 

@@ -13,11 +13,13 @@
 
 namespace quadsim::mpc {
 
-// Returns {solve_ms_p50, solve_ms_p99, solve_ms_max, iterations_mean,
-// fallbacks, failures, budget_overruns, reoptimizations, problems,
-// variables_mean, formulation, closed-loop sanity figures}.
-// Throws std::invalid_argument if problems < 1.
+// Runs the sequence `passes` times with a fresh MPC (the same solves each
+// time) and returns {solve_ms_p50, solve_ms_p99, solve_ms_max} over each
+// problem's median time, solve_ms_p99_worst_pass, iterations_mean,
+// fallbacks, failures, budget_overruns, reoptimizations, problems, passes,
+// variables_mean, formulation, linear_solver, closed-loop sanity figures}.
+// Throws std::invalid_argument if problems < 1 or passes < 1.
 nlohmann::json run_mpc_benchmark(int problems, unsigned seed);
-nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params);
+nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params, int passes = 3);
 
 }  // namespace quadsim::mpc
