@@ -19,7 +19,8 @@ using Ipopt::Index;
 using Ipopt::Number;
 
 // Debian's sequential MUMPS keeps state in a process-wide fake MPI layer, so
-// two Ipopt solves must not run at the same time in one process.
+// two Ipopt solves must not run at the same time in one process (the sparse
+// LDL^T has no such state, but MUMPS remains selectable).
 std::mutex& ipopt_mutex() {
   static std::mutex m;
   return m;
@@ -182,19 +183,20 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   set_option(app, "tol", options.tol);
   set_option(app, "max_iter", options.max_iter);
   // Each figure: instructions per MPC solve without the option, against
-  // 28.4 M with all of them (callgrind over mpc_bench, docs/mpc.md).
+  // 7.85 M with all of them (callgrind over mpc_bench, docs/mpc.md).
   // Mehrotra: without it the warm-started solves hit max_iter (100) every time.
   if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");
+  // Our sparse LDL^T behind Ipopt's ma27 hook; MUMPS: 28.4 M, same iterations.
   if (options.tuning.sparse_ldl) set_option(app, "linear_solver", "ma27");
   if (!options.tuning.sparse_ldl && options.tuning.mumps_tuned) {
-    // AMD ordering (vs QAMD/AMF/PORD: +0.2/+3/+8 %), no re-allocation: 28.5 M.
+    // With MUMPS: AMD ordering (vs QAMD/AMF/PORD: +0.2/+3/+8 %), no re-allocation.
     set_option(app, "mumps_pivot_order", 0);
     set_option(app, "mumps_mem_percent", 100);
   }
-  // No iterative refinement or residual checks: 33.1 M.
+  // No iterative refinement or residual checks: 9.09 M.
   if (options.tuning.fast_step) set_option(app, "fast_step_computation", "yes");
   if (options.tuning.constant_derivatives) {
-    // The QP's derivatives do not depend on x (evaluated once a solve): 28.5 M.
+    // The QP's derivatives do not depend on x (evaluated once a solve): 7.93 M.
     set_option(app, "hessian_constant", "yes");
     set_option(app, "jac_c_constant", "yes");
     set_option(app, "jac_d_constant", "yes");
@@ -242,7 +244,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   tnlp.keep_going = &keep_going;
   tnlp.Hx.resize(0);
   tnlp.solution = QpPoint{};
-  // ReOptimizeTNLP needs the previous structure; it saves the set-up: 29.0 M -> 28.4 M a solve.
+  // ReOptimizeTNLP needs the previous structure; it saves the set-up: 8.02 M -> 7.85 M a solve.
   const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_pattern(problem, impl_->last_pattern);
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {

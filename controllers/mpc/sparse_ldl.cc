@@ -36,19 +36,16 @@ constexpr int kFlagATooSmall = -4;
 // is all rounding: report it as singular so that Ipopt regularises.
 constexpr double kPivotCancellation = 1e-14;
 
-// Integer work array IW: a header, then the arrays, in this order.
+// Integer work array IW: a header, then the arrays ma27bd fills for ma27cd.
 struct IntLayout {
   static constexpr int kHeader = 3;  // n, nz, nnz(L)
   int n, nz, nnz_l;
-  int order() const { return kHeader; }               // n: order[new] = old
-  int col_ptr() const { return order() + n; }         // n+1: permuted upper CSC
-  int row_idx() const { return col_ptr() + n + 1; }   // nz
-  int l_ptr() const { return row_idx() + nz; }        // n+1
-  int parent() const { return l_ptr() + n + 1; }      // n: elimination tree
-  int l_count() const { return parent() + n; }        // n
-  int flag() const { return l_count() + n; }          // n
-  int pattern() const { return flag() + n; }          // n
-  int l_idx() const { return pattern() + n; }         // nnz(L)
+  int order() const { return kHeader; }            // n: order[new] = old
+  int l_ptr() const { return order() + n; }        // n+1
+  int l_count() const { return l_ptr() + n + 1; }  // n
+  int flag() const { return l_count() + n; }       // n
+  int pattern() const { return flag() + n; }       // n
+  int l_idx() const { return pattern() + n; }      // nnz(L)
   int size() const { return l_idx() + nnz_l; }
 };
 
@@ -79,41 +76,89 @@ bool is_cancellation(double pivot, double magnitude) {
   return !std::isfinite(pivot) || pivot == 0.0 || std::abs(pivot) <= kPivotCancellation * magnitude;
 }
 
-// The permuted matrix's upper triangle as CSC (row <= column in the new
-// numbering), from 1-based triplets; values summed later, duplicates kept.
-void build_upper_csc(int n, int nz, const int* irn, const int* icn, const int* new_of_old, int* col_ptr,
-                     int* row_idx, int* cursor, const double* a_in, double* a_out) {
-  std::fill_n(col_ptr, n + 1, 0);
-  for (int k = 0; k < nz; ++k) {
-    const int i = new_of_old[irn[k] - 1], j = new_of_old[icn[k] - 1];
-    ++col_ptr[std::max(i, j) + 1];
-  }
-  for (int j = 0; j < n; ++j) col_ptr[j + 1] += col_ptr[j];
-  std::copy_n(col_ptr, n, cursor);
-  for (int k = 0; k < nz; ++k) {
-    const int i = new_of_old[irn[k] - 1], j = new_of_old[icn[k] - 1];
-    const int p = cursor[std::max(i, j)]++;
-    row_idx[p] = std::min(i, j);
-    if (a_out != nullptr) a_out[p] = a_in[k];
-  }
-}
+// Everything that depends on the pattern alone (1-based triplets, either
+// triangle, duplicates allowed).
+struct Analysis {
+  int n = 0, nz = 0;
+  std::vector<int> irn, icn;          // the pattern itself: the memo's key
+  std::vector<int> order;             // order[new] = old
+  std::vector<int> col_ptr, row_idx;  // the permuted upper triangle (row <= column), CSC
+  std::vector<int> slot;              // slot[k]: position of triplet k in that CSC
+  std::vector<int> l_ptr, parent;     // column starts of L, elimination tree
+  int dense_begin = 0;                // first column of the dense trailing block
+  int nnz_l() const { return l_ptr[n]; }
+  int n_dense() const { return n - dense_begin; }
+};
 
-// Elimination tree and column counts of L (T. A. Davis's LDL, symbolic part).
-void symbolic(int n, const int* col_ptr, const int* row_idx, int* l_ptr, int* parent, int* l_count, int* flag) {
+Analysis analyse(int n, int nz, const int* irn, const int* icn) {
+  Analysis a;
+  a.n = n;
+  a.nz = nz;
+  a.irn.assign(irn, irn + nz);
+  a.icn.assign(icn, icn + nz);
+  std::vector<int> rows(nz), cols(nz);
+  for (int k = 0; k < nz; ++k) {
+    rows[k] = irn[k] - 1;
+    cols[k] = icn[k] - 1;
+  }
+  a.order = elimination_order(n, rows, cols);
+  std::vector<int> new_of_old(n);
+  for (int k = 0; k < n; ++k) new_of_old[a.order[k]] = k;
+
+  // Permuted upper CSC by a counting sort; duplicates keep their own slots
+  // and are summed by the factorisation.
+  a.col_ptr.assign(n + 1, 0);
+  for (int k = 0; k < nz; ++k) ++a.col_ptr[std::max(new_of_old[rows[k]], new_of_old[cols[k]]) + 1];
+  for (int j = 0; j < n; ++j) a.col_ptr[j + 1] += a.col_ptr[j];
+  std::vector<int> cursor(a.col_ptr.begin(), a.col_ptr.end() - 1);
+  a.row_idx.resize(nz);
+  a.slot.resize(nz);
+  for (int k = 0; k < nz; ++k) {
+    const int i = new_of_old[rows[k]], j = new_of_old[cols[k]];
+    a.slot[k] = cursor[std::max(i, j)]++;
+    a.row_idx[a.slot[k]] = std::min(i, j);
+  }
+
+  // Elimination tree and column counts of L (T. A. Davis's LDL, symbolic part).
+  a.parent.assign(n, -1);
+  std::vector<int> flag(n), l_count(n, 0);
   for (int k = 0; k < n; ++k) {
-    parent[k] = -1;
     flag[k] = k;
-    l_count[k] = 0;
-    for (int p = col_ptr[k]; p < col_ptr[k + 1]; ++p) {
-      for (int i = row_idx[p]; i < k && flag[i] != k; i = parent[i]) {
-        if (parent[i] == -1) parent[i] = k;
+    for (int p = a.col_ptr[k]; p < a.col_ptr[k + 1]; ++p) {
+      for (int i = a.row_idx[p]; i < k && flag[i] != k; i = a.parent[i]) {
+        if (a.parent[i] == -1) a.parent[i] = k;
         ++l_count[i];
         flag[i] = k;
       }
     }
   }
-  l_ptr[0] = 0;
-  for (int k = 0; k < n; ++k) l_ptr[k + 1] = l_ptr[k] + l_count[k];
+  a.l_ptr.assign(n + 1, 0);
+  for (int k = 0; k < n; ++k) a.l_ptr[k + 1] = a.l_ptr[k] + l_count[k];
+  a.dense_begin = dense_block_begin(n, l_count.data());
+  return a;
+}
+
+// Ipopt redoes the analysis at every (Re)OptimizeTNLP and factorises the same
+// pattern several times a solve, while a gait cycles through a handful of KKT
+// patterns: the analysis, a pure function of the pattern, is remembered for
+// the last few patterns (per thread, so without locks).
+const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* icn) {
+  constexpr std::size_t kCapacity = 16;
+  thread_local std::vector<Analysis> memo;
+  thread_local std::size_t next_slot = 0;
+  for (const Analysis& a : memo) {
+    if (a.n == n && a.nz == nz && std::equal(a.irn.begin(), a.irn.end(), irn) &&
+        std::equal(a.icn.begin(), a.icn.end(), icn))
+      return a;
+  }
+  if (memo.size() < kCapacity) {
+    memo.push_back(analyse(n, nz, irn, icn));
+    return memo.back();
+  }
+  Analysis& a = memo[next_slot];
+  next_slot = (next_slot + 1) % kCapacity;
+  a = analyse(n, nz, irn, icn);
+  return a;
 }
 
 // Left-looking LDL^T of the dense trailing block s (order m, lower triangle,
@@ -143,10 +188,13 @@ int dense_ldl(int m, double* s_data, double* d, double* magnitude, double* v_dat
 // Schur complement into the dense block, which dense_ldl factorises and which
 // is then copied into L's columns. Returns the number of pivots computed;
 // fewer than n means pivot k was (numerically) zero.
-int numeric(int n, int dense_begin, const int* col_ptr, const int* row_idx, const double* values, const int* l_ptr,
-            const int* parent, int* l_count, int* flag, int* pattern, int* l_idx, double* l_val, double* d,
-            double* y, double* dense, double* dense_work) {
-  const int m = n - dense_begin;
+int numeric(const Analysis& a, const double* values, int* l_count, int* flag, int* pattern, int* l_idx,
+            double* l_val, double* d, double* y, double* dense, double* dense_work) {
+  const int n = a.n, dense_begin = a.dense_begin, m = a.n_dense();
+  const int* col_ptr = a.col_ptr.data();
+  const int* row_idx = a.row_idx.data();
+  const int* l_ptr = a.l_ptr.data();
+  const int* parent = a.parent.data();
   std::fill_n(y, n, 0.0);
   std::fill_n(dense, m * m, 0.0);
   double* magnitude = dense_work;
@@ -270,36 +318,6 @@ std::vector<int> elimination_order(int n, const std::vector<int>& rows, const st
   return order;
 }
 
-namespace {
-
-// Ipopt redoes the analysis at every (Re)OptimizeTNLP, although a gait
-// cycles through a handful of KKT patterns; the AMD order is a pure function
-// of the pattern, so the last few are remembered (per thread, so no locks).
-const std::vector<int>& cached_elimination_order(int n, std::vector<int> rows, std::vector<int> cols) {
-  struct Entry {
-    int n;
-    std::vector<int> rows, cols, order;
-  };
-  constexpr std::size_t kCapacity = 16;
-  thread_local std::vector<Entry> cache;
-  thread_local std::size_t next_slot = 0;
-  for (const Entry& e : cache) {
-    if (e.n == n && e.rows == rows && e.cols == cols) return e.order;
-  }
-  Entry entry{n, std::move(rows), std::move(cols), {}};
-  entry.order = elimination_order(n, entry.rows, entry.cols);
-  if (cache.size() < kCapacity) {
-    cache.push_back(std::move(entry));
-    return cache.back().order;
-  }
-  Entry& slot = cache[next_slot];
-  next_slot = (next_slot + 1) % kCapacity;
-  slot = std::move(entry);
-  return slot.order;
-}
-
-}  // namespace
-
 void ma27id(int* icntl, double* cntl) {
   std::fill_n(icntl, 30, 0);
   std::fill_n(cntl, 5, 0.0);
@@ -309,68 +327,51 @@ void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /
             int* nsteps, int* /*iflag*/, int* /*icntl*/, double* /*cntl*/, int* info, double* ops) {
   std::fill_n(info, kInfoSize, 0);
   const int size = *n, count = *nz;
-  std::vector<int> rows(count), cols(count);
   for (int k = 0; k < count; ++k) {
     if (irn[k] < 1 || irn[k] > size || icn[k] < 1 || icn[k] > size) {
       info[kInfoFlag] = kFlagBadIndex;
       info[kInfoError] = k + 1;
       return;
     }
-    rows[k] = irn[k] - 1;
-    cols[k] = icn[k] - 1;
   }
-  const std::vector<int>& order = cached_elimination_order(size, std::move(rows), std::move(cols));
-  int* new_of_old = ikeep + size;
-  for (int k = 0; k < size; ++k) {
-    ikeep[k] = order[k];
-    new_of_old[order[k]] = k;
-  }
-  std::vector<int> col_ptr(size + 1), row_idx(count), l_ptr(size + 1), parent(size), l_count(size), flag(size);
-  build_upper_csc(size, count, irn, icn, new_of_old, col_ptr.data(), row_idx.data(), flag.data(), nullptr, nullptr);
-  symbolic(size, col_ptr.data(), row_idx.data(), l_ptr.data(), parent.data(), l_count.data(), flag.data());
-  const int nnz_l = l_ptr[size];
-  const int n_dense = size - dense_block_begin(size, l_count.data());
-  info[kInfoRealsNeeded] = RealLayout{size, count, nnz_l, n_dense}.size();
-  info[kInfoIntsNeeded] = IntLayout{size, count, nnz_l}.size();
+  const Analysis& a = remembered_analysis(size, count, irn, icn);
+  std::copy(a.order.begin(), a.order.end(), ikeep);  // for the record: ma27bd looks the analysis up again
+  info[kInfoRealsNeeded] = RealLayout{size, count, a.nnz_l(), a.n_dense()}.size();
+  info[kInfoIntsNeeded] = IntLayout{size, count, a.nnz_l()}.size();
   double flops = 0.0;
-  for (int k = 0; k < size; ++k) flops += static_cast<double>(l_count[k]) * l_count[k];
+  for (int k = 0; k < size; ++k) flops += std::pow(static_cast<double>(a.l_ptr[k + 1] - a.l_ptr[k]), 2);
   *ops = flops;
   *nsteps = 1;
 }
 
-void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la, int* iw, int* liw, int* ikeep,
-            int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/, double* /*cntl*/, int* info) {
+void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a_values, int* la, int* iw, int* liw,
+            int* /*ikeep*/, int* /*nsteps*/, int* maxfrt, int* /*iw1*/, int* /*icntl*/, double* /*cntl*/, int* info) {
   std::fill_n(info, kInfoSize, 0);
   const int size = *n, count = *nz;
-  const int* new_of_old = ikeep + size;
-  // Everything before L's entries first; nnz(L) is known after the symbolic step.
-  IntLayout ints{size, count, 0};
-  RealLayout reals{size, count, 0, 0};
-  if (*liw < ints.size() || *la < reals.size()) {
-    info[kInfoFlag] = *liw < ints.size() ? kFlagIwTooSmall : kFlagATooSmall;
-    info[kInfoError] = *liw < ints.size() ? ints.size() : reals.size();
+  const Analysis& a = remembered_analysis(size, count, irn, icn);
+  const IntLayout ints{size, count, a.nnz_l()};
+  const RealLayout reals{size, count, a.nnz_l(), a.n_dense()};
+  if (*liw < ints.size()) {
+    info[kInfoFlag] = kFlagIwTooSmall;
+    info[kInfoError] = ints.size();
     return;
   }
-  build_upper_csc(size, count, irn, icn, new_of_old, iw + ints.col_ptr(), iw + ints.row_idx(), iw + ints.flag(), a,
-                  a + reals.values());
-  symbolic(size, iw + ints.col_ptr(), iw + ints.row_idx(), iw + ints.l_ptr(), iw + ints.parent(), iw + ints.l_count(),
-           iw + ints.flag());
-  ints.nnz_l = reals.nnz_l = iw[ints.l_ptr() + size];
-  const int dense_begin = dense_block_begin(size, iw + ints.l_count());
-  reals.n_dense = size - dense_begin;
-  if (*liw < ints.size() || *la < reals.size()) {
-    info[kInfoFlag] = *liw < ints.size() ? kFlagIwTooSmall : kFlagATooSmall;
-    info[kInfoError] = *liw < ints.size() ? ints.size() : reals.size();
+  if (*la < reals.size()) {
+    info[kInfoFlag] = kFlagATooSmall;
+    info[kInfoError] = reals.size();
     return;
   }
+  // What ma27cd needs goes into IW: the header, the order, L's column starts.
   iw[0] = size;
   iw[1] = count;
-  iw[2] = ints.nnz_l;
-  std::copy_n(ikeep, size, iw + ints.order());
-  const int pivots = numeric(size, dense_begin, iw + ints.col_ptr(), iw + ints.row_idx(), a + reals.values(),
-                             iw + ints.l_ptr(), iw + ints.parent(), iw + ints.l_count(), iw + ints.flag(),
-                             iw + ints.pattern(), iw + ints.l_idx(), a + reals.l_val(), a + reals.diag(),
-                             a + reals.work(), a + reals.dense(), a + reals.dense_work());
+  iw[2] = a.nnz_l();
+  std::copy(a.order.begin(), a.order.end(), iw + ints.order());
+  std::copy(a.l_ptr.begin(), a.l_ptr.end(), iw + ints.l_ptr());
+  double* csc_values = a_values + reals.values();
+  for (int k = 0; k < count; ++k) csc_values[a.slot[k]] = a_values[k];
+  const int pivots = numeric(a, csc_values, iw + ints.l_count(), iw + ints.flag(), iw + ints.pattern(),
+                             iw + ints.l_idx(), a_values + reals.l_val(), a_values + reals.diag(),
+                             a_values + reals.work(), a_values + reals.dense(), a_values + reals.dense_work());
   info[kInfoRealsUsed] = reals.size();
   info[kInfoIntsUsed] = ints.size();
   info[kInfoRealCompressions] = 0;
@@ -380,7 +381,7 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la,
     info[kInfoError] = pivots;
     return;
   }
-  const double* d = a + reals.diag();
+  const double* d = a_values + reals.diag();
   info[kInfoNegativePivots] = static_cast<int>(std::count_if(d, d + size, [](double v) { return v < 0.0; }));
   info[kInfoFlag] = kFlagOk;
   *maxfrt = size;  // Ipopt hands ma27cd a work vector of this length
