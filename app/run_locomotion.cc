@@ -387,6 +387,8 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
   s["mpc_fallbacks"] = mpc_stats.fallbacks;
   s["mpc_failures"] = mpc_stats.failures;
   s["mpc_budget_overruns"] = mpc_stats.budget_overruns;
+  s["mpc_iterations_mean"] = mpc_stats.solves > 0 ? static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves : 0.0;
+  s["mpc_linear_solver"] = lc.mpc.linear_solver;
   s["mpc_rate_hz"] = lc.mpc.rate_hz;
   s["mpc_async"] = lc.mpc.async;
   const double per_sim_s = sim_s > 0.0 ? 1.0 / sim_s : 0.0;

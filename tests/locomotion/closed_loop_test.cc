@@ -104,6 +104,29 @@ TEST_CASE("trot at 0.5 m/s for 10 s: speed, height, heading", "[closed-loop][tro
   CHECK(s["mpc_fallbacks"].get<long>() == 0);  // Ipopt solved every plan
 }
 
+TEST_CASE("trot with MUMPS as Ipopt's linear solver follows the sparse LDL^T run", "[closed-loop][trot][sparse_ldl]") {
+  // Same Ipopt iterations, forces equal to rounding: over 3 s of contact-rich
+  // closed loop the two runs may drift apart by rounding amplified, no more
+  // (measured 1e-12 m).
+  constexpr double kSameRunTol_m = 1e-6;
+  const std::vector<std::string> args = {"duration_s=3"};
+  const Run ldl = run("trot.yaml", args, "trot_ldl");
+  std::vector<std::string> with_mumps = args;
+  with_mumps.push_back("locomotion.mpc.linear_solver=mumps");
+  const Run mumps = run("trot.yaml", with_mumps, "trot_mumps");
+  CHECK(ldl.summary["mpc_linear_solver"] == "sparse_ldl");
+  CHECK(mumps.summary["mpc_linear_solver"] == "mumps");
+  const auto za = ldl.column("base_z_m"), zb = mumps.column("base_z_m");
+  const auto xa = ldl.column("base_x_m"), xb = mumps.column("base_x_m");
+  REQUIRE(za.size() == zb.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < za.size(); ++i)
+    worst = std::max({worst, std::abs(za[i] - zb[i]), std::abs(xa[i] - xb[i])});
+  INFO("largest base position difference " << worst << " m");
+  CHECK(worst < kSameRunTol_m);
+  CHECK(ldl.summary["mpc_iterations_mean"] == mumps.summary["mpc_iterations_mean"]);
+}
+
 TEST_CASE("turning in place at 0.8 rad/s", "[closed-loop][turn]") {
   const Run r = run("turn.yaml", {}, "turn");
   INFO(r.summary.dump(2));
