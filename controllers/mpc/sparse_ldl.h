@@ -8,10 +8,11 @@
 // by Sylvester's law, the inertia Ipopt needs. Ipopt's interior-point
 // algorithm, its inertia correction and all its options stay as they are.
 //
-// The factor lives entirely in the work arrays Ipopt owns (A, IW, IKEEP), so
-// the solver has no state of its own and is safe on any thread. A pivot that
-// is zero or not finite is reported as rank deficiency (MA27's IFLAG 3), upon
-// which Ipopt regularises the matrix and factorises again.
+// The factor lives in the work arrays Ipopt owns (A, IW); besides them there
+// is only a per-thread memo of pattern analyses (each a pure function of the
+// pattern), so the solver is safe on any thread. A pivot that is zero, not
+// finite, or lost to cancellation is reported as rank deficiency (MA27's
+// IFLAG 3), upon which Ipopt regularises the matrix and factorises again.
 #pragma once
 
 #include <vector>
@@ -31,7 +32,7 @@ namespace sparse_ldl {
 std::vector<int> elimination_order(int n, const std::vector<int>& rows, const std::vector<int>& cols);
 
 // MA27's calling convention (1-based triplets, Fortran-style pointers), as
-// Ipopt's Ma27TSolverInterface calls it. INFO entries set: 1 (flag: 0 ok,
+// Ipopt's Ma27TSolverInterface calls it. INFO entries set: 1 (flag: 0 ok, 1 index out of range,
 // 3 rank deficient, -3/-4 IW/A too small), 2 (rank or required size),
 // 5 and 6 (A and IW sizes needed, from the analysis), 9, 10, 12, 13, 15
 // (negative pivots).
