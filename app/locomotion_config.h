@@ -35,12 +35,14 @@ struct CommandSegment {
   double vy_mps = 0.0;
   double wz_rps = 0.0;
   double body_height_m = 0.0;  // 0: locomotion.body_height_m
+  double body_pitch_rad = 0.0; // desired body pitch (positive: nose down)
   template <class V> void visit(V& v) {
     v("t_s", t_s, config::non_negative());
     v("vx_mps", vx_mps, config::between(-3.0, 3.0));
     v("vy_mps", vy_mps, config::between(-3.0, 3.0));
     v("wz_rps", wz_rps, config::between(-5.0, 5.0));
     v("body_height_m", body_height_m, config::between(0.0, 0.6));
+    v("body_pitch_rad", body_pitch_rad, config::between(-0.3, 0.3));
   }
 };
 

@@ -148,7 +148,7 @@ struct GaitChange {
 
 std::vector<std::string> locomotion_channels() {
   std::vector<std::string> c = state_channels();
-  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "mpc_iterations_count"}) c.emplace_back(k);
+  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "pitch_ref_rad", "mpc_iterations_count"}) c.emplace_back(k);
   for (Leg leg : kAllLegs) {
     const std::string l(name(leg));
     for (const char* k : {"_stance_bool", "_scheduled_stance_bool", "_searching_bool", "_early_contact_bool",
@@ -167,6 +167,7 @@ void append_diagnostics(const Command& cmd, const LocomotionDiagnostics& d, std:
   row.push_back(cmd.vy_mps);
   row.push_back(cmd.wz_rps);
   row.push_back(d.height_ref_m);
+  row.push_back(d.pitch_ref_rad);
   row.push_back(d.mpc_solved_this_step ? d.mpc_iterations : 0.0);
   for (const LegDiagnostics& l : d.legs) {
     row.push_back(l.phase == LegPhase::kStance);
@@ -315,6 +316,7 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
     const CommandSegment segment = segment_at(lc.commands, t);
     const Command cmd{segment.vx_mps, segment.vy_mps, segment.wz_rps};
     controller.set_body_height(segment.body_height_m > 0.0 ? segment.body_height_m : lc.body_height_m);
+    controller.set_body_pitch(segment.body_pitch_rad);
 
     auto c0 = Clock::now();
     const RobotCommand torques = controller.compute(estimate(state, config.estimation, noise_rng), cmd, t);

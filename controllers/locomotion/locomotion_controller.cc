@@ -150,7 +150,8 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   mpc::MpcInput in;
   in.x0 = mpc::state_from_base(state.base);
   diag_.height_ref_m = ground_height_m_ + params_.body_height_m;
-  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m, N, dt);
+  diag_.pitch_ref_rad = params_.body_pitch_rad;
+  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m, N, dt, diag_.pitch_ref_rad);
 
   in.contact.resize(N);
   in.r_foot_W.resize(N);

@@ -29,6 +29,7 @@ namespace quadsim {
 
 struct LocomotionParams {
   double body_height_m = 0.42;         // desired COM height above the ground, m
+  double body_pitch_rad = 0.0;         // desired body pitch (Z-Y-X, positive: nose down), rad
   mpc::MpcParams mpc;
   double mpc_rate_hz = 40.0;           // one solve per planning step by default
   // Solve on a second thread while physics continues and apply the forces
@@ -67,6 +68,7 @@ struct LegDiagnostics {
 struct LocomotionDiagnostics {
   PerLeg<LegDiagnostics> legs;
   double height_ref_m = 0.0;
+  double pitch_ref_rad = 0.0;
   long early_contacts = 0;
   long lost_contacts = 0;
   long swing_ik_clamped = 0;       // swing targets out of reach, pulled in
@@ -88,6 +90,8 @@ class LocomotionController final : public Controller {
   void request_gait(const Gait& gait, double time_s);
   // Desired COM height above the ground from now on, m.
   void set_body_height(double height_m) { params_.body_height_m = height_m; }
+  // Desired body pitch from now on, rad.
+  void set_body_pitch(double pitch_rad) { params_.body_pitch_rad = pitch_rad; }
   const LocomotionDiagnostics& diagnostics() const { return diag_; }
   mpc::MpcStats mpc_stats();
 

@@ -1,7 +1,8 @@
 // Desired SRB states over the horizon from a velocity command, as the
-// reference controller builds them: roll and pitch 0, height constant, yaw and
-// horizontal position integrated forward from the current state with the
-// commanded yaw rate and heading-frame velocity.
+// reference controller builds them: roll 0, pitch constant (0 unless a body
+// pitch is commanded), height constant, yaw and horizontal position
+// integrated forward from the current state with the commanded yaw rate and
+// heading-frame velocity.
 #pragma once
 
 #include <vector>
@@ -13,8 +14,9 @@ namespace quadsim::mpc {
 
 // Returns N states for steps 1..N (t = k dt, k = 1..N). command.vx_mps and
 // vy_mps are in the heading (yaw) frame, wz_rps about world z; height_m is the
-// desired COM height above the world origin's z.
+// desired COM height above the world origin's z; pitch_rad the desired Z-Y-X
+// pitch (positive: nose down).
 std::vector<Vector13> make_reference(const Vector13& x0, const Command& command, double height_m, int horizon_steps,
-                                     double dt_s);
+                                     double dt_s, double pitch_rad = 0.0);
 
 }  // namespace quadsim::mpc

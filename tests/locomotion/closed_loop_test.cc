@@ -236,6 +236,39 @@ TEST_CASE("MPC tracks a body-height step while standing", "[closed-loop][mpc-sta
   }
 }
 
+TEST_CASE("MPC tracks a body-pitch step while standing", "[closed-loop][mpc-stand]") {
+  const Run r = run("trot.yaml",
+                    {"locomotion.gaits=[{t_s: 0, gait: gaits/stand.yaml}]",
+                     "locomotion.commands=[{t_s: 0}, {t_s: 2.0, body_pitch_rad: 0.1}]", "duration_s=4"},
+                    "mpc_pitch_step");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  const auto t = r.column("time_s"), pitch = r.column("base_pitch_rad"), ref = r.column("pitch_ref_rad"),
+             z = r.column("base_z_m"), zr = r.column("height_ref_m");
+  // The standing MPC settles with a static pitch offset (measured 0.016 rad,
+  // the same before and after the step): the absolute band allows it, and the
+  // step itself must be tracked much closer.
+  constexpr double kPitchBand_rad = 0.02;
+  constexpr double kStepTol_rad = 0.005;   // measured 0.0002 rad
+  constexpr double kHeightBand_m = 0.01;   // the height is held through the step
+  double before = 0.0, after = 0.0;
+  int n_before = 0, n_after = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < 1.5 || (t[i] >= 2.0 && t[i] < 3.0)) continue;  // settling after the drop and after the step
+    INFO("t " << t[i] << " pitch " << pitch[i] << " ref " << ref[i] << " z " << z[i]);
+    CHECK(ref[i] == (t[i] < 2.0 ? 0.0 : 0.1));
+    CHECK(std::abs(pitch[i] - ref[i]) < kPitchBand_rad);
+    CHECK(std::abs(z[i] - zr[i]) < kHeightBand_m);
+    (t[i] < 2.0 ? before : after) += pitch[i];
+    ++(t[i] < 2.0 ? n_before : n_after);
+  }
+  REQUIRE(n_before > 0);
+  REQUIRE(n_after > 0);
+  const double step = after / n_after - before / n_before;
+  INFO("mean pitch change across the step " << step << " rad");
+  CHECK(std::abs(step - 0.1) < kStepTol_rad);
+}
+
 TEST_CASE("trot with the MPC at 100 Hz (the reference controller's rate) walks too", "[closed-loop][trot]") {
   const Run r = run("trot.yaml", {"locomotion.mpc.rate_hz=100", "duration_s=8", "locomotion.evaluation_window_s=4"},
                     "trot_100hz");

@@ -260,6 +260,14 @@ TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
     CHECK(ref[9][kWz] == 0.8);
     CHECK(ref[9][kPx] == 1.0);
   }
+  SECTION("a commanded body pitch holds over the horizon, roll stays level") {
+    const auto ref = make_reference(x0, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, 0.1);
+    for (const Vector13& r : ref) {
+      CHECK(r[kPitch] == 0.1);
+      CHECK(r[kRoll] == 0.0);
+      CHECK(r[kWy] == 0.0);
+    }
+  }
 }
 
 TEST_CASE("MPC: Parameters are validated with the field named", "[mpc]") {
