@@ -26,14 +26,16 @@ double median(std::vector<double> v) {
 }
 
 // Median milliseconds per frame (render + read-out + text) of a standing robot.
-double time_frames(const std::filesystem::path& robot_yaml, int width, int height) {
+double time_frames(const std::filesystem::path& robot_yaml, int width, int height, int supersample = 1) {
   const sim::RobotConfig robot = load_robot(robot_yaml);
   const sim::RobotDescription description = sim::load_urdf(robot.urdf);
   sim::Quadruped quadruped(description, robot, sim::PhysicsOptions{});
   StandController controller(robot.standing_pose_rad, StandGains{});
   quadruped.reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);
   for (int i = 0; i < kSettleSteps; ++i) quadruped.step(controller.compute(quadruped.state(), Command{}, quadruped.time_s()));
-  render::SceneRenderer renderer(description, render::SceneOptions{}, width, height);
+  render::SceneOptions options;
+  options.supersample = supersample;
+  render::SceneRenderer renderer(description, options, width, height);
   render::CameraConfig camera;
   camera.mode = "orbit";
   camera.orbit_rate_deg_per_s = kDegPerFrame;
@@ -83,6 +85,7 @@ nlohmann::json bench_render() {
                      std::to_string(kTimedFrames) + " (render, read-out, text)";
   out["frame_ms_640x480"] = time_frames(laikago, 640, 480);
   out["frame_ms_1280x720"] = time_frames(laikago, 1280, 720);
+  out["frame_ms_640x480_supersample_2"] = time_frames(laikago, 640, 480, 2);
   const std::filesystem::path pybullet = source / "tests/data/laikago_pybullet.yaml";
   if (std::filesystem::exists(source / "../shared/robots/laikago-pybullet/laikago_toes_zup.urdf"))
     out["frame_ms_640x480_pybullet_meshes"] = time_frames(pybullet, 640, 480);

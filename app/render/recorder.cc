@@ -122,6 +122,7 @@ Recorder::Recorder(const VideoConfig& config, const std::filesystem::path& out_d
   scene.terrain = world.options().terrain;
   scene.ground = world.options().ground;
   scene.shadows = config.shadows;
+  scene.supersample = config.supersample;
   m.renderer = std::make_unique<SceneRenderer>(world.description(), scene, config.width, config.height);
   if (!config.frames_dir.empty()) {
     m.frames_dir = inside(out_dir, config.frames_dir);

@@ -68,6 +68,7 @@ struct VideoConfig {
   std::vector<double> snapshot_times_s;    // simulated seconds
   std::string ffmpeg = "ffmpeg";           // a name looked up in PATH, or a path
   bool shadows = true;
+  int supersample = 1;                     // anti-aliasing: render this many times larger, average down
   CameraConfig camera;
   OverlayConfig overlay;
   template <class V> void visit(V& v) {
@@ -80,6 +81,7 @@ struct VideoConfig {
     v("snapshot_times_s", snapshot_times_s, config::non_negative());
     v("ffmpeg", ffmpeg);
     v("shadows", shadows);
+    v("supersample", supersample, config::between(1, 4));
     v("camera", camera);
     v("overlay", overlay);
   }

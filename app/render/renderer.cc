@@ -12,6 +12,8 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace quadsim::render {
 namespace {
@@ -37,6 +39,8 @@ constexpr double kArrowShaftRadius_m = 0.008;
 constexpr double kArrowHeadRadius_m = 0.02;
 constexpr double kArrowHeadLength_m = 0.045;
 constexpr int kReferenceHeightPx = 240;  // text scale 1 per this many image rows
+constexpr int kMaxSupersample = 4;
+constexpr int kFigureSupersample = 3;
 const Vec3 kSunDirection_W = Vec3(0.55, 0.3, 1.0).normalized();  // towards the sun
 const Rgba kSkyTop(0.50, 0.66, 0.86, 1.0);
 const Rgba kSkyHorizon(0.86, 0.90, 0.95, 1.0);
@@ -45,6 +49,24 @@ const Rgba kTileDark(0.62, 0.64, 0.66, 1.0);
 const Rgba kStepSide(0.55, 0.50, 0.45, 1.0);
 
 void color(const Rgba& c) { glColor4d(c[0], c[1], c[2], c[3]); }
+
+// Box filter: each factor x factor block of the RGBA source becomes one pixel
+// of out (whose size gives the target), rounded to nearest.
+void downsample(const std::vector<unsigned char>& source, int source_width, int factor, Image& out) {
+  const int samples = factor * factor;
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      int sum[4] = {0, 0, 0, 0};
+      for (int dy = 0; dy < factor; ++dy) {
+        const unsigned char* row =
+            source.data() + (static_cast<std::size_t>(y * factor + dy) * source_width + x * factor) * 4;
+        for (int dx = 0; dx < factor * 4; ++dx) sum[dx % 4] += row[dx];
+      }
+      std::uint8_t* px = out.rgba.data() + (static_cast<std::size_t>(y) * out.width + x) * 4;
+      for (int c = 0; c < 4; ++c) px[c] = static_cast<std::uint8_t>((sum[c] + samples / 2) / samples);
+    }
+  }
+}
 
 // Column-major 4x4 for glLoadMatrixd / glMultMatrixd.
 std::array<double, 16> gl_matrix(const Eigen::Matrix4d& m) {
@@ -292,15 +314,17 @@ struct SceneRenderer::Impl {
   };
 
   OSMesaContext context = nullptr;
-  std::vector<unsigned char> buffer;
-  int width = 0;
+  std::vector<unsigned char> buffer;  // render_width() x render_height()
+  int width = 0;                      // of the output image
   int height = 0;
+  int render_width() const { return width * options.supersample; }
+  int render_height() const { return height * options.supersample; }
   SceneOptions options;
   std::vector<Part> parts;
   GLuint cube = 0, sphere = 0, cylinder = 0, cone = 0, disc = 0, ring = 0, ground_patch = 0, terrain = 0;
 
   void make_current() {
-    if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, width, height))
+    if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, render_width(), render_height()))
       throw RenderError("OSMesaMakeCurrent failed");
     OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the top of the image
   }
@@ -587,10 +611,13 @@ SceneRenderer::SceneRenderer(const sim::RobotDescription& robot, const SceneOpti
                              int height_px)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  if (options.supersample < 1 || options.supersample > kMaxSupersample)
+    throw std::invalid_argument("SceneRenderer: supersample must be 1 to " + std::to_string(kMaxSupersample) +
+                                ", got " + std::to_string(options.supersample));
   m.width = width_px;
   m.height = height_px;
   m.options = options;
-  m.buffer.assign(static_cast<std::size_t>(width_px) * height_px * 4, 0);
+  m.buffer.assign(static_cast<std::size_t>(m.render_width()) * m.render_height() * 4, 0);
   m.context = OSMesaCreateContextExt(OSMESA_RGBA, kDepthBits, kStencilBits, 0, nullptr);
   if (m.context == nullptr) throw RenderError("OSMesaCreateContextExt failed (no software OpenGL available)");
   try {
@@ -625,7 +652,7 @@ Image SceneRenderer::render(const std::vector<Eigen::Isometry3d>& T_WL, const Ca
       }())
     throw std::invalid_argument("SceneRenderer::render: fewer link poses than the description has links");
   m.make_current();
-  glViewport(0, 0, m.width, m.height);
+  glViewport(0, 0, m.render_width(), m.render_height());
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glClearColor(kSkyHorizon[0], kSkyHorizon[1], kSkyHorizon[2], 1.0f);
   glClearStencil(0);
@@ -672,7 +699,11 @@ Image SceneRenderer::render(const std::vector<Eigen::Isometry3d>& T_WL, const Ca
   glFinish();
 
   Image image(m.width, m.height);
-  image.rgba = m.buffer;
+  if (m.options.supersample == 1) {
+    image.rgba = m.buffer;
+  } else {
+    downsample(m.buffer, m.render_width(), m.options.supersample, image);
+  }
   const int scale = m.options.text_scale > 0 ? m.options.text_scale : std::max(1, m.height / kReferenceHeightPx);
   const std::uint8_t white[4] = {255, 255, 255, 255};
   int y = 4 * scale;
@@ -696,6 +727,7 @@ Image render_robot_with_path(const sim::RobotDescription& robot, const std::vect
                              bool ground) {
   SceneOptions options;
   options.ground = ground;
+  options.supersample = kFigureSupersample;  // a single figure: smooth edges are worth the fill time
   SceneRenderer renderer(robot, options, width_px, height_px);
   Overlay overlay;
   Polyline line;

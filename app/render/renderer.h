@@ -77,6 +77,9 @@ struct SceneOptions {
   sim::Terrain terrain;           // drawn as given: flat, step or height field
   bool shadows = true;            // projected onto the ground planes (not on height fields)
   int text_scale = 0;             // font pixels; 0: from the image height
+  // Anti-aliasing: render at this multiple of the size and average each
+  // block down (1: off; 2 costs about 4x the fill time). 1 to 4.
+  int supersample = 1;
 };
 
 // Owns an OSMesa context and its frame buffer; not copyable. Several may

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <set>
 
 #include "app/render/image.h"
 #include "app/render/renderer.h"
@@ -19,6 +20,12 @@ constexpr int kHeight = 240;
 constexpr double kStandHeight_m = 0.45;
 // A channel differing by more than this is a different colour, not rounding.
 constexpr int kPixelTolerance = 8;
+// Supersampling changes edge pixels only (measured 9.6 % of a frame full of checker edges),
+constexpr double kMaxChangedFraction = 0.15;
+// keeps the mean colour (measured 0.02 levels of 255),
+constexpr double kMeanColourTol = 3.0;
+// and adds the in-between shades of the edges (measured 502 -> 889 distinct colours).
+constexpr double kMinColourGain = 1.3;
 
 // The project Laikago, standing pose, base at kStandHeight_m, and a camera from its front right.
 struct Scene {
@@ -89,6 +96,51 @@ TEST_CASE("the same scene renders to the same image hash", "[render][determinism
   const std::uint64_t first = render::image_hash(a.render(scene.poses, scene.camera, overlay));
   CHECK(render::image_hash(a.render(scene.poses, scene.camera, overlay)) == first);
   CHECK(render::image_hash(b.render(scene.poses, scene.camera, overlay)) == first);
+}
+
+TEST_CASE("supersampling smooths the edges of the same picture", "[render][antialiasing]") {
+  Scene scene;
+  render::SceneOptions smooth;
+  smooth.supersample = 2;
+  render::SceneRenderer plain_renderer(scene.description, render::SceneOptions{}, kWidth, kHeight);
+  render::SceneRenderer smooth_renderer(scene.description, smooth, kWidth, kHeight);
+  const render::Image plain = plain_renderer.render(scene.poses, scene.camera);
+  const render::Image aa = smooth_renderer.render(scene.poses, scene.camera);
+  REQUIRE(aa.width == kWidth);
+  REQUIRE(aa.height == kHeight);
+  const std::filesystem::path out = test::scratch_dir("render_aa");
+  render::write_png(out / "supersample_1.png", plain);
+  render::write_png(out / "supersample_2.png", aa);
+  // The same picture: the mean colour stays, and only edge pixels (the
+  // robot's outline, the many checker edges) change.
+  long changed = 0;
+  Eigen::Vector3d mean_plain = Eigen::Vector3d::Zero(), mean_aa = Eigen::Vector3d::Zero();
+  std::set<std::uint32_t> colours_plain, colours_aa;
+  const auto key = [](const std::uint8_t* p) { return std::uint32_t(p[0]) << 16 | std::uint32_t(p[1]) << 8 | p[2]; };
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      changed += differs(plain.pixel(x, y), aa.pixel(x, y));
+      for (int c = 0; c < 3; ++c) {
+        mean_plain[c] += plain.pixel(x, y)[c];
+        mean_aa[c] += aa.pixel(x, y)[c];
+      }
+      colours_plain.insert(key(plain.pixel(x, y)));
+      colours_aa.insert(key(aa.pixel(x, y)));
+    }
+  }
+  mean_plain /= kWidth * kHeight;
+  mean_aa /= kWidth * kHeight;
+  INFO("pixels that differ from the aliased frame: " << changed << "; mean colour " << mean_plain.transpose()
+                                                     << " vs " << mean_aa.transpose() << "; distinct colours "
+                                                     << colours_plain.size() << " vs " << colours_aa.size());
+  CHECK(changed < kMaxChangedFraction * kWidth * kHeight);
+  CHECK((mean_aa - mean_plain).cwiseAbs().maxCoeff() < kMeanColourTol);
+  // Edges now take the shades between their two sides.
+  CHECK(static_cast<double>(colours_aa.size()) > kMinColourGain * static_cast<double>(colours_plain.size()));
+  for (std::size_t i = 3; i < aa.rgba.size(); i += 4) REQUIRE(aa.rgba[i] == 255);
+  render::SceneOptions bad;
+  bad.supersample = 5;
+  CHECK_THROWS_AS(render::SceneRenderer(scene.description, bad, kWidth, kHeight), std::invalid_argument);
 }
 
 TEST_CASE("rendering needs no display", "[render]") {
