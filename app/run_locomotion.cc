@@ -149,6 +149,10 @@ struct GaitChange {
 std::vector<std::string> locomotion_channels() {
   std::vector<std::string> c = state_channels();
   for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "pitch_ref_rad", "mpc_iterations_count"}) c.emplace_back(k);
+  // What the controller was given: the truth unless `estimation` adds noise.
+  for (const char* k : {"seen_base_z_m", "seen_base_roll_rad", "seen_base_pitch_rad", "seen_base_vx_mps",
+                        "seen_base_vy_mps", "seen_base_vz_mps"})
+    c.emplace_back(k);
   for (Leg leg : kAllLegs) {
     const std::string l(name(leg));
     for (const char* k : {"_stance_bool", "_scheduled_stance_bool", "_searching_bool", "_early_contact_bool",
@@ -162,13 +166,23 @@ std::vector<std::string> locomotion_channels() {
   return c;
 }
 
-void append_diagnostics(const Command& cmd, const LocomotionDiagnostics& d, std::vector<double>& row) {
+void append_seen_state(const RobotState& seen, std::vector<double>& row) {
+  const Vec3 rpy = rpy_from_rotation(seen.base.R_WB.toRotationMatrix());
+  row.push_back(seen.base.p_W.z());
+  row.push_back(rpy.x());
+  row.push_back(rpy.y());
+  for (int i = 0; i < 3; ++i) row.push_back(seen.base.v_W[i]);
+}
+
+void append_diagnostics(const Command& cmd, const RobotState& seen, const LocomotionDiagnostics& d,
+                        std::vector<double>& row) {
   row.push_back(cmd.vx_mps);
   row.push_back(cmd.vy_mps);
   row.push_back(cmd.wz_rps);
   row.push_back(d.height_ref_m);
   row.push_back(d.pitch_ref_rad);
   row.push_back(d.mpc_solved_this_step ? d.mpc_iterations : 0.0);
+  append_seen_state(seen, row);
   for (const LegDiagnostics& l : d.legs) {
     row.push_back(l.phase == LegPhase::kStance);
     row.push_back(l.scheduled == LegPhase::kStance);
@@ -319,7 +333,8 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
     controller.set_body_pitch(segment.body_pitch_rad);
 
     auto c0 = Clock::now();
-    const RobotCommand torques = controller.compute(estimate(state, config.estimation, noise_rng), cmd, t);
+    const RobotState seen = estimate(state, config.estimation, noise_rng);
+    const RobotCommand torques = controller.compute(seen, cmd, t);
     controller_s += seconds_since(c0);
     const LocomotionDiagnostics& diag = controller.diagnostics();
     if (recorder.due(t)) {
@@ -347,7 +362,7 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
     if (step % log_every == 0) {
       row.clear();
       append_state(state, row);
-      append_diagnostics(cmd, diag, row);
+      append_diagnostics(cmd, seen, diag, row);
       log.write(row);
     }
     logging_s += seconds_since(c0);

@@ -290,6 +290,17 @@ TEST_CASE("trot with noisy state estimates: marked in the summary, seeded, still
   const Run truth = run("trot.yaml", {"duration_s=4"}, "trot_truth");
   CHECK(truth.summary["state_source"] == "simulator ground truth");
   CHECK(truth.summary["final_position_m"] != a.summary["final_position_m"]);
+  // The log shows what the controller saw: the noisy velocity, with the
+  // configured spread (0.02 m/s; 400 samples at 100 Hz give about +-7 %), or the truth.
+  constexpr double kNoiseSpreadTol = 0.2;
+  const auto seen = a.column("seen_base_vx_mps"), vx = a.column("base_vx_mps");
+  double sq = 0.0;
+  for (std::size_t i = 0; i < seen.size(); ++i) sq += (seen[i] - vx[i]) * (seen[i] - vx[i]);
+  const double spread = std::sqrt(sq / seen.size());
+  INFO("spread of the seen vx about the true vx " << spread << " m/s");
+  CHECK(std::abs(spread - 0.02) < kNoiseSpreadTol * 0.02);
+  CHECK(truth.column("seen_base_vx_mps") == truth.column("base_vx_mps"));
+  CHECK(truth.column("seen_base_pitch_rad") == truth.column("base_pitch_rad"));
 }
 
 TEST_CASE("walk, bound and the step: the shipped scenarios run without a fall", "[closed-loop][gaits]") {
