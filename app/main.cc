@@ -27,6 +27,7 @@ Examples:
   quadsim run configs/trot.yaml --video trot.mp4 the same with a video (also pace, pronk, gallop, walk,
                                                  bound, turn, push, rough, step, thesis_schedule)
   quadsim run configs/trot.yaml --set locomotion.mpc.rate_hz=100 --set locomotion.mpc.async=true
+  quadsim run configs/trot.yaml --set locomotion.mpc.linear_solver=mumps   Ipopt with MUMPS instead of our LDL^T
   quadsim run configs/stand.yaml                 stand for 10 s, outputs in out/stand/
   quadsim run configs/stand.yaml --out /tmp/s --duration 3 --set stand.kp_Nm_per_rad=[200,200,200]
   quadsim validate configs/stand.yaml            check a config without running it
@@ -34,7 +35,7 @@ Examples:
                                                  (Bullet plant; _analytic, _jt, _fast, _faster, _large vary it);
                                                  log, summary with foot_error_max_m, PNG plots in out/swing_leg/
   quadsim bench physics                          physics speed, as JSON
-  quadsim bench mpc                              MPC solve times on 300 seeded trot problems
+  quadsim bench mpc                              MPC solve times on 300 seeded trot problems, vs MUMPS
   quadsim bench trot                             real-time factor of a 20 s trot and where the time goes
   quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
   quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
