@@ -428,8 +428,9 @@ RunResult run_locomotion(const RunConfig& config, const RunOptions& options) {
                           : "simulator ground truth";
   if (lc.plots) {
     const std::string title = options.config_path.filename().string() + " @ " + git_revision();
-    if (const std::string err = run_plot_script("plot_locomotion.py", options.out_dir, title); !err.empty())
-      std::fprintf(stderr, "quadsim: plots skipped: %s\n", err.c_str());
+    const std::string problem = run_plot_script("plot_locomotion.py", options.out_dir, title);
+    if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
+    s["plots_error"] = problem;
   }
   s["video"] = recorder.finish();
   result.video_failed = recorder.video_failed();

@@ -10,6 +10,8 @@ Writes into OUT_DIR:
   motor_torques_FR.png      FR motor torques (Fig. 3.7)
   gait_diagram.png          actual contacts per leg over the scheduled ones (Fig. 3.1)
   velocity.png              base velocity in the heading frame vs the command
+  mpc_forces.png            per leg the MPC's vertical force vs the simulated ground
+                            force, and the Ipopt iterations of each MPC solve
 Exits 3 when matplotlib is missing (Debian: python3-matplotlib).
 """
 import argparse
@@ -115,6 +117,18 @@ def main():
         ax.grid(True, alpha=0.3)
     axes[0].legend(loc="upper right")
     finish(fig, axes[-1], out / "velocity.png", args.title, "Base velocity (heading frame) vs command")
+
+    fig, axes = plt.subplots(len(LEGS) + 1, 1, figsize=(8, 9), sharex=True)
+    for ax, leg in zip(axes, LEGS):
+        ax.plot(t, d[f"{leg}_fz_N"], lw=0.8, label="ground force (Bullet)")
+        ax.plot(t, d[f"{leg}_f_mpc_z_N"], "--", lw=0.8, label="MPC plan")
+        ax.set_ylabel(f"{leg} fz [N]")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=8)
+    solved = d["mpc_iterations_count"] > 0
+    axes[-1].plot(t[solved], d["mpc_iterations_count"][solved], ".", ms=3)
+    axes[-1].set_ylabel("Ipopt iterations")
+    finish(fig, axes[-1], out / "mpc_forces.png", args.title, "MPC: vertical foot forces and Ipopt iterations per solve")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 #include "app/run.h"
 #include "app/run_config.h"
@@ -125,6 +126,23 @@ TEST_CASE("trot with MUMPS as Ipopt's linear solver follows the sparse LDL^T run
   INFO("largest base position difference " << worst << " m");
   CHECK(worst < kSameRunTol_m);
   CHECK(ldl.summary["mpc_iterations_mean"] == mumps.summary["mpc_iterations_mean"]);
+}
+
+TEST_CASE("a locomotion run writes the plots of Figs. 3.1-3.7 and the MPC's", "[closed-loop][plots]") {
+  app::RunOptions o;
+  o.config_path = test::source_dir() / "configs/trot.yaml";
+  o.out_dir = test::scratch_dir("trot_plots");
+  o.progress = false;
+  const nlohmann::json s = app::run_scenario(app::load_run_config(o.config_path, {"duration_s=2"}), o).summary;
+  REQUIRE(s.contains("plots_error"));
+  CHECK(s["plots_error"] == "");
+  constexpr std::uintmax_t kNotEmpty_bytes = 5000;  // a drawn figure, not a blank canvas
+  for (const char* png : {"com_height.png", "com_vertical_velocity.png", "joint_angles_FR.png",
+                          "motor_torques_FR.png", "gait_diagram.png", "velocity.png", "mpc_forces.png"}) {
+    INFO(png);
+    REQUIRE(std::filesystem::exists(o.out_dir / png));
+    CHECK(std::filesystem::file_size(o.out_dir / png) > kNotEmpty_bytes);
+  }
 }
 
 TEST_CASE("turning in place at 0.8 rad/s", "[closed-loop][turn]") {
