@@ -500,7 +500,25 @@ struct SceneRenderer::Impl {
       glEnd();
     }
     glDisable(GL_STENCIL_TEST);
-    if (terrain) glCallList(terrain);
+    if (terrain) {
+      // The height field takes shadows too (draw_shadows).
+      glEnable(GL_STENCIL_TEST);
+      glStencilFunc(GL_ALWAYS, kStencilLowerGround, 0xff);
+      glCallList(terrain);
+      glDisable(GL_STENCIL_TEST);
+    }
+  }
+
+  // Height of the height field at (x, y), bilinear between its grid points
+  // (clamped to the grid), as build_ground lays them out.
+  double terrain_height(double x, double y) const {
+    const sim::Terrain& t = options.terrain;
+    const double c = std::clamp(x / t.spacing_m + (t.cols - 1) / 2.0, 0.0, t.cols - 1.0);
+    const double r = std::clamp(y / t.spacing_m + (t.rows - 1) / 2.0, 0.0, t.rows - 1.0);
+    const int c0 = std::min(static_cast<int>(c), t.cols - 2), r0 = std::min(static_cast<int>(r), t.rows - 2);
+    const double fc = c - c0, fr = r - r0;
+    const auto h = [&](int rr, int cc) { return t.heights_m[static_cast<std::size_t>(rr) * t.cols + cc]; };
+    return (1 - fr) * ((1 - fc) * h(r0, c0) + fc * h(r0, c0 + 1)) + fr * ((1 - fc) * h(r0 + 1, c0) + fc * h(r0 + 1, c0 + 1));
   }
 
   void draw_robot(const std::vector<Eigen::Isometry3d>& T_WL, bool with_colour) {
@@ -516,7 +534,6 @@ struct SceneRenderer::Impl {
 
   void draw_shadows(const std::vector<Eigen::Isometry3d>& T_WL) {
     const sim::Terrain& t = options.terrain;
-    if (t.type == sim::Terrain::Type::kHeightField) return;
     glDisable(GL_LIGHTING);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
@@ -533,7 +550,12 @@ struct SceneRenderer::Impl {
       draw_robot(T_WL, false);
       glPopMatrix();
     };
-    if (t.type == sim::Terrain::Type::kStep) {
+    if (t.type == sim::Terrain::Type::kHeightField && terrain != 0) {
+      // Projected onto the plane at the terrain height under the base: off by
+      // the local relief times the sun's slope (about 2 cm on 3 cm bumps).
+      const Vec3 base_W = T_WL.front().translation();
+      plane(terrain_height(base_W.x(), base_W.y()), kStencilLowerGround);
+    } else if (t.type == sim::Terrain::Type::kStep) {
       const double clip_lower[4] = {-1, 0, 0, t.step_x_m};
       glClipPlane(GL_CLIP_PLANE0, clip_lower);
       glEnable(GL_CLIP_PLANE0);

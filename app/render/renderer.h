@@ -75,7 +75,7 @@ struct Overlay {
 struct SceneOptions {
   bool ground = true;
   sim::Terrain terrain;           // drawn as given: flat, step or height field
-  bool shadows = true;            // projected onto the ground planes (not on height fields)
+  bool shadows = true;            // projected onto the ground planes (on a height field: the plane under the base)
   int text_scale = 0;             // font pixels; 0: from the image height
   // Anti-aliasing: render at this multiple of the size and average each
   // block down (1: off; 2 costs about 4x the fill time). 1 to 4.

@@ -20,6 +20,10 @@ constexpr int kHeight = 240;
 constexpr double kStandHeight_m = 0.45;
 // A channel differing by more than this is a different colour, not rounding.
 constexpr int kPixelTolerance = 8;
+// A shadowed pixel is this much darker (of 255; the shadow's alpha is 0.45),
+constexpr int kShadowDarkening = 40;
+// and the standing robot's shadow covers at least this many pixels of a 640x480 frame.
+constexpr long kMinShadowPixels = 3000;
 // Supersampling changes edge pixels only (measured 9.6 % of a frame full of checker edges),
 constexpr double kMaxChangedFraction = 0.15;
 // keeps the mean colour (measured 0.02 levels of 255),
@@ -184,6 +188,17 @@ TEST_CASE("ground, step and height field render, with overlays", "[render]") {
     const render::Image image = renderer.render(scene.poses, scene.camera, overlay);
     render::write_png(dir / (std::string(name) + ".png"), image);
     CHECK(render::image_hash(image) != 0);
+    // Every terrain takes the robot's shadow: pixels clearly darker than
+    // without shadows, a good patch of them (measured on the field: see INFO).
+    options.shadows = false;
+    render::SceneRenderer unshadowed(scene.description, options, 640, 480);
+    const render::Image bare = unshadowed.render(scene.poses, scene.camera, overlay);
+    long darker = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        darker += int(image.pixel(x, y)[1]) + kShadowDarkening < int(bare.pixel(x, y)[1]);
+    INFO(name << ": " << darker << " shadowed pixels");
+    CHECK(darker > kMinShadowPixels);
   }
 }
 
