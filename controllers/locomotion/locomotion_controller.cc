@@ -204,7 +204,6 @@ void LocomotionController::apply(const mpc::MpcResult& result, double latency_s)
   forces_W_ = (k == 0 || result.plan.empty()) ? result.f_W : result.plan[std::min(k, result.plan.size() - 1)];
   diag_.mpc_solved_this_step = true;
   diag_.mpc_iterations = result.iterations;
-  diag_.mpc_solve_time_s = result.solve_time_s;
   diag_.mpc_solve_times_s.push_back(result.solve_time_s);
 }
 

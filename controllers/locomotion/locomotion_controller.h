@@ -74,8 +74,7 @@ struct LocomotionDiagnostics {
   long swing_ik_clamped = 0;       // swing targets out of reach, pulled in
   bool mpc_solved_this_step = false;
   int mpc_iterations = 0;          // Ipopt iterations of the last solve
-  double mpc_solve_time_s = 0.0;   // wall time of the last solve (not logged: logs are bit-identical)
-  std::vector<double> mpc_solve_times_s;  // every solve, for percentiles
+  std::vector<double> mpc_solve_times_s;  // wall time of every solve, for percentiles (not logged: logs are bit-identical)
   std::string gait;
 };
 

@@ -183,7 +183,7 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   set_option(app, "tol", options.tol);
   set_option(app, "max_iter", options.max_iter);
   // Each figure: instructions per MPC solve without the option, against
-  // 7.85 M with all of them (callgrind over mpc_bench, docs/mpc.md).
+  // 7.01 M with all of them (callgrind over mpc_bench, docs/mpc.md).
   // Mehrotra: without it the warm-started solves hit max_iter (100) every time.
   if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");
   // Our sparse LDL^T behind Ipopt's ma27 hook; MUMPS: 28.4 M, same iterations.
@@ -193,10 +193,10 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
     set_option(app, "mumps_pivot_order", 0);
     set_option(app, "mumps_mem_percent", 100);
   }
-  // No iterative refinement or residual checks: 9.09 M.
+  // No iterative refinement or residual checks: 8.25 M.
   if (options.tuning.fast_step) set_option(app, "fast_step_computation", "yes");
   if (options.tuning.constant_derivatives) {
-    // The QP's derivatives do not depend on x (evaluated once a solve): 7.93 M.
+    // The QP's derivatives do not depend on x (evaluated once a solve): 7.08 M.
     set_option(app, "hessian_constant", "yes");
     set_option(app, "jac_c_constant", "yes");
     set_option(app, "jac_d_constant", "yes");
@@ -244,7 +244,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   tnlp.keep_going = &keep_going;
   tnlp.Hx.resize(0);
   tnlp.solution = QpPoint{};
-  // ReOptimizeTNLP needs the previous structure; it saves the set-up: 8.02 M -> 7.85 M a solve.
+  // ReOptimizeTNLP needs the previous structure; it saves the set-up: 7.16 M -> 7.01 M a solve.
   const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_pattern(problem, impl_->last_pattern);
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {

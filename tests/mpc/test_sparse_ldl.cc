@@ -31,6 +31,14 @@ struct Triplets {
     icn.push_back(std::min(i, j) + 1);
     val.push_back(v);
   }
+  std::vector<int> elimination_order() const {  // of the pattern, 0-based as the API takes it
+    std::vector<int> rows, cols;
+    for (std::size_t e = 0; e < val.size(); ++e) {
+      rows.push_back(irn[e] - 1);
+      cols.push_back(icn[e] - 1);
+    }
+    return sparse_ldl::elimination_order(n, rows, cols);
+  }
   Eigen::MatrixXd dense() const {
     Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n);
     for (std::size_t e = 0; e < val.size(); ++e) {
@@ -166,12 +174,7 @@ TEST_CASE("Sparse LDL: equality saddle points (no diagonal on the multipliers)",
   const Eigen::VectorXd exact = k.fullPivLu().solve(b);
   CHECK((run.x - exact).norm() < kSolutionTol * exact.norm());
 
-  std::vector<int> rows, cols;
-  for (std::size_t e = 0; e < t.val.size(); ++e) {
-    rows.push_back(t.irn[e] - 1);
-    cols.push_back(t.icn[e] - 1);
-  }
-  const std::vector<int> order0 = sparse_ldl::elimination_order(t.n, rows, cols);
+  const std::vector<int> order0 = t.elimination_order();
   std::vector<int> position(t.n);
   for (int p = 0; p < t.n; ++p) position[order0[p]] = p;
   for (int c = 0; c < m; ++c) {
@@ -187,12 +190,7 @@ TEST_CASE("Sparse LDL: the elimination order reduces fill", "[mpc][sparse_ldl]")
   t.n = n;
   for (int i = 0; i < n; ++i) t.add(i, i, 4.0);
   for (int i = 1; i < n; ++i) t.add(i, 0, 1.0);
-  std::vector<int> rows, cols;
-  for (std::size_t e = 0; e < t.val.size(); ++e) {
-    rows.push_back(t.irn[e] - 1);
-    cols.push_back(t.icn[e] - 1);
-  }
-  const std::vector<int> order = sparse_ldl::elimination_order(n, rows, cols);
+  const std::vector<int> order = t.elimination_order();
   CHECK(order.back() == 0);
   std::vector<int> sorted = order;
   std::sort(sorted.begin(), sorted.end());
