@@ -36,6 +36,7 @@ endif()
 set(QUADSIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(QUADSIM_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared)
 
+add_subdirectory(core)
 add_subdirectory(controllers)
 if(QUADSIM_WITH_SIM)
   add_subdirectory(sim)

@@ -20,7 +20,7 @@ constexpr int kWarmupSteps = 1000;
 
 nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_only, int steps) {
   const sim::RobotConfig robot = load_robot(robot_yaml);
-  const sim::RobotDescription description = sim::load_urdf(robot.urdf);
+  const RobotDescription description = sim::load_urdf(robot.urdf);
   sim::PhysicsOptions options;
   options.feet_only_collision = feet_only;
   sim::Quadruped quadruped(description, robot, options);

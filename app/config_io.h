@@ -17,8 +17,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "controllers/types.h"
-#include "sim/input_error.h"
+#include "core/types.h"
+#include "core/input_error.h"
 
 namespace quadsim::config {
 

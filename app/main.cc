@@ -9,7 +9,7 @@
 #include "app/run.h"
 #include "app/run_config.h"
 #include "app/scenarios.h"
-#include "sim/input_error.h"
+#include "core/input_error.h"
 
 namespace {
 
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
       }
       if (*validate) {
         const sim::RobotConfig robot = app::load_robot(config.robot.path);
-        const sim::RobotDescription description = sim::load_urdf(robot.urdf);
+        const RobotDescription description = sim::load_urdf(robot.urdf);
         sim::Quadruped check(description, robot, sim::PhysicsOptions{});
         std::printf("%s: ok (robot %s, %zu links, %d movable joints, %.3f kg)\n", config_file.c_str(),
                     robot.source.string().c_str(), description.links.size(), description.num_movable_joints(),

@@ -3,7 +3,7 @@
 
 #include "app/render/image.h"
 #include "app/render_tools.h"
-#include "sim/input_error.h"
+#include "core/input_error.h"
 
 namespace quadsim::app {
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "app/scenarios.h"
-#include "controllers/rotation.h"
+#include "core/rotation.h"
 
 namespace quadsim::app {
 namespace {

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/run_config.h"
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim::app {
 

@@ -13,7 +13,7 @@
 #include "app/render/recorder.h"
 #include "app/run_common.h"
 #include "app/scenarios.h"
-#include "controllers/rotation.h"
+#include "core/rotation.h"
 #include "sim/quadruped.h"
 
 namespace quadsim::app {

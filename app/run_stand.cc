@@ -5,7 +5,7 @@
 #include "app/render/recorder.h"
 #include "app/run_common.h"
 #include "app/scenarios.h"
-#include "controllers/rotation.h"
+#include "core/rotation.h"
 #include "controllers/stand_controller.h"
 #include "sim/quadruped.h"
 
@@ -21,7 +21,7 @@ sim::PhysicsOptions physics_options(const PhysicsConfig& physics) {
 
 sim::Quadruped load_quadruped(const RunConfig& config, sim::RobotConfig& robot) {
   robot = load_robot(config.robot.path);
-  const sim::RobotDescription description = sim::load_urdf(robot.urdf);
+  const RobotDescription description = sim::load_urdf(robot.urdf);
   if (description.find_link(robot.base_link) != 0)
     throw input_error(robot.source.string(), "base_link",
                       "'" + robot.base_link + "' is not the root link of " + robot.urdf.string());

@@ -64,7 +64,7 @@ class AnalyticPlant final : public SwingPlant {
 // The leg's URDF in a fixed-base Bullet world; the base frame is frame 0.
 class BulletPlant final : public SwingPlant {
  public:
-  BulletPlant(const sim::RobotDescription& description, const sim::PhysicsOptions& options,
+  BulletPlant(const RobotDescription& description, const sim::PhysicsOptions& options,
               std::array<int, kJointsPerLeg> joints, int foot_link)
       : world_(description, options), joints_(joints), foot_link_(foot_link) {}
   void reset(const Vec3& q) override {
@@ -97,10 +97,10 @@ class BulletPlant final : public SwingPlant {
 };
 
 // PhysicsWorld's index of a movable joint: movable joints counted in description order.
-int movable_joint_index(const sim::RobotDescription& d, const std::string& name) {
+int movable_joint_index(const RobotDescription& d, const std::string& name) {
   int k = 0;
-  for (const sim::JointDescription& j : d.joints) {
-    if (j.type == sim::JointDescription::Type::kFixed) continue;
+  for (const JointDescription& j : d.joints) {
+    if (j.type == JointDescription::Type::kFixed) continue;
     if (j.name == name) return k;
     ++k;
   }
@@ -181,7 +181,7 @@ SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path
     if (c.urdf.path.empty())
       throw input_error(file, "swing_leg.urdf", "missing; plant bullet needs the leg's URDF (e.g. "
                                                 "robots/thesis_leg/thesis_leg_isotropic.urdf)");
-    const sim::RobotDescription description = sim::load_urdf(c.urdf.path);
+    const RobotDescription description = sim::load_urdf(c.urdf.path);
     sim::PhysicsOptions o = physics_options(config.physics);
     o.fixed_base = true;
     o.ground = false;

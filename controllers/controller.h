@@ -5,7 +5,7 @@
 // so the same sequence of inputs always gives the same outputs.
 #pragma once
 
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim {
 

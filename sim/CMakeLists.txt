@@ -6,5 +6,5 @@ add_library(quadsim_sim
 )
 target_include_directories(quadsim_sim PUBLIC ${QUADSIM_SOURCE_DIR})
 target_link_libraries(quadsim_sim
-  PUBLIC quadsim_controllers Eigen3::Eigen
+  PUBLIC quadsim_core Eigen3::Eigen
   PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::ASSIMP)

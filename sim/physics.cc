@@ -17,7 +17,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
-#include "sim/input_error.h"
+#include "core/input_error.h"
 
 namespace quadsim::sim {
 namespace {

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "controllers/types.h"
+#include "core/types.h"
 #include "sim/urdf.h"
 
 namespace quadsim::sim {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/input_error.h"
+#include "core/input_error.h"
 
 namespace quadsim::sim {
 namespace {

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "controllers/types.h"
+#include "core/types.h"
 #include "sim/physics.h"
 #include "sim/urdf.h"
 

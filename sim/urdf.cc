@@ -11,7 +11,7 @@
 #include <Eigen/Eigenvalues>
 #include <urdf_parser/urdf_parser.h>
 
-#include "sim/input_error.h"
+#include "core/input_error.h"
 
 namespace quadsim::sim {
 namespace {
@@ -157,29 +157,6 @@ JointDescription to_joint(const urdf::Joint& joint, const std::filesystem::path&
 }
 
 }  // namespace
-
-int RobotDescription::find_link(const std::string& link_name) const {
-  for (std::size_t i = 0; i < links.size(); ++i)
-    if (links[i].name == link_name) return static_cast<int>(i);
-  return -1;
-}
-
-int RobotDescription::find_joint(const std::string& joint_name) const {
-  for (std::size_t i = 0; i < joints.size(); ++i)
-    if (joints[i].name == joint_name) return static_cast<int>(i);
-  return -1;
-}
-
-double RobotDescription::total_mass_kg() const {
-  double m = 0.0;
-  for (const auto& link : links) m += link.mass_kg;
-  return m;
-}
-
-int RobotDescription::num_movable_joints() const {
-  return static_cast<int>(std::count_if(joints.begin(), joints.end(),
-                                        [](const JointDescription& j) { return j.type != JointDescription::Type::kFixed; }));
-}
 
 RobotDescription load_urdf(const std::filesystem::path& path) {
   const std::string file = path.string();

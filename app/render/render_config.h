@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "app/config_io.h"
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim::render {
 

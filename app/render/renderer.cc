@@ -329,28 +329,28 @@ struct SceneRenderer::Impl {
     OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the top of the image
   }
 
-  void build_robot(const sim::RobotDescription& robot) {
+  void build_robot(const RobotDescription& robot) {
     std::map<std::filesystem::path, std::vector<std::pair<GLuint, Rgba>>> meshes;
     for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
-      for (const sim::Shape& s : robot.links[l].visuals) {
+      for (const Shape& s : robot.links[l].visuals) {
         Part p;
         p.link = l;
         p.T_LS = s.T_LS;
         p.rgba = s.rgba;
         switch (s.type) {
-          case sim::Shape::Type::kBox:
+          case Shape::Type::kBox:
             p.list = cube;
             p.scale = s.box_size;
             break;
-          case sim::Shape::Type::kCylinder:
+          case Shape::Type::kCylinder:
             p.list = cylinder;
             p.scale = Vec3(s.radius, s.radius, s.length);
             break;
-          case sim::Shape::Type::kSphere:
+          case Shape::Type::kSphere:
             p.list = sphere;
             p.scale = Vec3::Constant(s.radius);
             break;
-          case sim::Shape::Type::kMesh: {
+          case Shape::Type::kMesh: {
             auto it = meshes.find(s.mesh);
             if (it == meshes.end()) {
               std::vector<std::pair<GLuint, Rgba>> lists;
@@ -629,7 +629,7 @@ struct SceneRenderer::Impl {
   }
 };
 
-SceneRenderer::SceneRenderer(const sim::RobotDescription& robot, const SceneOptions& options, int width_px,
+SceneRenderer::SceneRenderer(const RobotDescription& robot, const SceneOptions& options, int width_px,
                              int height_px)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
@@ -744,7 +744,7 @@ std::vector<Eigen::Isometry3d> link_poses(const sim::PhysicsWorld& world) {
   return poses;
 }
 
-Image render_robot_with_path(const sim::RobotDescription& robot, const std::vector<Eigen::Isometry3d>& T_WL,
+Image render_robot_with_path(const RobotDescription& robot, const std::vector<Eigen::Isometry3d>& T_WL,
                              const std::vector<Vec3>& path_W, const Camera& camera, int width_px, int height_px,
                              bool ground) {
   SceneOptions options;

@@ -87,7 +87,7 @@ struct SceneOptions {
 class SceneRenderer {
  public:
   // Throws RenderError when OSMesa fails or a mesh cannot be read.
-  SceneRenderer(const sim::RobotDescription& robot, const SceneOptions& options, int width_px, int height_px);
+  SceneRenderer(const RobotDescription& robot, const SceneOptions& options, int width_px, int height_px);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
@@ -108,7 +108,7 @@ std::vector<Eigen::Isometry3d> link_poses(const sim::PhysicsWorld& world);
 
 // A robot in given link poses with a path (e.g. the single leg and its foot
 // path, thesis Figs. 3.15 and 3.27), on a plain background when ground is false.
-Image render_robot_with_path(const sim::RobotDescription& robot, const std::vector<Eigen::Isometry3d>& T_WL,
+Image render_robot_with_path(const RobotDescription& robot, const std::vector<Eigen::Isometry3d>& T_WL,
                              const std::vector<Vec3>& path_W, const Camera& camera, int width_px, int height_px,
                              bool ground = false);
 

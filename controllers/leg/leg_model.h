@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim {
 

@@ -17,7 +17,7 @@
 
 #include <array>
 
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim {
 

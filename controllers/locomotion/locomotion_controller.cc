@@ -5,7 +5,7 @@
 
 #include "controllers/mpc/reference_trajectory.h"
 #include "controllers/mpc/srb_model.h"
-#include "controllers/rotation.h"
+#include "core/rotation.h"
 
 namespace quadsim {
 namespace {

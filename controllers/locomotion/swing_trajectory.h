@@ -2,7 +2,7 @@
 // at rest at both ends so the foot's velocity is continuous with stance.
 #pragma once
 
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim {
 

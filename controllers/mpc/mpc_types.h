@@ -11,7 +11,7 @@
 
 #include "controllers/mpc/ipopt_qp.h"
 #include "controllers/mpc/srb_model.h"
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim::mpc {
 

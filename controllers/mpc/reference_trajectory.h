@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "controllers/mpc/srb_model.h"
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim::mpc {
 

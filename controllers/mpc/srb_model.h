@@ -18,8 +18,8 @@
 
 #include <Eigen/Core>
 
-#include "controllers/rotation.h"
-#include "controllers/types.h"
+#include "core/rotation.h"
+#include "core/types.h"
 
 namespace quadsim::mpc {
 
@@ -49,7 +49,7 @@ Mat3 rot_x(double angle_rad);
 Mat3 rot_y(double angle_rad);
 Mat3 rot_z(double angle_rad);
 // R_WB = R_z(yaw) R_y(pitch) R_x(roll) (eq. 2.51) and back: the project's one
-// Z-Y-X conversion (controllers/rotation.h).
+// Z-Y-X conversion (core/rotation.h).
 using quadsim::rotation_from_rpy;
 using quadsim::rpy_from_rotation;
 // Skew matrix [r]x such that [r]x f = r x f (eq. 2.60).

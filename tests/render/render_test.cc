@@ -33,7 +33,7 @@ constexpr double kMinColourGain = 1.3;
 
 // The project Laikago, standing pose, base at kStandHeight_m, and a camera from its front right.
 struct Scene {
-  sim::RobotDescription description;
+  RobotDescription description;
   std::vector<Eigen::Isometry3d> poses;
   render::Camera camera;
   Scene() {
@@ -61,7 +61,7 @@ TEST_CASE("a frame of a fixed scene shows the robot where it projects", "[render
   render::SceneRenderer renderer(scene.description, render::SceneOptions{}, kWidth, kHeight);
   const render::Image robot = renderer.render(scene.poses, scene.camera);
   // The same scene without the robot: the background alone.
-  sim::RobotDescription empty = scene.description;
+  RobotDescription empty = scene.description;
   for (auto& link : empty.links) link.visuals.clear();
   render::SceneRenderer background_renderer(empty, render::SceneOptions{}, kWidth, kHeight);
   const render::Image background = background_renderer.render(scene.poses, scene.camera);
@@ -218,7 +218,7 @@ TEST_CASE("the built-in font draws every printable character", "[render][font]")
 
 TEST_CASE("the single leg and its foot path render (Figs. 3.15, 3.27)", "[render][leg]") {
   setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
-  const sim::RobotDescription leg = sim::load_urdf(test::source_dir() / "robots/thesis_leg/thesis_leg_rod.urdf");
+  const RobotDescription leg = sim::load_urdf(test::source_dir() / "robots/thesis_leg/thesis_leg_rod.urdf");
   sim::PhysicsOptions options;
   options.fixed_base = true;
   options.ground = false;

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "app/run_config.h"
-#include "controllers/rotation.h"
+#include "core/rotation.h"
 #include "controllers/stand_controller.h"
 #include "sim/quadruped.h"
 #include "test_paths.h"
@@ -25,7 +25,7 @@ constexpr double kForceBalanceFraction = 0.01;
 
 struct Standing {
   sim::RobotConfig robot;
-  sim::RobotDescription description;
+  RobotDescription description;
   sim::Quadruped quadruped;
   StandController controller;
   explicit Standing(const std::filesystem::path& yaml)

@@ -20,9 +20,9 @@ constexpr int kLaikagoLinks = 17;       // chassis + 4 x (hip motor, upper, lowe
 constexpr int kLaikagoMovable = 12;
 constexpr int kLaikagoFixed = 4;
 
-int count_fixed(const sim::RobotDescription& d) {
+int count_fixed(const RobotDescription& d) {
   int n = 0;
-  for (const auto& j : d.joints) n += j.type == sim::JointDescription::Type::kFixed;
+  for (const auto& j : d.joints) n += j.type == JointDescription::Type::kFixed;
   return n;
 }
 
@@ -62,13 +62,13 @@ TEST_CASE("PyBullet Laikago URDF (meshes, continuous joints) loads", "[urdf][sha
   CHECK(count_fixed(d) == kLaikagoFixed);
   CHECK(d.total_mass_kg() == Approx(kLaikagoMass_kg).margin(kMassTolerance_kg));
   for (const auto& j : d.joints) {
-    if (j.type == sim::JointDescription::Type::kFixed) continue;
-    CHECK(j.type == sim::JointDescription::Type::kContinuous);
+    if (j.type == JointDescription::Type::kFixed) continue;
+    CHECK(j.type == JointDescription::Type::kContinuous);
     CHECK_FALSE(j.has_position_limits);  // urdfdom's [0, 0] must not become limits
   }
   bool has_mesh = false;
   for (const auto& l : d.links)
-    for (const auto& s : l.collisions) has_mesh |= s.type == sim::Shape::Type::kMesh;
+    for (const auto& s : l.collisions) has_mesh |= s.type == Shape::Type::kMesh;
   CHECK(has_mesh);
 }
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "controllers/types.h"
+#include "core/types.h"
 
 namespace quadsim {
 

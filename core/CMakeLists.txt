@@ -1,0 +1,8 @@
+# Shared vocabulary of the simulator and the controllers: states, commands,
+# legs, the URDF as plain data, input errors. Eigen only; neither sim/ nor
+# controllers/ is a dependency.
+add_library(quadsim_core
+  robot_description.cc
+)
+target_include_directories(quadsim_core PUBLIC ${QUADSIM_SOURCE_DIR})
+target_link_libraries(quadsim_core PUBLIC Eigen3::Eigen)
