@@ -13,39 +13,16 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/schema.h"
 #include "core/types.h"
 #include "core/input_error.h"
 
 namespace quadsim::config {
-
-// Allowed closed/open interval for a number. Finite values only.
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;
-  bool hi_open = false;
-  std::string describe() const;
-  bool contains(double x) const;
-};
-inline Range any() { return {}; }
-inline Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-inline Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
-inline Range between(double lo, double hi) { return {lo, hi, false, false}; }
-inline Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
-
-// A string field restricted to a set of names.
-struct Choice {
-  std::vector<std::string> allowed;
-};
-
-// A path written relative to the YAML file that names it; stored absolute.
-struct FilePath {
-  std::filesystem::path path;
-};
 
 std::string scalar_text(const YAML::Node& node);
 
@@ -67,6 +44,20 @@ class ConfigReader {
   void operator()(const char* key, Vec3& x, Range r = any());
   void operator()(const char* key, std::vector<double>& x, Range r = any());
   void operator()(const char* key, std::vector<std::string>& x);
+  // An enum, written in YAML as one of its names.
+  template <typename E>
+    requires std::is_enum_v<E>
+  void operator()(const char* key, E& x, const Names<E>& names) {
+    Choice choice;
+    std::string text;
+    for (const auto& [value, name] : names.names) {
+      choice.allowed.emplace_back(name);
+      if (value == x) text = name;
+    }
+    (*this)(key, text, choice);
+    for (const auto& [value, name] : names.names)
+      if (text == name) x = value;
+  }
 
   template <typename T>
     requires requires(T t, ConfigReader& r) { t.visit(r); }
@@ -120,6 +111,13 @@ class ConfigWriter {
   void operator()(const char* key, const T& x, const Constraint&...) {
     out_ << YAML::Key << key << YAML::Value;
     write(x);
+  }
+  template <typename E>
+    requires std::is_enum_v<E>
+  void operator()(const char* key, const E& x, const Names<E>& names) {
+    out_ << YAML::Key << key << YAML::Value;
+    for (const auto& [value, name] : names.names)
+      if (value == x) write(std::string(name));
   }
 
  private:

@@ -1,0 +1,48 @@
+// The vocabulary of a config struct's visit function, without any YAML.
+//
+// A struct that is read from a file lists its fields once:
+//   template <class V> void visit(V& v) { v("dt_s", dt_s, between(1e-5, 0.01)); ... }
+// app/config_io.h reads and writes such structs; a controller's parameter
+// struct carries its own visit, so its defaults live in one place.
+#pragma once
+
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace quadsim::config {
+
+// Allowed closed/open interval for a number. Finite values only.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  std::string describe() const;
+  bool contains(double x) const;
+};
+inline Range any() { return {}; }
+inline Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+inline Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+inline Range between(double lo, double hi) { return {lo, hi, false, false}; }
+inline Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+
+// A string field restricted to a set of names.
+struct Choice {
+  std::vector<std::string> allowed;
+};
+
+// A path written relative to the YAML file that names it; stored absolute.
+struct FilePath {
+  std::filesystem::path path;
+};
+
+// An enum field: its YAML names, in the order the message lists them.
+template <typename E>
+struct Names {
+  std::vector<std::pair<E, const char*>> names;
+};
+
+}  // namespace quadsim::config
