@@ -11,9 +11,10 @@ add_library(quadsim_app
   config_io.cc
   run_config.cc
   run_common.cc
-  run_stand.cc
-  run_locomotion.cc
-  run_swing_leg.cc
+  quadruped_plant.cc
+  scenario_stand.cc
+  scenario_locomotion.cc
+  scenario_swing_leg.cc
   csv_log.cc
   run.cc
   bench.cc

@@ -10,6 +10,8 @@
 #include "app/run_config.h"
 #include "controllers/mpc/mpc_benchmark.h"
 #include "controllers/stand_controller.h"
+#include "app/quadruped_plant.h"
+#include "app/simulate.h"
 #include "sim/quadruped.h"
 
 namespace quadsim::app {
@@ -18,26 +20,44 @@ namespace {
 // Let the dropped robot land and settle before timing.
 constexpr int kWarmupSteps = 1000;
 
-nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_only, int steps) {
-  const sim::RobotConfig robot = load_robot(robot_yaml);
-  const RobotDescription description = sim::load_urdf(robot.urdf);
-  sim::PhysicsOptions options;
-  options.feet_only_collision = feet_only;
-  sim::Quadruped quadruped(description, robot, options);
-  StandController controller(robot.standing_pose_rad, StandGains{});
-  quadruped.reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);
-  const Command command;
-  std::vector<double> step_us;
-  step_us.reserve(steps);
-  RobotState state = quadruped.state();
-  for (int i = 0; i < kWarmupSteps + steps; ++i) {
-    const RobotCommand cmd = controller.compute(state, command, state.time_s);
+struct NoCommand {
+  Command at(double) const { return {}; }
+};
+
+// The plant's step and state read-out, timed one by one.
+class TimedPlant {
+ public:
+  explicit TimedPlant(QuadrupedPlant& plant) : plant_(plant), state_(plant.state()) {}
+  RobotState state() const { return state_; }
+  std::optional<std::string> divergence(const RobotState& s) const { return plant_.divergence(s); }
+  RobotState sense(const RobotState& truth) { return plant_.sense(truth); }
+  void step(const RobotCommand& torques) {
     const auto t0 = std::chrono::steady_clock::now();
-    quadruped.step(cmd);
-    state = quadruped.state();
+    plant_.step(torques);
+    state_ = plant_.state();
     const auto t1 = std::chrono::steady_clock::now();
-    if (i >= kWarmupSteps) step_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    step_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
+  std::vector<double> step_us;
+
+ private:
+  QuadrupedPlant& plant_;
+  RobotState state_;
+};
+
+nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_only, int steps) {
+  RunConfig config;
+  config.robot.path = robot_yaml;
+  config.physics.feet_only_collision = feet_only;
+  const std::unique_ptr<sim::Quadruped> quadruped = load_quadruped(config, sim::Terrain{});
+  const sim::RobotConfig& robot = quadruped->config();
+  QuadrupedPlant plant(*quadruped, {}, EstimationConfig{}, 0);
+  StandController controller(robot.standing_pose_rad, StandGains{});
+  quadruped->reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);
+  TimedPlant timed(plant);
+  using StandStep = Step<RobotState, Command, StandOutput>;
+  simulate(timed, NoCommand{}, controller, kWarmupSteps + steps, std::span<Observer<StandStep>* const>());
+  const std::vector<double> step_us(timed.step_us.begin() + kWarmupSteps, timed.step_us.end());
   double total_us = 0.0;
   for (double us : step_us) total_us += us;
   return {{"urdf", robot.urdf.string()},
@@ -45,8 +65,8 @@ nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_
           {"steps", steps},
           {"step_us_median", percentile(step_us, 0.5)},
           {"step_us_p99", percentile(step_us, 0.99)},
-          {"real_time_factor", options.dt_s * 1e6 * steps / total_us},
-          {"base_height_m", state.base.p_W.z()}};
+          {"real_time_factor", config.physics.dt_s * 1e6 * steps / total_us},
+          {"base_height_m", timed.state().base.p_W.z()}};
 }
 
 }  // namespace
@@ -110,12 +130,12 @@ nlohmann::json bench_trot(double duration_s) {
       entry["wall_s_per_sim_s"] = {{"physics", t["physics"]},
                                    {"mpc_on_second_thread", t["mpc"]},
                                    {"controller_including_wait", t["controller"]},
-                                   {"logging", t["logging"]}};
+                                   {"observers", t["observers"]}};
     } else {
       entry["wall_s_per_sim_s"] = {{"physics", t["physics"]},
                                    {"mpc", t["mpc"]},
                                    {"swing_and_scheduling", t["controller"].get<double>() - t["mpc"].get<double>()},
-                                   {"logging", t["logging"]}};
+                                   {"observers", t["observers"]}};
     }
     out[async ? "mpc_async" : "mpc_sync"] = entry;
     std::filesystem::remove_all(o.out_dir);

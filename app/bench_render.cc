@@ -32,7 +32,7 @@ double time_frames(const std::filesystem::path& robot_yaml, int width, int heigh
   sim::Quadruped quadruped(description, robot, sim::PhysicsOptions{});
   StandController controller(robot.standing_pose_rad, StandGains{});
   quadruped.reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);
-  for (int i = 0; i < kSettleSteps; ++i) quadruped.step(controller.compute(quadruped.state(), Command{}, quadruped.time_s()));
+  for (int i = 0; i < kSettleSteps; ++i) quadruped.step(controller.compute(quadruped.state(), Command{}).torques);
   render::SceneOptions options;
   options.supersample = supersample;
   render::SceneRenderer renderer(description, options, width, height);

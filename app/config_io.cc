@@ -114,6 +114,28 @@ void ConfigReader::operator()(const char* key, Vec3& x, Range r) {
   }
 }
 
+bool ConfigReader::numbers(const char* key, double* out, int count, Range r) {
+  const YAML::Node n = take(key);
+  if (!n) return false;
+  const auto size = static_cast<std::size_t>(count);
+  if (!n.IsSequence() || n.size() != size) throw error(key, n, "expected a list of " + std::to_string(count) + " numbers");
+  for (std::size_t i = 0; i < size; ++i) {
+    const std::string item = std::string(key) + "[" + std::to_string(i) + "]";
+    out[i] = number(item.c_str(), n[i], r);
+  }
+  return true;
+}
+
+bool ConfigReader::present(const char* key) {
+  const YAML::Node n = node_[key];
+  if (!n.IsDefined()) return false;
+  if (n.IsNull()) {
+    take(key);
+    return false;
+  }
+  return true;
+}
+
 void ConfigReader::operator()(const char* key, std::vector<double>& x, Range r) {
   const YAML::Node n = take(key);
   if (!n) return;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -42,6 +43,27 @@ class ConfigReader {
   void operator()(const char* key, std::string& x, const Choice& choice);
   void operator()(const char* key, FilePath& x);
   void operator()(const char* key, Vec3& x, Range r = any());
+  // A fixed-size matrix as a list of rows() * cols() numbers, row by row.
+  template <int R, int C>
+    requires(R * C != 3 || C != 1)
+  void operator()(const char* key, Eigen::Matrix<double, R, C>& x, Range r = any()) {
+    double v[R * C];
+    if (!numbers(key, v, R * C, r)) return;
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < C; ++j) x(i, j) = v[i * C + j];
+  }
+  // Absent or null: unset (the default then comes from elsewhere, e.g. the robot model).
+  template <typename T, typename... Constraint>
+  void operator()(const char* key, std::optional<T>& x, const Constraint&... c) {
+    if (!present(key)) {
+      x.reset();
+      return;
+    }
+    T value{};
+    if (x) value = *x;
+    (*this)(key, value, c...);
+    x = value;
+  }
   void operator()(const char* key, std::vector<double>& x, Range r = any());
   void operator()(const char* key, std::vector<std::string>& x);
   // An enum, written in YAML as one of its names.
@@ -95,6 +117,10 @@ class ConfigReader {
 
  private:
   YAML::Node take(const char* key);
+  // Reads n numbers of a list into out; false when the key is absent.
+  bool numbers(const char* key, double* out, int n, Range r);
+  // Whether the key is there and not null (a null is consumed).
+  bool present(const char* key);
   double number(const char* key, const YAML::Node& node, Range r) const;
 
   YAML::Node node_;
@@ -131,7 +157,18 @@ class ConfigWriter {
     if (x.path.empty()) out_ << YAML::Null;
     else out_ << YAML::DoubleQuoted << x.path.string();
   }
-  void write(const Vec3& x) { out_ << YAML::Flow << YAML::BeginSeq << x.x() << x.y() << x.z() << YAML::EndSeq; }
+  template <int R, int C>
+  void write(const Eigen::Matrix<double, R, C>& x) {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < C; ++j) out_ << x(i, j);
+    out_ << YAML::EndSeq;
+  }
+  template <typename T>
+  void write(const std::optional<T>& x) {
+    if (x) write(*x);
+    else out_ << YAML::Null;
+  }
   void write(const std::vector<double>& x) {
     out_ << YAML::Flow << YAML::BeginSeq;
     for (double v : x) out_ << v;

@@ -8,7 +8,7 @@
 #include "app/render_tools.h"
 #include "app/run.h"
 #include "app/run_config.h"
-#include "app/scenarios.h"
+#include "app/scenario.h"
 #include "core/input_error.h"
 
 namespace {
@@ -113,28 +113,17 @@ int main(int argc, char** argv) {
         config.video.file = std::filesystem::absolute(video_file).string();
       }
       if (!frames_dir.empty()) config.video.frames_dir = std::filesystem::absolute(frames_dir).string();
-      if (*validate && config.scenario == "swing_leg") {
-        std::printf("%s: ok (%s)\n", config_file.c_str(), app::validate_swing_leg(config, config_file).c_str());
-        return kExitOk;
-      }
-      if (*validate && config.scenario == "locomotion") {
-        std::printf("%s: ok (%s)\n", config_file.c_str(), app::validate_locomotion(config, config_file).c_str());
-        return kExitOk;
-      }
+      // validate is the run's setup without the loop: the same checks, nothing written.
+      const std::unique_ptr<app::Scenario> scenario = app::prepare(config, config_file);
       if (*validate) {
-        const sim::RobotConfig robot = app::load_robot(config.robot.path);
-        const RobotDescription description = sim::load_urdf(robot.urdf);
-        sim::Quadruped check(description, robot, sim::PhysicsOptions{});
-        std::printf("%s: ok (robot %s, %zu links, %d movable joints, %.3f kg)\n", config_file.c_str(),
-                    robot.source.string().c_str(), description.links.size(), description.num_movable_joints(),
-                    description.total_mass_kg());
+        std::printf("%s: ok (%s)\n", config_file.c_str(), scenario->describe().c_str());
         return kExitOk;
       }
       app::RunOptions options;
       options.config_path = config_file;
       options.out_dir = out_dir.empty() ? default_out_dir(config_file) : std::filesystem::path(out_dir);
       options.progress = !quiet;
-      const app::RunResult result = app::run_scenario(config, options);
+      const app::RunResult result = scenario->run(options);
       std::printf("%s\n", result.summary.dump(2).c_str());
       if (result.diverged) {
         std::fprintf(stderr, "quadsim: simulation diverged at t = %.4f s: %s\n",

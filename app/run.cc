@@ -1,20 +1,12 @@
 #include "app/run.h"
 
-#include <cmath>
-#include <cstdio>
-
-#include "app/scenarios.h"
+#include "app/scenario.h"
 #include "core/rotation.h"
 
 namespace quadsim::app {
 namespace {
 
 constexpr std::array<const char*, kJointsPerLeg> kJointLabels = {"abduction", "hip", "knee"};
-// Beyond these the simulation has exploded, whatever the controller.
-constexpr double kMaxJointAngle_rad = 1e3;
-constexpr double kMaxJointRate_rps = 1e3;
-constexpr double kMaxBaseSpeed_mps = 1e2;
-constexpr double kMaxBaseDistance_m = 1e3;
 
 }  // namespace
 
@@ -56,36 +48,16 @@ void append_state(const RobotState& s, std::vector<double>& row) {
   }
 }
 
-std::optional<std::string> find_divergence(const RobotState& s, const sim::RobotConfig& robot) {
-  auto bad = [](double x, double limit) { return !std::isfinite(x) || std::abs(x) > limit; };
-  char buf[160];
-  for (Leg leg : kAllLegs) {
-    const LegState& ls = s.legs[index(leg)];
-    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
-      if (bad(ls.q[k], kMaxJointAngle_rad) || bad(ls.qd[k], kMaxJointRate_rps)) {
-        std::snprintf(buf, sizeof buf, "joint %s: angle %g rad, rate %g rad/s", robot.legs[index(leg)].joints[k].c_str(),
-                      ls.q[k], ls.qd[k]);
-        return std::string(buf);
-      }
-    }
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (bad(s.base.p_W[i], kMaxBaseDistance_m) || bad(s.base.v_W[i], kMaxBaseSpeed_mps)) {
-      std::snprintf(buf, sizeof buf, "base: position (%g, %g, %g) m, velocity (%g, %g, %g) m/s", s.base.p_W.x(),
-                    s.base.p_W.y(), s.base.p_W.z(), s.base.v_W.x(), s.base.v_W.y(), s.base.v_W.z());
-      return std::string(buf);
-    }
-  }
-  if (!s.base.R_WB.coeffs().allFinite()) return std::string("base: orientation is not finite");
-  return std::nullopt;
+std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem::path& config_path) {
+  // scenario is a Choice, so one of these matches.
+  if (config.scenario == "stand") return prepare_stand(config, config_path);
+  if (config.scenario == "swing_leg") return prepare_swing_leg(config, config_path);
+  if (config.scenario == "locomotion") return prepare_locomotion(config, config_path);
+  throw input_error(config_path.string(), "scenario", "value '" + config.scenario + "' has no runner");
 }
 
 RunResult run_scenario(const RunConfig& config, const RunOptions& options) {
-  // scenario is a Choice, so one of these matches.
-  if (config.scenario == "stand") return run_stand(config, options);
-  if (config.scenario == "swing_leg") return run_swing_leg(config, options);
-  if (config.scenario == "locomotion") return run_locomotion(config, options);
-  throw input_error(options.config_path.string(), "scenario", "value '" + config.scenario + "' has no runner");
+  return prepare(config, options.config_path)->run(options);
 }
 
 }  // namespace quadsim::app

@@ -40,9 +40,6 @@ RunResult run_scenario(const RunConfig& config, const RunOptions& options);
 std::vector<std::string> state_channels();
 void append_state(const RobotState& state, std::vector<double>& row);
 
-// "where" if the state is not finite or has exploded, else nothing.
-std::optional<std::string> find_divergence(const RobotState& state, const sim::RobotConfig& robot);
-
 // Revision of the source tree the binary was built from.
 const char* git_revision();
 

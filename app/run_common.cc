@@ -84,6 +84,19 @@ void record_outcome(const RunOutcome& o, RunResult& result) {
   s["diverged_where"] = o.diverged_where;
 }
 
+RunOutcome outcome(const LoopResult& loop, double wall_s, double fell_at_s) {
+  RunOutcome o;
+  o.sim_time_s = loop.sim_time_s;
+  o.wall_time_s = wall_s;
+  o.steps = loop.steps;
+  o.fell_at_s = fell_at_s;
+  if (loop.stop && loop.stop->kind == Stop::Kind::kDiverged) {
+    o.diverged_at_s = loop.sim_time_s;
+    o.diverged_where = loop.stop->where;
+  }
+  return o;
+}
+
 void Stats::add(double x) {
   ++n;
   const double d = x - mean;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/run.h"
+#include "app/simulate.h"
 
 namespace quadsim::app {
 
@@ -34,6 +35,8 @@ struct RunOutcome {
 };
 // Fills result.fell / diverged and the summary's timing and outcome keys.
 void record_outcome(const RunOutcome& outcome, RunResult& result);
+// The outcome of a loop that took wall_s; fell_at_s < 0: it did not fall.
+RunOutcome outcome(const LoopResult& loop, double wall_s, double fell_at_s);
 
 // Running mean and standard deviation (Welford).
 struct Stats {

@@ -1,19 +1,23 @@
-// The one controller interface: state, command and time in; joint torques out.
+// The one controller contract, shared by the stand controller, the
+// locomotion controller and the single-leg swing experiment:
 //
-// A controller reads no clock and no globals; everything it needs comes in as
-// arguments. It may keep internal state between calls (filters, warm starts),
+//   Output out = controller.compute(state, command);
+//
+// The state is what the controller may know (with its time), the command is
+// everything it is told at this step (core/types.h), and the output carries
+// the joint torques in `torques` plus what the controller did at this step
+// (its diagnostics), which observers read. A controller reads no clock and no
+// globals; it may keep internal state between calls (filters, warm starts),
 // so the same sequence of inputs always gives the same outputs.
 #pragma once
 
-#include "core/types.h"
+#include <concepts>
 
 namespace quadsim {
 
-class Controller {
- public:
-  virtual ~Controller() = default;
-  // Called once per physics step. time_s equals state.time_s in normal use.
-  virtual RobotCommand compute(const RobotState& state, const Command& command, double time_s) = 0;
+template <class C, class State, class Cmd>
+concept ControllerFor = requires(C c, const State& state, const Cmd& command) {
+  c.compute(state, command).torques;
 };
 
 }  // namespace quadsim

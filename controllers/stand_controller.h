@@ -1,7 +1,7 @@
 // Standing: joint PD to a fixed pose on every leg.
 #pragma once
 
-#include "controllers/controller.h"
+#include "core/types.h"
 
 namespace quadsim {
 
@@ -10,11 +10,15 @@ struct StandGains {
   Vec3 kd_Nms_per_rad = Vec3(1.0, 2.0, 2.0);   // thesis Table 3.1
 };
 
-class StandController final : public Controller {
+struct StandOutput {
+  RobotCommand torques;
+};
+
+class StandController {
  public:
   StandController(const Vec3& pose_rad, const StandGains& gains) : pose_rad_(pose_rad), gains_(gains) {}
-  // tau = Kp (q* - q) - Kd q' on every leg.
-  RobotCommand compute(const RobotState& state, const Command& command, double time_s) override;
+  // tau = Kp (q* - q) - Kd q' on every leg; the command is not used.
+  StandOutput compute(const RobotState& state, const Command& command) const;
 
  private:
   Vec3 pose_rad_;

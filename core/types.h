@@ -65,11 +65,18 @@ struct RobotState {
   PerLeg<LegState> legs;
 };
 
-// Operator command, in the body's heading frame (yaw only).
+struct Gait;  // core/gait.h
+
+// Everything a controller is told at one step: the velocity in the body's
+// heading frame (yaw only), the posture, and the gait in force. A controller
+// reads what applies to it (the stand controller none of it).
 struct Command {
   double vx_mps = 0.0;
   double vy_mps = 0.0;
   double wz_rps = 0.0;
+  double body_height_m = 0.0;      // base origin above the ground, m
+  double body_pitch_rad = 0.0;     // Z-Y-X pitch, positive nose down, rad
+  const Gait* gait = nullptr;      // the scenario's gait in force (it outlives the run); a change is made in phase
 };
 
 // What a controller returns: one joint torque vector per leg, N m.

@@ -20,9 +20,9 @@ Mat3 yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toR
 
 }  // namespace
 
-LocomotionController::LocomotionController(const LocomotionParams& params, Gait initial_gait)
+LocomotionController::LocomotionController(const LocomotionParams& params, const Gait& initial_gait)
     : params_(params),
-      scheduler_(std::move(initial_gait)),
+      scheduler_(initial_gait),
       legs_{LaikagoLeg(Leg::FR), LaikagoLeg(Leg::FL), LaikagoLeg(Leg::RR), LaikagoLeg(Leg::RL)} {
   mpc::validate(params_.mpc);
   if (params_.mpc_async)
@@ -33,9 +33,12 @@ LocomotionController::LocomotionController(const LocomotionParams& params, Gait 
 
 LocomotionController::~LocomotionController() = default;
 
-void LocomotionController::request_gait(const Gait& gait, double t) { scheduler_.request(gait, t); }
-
-mpc::MpcStats LocomotionController::mpc_stats() { return async_mpc_ ? async_mpc_->stats() : mpc_->stats(); }
+void LocomotionController::follow_gait(const Command& command, double t) {
+  if (command.gait == nullptr || command.gait == gait_) return;
+  // The first command names the gait the schedule started with.
+  if (gait_ != nullptr || command.gait->name != scheduler_.gait_at(t).name) scheduler_.request(*command.gait, t);
+  gait_ = command.gait;
+}
 
 Vec3 LocomotionController::command_velocity_W(const Command& command, double yaw) const {
   return yaw_rotation(yaw) * Vec3(command.vx_mps, command.vy_mps, 0.0);
@@ -149,8 +152,8 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   const double dt = params_.mpc.dt_s;
   mpc::MpcInput in;
   in.x0 = mpc::state_from_base(state.base);
-  diag_.height_ref_m = ground_height_m_ + params_.body_height_m;
-  diag_.pitch_ref_rad = params_.body_pitch_rad;
+  diag_.height_ref_m = ground_height_m_ + command.body_height_m;
+  diag_.pitch_ref_rad = command.body_pitch_rad;
   in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m, N, dt, diag_.pitch_ref_rad);
 
   in.contact.resize(N);
@@ -204,7 +207,16 @@ void LocomotionController::apply(const mpc::MpcResult& result, double latency_s)
   forces_W_ = (k == 0 || result.plan.empty()) ? result.f_W : result.plan[std::min(k, result.plan.size() - 1)];
   diag_.mpc_solved_this_step = true;
   diag_.mpc_iterations = result.iterations;
-  diag_.mpc_solve_times_s.push_back(result.solve_time_s);
+  diag_.mpc_solve_time_s = result.solve_time_s;
+  mpc::MpcStats& s = diag_.mpc;
+  ++s.solves;
+  s.solved += result.status == mpc::MpcStatus::kSolved;
+  s.fallbacks += mpc::is_fallback(result.status);
+  s.failures += result.status == mpc::MpcStatus::kFallbackSolverFailed ||
+                result.status == mpc::MpcStatus::kFallbackInvalid || result.status == mpc::MpcStatus::kFallbackBadInput;
+  s.budget_overruns += result.solve_time_s > params_.mpc.solver.wall_time_budget_s;
+  s.total_iterations += result.iterations;
+  s.max_solve_time_s = std::max(s.max_solve_time_s, result.solve_time_s);
 }
 
 Vec3 LocomotionController::stance_torque(Leg leg, const RobotState& state) const {
@@ -268,7 +280,9 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
   return out.tau;
 }
 
-RobotCommand LocomotionController::compute(const RobotState& state, const Command& command, double t) {
+LocomotionOutput LocomotionController::compute(const RobotState& state, const Command& command) {
+  const double t = state.time_s;
+  follow_gait(command, t);
   if (!started_) {
     for (Leg leg : kAllLegs) {
       LegControl& c = control_[index(leg)];
@@ -292,7 +306,8 @@ RobotCommand LocomotionController::compute(const RobotState& state, const Comman
   }
   diag_.gait = scheduler_.gait_at(t).name;
 
-  RobotCommand out;
+  LocomotionOutput result;
+  RobotCommand& out = result.torques;
   for (Leg leg : kAllLegs) {
     const LegControl& c = control_[index(leg)];
     LegDiagnostics& d = diag_.legs[index(leg)];
@@ -314,7 +329,8 @@ RobotCommand LocomotionController::compute(const RobotState& state, const Comman
     }
     out[index(leg)].tau = swing_torque(leg, state, ref);
   }
-  return out;
+  result.diagnostics = diag_;
+  return result;
 }
 
 }  // namespace quadsim

@@ -27,9 +27,8 @@
 
 namespace quadsim {
 
+// The body height and pitch and the gait come with each step's Command.
 struct LocomotionParams {
-  double body_height_m = 0.42;         // desired COM height above the ground, m
-  double body_pitch_rad = 0.0;         // desired body pitch (Z-Y-X, positive: nose down), rad
   mpc::MpcParams mpc;
   double mpc_rate_hz = 40.0;           // one solve per planning step by default
   // Solve on a second thread while physics continues and apply the forces
@@ -51,7 +50,7 @@ struct LocomotionParams {
   double foot_radius_m = 0.03;         // toe sphere: foot points are its centre
 };
 
-// Per-leg and whole-robot diagnostics of the last compute(), for logging.
+// Per-leg and whole-robot diagnostics of one compute(), for the observers.
 struct LegDiagnostics {
   LegPhase phase = LegPhase::kStance;           // actual
   LegPhase scheduled = LegPhase::kStance;
@@ -72,27 +71,27 @@ struct LocomotionDiagnostics {
   long early_contacts = 0;
   long lost_contacts = 0;
   long swing_ik_clamped = 0;       // swing targets out of reach, pulled in
-  bool mpc_solved_this_step = false;
-  int mpc_iterations = 0;          // Ipopt iterations of the last solve
-  std::vector<double> mpc_solve_times_s;  // wall time of every solve, for percentiles (not logged: logs are bit-identical)
+  bool mpc_solved_this_step = false;  // a plan was applied at this step
+  int mpc_iterations = 0;          // Ipopt iterations of that plan's solve
+  double mpc_solve_time_s = 0.0;   // its wall time (informative only: logs stay bit-identical)
+  mpc::MpcStats mpc;               // over the plans applied so far
   std::string gait;
 };
 
-class LocomotionController final : public Controller {
+struct LocomotionOutput {
+  RobotCommand torques;
+  LocomotionDiagnostics diagnostics;
+};
+
+class LocomotionController {
  public:
-  LocomotionController(const LocomotionParams& params, Gait initial_gait);
-  ~LocomotionController() override;
+  // The schedule starts with initial_gait at t = 0.
+  LocomotionController(const LocomotionParams& params, const Gait& initial_gait);
+  ~LocomotionController();
 
-  RobotCommand compute(const RobotState& state, const Command& command, double time_s) override;
-
-  // In-phase gait change (see GaitScheduler::request).
-  void request_gait(const Gait& gait, double time_s);
-  // Desired COM height above the ground from now on, m.
-  void set_body_height(double height_m) { params_.body_height_m = height_m; }
-  // Desired body pitch from now on, rad.
-  void set_body_pitch(double pitch_rad) { params_.body_pitch_rad = pitch_rad; }
-  const LocomotionDiagnostics& diagnostics() const { return diag_; }
-  mpc::MpcStats mpc_stats();
+  // When the command's gait (if set) differs from the last one commanded, the
+  // switch is made in phase (GaitScheduler::request).
+  LocomotionOutput compute(const RobotState& state, const Command& command);
 
  private:
   struct LegControl {
@@ -110,6 +109,7 @@ class LocomotionController final : public Controller {
   };
 
   void update_phases(const RobotState& state, const Command& command, double t);
+  void follow_gait(const Command& command, double t);
   void plan_mpc(const RobotState& state, const Command& command, double t);
   void collect_async(double t);
   void apply(const mpc::MpcResult& result, double latency_s);
@@ -121,6 +121,7 @@ class LocomotionController final : public Controller {
 
   LocomotionParams params_;
   GaitScheduler scheduler_;
+  const Gait* gait_ = nullptr;  // the gait last commanded
   PerLeg<LaikagoLeg> legs_;
   PerLeg<LegControl> control_;
   std::unique_ptr<mpc::ConvexMpc> mpc_;

@@ -8,7 +8,7 @@
 
 #include "app/run.h"
 #include "app/run_config.h"
-#include "app/scenarios.h"
+#include "app/scenario.h"
 #include "sim/quadruped.h"
 #include "sim/urdf.h"
 #include "test_paths.h"
@@ -169,7 +169,7 @@ TEST_CASE("locomotion: bad gait files and schedules", "[bad-input][locomotion]")
     return write(dir, name, scenario("scenario: locomotion\nlocomotion:\n" + locomotion));
   };
   auto validate = [&](const std::filesystem::path& file) {
-    app::validate_locomotion(app::load_run_config(file), file);
+    app::prepare(app::load_run_config(file), file)->describe();
   };
   // A gait file that does not exist.
   auto msg = input_error_of([&] { validate(run_config("a.yaml", "  gaits: [{t_s: 0, gait: nowhere.yaml}]\n")); });

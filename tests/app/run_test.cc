@@ -39,9 +39,9 @@ TEST_CASE("stand run writes resolved config, log and summary", "[run]") {
                           "base_height_std_m", "max_tilt_rad", "git_revision", "config_path"})
     CHECK(summary.contains(key));
   CHECK(summary["sim_time_s"].get<double>() == Approx(2.0));
-  // 50 Hz for 2 s: 101 rows (t = 0 included) plus the header.
+  // 50 Hz for 2 s: 100 rows (t = 0 .. 1.98 s, the states a control was computed from) plus the header.
   const std::string log = read(dir / "log.csv");
-  CHECK(std::count(log.begin(), log.end(), '\n') == 102);
+  CHECK(std::count(log.begin(), log.end(), '\n') == 101);
   CHECK(log.rfind("time_s,base_x_m,", 0) == 0);
   // The resolved config is itself a valid config, and resolves to the same text.
   const auto resolved = dir / "config.resolved.yaml";

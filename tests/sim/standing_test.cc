@@ -37,7 +37,7 @@ struct Standing {
   }
   RobotState step() {
     const RobotState s = quadruped.state();
-    quadruped.step(controller.compute(s, Command{}, s.time_s));
+    quadruped.step(controller.compute(s, Command{}).torques);
     return quadruped.state();
   }
 };

@@ -2,7 +2,7 @@
 // the key, the value and what was expected; nothing is written.
 #include <catch2/catch.hpp>
 
-#include "app/scenarios.h"
+#include "app/scenario.h"
 #include "swing_run.h"
 
 using namespace quadsim;
@@ -82,6 +82,6 @@ TEST_CASE("swing: unknown keys and bad choices in swing_leg are input errors", "
 
 TEST_CASE("swing: quadsim validate checks a swing config without running it", "[swing][bad-input]") {
   const auto config = test::source_dir() / "configs/swing_leg.yaml";
-  const std::string line = app::validate_swing_leg(app::load_run_config(config), config);
+  const std::string line = app::prepare(app::load_run_config(config), config)->describe();
   CHECK_THAT(line, Catch::Contains("law (ii)") && Catch::Contains("bullet plant"));
 }

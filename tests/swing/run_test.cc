@@ -140,8 +140,8 @@ TEST_CASE("swing: log and summary carry the issue's channels and keys", "[swing]
   for (const char* ch : {"time_s", "abduction_q_rad", "hip_qd_rps", "knee_tau_Nm", "knee_q_ref_rad", "hip_qd_ref_rps",
                          "foot_x_m", "foot_ref_z_m", "foot_error_m", "near_singular_bool"})
     CHECK_THAT(header, Catch::Contains(ch));
-  // 100 Hz for 1.5 s: 151 rows plus the header.
-  CHECK(std::count(log.begin(), log.end(), '\n') == 152);
+  // 100 Hz for 1.5 s: 150 rows (the states t = 0 .. 1.49 s a control was computed from) plus the header.
+  CHECK(std::count(log.begin(), log.end(), '\n') == 151);
   // The resolved config is a valid config (no robot YAML needed for this scenario).
   const app::RunConfig again = app::load_run_config(r.out_dir / "config.resolved.yaml");
   CHECK(again.scenario == "swing_leg");

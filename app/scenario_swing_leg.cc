@@ -7,18 +7,18 @@
 #include <numbers>
 #include <sstream>
 
-#include "app/csv_log.h"
+#include "app/observers.h"
+#include "app/quadruped_plant.h"
+#include "app/render/image.h"
+#include "app/render/renderer.h"
 #include "app/run_common.h"
-#include "app/scenarios.h"
+#include "app/scenario.h"
 #include "controllers/leg/thesis_leg.h"
 #include "controllers/swing/analytic_leg_plant.h"
 #include "controllers/swing/circle_reference.h"
 #include "controllers/swing/swing_controller.h"
 #include "sim/physics.h"
 #include "sim/urdf.h"
-#include "app/render/image.h"
-#include "app/render/renderer.h"
-#include "sim/physics.h"
 
 namespace quadsim::app {
 namespace {
@@ -254,138 +254,213 @@ std::string render_leg_figure(const SwingLegConfig& c, const Vec3& q, const std:
   }
 }
 
-}  // namespace
 
-std::string validate_swing_leg(const RunConfig& config, const std::filesystem::path& config_file) {
-  const SwingSetup s = load_swing_setup(config, config_file);
-  return s.title;
-}
+struct SwingLegState {
+  double time_s = 0.0;
+  swing::LegJointState joint;
+  Vec3 p_foot_0 = Vec3::Zero();  // where the plant's foot is, frame 0
+};
 
-RunResult run_swing_leg(const RunConfig& config, const RunOptions& options) {
-  // Load everything that can fail on input before touching the out directory.
-  const SwingLegConfig& c = config.swing_leg;
-  SwingSetup setup = load_swing_setup(config, options.config_path);
-  const LegModel& model = *setup.controller_model;
-  SwingPlant& plant = *setup.plant;
-  prepare_out_dir(config, options);
-  CsvLog log(options.out_dir / "log.csv", swing_channels());
+struct NoCommand {};
+struct NoSchedule {
+  NoCommand at(double) const { return {}; }
+};
 
-  // At rest at the first reference point.
-  plant.reset(swing::circle_reference(model, setup.circle, setup.branch, 0.0).joint.q);
-  const double dt = config.physics.dt_s;
-  const long steps = std::lround(config.duration_s / dt);
-  const long log_every = log_decimation(config.log.rate_hz, dt);
-  const double stats_from_s = c.reference.period_s;  // after the first cycle
-
-  double err_max = 0.0, err_max_all = 0.0, err_sq = 0.0, torque_max = 0.0;
-  Vec3 joint_err_max = Vec3::Zero();
-  long n_stats = 0, near_singular_steps = 0, saturated_steps = 0;
-  double diverged_at = -1.0;
-  std::string diverged_where;
-  Vec3 qd_prev = Vec3::Zero();
-  std::vector<double> row;
-  std::vector<Vec3> foot_path;  // frame 0 = world of the fixed-base leg, at the log rate
-  Progress progress(options.progress, config.duration_s);
-
-  long step = 0;
-  double t = 0.0;
-  for (; step <= steps; ++step) {
-    t = static_cast<double>(step) * dt;
-    const swing::LegJointState x = plant.state();
-    const Vec3 p_foot = plant.foot_position_0();
-    const swing::SwingReference ref = swing::circle_reference(model, setup.circle, setup.branch, t);
-    const double err = (p_foot - ref.foot.p_0).norm();
-    // A non-finite or exploding state, or a foot far off the circle, ends the run.
-    for (std::size_t k = 0; k < kJointsPerLeg && diverged_at < 0.0; ++k) {
+// A SwingPlant as the loop's plant: time, divergence, a perfect sensor.
+class SwingLoopPlant {
+ public:
+  SwingLoopPlant(SwingPlant& plant, double dt_s) : plant_(plant), dt_s_(dt_s) {}
+  SwingLegState state() const { return {static_cast<double>(steps_) * dt_s_, plant_.state(), plant_.foot_position_0()}; }
+  std::optional<std::string> divergence(const SwingLegState& s) const {
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const int i = static_cast<int>(k);
-      if (!std::isfinite(x.q[i]) || !std::isfinite(x.qd[i]) || std::abs(x.qd[i]) > kMaxJointRate_rps) {
-        diverged_at = t;
-        diverged_where = "joint " + std::string(kJointLabels[k]) + ": angle " + std::to_string(x.q[i]) + " rad, rate " +
-                         std::to_string(x.qd[i]) + " rad/s";
-      }
+      if (!std::isfinite(s.joint.q[i]) || !std::isfinite(s.joint.qd[i]) || std::abs(s.joint.qd[i]) > kMaxJointRate_rps)
+        return "joint " + std::string(kJointLabels[k]) + ": angle " + std::to_string(s.joint.q[i]) + " rad, rate " +
+               std::to_string(s.joint.qd[i]) + " rad/s";
     }
-    if (diverged_at < 0.0 && !(err <= c.diverged_foot_error_m)) {
-      diverged_at = t;
-      diverged_where = "foot " + std::to_string(err) + " m off the reference (limit " +
-                       std::to_string(c.diverged_foot_error_m) + " m)";
-    }
-    if (diverged_at >= 0.0) break;
+    return std::nullopt;
+  }
+  SwingLegState sense(const SwingLegState& truth) const { return truth; }
+  void step(const Vec3& tau) {
+    plant_.step(tau);
+    ++steps_;
+  }
 
+ private:
+  SwingPlant& plant_;
+  double dt_s_;
+  long steps_ = 0;
+};
+
+struct SwingLegOutput {
+  Vec3 torques = Vec3::Zero();
+  swing::SwingReference ref;
+  swing::SwingTorque law;
+};
+
+// The swing law tracking the circle; q'' is measured by differencing q'.
+class SwingLegController {
+ public:
+  SwingLegController(const SwingSetup& setup, double dt_s) : setup_(setup), dt_s_(dt_s) {}
+  SwingLegOutput compute(const SwingLegState& s, const NoCommand&) {
+    SwingLegOutput out;
+    out.ref = swing::circle_reference(*setup_.controller_model, setup_.circle, setup_.branch, s.time_s);
     swing::SwingInput in;
-    in.q = x.q;
-    in.qd = x.qd;
-    in.ref = ref;
+    in.q = s.joint.q;
+    in.qd = s.joint.qd;
+    in.ref = out.ref;
     in.g_0 = kThesisGravity_0;
-    in.qdd_measured = step == 0 ? Vec3::Zero() : Vec3((x.qd - qd_prev) / dt);
-    qd_prev = x.qd;
-    const swing::SwingTorque u = swing::swing_torque(model, in, setup.law);
+    in.qdd_measured = first_ ? Vec3::Zero() : Vec3((s.joint.qd - qd_prev_) / dt_s_);
+    qd_prev_ = s.joint.qd;
+    first_ = false;
+    out.law = swing::swing_torque(*setup_.controller_model, in, setup_.law);
+    out.torques = out.law.tau;
+    return out;
+  }
 
+ private:
+  const SwingSetup& setup_;
+  double dt_s_;
+  bool first_ = true;
+  Vec3 qd_prev_ = Vec3::Zero();
+};
+
+using SwingStep = Step<SwingLegState, NoCommand, SwingLegOutput>;
+
+// Foot and joint errors after the first cycle, torques, singular and saturated steps.
+class SwingEvaluator final : public Observer<SwingStep> {
+ public:
+  SwingEvaluator(const SwingLegConfig& c) : c_(c), stats_from_s(c.reference.period_s) {}
+  std::optional<Stop> on_step(const SwingStep& step) override {
+    const SwingLegState& s = step.truth;
+    const swing::SwingReference& ref = step.output.ref;
+    const double err = (s.p_foot_0 - ref.foot.p_0).norm();
+    if (!(err <= c_.diverged_foot_error_m))
+      return Stop{Stop::Kind::kDiverged, "foot " + std::to_string(err) + " m off the reference (limit " +
+                                             std::to_string(c_.diverged_foot_error_m) + " m)"};
+    const swing::SwingTorque& u = step.output.law;
     err_max_all = std::max(err_max_all, err);
-    if (t >= stats_from_s - 1e-12) {
+    if (s.time_s >= stats_from_s - 1e-12) {
       err_max = std::max(err_max, err);
       err_sq += err * err;
       ++n_stats;
-      joint_err_max = joint_err_max.cwiseMax((ref.joint.q - x.q).cwiseAbs());
+      joint_err_max = joint_err_max.cwiseMax((ref.joint.q - s.joint.q).cwiseAbs());
     }
     torque_max = std::max(torque_max, u.tau.cwiseAbs().maxCoeff());
     near_singular_steps += u.near_singular ? 1 : 0;
     saturated_steps += u.saturated ? 1 : 0;
-
-    if (step % log_every == 0) {
-      row.assign(1, t);
-      for (int k = 0; k < 3; ++k)
-        for (double v : {x.q[k], x.qd[k], u.tau[k], ref.joint.q[k], ref.joint.qd[k], ref.joint.qdd[k]}) row.push_back(v);
-      for (int k = 0; k < 3; ++k) row.push_back(p_foot[k]);
-      foot_path.push_back(p_foot);
-      for (int k = 0; k < 3; ++k) row.push_back(ref.foot.p_0[k]);
-      for (double v : {err, u.jacobian_sigma_min_m, u.near_singular ? 1.0 : 0.0, u.saturated ? 1.0 : 0.0})
-        row.push_back(v);
-      log.write(row);
-    }
-    if (step == steps) break;
-    plant.step(u.tau);
-    progress.update(t + dt);
+    final_q = s.joint.q;
+    return std::nullopt;
   }
+
+ private:
+  const SwingLegConfig& c_;
+
+ public:
+  const double stats_from_s;
+  double err_max = 0.0, err_max_all = 0.0, err_sq = 0.0, torque_max = 0.0;
+  Vec3 joint_err_max = Vec3::Zero();
+  Vec3 final_q = Vec3::Zero();
+  long n_stats = 0, near_singular_steps = 0, saturated_steps = 0;
+};
+
+void append_swing_row(const SwingStep& step, std::vector<double>& row) {
+  const SwingLegState& x = step.truth;
+  const swing::SwingReference& ref = step.output.ref;
+  const swing::SwingTorque& u = step.output.law;
+  row.push_back(x.time_s);
+  for (int k = 0; k < 3; ++k)
+    for (double v : {x.joint.q[k], x.joint.qd[k], u.tau[k], ref.joint.q[k], ref.joint.qd[k], ref.joint.qdd[k]})
+      row.push_back(v);
+  for (int k = 0; k < 3; ++k) row.push_back(x.p_foot_0[k]);
+  for (int k = 0; k < 3; ++k) row.push_back(ref.foot.p_0[k]);
+  for (double v : {(x.p_foot_0 - ref.foot.p_0).norm(), u.jacobian_sigma_min_m, u.near_singular ? 1.0 : 0.0,
+                   u.saturated ? 1.0 : 0.0})
+    row.push_back(v);
+}
+
+// The foot's path at the log rate, for the leg figure.
+class FootPathObserver final : public Observer<SwingStep> {
+ public:
+  explicit FootPathObserver(long every) : every_(every) {}
+  std::optional<Stop> on_step(const SwingStep& step) override {
+    if (step.index % every_ == 0) path.push_back(step.truth.p_foot_0);
+    return std::nullopt;
+  }
+  std::vector<Vec3> path;
+
+ private:
+  long every_;
+};
+
+class SwingLegScenario final : public Scenario {
+ public:
+  SwingLegScenario(const RunConfig& config, const std::filesystem::path& config_path)
+      : config_(config), setup_(load_swing_setup(config, config_path)) {}
+  std::string describe() const override { return setup_.title; }
+  RunResult run(const RunOptions& options) override;
+
+ private:
+  RunConfig config_;
+  SwingSetup setup_;
+};
+
+RunResult SwingLegScenario::run(const RunOptions& options) {
+  const SwingLegConfig& c = config_.swing_leg;
+  prepare_out_dir(config_, options);
+  // At rest at the first reference point.
+  setup_.plant->reset(swing::circle_reference(*setup_.controller_model, setup_.circle, setup_.branch, 0.0).joint.q);
+  const double dt = config_.physics.dt_s;
+  const long log_every = log_decimation(config_.log.rate_hz, dt);
+  SwingLoopPlant plant(*setup_.plant, dt);
+  SwingLegController controller(setup_, dt);
+
+  SwingEvaluator eval(c);
+  LogObserver<SwingStep> log(options.out_dir / "log.csv", swing_channels(), log_every, append_swing_row);
+  FootPathObserver foot_path(log_every);
+  Progress progress(options.progress, config_.duration_s);
+  ProgressObserver<SwingStep> progress_line(progress);
+  Observer<SwingStep>* const observers[] = {&eval, &log, &foot_path, &progress_line};
+  const LoopResult loop = simulate(plant, NoSchedule{}, controller, std::lround(config_.duration_s / dt),
+                                   std::span<Observer<SwingStep>* const>(observers));
   progress.done();
-  const double wall = progress.wall_s();
 
   RunResult result;
-  result.diverged = diverged_at >= 0.0;
+  record_outcome(outcome(loop, progress.wall_s(), -1.0), result);
   nlohmann::json& s = result.summary;
-  auto stat = [&](double v) { return n_stats > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  s["sim_time_s"] = t;
-  s["wall_time_s"] = wall;
-  s["real_time_factor"] = wall > 0.0 ? t / wall : 0.0;
-  s["steps"] = step;
+  const long n = eval.n_stats;
+  auto stat = [&](double v) { return n > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
   s["controller"] = c.controller;
   s["law"] = law_name(c);
   s["plant"] = c.plant;
-  s["foot_error_max_m"] = stat(err_max);
-  s["foot_error_rms_m"] = stat(n_stats > 0 ? std::sqrt(err_sq / static_cast<double>(n_stats)) : 0.0);
-  s["foot_error_max_whole_run_m"] = err_max_all;
-  s["joint_error_max_rad"] = n_stats > 0 ? nlohmann::json({joint_err_max.x(), joint_err_max.y(), joint_err_max.z()})
-                                         : nlohmann::json(nullptr);
-  s["statistics_from_s"] = stats_from_s;
-  s["torque_max_nm"] = torque_max;
-  s["saturated_steps"] = saturated_steps;
-  s["near_singular_steps"] = near_singular_steps;
-  s["diverged"] = result.diverged;
-  s["diverged_at_s"] = result.diverged ? nlohmann::json(diverged_at) : nlohmann::json(nullptr);
-  s["diverged_where"] = diverged_where;
-  s["fell"] = false;
+  s["foot_error_max_m"] = stat(eval.err_max);
+  s["foot_error_rms_m"] = stat(n > 0 ? std::sqrt(eval.err_sq / static_cast<double>(n)) : 0.0);
+  s["foot_error_max_whole_run_m"] = eval.err_max_all;
+  s["joint_error_max_rad"] = n > 0 ? nlohmann::json({eval.joint_err_max.x(), eval.joint_err_max.y(), eval.joint_err_max.z()})
+                                   : nlohmann::json(nullptr);
+  s["statistics_from_s"] = eval.stats_from_s;
+  s["torque_max_nm"] = eval.torque_max;
+  s["saturated_steps"] = eval.saturated_steps;
+  s["near_singular_steps"] = eval.near_singular_steps;
   s["urdf_path"] = c.plant == "bullet" ? c.urdf.path.string() : "";
   s["inertia"] = c.inertia;
   s["controller_dynamics"] = c.controller_dynamics;
   s["state_source"] = c.plant == "bullet" ? "Bullet ground truth" : "analytic plant state";
-
   if (c.plots) {
-    s["figure_error"] = render_leg_figure(c, plant.state().q, foot_path, options.out_dir / "leg_foot_path.png");
-    const std::string problem = run_plot_script("plot_swing_leg.py", options.out_dir, setup.title, {"--stats-from-s", std::to_string(stats_from_s)});
+    s["figure_error"] = render_leg_figure(c, setup_.plant->state().q, foot_path.path, options.out_dir / "leg_foot_path.png");
+    const std::string problem = run_plot_script("plot_swing_leg.py", options.out_dir, setup_.title,
+                                                {"--stats-from-s", std::to_string(eval.stats_from_s)});
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
     s["plots_error"] = problem;
   }
-  finish_summary(s, config, options);
+  finish_summary(s, config_, options);
   return result;
+}
+
+}  // namespace
+
+std::unique_ptr<Scenario> prepare_swing_leg(const RunConfig& config, const std::filesystem::path& config_path) {
+  return std::make_unique<SwingLegScenario>(config, config_path);
 }
 
 }  // namespace quadsim::app

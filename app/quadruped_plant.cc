@@ -1,0 +1,118 @@
+#include "app/quadruped_plant.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/rotation.h"
+
+namespace quadsim::app {
+namespace {
+
+// Beyond these the simulation has exploded, whatever the controller.
+constexpr double kMaxJointAngle_rad = 1e3;
+constexpr double kMaxJointRate_rps = 1e3;
+constexpr double kMaxBaseSpeed_mps = 1e2;
+constexpr double kMaxBaseDistance_m = 1e3;
+// A push is active on [t_s, t_s + duration_s), times compared with this slack.
+constexpr double kTimeEpsilon_s = 1e-12;
+
+bool active(const PushConfig& p, double t) { return t >= p.t_s - kTimeEpsilon_s && t < p.t_s + p.duration_s - kTimeEpsilon_s; }
+
+}  // namespace
+
+QuadrupedPlant::QuadrupedPlant(sim::Quadruped& quadruped, std::vector<PushConfig> pushes, const EstimationConfig& noise,
+                               unsigned seed)
+    : quadruped_(quadruped), pushes_(std::move(pushes)), noise_(noise), rng_(seed) {}
+
+std::optional<std::string> QuadrupedPlant::divergence(const RobotState& s) const {
+  auto bad = [](double x, double limit) { return !std::isfinite(x) || std::abs(x) > limit; };
+  char buf[160];
+  for (Leg leg : kAllLegs) {
+    const LegState& ls = s.legs[index(leg)];
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      if (bad(ls.q[k], kMaxJointAngle_rad) || bad(ls.qd[k], kMaxJointRate_rps)) {
+        std::snprintf(buf, sizeof buf, "joint %s: angle %g rad, rate %g rad/s",
+                      quadruped_.config().legs[index(leg)].joints[k].c_str(), ls.q[k], ls.qd[k]);
+        return std::string(buf);
+      }
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (bad(s.base.p_W[i], kMaxBaseDistance_m) || bad(s.base.v_W[i], kMaxBaseSpeed_mps)) {
+      std::snprintf(buf, sizeof buf, "base: position (%g, %g, %g) m, velocity (%g, %g, %g) m/s", s.base.p_W.x(),
+                    s.base.p_W.y(), s.base.p_W.z(), s.base.v_W.x(), s.base.v_W.y(), s.base.v_W.z());
+      return std::string(buf);
+    }
+  }
+  if (!s.base.R_WB.coeffs().allFinite()) return std::string("base: orientation is not finite");
+  return std::nullopt;
+}
+
+bool QuadrupedPlant::noisy() const {
+  const EstimationConfig& e = noise_;
+  return e.position_noise_m > 0 || e.velocity_noise_mps > 0 || e.orientation_noise_rad > 0 ||
+         e.angular_velocity_noise_rps > 0 || e.joint_angle_noise_rad > 0 || e.joint_rate_noise_rps > 0;
+}
+
+RobotState QuadrupedPlant::sense(const RobotState& truth) {
+  RobotState s = truth;
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto add_noise = [&](Vec3& v, double sd) {
+    if (sd > 0.0)
+      for (int i = 0; i < 3; ++i) v[i] += sd * n(rng_);
+  };
+  add_noise(s.base.p_W, noise_.position_noise_m);
+  add_noise(s.base.v_W, noise_.velocity_noise_mps);
+  add_noise(s.base.omega_W, noise_.angular_velocity_noise_rps);
+  if (noise_.orientation_noise_rad > 0.0) {
+    Vec3 d(n(rng_), n(rng_), n(rng_));
+    d *= noise_.orientation_noise_rad;
+    s.base.R_WB = (Quat(Eigen::AngleAxisd(d.norm(), d.norm() > 0 ? Vec3(d.normalized()) : Vec3::UnitX())) * s.base.R_WB)
+                      .normalized();
+  }
+  for (LegState& ls : s.legs) {
+    add_noise(ls.q, noise_.joint_angle_noise_rad);
+    add_noise(ls.qd, noise_.joint_rate_noise_rps);
+  }
+  return s;
+}
+
+Vec3 QuadrupedPlant::push_force_W(double t) const {
+  Vec3 f = Vec3::Zero();
+  for (const PushConfig& p : pushes_)
+    if (active(p, t)) f += p.force_N;
+  return f;
+}
+
+void QuadrupedPlant::step(const RobotCommand& torques) {
+  const double t = quadruped_.time_s();
+  for (const PushConfig& p : pushes_)
+    if (active(p, t)) quadruped_.push(p.force_N, p.point_B_m);
+  quadruped_.step(torques);
+}
+
+sim::PhysicsOptions physics_options(const PhysicsConfig& physics) {
+  sim::PhysicsOptions o;
+  o.dt_s = physics.dt_s;
+  o.solver_iterations = physics.solver_iterations;
+  o.feet_only_collision = physics.feet_only_collision;
+  return o;
+}
+
+std::unique_ptr<sim::Quadruped> load_quadruped(const RunConfig& config, const sim::Terrain& terrain) {
+  const sim::RobotConfig robot = load_robot(config.robot.path);
+  const RobotDescription description = sim::load_urdf(robot.urdf);
+  if (description.find_link(robot.base_link) != 0)
+    throw input_error(robot.source.string(), "base_link",
+                      "'" + robot.base_link + "' is not the root link of " + robot.urdf.string());
+  sim::PhysicsOptions options = physics_options(config.physics);
+  options.terrain = terrain;
+  return std::make_unique<sim::Quadruped>(description, robot, options);
+}
+
+bool fallen(const RobotState& s, const sim::PhysicsWorld& world, const EvaluationConfig& e) {
+  const double ground = world.terrain_height(s.base.p_W.x(), s.base.p_W.y());
+  return s.base.p_W.z() - ground < e.min_base_height_m || tilt(s.base.R_WB.toRotationMatrix()) > e.max_tilt_rad;
+}
+
+}  // namespace quadsim::app

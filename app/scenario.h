@@ -1,0 +1,35 @@
+// A scenario is its setup and its summary; app/simulate.h is the loop.
+//
+// prepare() loads and checks every input of a config (robot, URDF, meshes,
+// gaits, references) and builds the plant and the controller without writing
+// anything; `quadsim validate` is prepare() plus describe(), `quadsim run` is
+// prepare() plus run(), so every check one makes the other makes.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "app/run.h"
+
+namespace quadsim::app {
+
+class Scenario {
+ public:
+  virtual ~Scenario() = default;
+  // One line for `validate`: what would run.
+  virtual std::string describe() const = 0;
+  // Steps the loop, writes the out directory (config.resolved.yaml, log.csv,
+  // plots, summary.json last) and returns the summary.
+  virtual RunResult run(const RunOptions& options) = 0;
+};
+
+// Throws InputError for any bad input; nothing is written.
+std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem::path& config_path);
+
+// The scenario kinds (scenario_<kind>.cc).
+std::unique_ptr<Scenario> prepare_stand(const RunConfig& config, const std::filesystem::path& config_path);
+std::unique_ptr<Scenario> prepare_locomotion(const RunConfig& config, const std::filesystem::path& config_path);
+std::unique_ptr<Scenario> prepare_swing_leg(const RunConfig& config, const std::filesystem::path& config_path);
+
+}  // namespace quadsim::app

@@ -1,0 +1,403 @@
+// The locomotion scenario: the quadruped walks under the gait scheduler, the
+// MPC in stance and the proposed swing law, through a command schedule,
+// pushes and terrain.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+
+#include "app/locomotion_config.h"
+#include "app/observers.h"
+#include "app/quadruped_plant.h"
+#include "app/scenario.h"
+#include "core/rotation.h"
+
+namespace quadsim::app {
+namespace {
+
+// A seeded height field of bumps up to amplitude_m, smoothed over neighbours,
+// flat around the start.
+sim::Terrain make_terrain(const TerrainConfig& tc, unsigned seed) {
+  sim::Terrain t;
+  t.friction = tc.friction;
+  if (tc.type == "flat") return t;
+  if (tc.type == "step") {
+    t.type = sim::Terrain::Type::kStep;
+    t.step_x_m = tc.step_x_m;
+    t.step_height_m = tc.step_height_m;
+    return t;
+  }
+  t.type = sim::Terrain::Type::kHeightField;
+  t.spacing_m = tc.spacing_m;
+  t.rows = t.cols = static_cast<int>(std::lround(tc.size_m / tc.spacing_m)) + 1;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, tc.amplitude_m);
+  std::vector<double> raw(static_cast<std::size_t>(t.rows) * t.cols);
+  for (double& h : raw) h = u(rng);
+  t.heights_m.assign(raw.size(), 0.0);
+  const double half = (t.cols - 1) / 2.0;
+  for (int r = 0; r < t.rows; ++r) {
+    for (int c = 0; c < t.cols; ++c) {
+      const double x = (c - half) * t.spacing_m, y = (r - half) * t.spacing_m;
+      if (std::hypot(x, y) < tc.flat_radius_m) continue;
+      double sum = 0.0;
+      int n = 0;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int rr = std::clamp(r + dr, 0, t.rows - 1), cc = std::clamp(c + dc, 0, t.cols - 1);
+          sum += raw[static_cast<std::size_t>(rr) * t.cols + cc];
+          ++n;
+        }
+      // Smoothing shrinks the peaks; rescale so bumps still reach the amplitude.
+      t.heights_m[static_cast<std::size_t>(r) * t.cols + c] = std::min(tc.amplitude_m, 1.5 * sum / n);
+    }
+  }
+  return t;
+}
+
+LocomotionParams make_params(const LocomotionConfig& lc, const sim::RobotConfig& robot,
+                             const std::filesystem::path& file) {
+  LocomotionParams p;
+  mpc::MpcParams& m = p.mpc;
+  m.mass_kg = lc.mpc.mass_kg;
+  m.inertia_B = lc.mpc.inertia_diag_kgm2.asDiagonal();
+  m.horizon_steps = lc.mpc.horizon_steps;
+  m.dt_s = lc.mpc.dt_s;
+  if (lc.mpc.state_weights.size() != static_cast<std::size_t>(mpc::kStateDim))
+    throw input_error(file.string(), "locomotion.mpc.state_weights",
+                      "has " + std::to_string(lc.mpc.state_weights.size()) + " entries; expected 13 (roll..vz, gravity)");
+  for (int i = 0; i < mpc::kStateDim; ++i) m.state_weights[i] = lc.mpc.state_weights[i];
+  m.force_weight = lc.mpc.force_weight;
+  m.mu = lc.mpc.mu;
+  m.fz_min_N = lc.mpc.fz_min_N;
+  m.fz_max_N = lc.mpc.fz_max_N;
+  if (!(m.fz_min_N < m.fz_max_N))
+    throw input_error(file.string(), "locomotion.mpc.fz_min_N", "expected fz_min_N < fz_max_N");
+  m.solver.tol = lc.mpc.tol;
+  m.solver.max_iter = lc.mpc.max_iter;
+  m.solver.wall_time_budget_s = lc.mpc.wall_time_budget_s;
+  m.solver.tuning.sparse_ldl = lc.mpc.linear_solver == "sparse_ldl";
+  p.mpc_rate_hz = lc.mpc.rate_hz;
+  p.mpc_async = lc.mpc.async;
+  p.mpc_async_latency_s = lc.mpc.async_latency_s;
+  if (lc.mpc.async_latency_s > 1.0 / lc.mpc.rate_hz + 1e-12)
+    throw input_error(file.string(), "locomotion.mpc.async_latency_s",
+                      "longer than one MPC period; expected <= 1 / locomotion.mpc.rate_hz");
+  p.swing_gains.kp_per_s2 = lc.swing_kp_per_s2;
+  p.swing_gains.kd_per_s = lc.swing_kd_per_s;
+  p.swing_apex_m = lc.swing_apex_m;
+  p.foothold.velocity_gain_s = lc.foothold_velocity_gain_s;
+  p.foothold.max_step_m = lc.foothold_max_step_m;
+  p.early_contact_progress = lc.early_contact_progress;
+  p.lost_contact_grace_s = lc.lost_contact_grace_s;
+  p.search_speed_mps = lc.search_speed_mps;
+  p.search_depth_m = lc.search_depth_m;
+  p.stance_kd_Nms_per_rad = lc.stance_kd_Nms_per_rad;
+  p.stance_leg_gravity_compensation = lc.stance_leg_gravity_compensation;
+  p.torque_limit_Nm = robot.torque_limit_Nm;
+  p.foot_radius_m = robot.foot_radius_m;
+  return p;
+}
+
+// The segment in force at t (a default one before the first).
+CommandSegment segment_at(const std::vector<CommandSegment>& commands, double t) {
+  CommandSegment c;
+  for (const CommandSegment& s : commands) {
+    if (s.t_s > t + 1e-12) break;
+    c = s;
+  }
+  return c;
+}
+
+struct GaitChange {
+  double t_s;
+  Gait gait;
+};
+
+std::vector<std::string> locomotion_channels() {
+  std::vector<std::string> c = state_channels();
+  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "pitch_ref_rad", "mpc_iterations_count"}) c.emplace_back(k);
+  // What the controller was given: the truth unless `estimation` adds noise.
+  for (const char* k : {"seen_base_z_m", "seen_base_roll_rad", "seen_base_pitch_rad", "seen_base_vx_mps",
+                        "seen_base_vy_mps", "seen_base_vz_mps"})
+    c.emplace_back(k);
+  for (Leg leg : kAllLegs) {
+    const std::string l(name(leg));
+    for (const char* k : {"_stance_bool", "_scheduled_stance_bool", "_searching_bool", "_early_contact_bool",
+                          "_lost_contact_bool"})
+      c.push_back(l + k);
+    for (const char* axis : {"x", "y", "z"}) c.push_back(l + "_f_mpc_" + axis + "_N");
+    for (const char* axis : {"x", "y", "z"}) c.push_back(l + "_foot_ref_" + axis + "_m");
+    for (const char* axis : {"x", "y", "z"}) c.push_back(l + "_foothold_" + axis + "_m");
+    for (const char* j : {"abduction", "hip", "knee"}) c.push_back(l + "_" + j + "_q_ref_rad");
+  }
+  return c;
+}
+
+void append_seen_state(const RobotState& seen, std::vector<double>& row) {
+  const Vec3 rpy = rpy_from_rotation(seen.base.R_WB.toRotationMatrix());
+  row.push_back(seen.base.p_W.z());
+  row.push_back(rpy.x());
+  row.push_back(rpy.y());
+  for (int i = 0; i < 3; ++i) row.push_back(seen.base.v_W[i]);
+}
+
+void append_diagnostics(const Command& cmd, const RobotState& seen, const LocomotionDiagnostics& d,
+                        std::vector<double>& row) {
+  row.push_back(cmd.vx_mps);
+  row.push_back(cmd.vy_mps);
+  row.push_back(cmd.wz_rps);
+  row.push_back(d.height_ref_m);
+  row.push_back(d.pitch_ref_rad);
+  row.push_back(d.mpc_solved_this_step ? d.mpc_iterations : 0.0);
+  append_seen_state(seen, row);
+  for (const LegDiagnostics& l : d.legs) {
+    row.push_back(l.phase == LegPhase::kStance);
+    row.push_back(l.scheduled == LegPhase::kStance);
+    row.push_back(l.searching);
+    row.push_back(l.early_contact_event);
+    row.push_back(l.lost_contact_event);
+    for (int i = 0; i < 3; ++i) row.push_back(l.f_W[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(l.p_ref_W[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(l.foothold_W[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(l.q_ref[i]);
+  }
+}
+
+
+using LocomotionStep = Step<RobotState, Command, LocomotionOutput>;
+
+// The command schedule and the gait schedule, as one Command at any time.
+class LocomotionSchedule {
+ public:
+  LocomotionSchedule(const std::vector<CommandSegment>& commands, const std::vector<GaitChange>& gaits,
+                     double body_height_m)
+      : commands_(commands), gaits_(gaits), body_height_m_(body_height_m) {}
+  Command at(double t) const {
+    const CommandSegment s = segment_at(commands_, t);
+    Command c{s.vx_mps, s.vy_mps, s.wz_rps};
+    c.body_height_m = s.body_height_m > 0.0 ? s.body_height_m : body_height_m_;
+    c.body_pitch_rad = s.body_pitch_rad;
+    c.gait = &gaits_.front().gait;
+    for (const GaitChange& g : gaits_)
+      if (g.t_s <= t + 1e-12) c.gait = &g.gait;
+    return c;
+  }
+
+ private:
+  const std::vector<CommandSegment>& commands_;
+  const std::vector<GaitChange>& gaits_;
+  double body_height_m_;
+};
+
+// Tracking statistics over the evaluation window, tilt after settling, falls, MPC timing.
+class LocomotionEvaluator final : public Observer<LocomotionStep> {
+ public:
+  LocomotionEvaluator(const RunConfig& config, const sim::PhysicsWorld& world)
+      : e_(config.evaluation), world_(world), eval_from_s(std::max(0.0, config.duration_s - config.locomotion.evaluation_window_s)) {}
+  std::optional<Stop> on_step(const LocomotionStep& step) override {
+    const RobotState& s = step.truth;
+    const double t = s.time_s;
+    const Mat3 R = s.base.R_WB.toRotationMatrix();
+    const Vec3 rpy = rpy_from_rotation(R);
+    double dyaw = rpy.z() - last_yaw_;
+    dyaw -= 2.0 * M_PI * std::round(dyaw / (2.0 * M_PI));
+    yaw_change_rad += dyaw;
+    last_yaw_ = rpy.z();
+    const LocomotionDiagnostics& d = step.output.diagnostics;
+    if (d.mpc_solved_this_step) mpc_solve_total_s += d.mpc_solve_time_s, mpc_solve_times_s.push_back(d.mpc_solve_time_s);
+    last = d;
+    final_position_W = s.base.p_W;
+    if (fell_at_s < 0.0 && fallen(s, world_, e_)) {
+      fell_at_s = t;
+      if (e_.stop_on_fall) return Stop{Stop::Kind::kFell, "base height or tilt out of bounds"};
+    }
+    if (t >= e_.settle_s) max_tilt_rad = std::max(max_tilt_rad, tilt(R));
+    if (t >= eval_from_s) {
+      // Velocity in the heading frame, as commanded.
+      const Vec3 v_h = Eigen::AngleAxisd(-rpy.z(), Vec3::UnitZ()) * s.base.v_W;
+      const Command& c = step.command;
+      vx.add(v_h.x());
+      vx_cmd.add(c.vx_mps);
+      vx_sq_err += (v_h.x() - c.vx_mps) * (v_h.x() - c.vx_mps);
+      yaw_rate.add(s.base.omega_W.z());
+      yaw_rate_cmd.add(c.wz_rps);
+      height.add(s.base.p_W.z());
+      height_ref.add(d.height_ref_m);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  const EvaluationConfig& e_;
+  const sim::PhysicsWorld& world_;
+  double last_yaw_ = 0.0;
+
+ public:
+  const double eval_from_s;
+  Stats vx, vx_cmd, yaw_rate, yaw_rate_cmd, height, height_ref;
+  double vx_sq_err = 0.0, max_tilt_rad = 0.0, fell_at_s = -1.0, yaw_change_rad = 0.0, mpc_solve_total_s = 0.0;
+  std::vector<double> mpc_solve_times_s;
+  LocomotionDiagnostics last;
+  Vec3 final_position_W = Vec3::Zero();
+};
+
+std::vector<GaitChange> load_gaits(const LocomotionConfig& lc, const std::string& file) {
+  if (lc.gaits.empty() || lc.gaits.front().t_s != 0.0)
+    throw input_error(file, "locomotion.gaits", "expected a list whose first entry has t_s 0");
+  std::vector<GaitChange> changes;
+  for (const GaitSegment& g : lc.gaits) changes.push_back({g.t_s, load_gait(g.gait.path)});
+  for (std::size_t i = 1; i < changes.size(); ++i)
+    if (!(changes[i].t_s > changes[i - 1].t_s))
+      throw input_error(file, "locomotion.gaits[" + std::to_string(i) + "].t_s", "expected increasing times");
+  for (std::size_t i = 1; i < lc.commands.size(); ++i)
+    if (!(lc.commands[i].t_s > lc.commands[i - 1].t_s))
+      throw input_error(file, "locomotion.commands[" + std::to_string(i) + "].t_s", "expected increasing times");
+  return changes;
+}
+
+class LocomotionScenario final : public Scenario {
+ public:
+  LocomotionScenario(const RunConfig& config, const std::filesystem::path& config_path)
+      : config_(config),
+        gaits_(load_gaits(config.locomotion, config_path.string())),
+        quadruped_(load_quadruped(config, make_terrain(config.terrain, config.seed))),
+        plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
+        controller_(make_params(config.locomotion, quadruped_->config(), config_path), gaits_.front().gait) {}
+
+  std::string describe() const override {
+    std::string gaits;
+    for (const GaitChange& g : gaits_) gaits += (gaits.empty() ? "" : " -> ") + g.gait.name;
+    return "robot " + quadruped_->config().source.string() + ", gaits " + gaits + ", " +
+           std::to_string(config_.locomotion.commands.size()) + " command segments, " +
+           std::to_string(config_.locomotion.pushes.size()) + " pushes, terrain " + config_.terrain.type;
+  }
+
+  RunResult run(const RunOptions& options) override;
+
+ private:
+  RunConfig config_;
+  std::vector<GaitChange> gaits_;
+  std::unique_ptr<sim::Quadruped> quadruped_;
+  QuadrupedPlant plant_;
+  LocomotionController controller_;
+};
+
+RunResult LocomotionScenario::run(const RunOptions& options) {
+  const LocomotionConfig& lc = config_.locomotion;
+  const sim::RobotConfig& robot = quadruped_->config();
+  prepare_out_dir(config_, options);
+  render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
+  const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) + config_.initial.base_height_m);
+  quadruped_->reset(start, robot.standing_pose_rad);
+
+  LogObserver<LocomotionStep> log(options.out_dir / "log.csv", locomotion_channels(),
+                                  log_decimation(config_.log.rate_hz, config_.physics.dt_s),
+                                  [](const LocomotionStep& s, std::vector<double>& row) {
+                                    append_state(s.truth, row);
+                                    append_diagnostics(s.command, s.seen, s.output.diagnostics, row);
+                                  });
+  VideoObserver<LocomotionStep> video(recorder, *quadruped_, [](const LocomotionStep& s) {
+    render::OverlayInfo info;
+    info.gait = s.command.gait->name;
+    info.command = s.command;
+    for (const LegDiagnostics& l : s.output.diagnostics.legs)
+      if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
+    return info;
+  });
+  LocomotionEvaluator eval(config_, quadruped_->physics());
+  Progress progress(options.progress, config_.duration_s);
+  ProgressObserver<LocomotionStep> progress_line(progress);
+  Observer<LocomotionStep>* const observers[] = {&eval, &log, &video, &progress_line};
+  const LoopResult loop =
+      simulate(plant_, LocomotionSchedule(lc.commands, gaits_, lc.body_height_m), controller_,
+               std::lround(config_.duration_s / config_.physics.dt_s), std::span<Observer<LocomotionStep>* const>(observers));
+  progress.done();
+
+  RunResult result;
+  const double sim_s = loop.sim_time_s;
+  record_outcome(outcome(loop, progress.wall_s(), eval.fell_at_s), result);
+  const LocomotionDiagnostics& diag = eval.last;
+  const mpc::MpcStats& mpc_stats = diag.mpc;
+  nlohmann::json& s = result.summary;
+  s["evaluation_from_s"] = eval.eval_from_s;
+  s["vx_mean_mps"] = eval.vx.mean;
+  s["vx_cmd_mps"] = eval.vx_cmd.mean;
+  s["vx_rms_error_mps"] = eval.vx.n > 0 ? std::sqrt(eval.vx_sq_err / static_cast<double>(eval.vx.n)) : 0.0;
+  s["yaw_rate_mean_rps"] = eval.yaw_rate.mean;
+  s["yaw_rate_cmd_rps"] = eval.yaw_rate_cmd.mean;
+  s["yaw_change_rad"] = eval.yaw_change_rad;
+  s["base_height_mean_m"] = eval.height.mean;
+  s["base_height_std_m"] = eval.height.stddev();
+  s["height_ref_mean_m"] = eval.height_ref.mean;
+  s["max_tilt_rad"] = eval.max_tilt_rad;
+  s["early_contacts"] = diag.early_contacts;
+  s["lost_contacts"] = diag.lost_contacts;
+  s["swing_targets_out_of_reach"] = diag.swing_ik_clamped;
+  s["mpc_solves"] = mpc_stats.solves;
+  s["mpc_solve_ms_p50"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.5);
+  s["mpc_solve_ms_p99"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.99);
+  s["mpc_fallbacks"] = mpc_stats.fallbacks;
+  s["mpc_failures"] = mpc_stats.failures;
+  s["mpc_budget_overruns"] = mpc_stats.budget_overruns;
+  s["mpc_iterations_mean"] = mpc_stats.solves > 0 ? static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves : 0.0;
+  s["mpc_linear_solver"] = lc.mpc.linear_solver;
+  s["mpc_rate_hz"] = lc.mpc.rate_hz;
+  s["mpc_async"] = lc.mpc.async;
+  const double per_sim_s = sim_s > 0.0 ? 1.0 / sim_s : 0.0;
+  s["wall_s_per_sim_s"] = {{"physics", loop.timing.plant_s * per_sim_s},
+                           {"controller", loop.timing.controller_s * per_sim_s},
+                           {"mpc", eval.mpc_solve_total_s * per_sim_s},
+                           {"observers", loop.timing.observers_s * per_sim_s}};
+  s["final_position_m"] = {eval.final_position_W.x(), eval.final_position_W.y(), eval.final_position_W.z()};
+  s["terrain"] = config_.terrain.type;
+  s["robot_path"] = robot.source.string();
+  s["state_source"] = plant_.noisy() ? "simulator ground truth plus Gaussian noise (estimation section)"
+                                     : "simulator ground truth";
+  if (lc.plots) {
+    const std::string title = options.config_path.filename().string() + " @ " + git_revision();
+    const std::string problem = run_plot_script("plot_locomotion.py", options.out_dir, title);
+    if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
+    s["plots_error"] = problem;
+  }
+  s["video"] = recorder.finish();
+  result.video_failed = recorder.video_failed();
+  finish_summary(s, config_, options);
+  return result;
+}
+
+}  // namespace
+
+Gait load_gait(const std::filesystem::path& file) {
+  GaitFile gf;
+  config::ConfigReader::read_file(file, gf, config::load_yaml(file));
+  const std::string f = file.string();
+  auto check4 = [&](std::size_t n, const char* key) {
+    if (n != kNumLegs) throw input_error(f, key, "has " + std::to_string(n) + " entries; expected 4 (FR, FL, RR, RL)");
+  };
+  check4(gf.duty_factor.size(), "duty_factor");
+  check4(gf.initial_phase.size(), "initial_phase");
+  check4(gf.initial_state.size(), "initial_state");
+  Gait g;
+  g.name = file.stem().string();
+  g.stance_duration_s = gf.stance_duration_s;
+  for (Leg leg : kAllLegs) {
+    const std::size_t i = index(leg);
+    g.duty_factor[i] = gf.duty_factor[i];
+    g.initial_phase[i] = gf.initial_phase[i];
+    const std::string& s = gf.initial_state[i];
+    if (s != "swing" && s != "stance")
+      throw input_error(f, "initial_state[" + std::to_string(i) + "]", "value '" + s + "', expected swing or stance");
+    g.initial_state[i] = s == "swing" ? LegPhase::kSwing : LegPhase::kStance;
+  }
+  if (!next_all_stance(g, 0.0, 0.0))
+    throw input_error(f, "duty_factor", "no instant has all four legs in stance; gait changes need one");
+  return g;
+}
+
+std::unique_ptr<Scenario> prepare_locomotion(const RunConfig& config, const std::filesystem::path& config_path) {
+  return std::make_unique<LocomotionScenario>(config, config_path);
+}
+
+}  // namespace quadsim::app

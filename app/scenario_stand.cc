@@ -1,0 +1,129 @@
+// The stand scenario: the quadruped dropped from the initial height holds its
+// standing pose under joint PD (thesis Table 3.1 gains).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app/observers.h"
+#include "app/quadruped_plant.h"
+#include "app/scenario.h"
+#include "controllers/stand_controller.h"
+#include "core/rotation.h"
+
+namespace quadsim::app {
+namespace {
+
+using StandStep = Step<RobotState, Command, StandOutput>;
+
+struct ConstantCommand {
+  Command command;
+  Command at(double) const { return command; }
+};
+
+// Fall, height, tilt and foot slide after evaluation.settle_s.
+class StandEvaluator final : public Observer<StandStep> {
+ public:
+  StandEvaluator(const EvaluationConfig& e, const sim::PhysicsWorld& world) : e_(e), world_(world) {}
+  std::optional<Stop> on_step(const StandStep& step) override {
+    const RobotState& s = step.truth;
+    if (fell_at_s < 0.0 && fallen(s, world_, e_)) {
+      fell_at_s = s.time_s;
+      if (e_.stop_on_fall) return Stop{Stop::Kind::kFell, "base height or tilt out of bounds"};
+    }
+    if (s.time_s < e_.settle_s) return std::nullopt;
+    height.add(s.base.p_W.z());
+    max_tilt_rad = std::max(max_tilt_rad, tilt(s.base.R_WB.toRotationMatrix()));
+    for (Leg leg : kAllLegs) {
+      const Vec3& p = s.legs[index(leg)].p_foot_W;
+      if (!settled_) foot_at_settle_[index(leg)] = p;
+      max_foot_slide_m = std::max(max_foot_slide_m, (p - foot_at_settle_[index(leg)]).head<2>().norm());
+    }
+    settled_ = true;
+    return std::nullopt;
+  }
+
+  double fell_at_s = -1.0;
+  Stats height;
+  double max_tilt_rad = 0.0;
+  double max_foot_slide_m = 0.0;
+
+ private:
+  const EvaluationConfig& e_;
+  const sim::PhysicsWorld& world_;
+  PerLeg<Vec3> foot_at_settle_ = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  bool settled_ = false;
+};
+
+class StandScenario final : public Scenario {
+ public:
+  StandScenario(const RunConfig& config, const std::filesystem::path& config_path)
+      : config_(config),
+        quadruped_(load_quadruped(config, sim::Terrain{})),
+        plant_(*quadruped_, {}, config.estimation, config.seed),
+        controller_(quadruped_->config().standing_pose_rad,
+                    StandGains{config.stand.kp_Nm_per_rad, config.stand.kd_Nms_per_rad}) {}
+
+  std::string describe() const override {
+    const RobotDescription& d = quadruped_->physics().description();
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "robot %s, %zu links, %d movable joints, %.3f kg",
+                  quadruped_->config().source.c_str(), d.links.size(), d.num_movable_joints(), d.total_mass_kg());
+    return buf;
+  }
+
+  RunResult run(const RunOptions& options) override {
+    const sim::RobotConfig& robot = quadruped_->config();
+    prepare_out_dir(config_, options);
+    render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
+    quadruped_->reset(Vec3(0.0, 0.0, config_.initial.base_height_m), robot.standing_pose_rad);
+
+    LogObserver<StandStep> log(options.out_dir / "log.csv", state_channels(),
+                               log_decimation(config_.log.rate_hz, config_.physics.dt_s),
+                               [](const StandStep& s, std::vector<double>& row) { append_state(s.truth, row); });
+    VideoObserver<StandStep> video(recorder, *quadruped_, [](const StandStep& s) {
+      render::OverlayInfo info;
+      info.gait = "stand";
+      info.command = s.command;
+      return info;
+    });
+    StandEvaluator evaluator(config_.evaluation, quadruped_->physics());
+    Progress progress(options.progress, config_.duration_s);
+    ProgressObserver<StandStep> progress_line(progress);
+    Observer<StandStep>* const observers[] = {&log, &video, &evaluator, &progress_line};
+
+    const LoopResult loop = simulate(plant_, ConstantCommand{}, controller_, std::lround(config_.duration_s / config_.physics.dt_s),
+                                     std::span<Observer<StandStep>* const>(observers));
+    progress.done();
+
+    RunResult result;
+    record_outcome(outcome(loop, progress.wall_s(), evaluator.fell_at_s), result);
+    nlohmann::json& s = result.summary;
+    s["base_height_mean_m"] = evaluator.height.mean;
+    s["base_height_std_m"] = evaluator.height.stddev();
+    s["max_tilt_rad"] = evaluator.max_tilt_rad;
+    s["max_foot_slide_m"] = evaluator.max_foot_slide_m;
+    s["statistics_from_s"] = config_.evaluation.settle_s;
+    s["robot_path"] = robot.source.string();
+    s["urdf_path"] = robot.urdf.string();
+    s["state_source"] = plant_.noisy() ? "simulator ground truth plus Gaussian noise (estimation section)"
+                                       : "simulator ground truth";
+    s["video"] = recorder.finish();
+    result.video_failed = recorder.video_failed();
+    finish_summary(s, config_, options);
+    return result;
+  }
+
+ private:
+  RunConfig config_;
+  std::unique_ptr<sim::Quadruped> quadruped_;
+  QuadrupedPlant plant_;
+  StandController controller_;
+};
+
+}  // namespace
+
+std::unique_ptr<Scenario> prepare_stand(const RunConfig& config, const std::filesystem::path& config_path) {
+  return std::make_unique<StandScenario>(config, config_path);
+}
+
+}  // namespace quadsim::app
