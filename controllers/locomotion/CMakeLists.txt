@@ -2,6 +2,7 @@
 # controller that joins the MPC (stance) and the proposed swing law (no Bullet).
 add_library(quadsim_locomotion
   gait.cc
+  contact_phase.cc
   swing_trajectory.cc
   locomotion_controller.cc
 )

@@ -66,68 +66,30 @@ Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Comm
 }
 
 void LocomotionController::update_phases(const RobotState& state, const Command& command, double t) {
+  const ContactPhaseParams contact_params{params_.early_contact_progress, params_.lost_contact_grace_s};
   for (Leg leg : kAllLegs) {
     LegControl& c = control_[index(leg)];
     LegDiagnostics& d = diag_.legs[index(leg)];
     const LegState& ls = state.legs[index(leg)];
-    const LegSchedule sched = scheduler_.at(leg, t);
-    const bool lift_off_due = c.last_scheduled == LegPhase::kStance && sched.phase == LegPhase::kSwing;
-    c.last_scheduled = sched.phase;
-    d.early_contact_event = false;
-    d.lost_contact_event = false;
-    d.scheduled = sched.phase;
+    ContactStepInput in;
+    in.t_s = t;
+    in.schedule = scheduler_.at(leg, t);
+    in.lift_off_due = c.last_scheduled == LegPhase::kStance && in.schedule.phase == LegPhase::kSwing;
+    in.contact = ls.contact;
+    in.p_foot_W = ls.p_foot_W;
+    in.p_foothold_W = c.foothold_W;
+    c.last_scheduled = in.schedule.phase;
+    const ContactEvent event = advance(c, in, contact_params);
 
-    auto touch_down = [&] {
-      c.phase = LegPhase::kStance;
-      c.searching = false;
-      c.no_contact_since_s = -1.0;
-      c.stance_foot_W = ls.p_foot_W;
-    };
-    auto start_search = [&](const Vec3& from) {
-      c.phase = LegPhase::kSwing;
-      c.searching = true;
-      c.search_start_s = t;
-      c.search_from_W = from;
-      d.lost_contact_event = true;
-      ++diag_.lost_contacts;
-    };
-
-    if (c.phase == LegPhase::kStance) {
-      if (lift_off_due) {
-        c.phase = LegPhase::kSwing;
-        c.searching = false;
-        c.swing_start_s = t;
-        c.swing_duration_s = sched.remaining_s;
-        c.liftoff_W = ls.p_foot_W;
-        c.foothold_W = foothold(leg, state, command, t + sched.remaining_s);
-      } else if (!ls.contact) {
-        if (c.no_contact_since_s < 0.0) c.no_contact_since_s = t;
-        if (t - c.no_contact_since_s >= params_.lost_contact_grace_s) start_search(ls.p_foot_W);
-      } else {
-        c.no_contact_since_s = -1.0;
-      }
-    } else if (c.searching) {
-      if (ls.contact) touch_down();
-    } else {
-      const double progress = (t - c.swing_start_s) / c.swing_duration_s;
-      if (ls.contact && progress >= params_.early_contact_progress && progress < 1.0) {
-        touch_down();
-        d.early_contact_event = true;
-        ++diag_.early_contacts;
-      } else if (progress >= 1.0 - kTimeEpsilon_s) {
-        if (ls.contact)
-          touch_down();
-        else
-          start_search(c.foothold_W);
-      } else {
-        // Re-plan the foothold with the current velocity while the foot is in the air.
-        c.foothold_W = foothold(leg, state, command, c.swing_start_s + c.swing_duration_s);
-      }
-    }
-    if (c.phase == LegPhase::kStance && ls.contact) {
-      // The ground the robot stands on, from the feet that carry it.
-      c.stance_foot_W = ls.p_foot_W;
-    }
+    // Plan the foothold at lift-off, then re-plan it with the current velocity while the foot is in the air.
+    const bool in_flight = event == ContactEvent::kLiftOff || event == ContactEvent::kNone;
+    if (c.phase == LegPhase::kSwing && !c.searching && in_flight)
+      c.foothold_W = foothold(leg, state, command, c.swing_start_s + c.swing_duration_s);
+    if (event == ContactEvent::kEarlyTouchDown) ++diag_.early_contacts;
+    if (starts_search(event)) ++diag_.lost_contacts;
+    d.early_contact_event = event == ContactEvent::kEarlyTouchDown;
+    d.lost_contact_event = starts_search(event);
+    d.scheduled = in.schedule.phase;
     d.phase = c.phase;
     d.searching = c.searching;
     d.foothold_W = c.foothold_W;

@@ -19,6 +19,7 @@
 
 #include "controllers/controller.h"
 #include "controllers/leg/laikago_leg.h"
+#include "controllers/locomotion/contact_phase.h"
 #include "controllers/locomotion/gait.h"
 #include "controllers/locomotion/swing_trajectory.h"
 #include "controllers/mpc/async_mpc.h"
@@ -95,18 +96,10 @@ class LocomotionController final : public Controller {
   mpc::MpcStats mpc_stats();
 
  private:
-  struct LegControl {
-    LegPhase phase = LegPhase::kStance;
+  // The contact state machine's per-leg value plus what the controller keeps beside it.
+  struct LegControl : ContactPhase {
     LegPhase last_scheduled = LegPhase::kStance;  // lift-off happens on the schedule's stance -> swing edge
-    bool searching = false;
-    double swing_start_s = 0.0;
-    double swing_duration_s = 0.0;
-    Vec3 liftoff_W = Vec3::Zero();
     Vec3 foothold_W = Vec3::Zero();
-    Vec3 stance_foot_W = Vec3::Zero();
-    double no_contact_since_s = -1.0;
-    double search_start_s = 0.0;
-    Vec3 search_from_W = Vec3::Zero();
   };
 
   void update_phases(const RobotState& state, const Command& command, double t);
