@@ -12,9 +12,11 @@ function(quadsim_add_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES SKIP_RETURN_CODE 77)
 endfunction()
 
-set(parts leg mpc swing)
+# Areas with Bullet-free tests always; each guards its own closed-loop tests
+# with QUADSIM_WITH_SIM. sim, app and render need Bullet throughout.
+set(parts leg mpc swing locomotion)
 if(QUADSIM_WITH_SIM)
-  list(APPEND parts sim app render locomotion)
+  list(APPEND parts sim app render)
 endif()
 foreach(part ${parts})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
