@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages quadsim needs (only the missing ones, quietly),
 # then configures and builds it in Release under build/.
-# Usage: scripts/setup.sh            (as root when packages are missing)
+# Usage: scripts/setup.sh            (as root, or as a user with sudo: it elevates only to install)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,15 +17,19 @@ for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
+  # Root installs directly (a fresh Debian has no sudo); anyone else through sudo.
+  as_root=()
   if [ "$(id -u)" -ne 0 ]; then
-    echo "setup: missing Debian packages: ${missing[*]}" >&2
-    echo "setup: run this script as root (it uses apt-get), or install them yourself." >&2
-    exit 1
+    if ! command -v sudo > /dev/null; then
+      echo "setup: missing Debian packages: ${missing[*]}" >&2
+      echo "setup: run this script as root (it uses apt-get), or install them yourself." >&2
+      exit 1
+    fi
+    as_root=(sudo)
   fi
   echo "setup: installing ${missing[*]}" >&2
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
 fi
 
 mkdir -p build
