@@ -48,10 +48,11 @@ std::optional<std::string> QuadrupedPlant::divergence(const RobotState& s) const
   return std::nullopt;
 }
 
-bool QuadrupedPlant::noisy() const {
+const char* QuadrupedPlant::state_source() const {
   const EstimationConfig& e = noise_;
-  return e.position_noise_m > 0 || e.velocity_noise_mps > 0 || e.orientation_noise_rad > 0 ||
-         e.angular_velocity_noise_rps > 0 || e.joint_angle_noise_rad > 0 || e.joint_rate_noise_rps > 0;
+  const bool noisy = e.position_noise_m > 0 || e.velocity_noise_mps > 0 || e.orientation_noise_rad > 0 ||
+                     e.angular_velocity_noise_rps > 0 || e.joint_angle_noise_rad > 0 || e.joint_rate_noise_rps > 0;
+  return noisy ? "simulator ground truth plus Gaussian noise (estimation section)" : "simulator ground truth";
 }
 
 RobotState QuadrupedPlant::sense(const RobotState& truth) {

@@ -31,7 +31,8 @@ class QuadrupedPlant {
 
   // The force pushing the base at time t (world frame, N): the sum of the active pushes.
   Vec3 push_force_W(double time_s) const;
-  bool noisy() const;
+  // What the controller was given, for the summary.
+  const char* state_source() const;
 
  private:
   sim::Quadruped& quadruped_;

@@ -100,14 +100,18 @@ LocomotionParams make_params(const LocomotionConfig& lc, const sim::RobotConfig&
   return p;
 }
 
-// The segment in force at t (a default one before the first).
-CommandSegment segment_at(const std::vector<CommandSegment>& commands, double t) {
-  CommandSegment c;
-  for (const CommandSegment& s : commands) {
-    if (s.t_s > t + 1e-12) break;
-    c = s;
+// A schedule entry counts from its t_s on, with this slack for rounding in t.
+constexpr double kScheduleEpsilon_s = 1e-12;
+
+// The entry of a time-ordered schedule in force at t; nullptr before the first.
+template <class Entry>
+const Entry* in_force(const std::vector<Entry>& schedule, double t) {
+  const Entry* current = nullptr;
+  for (const Entry& e : schedule) {
+    if (e.t_s > t + kScheduleEpsilon_s) break;
+    current = &e;
   }
-  return c;
+  return current;
 }
 
 struct GaitChange {
@@ -175,13 +179,12 @@ class LocomotionSchedule {
                      double body_height_m)
       : commands_(commands), gaits_(gaits), body_height_m_(body_height_m) {}
   Command at(double t) const {
-    const CommandSegment s = segment_at(commands_, t);
+    const CommandSegment* segment = in_force(commands_, t);
+    const CommandSegment s = segment ? *segment : CommandSegment{};  // before the first: at rest
     Command c{s.vx_mps, s.vy_mps, s.wz_rps};
     c.body_height_m = s.body_height_m > 0.0 ? s.body_height_m : body_height_m_;
     c.body_pitch_rad = s.body_pitch_rad;
-    c.gait = &gaits_.front().gait;
-    for (const GaitChange& g : gaits_)
-      if (g.t_s <= t + 1e-12) c.gait = &g.gait;
+    c.gait = &in_force(gaits_, t)->gait;  // the first gait starts at t_s 0 (load_gaits)
     return c;
   }
 
@@ -206,8 +209,14 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     yaw_change_rad += dyaw;
     last_yaw_ = rpy.z();
     const LocomotionDiagnostics& d = step.output.diagnostics;
-    if (d.mpc_solved_this_step) mpc_solve_total_s += d.mpc_solve_time_s, mpc_solve_times_s.push_back(d.mpc_solve_time_s);
-    last = d;
+    if (d.mpc_solved_this_step) {
+      mpc_solve_total_s += d.mpc_solve_time_s;
+      mpc_solve_times_s.push_back(d.mpc_solve_time_s);
+    }
+    early_contacts = d.early_contacts;
+    lost_contacts = d.lost_contacts;
+    swing_ik_clamped = d.swing_ik_clamped;
+    mpc = d.mpc;
     final_position_W = s.base.p_W;
     if (fell_at_s < 0.0 && fallen(s, world_, e_)) {
       fell_at_s = t;
@@ -239,7 +248,8 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
   Stats vx, vx_cmd, yaw_rate, yaw_rate_cmd, height, height_ref;
   double vx_sq_err = 0.0, max_tilt_rad = 0.0, fell_at_s = -1.0, yaw_change_rad = 0.0, mpc_solve_total_s = 0.0;
   std::vector<double> mpc_solve_times_s;
-  LocomotionDiagnostics last;
+  long early_contacts = 0, lost_contacts = 0, swing_ik_clamped = 0;  // running totals at the last step
+  mpc::MpcStats mpc;
   Vec3 final_position_W = Vec3::Zero();
 };
 
@@ -318,8 +328,7 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   RunResult result;
   const double sim_s = loop.sim_time_s;
   record_outcome(outcome(loop, progress.wall_s(), eval.fell_at_s), result);
-  const LocomotionDiagnostics& diag = eval.last;
-  const mpc::MpcStats& mpc_stats = diag.mpc;
+  const mpc::MpcStats& mpc_stats = eval.mpc;
   nlohmann::json& s = result.summary;
   s["evaluation_from_s"] = eval.eval_from_s;
   s["vx_mean_mps"] = eval.vx.mean;
@@ -332,9 +341,9 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["base_height_std_m"] = eval.height.stddev();
   s["height_ref_mean_m"] = eval.height_ref.mean;
   s["max_tilt_rad"] = eval.max_tilt_rad;
-  s["early_contacts"] = diag.early_contacts;
-  s["lost_contacts"] = diag.lost_contacts;
-  s["swing_targets_out_of_reach"] = diag.swing_ik_clamped;
+  s["early_contacts"] = eval.early_contacts;
+  s["lost_contacts"] = eval.lost_contacts;
+  s["swing_targets_out_of_reach"] = eval.swing_ik_clamped;
   s["mpc_solves"] = mpc_stats.solves;
   s["mpc_solve_ms_p50"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.5);
   s["mpc_solve_ms_p99"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.99);
@@ -353,8 +362,7 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["final_position_m"] = {eval.final_position_W.x(), eval.final_position_W.y(), eval.final_position_W.z()};
   s["terrain"] = config_.terrain.type;
   s["robot_path"] = robot.source.string();
-  s["state_source"] = plant_.noisy() ? "simulator ground truth plus Gaussian noise (estimation section)"
-                                     : "simulator ground truth";
+  s["state_source"] = plant_.state_source();
   if (lc.plots) {
     const std::string title = options.config_path.filename().string() + " @ " + git_revision();
     const std::string problem = run_plot_script("plot_locomotion.py", options.out_dir, title);

@@ -105,8 +105,7 @@ class StandScenario final : public Scenario {
     s["statistics_from_s"] = config_.evaluation.settle_s;
     s["robot_path"] = robot.source.string();
     s["urdf_path"] = robot.urdf.string();
-    s["state_source"] = plant_.noisy() ? "simulator ground truth plus Gaussian noise (estimation section)"
-                                       : "simulator ground truth";
+    s["state_source"] = plant_.state_source();
     s["video"] = recorder.finish();
     result.video_failed = recorder.video_failed();
     finish_summary(s, config_, options);
