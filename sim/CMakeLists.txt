@@ -2,6 +2,7 @@
 add_library(quadsim_sim
   urdf.cc
   physics.cc
+  terrain.cc
   quadruped.cc
 )
 target_include_directories(quadsim_sim PUBLIC ${QUADSIM_SOURCE_DIR})

@@ -452,24 +452,8 @@ GroundContact PhysicsWorld::ground_contact(int link) const {
   return out;
 }
 
-double PhysicsWorld::terrain_height(double x, double y) const {
-  const Terrain& t = impl_->options.terrain;
-  switch (t.type) {
-    case Terrain::Type::kFlat: return 0.0;
-    case Terrain::Type::kStep: return x >= t.step_x_m ? t.step_height_m : 0.0;
-    case Terrain::Type::kHeightField: {
-      // Bilinear in the grid, as Bullet triangulates it closely enough for logging.
-      const double gx = x / t.spacing_m + (t.cols - 1) / 2.0;
-      const double gy = y / t.spacing_m + (t.rows - 1) / 2.0;
-      const int ix = std::clamp(static_cast<int>(std::floor(gx)), 0, t.cols - 2);
-      const int iy = std::clamp(static_cast<int>(std::floor(gy)), 0, t.rows - 2);
-      const double fx = std::clamp(gx - ix, 0.0, 1.0);
-      const double fy = std::clamp(gy - iy, 0.0, 1.0);
-      auto h = [&](int r, int c) { return t.heights_m[static_cast<std::size_t>(r) * t.cols + c]; };
-      return (1 - fy) * ((1 - fx) * h(iy, ix) + fx * h(iy, ix + 1)) + fy * ((1 - fx) * h(iy + 1, ix) + fx * h(iy + 1, ix + 1));
-    }
-  }
-  return 0.0;
+double PhysicsWorld::terrain_height(double x_m, double y_m) const {
+  return sim::terrain_height(impl_->options.terrain, x_m, y_m);
 }
 
 Eigen::VectorXd PhysicsWorld::forward_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,

@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "core/types.h"
+#include "sim/terrain.h"
 #include "sim/urdf.h"
 
 namespace quadsim::sim {
@@ -22,21 +23,6 @@ struct ContactParams {
   double stiffness_N_per_m = 0.0;    // 0: Bullet's rigid contact (ERP/CFM defaults)
   double damping_Ns_per_m = 0.0;
   double spinning_friction = 0.0;
-};
-
-// What the ground is. A plane at z = 0 unless a height field or step is given.
-struct Terrain {
-  enum class Type { kFlat, kHeightField, kStep };
-  Type type = Type::kFlat;
-  // kHeightField: heights_m on a square grid of rows x cols, spacing_m apart,
-  // centred on the origin. kStep: height step_height_m for x >= step_x_m.
-  std::vector<double> heights_m;
-  int rows = 0;
-  int cols = 0;
-  double spacing_m = 0.0;
-  double step_x_m = 0.0;
-  double step_height_m = 0.0;
-  double friction = 1.0;
 };
 
 struct PhysicsOptions {
@@ -99,7 +85,7 @@ class PhysicsWorld {
   Eigen::VectorXd applied_torques() const;  // as applied in the last step
   Eigen::Isometry3d link_pose(int link) const;  // URDF link frame in world
   GroundContact ground_contact(int link) const;  // from the last step
-  double terrain_height(double x, double y) const;
+  double terrain_height(double x_m, double y_m) const;  // sim::terrain_height of options().terrain
 
   // Bullet's own articulated-body dynamics, for cross-checks (fixed base, no
   // contacts; the world state is restored afterwards).

@@ -1,9 +1,17 @@
 # Off-screen rendering (OSMesa), video export (ffmpeg), PNG frames, the run recorder.
 # Links OSMesa only: libGL or GLU beside it sends the calls to GLVND and frames come back empty.
 add_library(quadsim_render
+  camera.cc
   font.cc
+  ground.cc
   image.cc
+  lighting.cc
+  meshes.cc
+  overlays.cc
+  primitives.cc
   renderer.cc
+  robot_parts.cc
+  shadows.cc
   video_writer.cc
   recorder.cc
 )

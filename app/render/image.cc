@@ -65,4 +65,21 @@ Image hstack(const std::vector<Image>& images, int gap_px, const std::uint8_t ba
   return out;
 }
 
+void downsample(const std::vector<std::uint8_t>& source, int factor, Image& out) {
+  const int source_width = out.width * factor;
+  const int samples = factor * factor;
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      int sum[4] = {0, 0, 0, 0};
+      for (int dy = 0; dy < factor; ++dy) {
+        const std::uint8_t* row =
+            source.data() + (static_cast<std::size_t>(y * factor + dy) * source_width + x * factor) * 4;
+        for (int dx = 0; dx < factor * 4; ++dx) sum[dx % 4] += row[dx];
+      }
+      std::uint8_t* px = out.pixel(x, y);
+      for (int c = 0; c < 4; ++c) px[c] = static_cast<std::uint8_t>((sum[c] + samples / 2) / samples);
+    }
+  }
+}
+
 }  // namespace quadsim::render

@@ -29,6 +29,10 @@ Image read_png(const std::filesystem::path& file);
 // Images side by side, top-aligned, gap_px of background between them.
 Image hstack(const std::vector<Image>& images, int gap_px, const std::uint8_t background_rgba[4]);
 
+// Box filter: each factor x factor block of source (an RGBA image factor
+// times out's size, top row first) becomes one pixel of out, rounded to nearest.
+void downsample(const std::vector<std::uint8_t>& source, int factor, Image& out);
+
 // Text in the built-in 5x7 bitmap font (printable ASCII; others draw as '?'),
 // each font pixel scale x scale, top-left at (x, y), over a translucent box.
 void draw_text(Image& image, int x, int y, const std::string& text, int scale, const std::uint8_t rgba[4]);

@@ -1,5 +1,17 @@
 // Off-screen rendering of a robot scene: OSMesa (software OpenGL, no display,
-// no GPU), legacy fixed-function GL. OSMesa and GL types stay in renderer.cc.
+// no GPU), legacy fixed-function GL. This is the public interface; the parts
+// beside it are internal, each named after what it draws:
+//   renderer.cc      the OSMesa context and the order a frame is drawn in
+//   gl.h             the only header with GL (and OSMesa) in it, helpers for the parts
+//   parts.h          what the parts share without GL: display list ids, unit shapes, sun, sky
+//   primitives.cc    unit box, sphere, cylinder, cone, disc, ring as display lists
+//   meshes.*         mesh files through assimp (only meshes.cc sees assimp)
+//   robot_parts.*    a description's visuals as draw calls, each mesh file read once
+//   camera.*         projection and view matrices, project, resolve_camera
+//   lighting.*       sky, lights, material, fog
+//   ground.*         the terrain, drawn from sim::terrain_height; stencil marks for shadows
+//   shadows.*        the robot projected along the sun onto the ground
+//   overlays.*       markers, arrows, paths (GL) and text lines (into the image)
 //
 // A scene is a robot description (URDF primitives and meshes, colours from the
 // URDF materials times the mesh files' material colours), the ground (checker
@@ -18,6 +30,7 @@
 #include "app/render/image.h"
 #include "app/render/render_config.h"
 #include "sim/physics.h"
+#include "sim/terrain.h"
 #include "sim/urdf.h"
 
 namespace quadsim::render {

@@ -1,0 +1,79 @@
+// Mesh files through assimp: triangles grouped by material, one display list each.
+#include "app/render/meshes.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <map>
+#include <string>
+
+#include "app/render/gl.h"
+
+namespace quadsim::render {
+namespace {
+
+// One material's triangles of a mesh file, in the file's frame.
+struct SubMesh {
+  std::vector<float> positions;  // xyz per vertex, 3 vertices per triangle
+  std::vector<float> normals;
+  Rgba rgba = Rgba::Ones();
+};
+
+std::vector<SubMesh> load_mesh(const std::filesystem::path& file) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices |
+                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  if (scene == nullptr || scene->mNumMeshes == 0)
+    throw RenderError("cannot read mesh '" + file.string() + "': " + importer.GetErrorString());
+  std::map<unsigned, SubMesh> by_material;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || !mesh->HasNormals()) continue;
+    SubMesh& sub = by_material[mesh->mMaterialIndex];
+    const aiMaterial* material = scene->mMaterials[mesh->mMaterialIndex];
+    aiColor4D diffuse(1, 1, 1, 1);
+    // A file without materials gets assimp's default one: then the URDF colour alone counts.
+    if (material->GetName() != aiString(AI_DEFAULT_MATERIAL_NAME) &&
+        material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS)
+      sub.rgba = Rgba(diffuse.r, diffuse.g, diffuse.b, 1.0);
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      for (unsigned k = 0; k < 3; ++k) {
+        const aiVector3D& p = mesh->mVertices[face.mIndices[k]];
+        const aiVector3D& n = mesh->mNormals[face.mIndices[k]];
+        sub.positions.insert(sub.positions.end(), {p.x, p.y, p.z});
+        sub.normals.insert(sub.normals.end(), {n.x, n.y, n.z});
+      }
+    }
+  }
+  std::vector<SubMesh> out;
+  for (auto& [index, sub] : by_material)
+    if (!sub.positions.empty()) out.push_back(std::move(sub));
+  if (out.empty()) throw RenderError("mesh '" + file.string() + "' has no triangles");
+  return out;
+}
+
+ListId compile_submesh(const SubMesh& sub) {
+  return gl::compile([&] {
+    glBegin(GL_TRIANGLES);
+    for (std::size_t i = 0; i < sub.positions.size(); i += 3) {
+      glNormal3fv(&sub.normals[i]);
+      glVertex3fv(&sub.positions[i]);
+    }
+    glEnd();
+  });
+}
+
+}  // namespace
+
+std::vector<MeshList> compile_mesh(const std::filesystem::path& file) {
+  std::vector<MeshList> lists;
+  for (const SubMesh& sub : load_mesh(file)) lists.push_back({compile_submesh(sub), sub.rgba});
+  return lists;
+}
+
+}  // namespace quadsim::render

@@ -1,0 +1,106 @@
+// Markers, arrows, paths (GL) and text lines (into the image) over the scene.
+#include "app/render/overlays.h"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "app/render/gl.h"
+
+namespace quadsim::render {
+namespace {
+
+constexpr double kMarkerLift_m = 0.002;  // above the ground, against z-fighting
+constexpr double kArrowShaftRadius_m = 0.008;
+constexpr double kArrowHeadRadius_m = 0.02;
+constexpr double kArrowHeadLength_m = 0.045;
+constexpr double kMinTube_m = 1e-9;      // shorter segments are not drawn
+constexpr double kMinArrow_m = 1e-6;
+constexpr int kReferenceHeightPx = 240;  // text scale 1 per this many image rows
+constexpr int kTextMarginFontPx = 4;     // from the image's top left corner
+
+// Rotation taking +z onto the unit vector d.
+Eigen::Matrix3d z_onto(const Vec3& d) {
+  return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix();
+}
+
+void draw_marker(const Marker& m, const Primitives& primitives) {
+  glPushMatrix();
+  glTranslated(m.p_W.x(), m.p_W.y(), m.p_W.z() + (m.kind == Marker::Kind::kSphere ? 0.0 : kMarkerLift_m));
+  glScaled(m.radius_m, m.radius_m, m.radius_m);
+  gl::color(m.rgba);
+  glCallList(m.kind == Marker::Kind::kDisc   ? primitives.disc
+             : m.kind == Marker::Kind::kRing ? primitives.ring
+                                             : primitives.sphere);
+  glPopMatrix();
+}
+
+// A segment a-b as a cylinder of radius r.
+void draw_tube(const Vec3& a, const Vec3& b, double r, const Primitives& primitives) {
+  const Vec3 d = b - a;
+  const double len = d.norm();
+  if (len < kMinTube_m) return;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = z_onto(d / len);
+  T.translation() = (a + b) / 2.0;
+  glPushMatrix();
+  gl::mult(T);
+  glScaled(r, r, len);
+  glCallList(primitives.cylinder);
+  glPopMatrix();
+}
+
+void draw_arrow(const Arrow& a, const Primitives& primitives) {
+  const Vec3 d = a.to_W - a.from_W;
+  const double len = d.norm();
+  if (len < kMinArrow_m) return;
+  const double head = std::min(kArrowHeadLength_m, 0.5 * len);
+  const Vec3 u = d / len;
+  gl::color(a.rgba);
+  draw_tube(a.from_W, a.to_W - head * u, kArrowShaftRadius_m, primitives);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = z_onto(u);
+  T.translation() = a.to_W - head * u;
+  glPushMatrix();
+  gl::mult(T);
+  glScaled(kArrowHeadRadius_m, kArrowHeadRadius_m, head);
+  glCallList(primitives.cone);
+  glPopMatrix();
+}
+
+void draw_polyline(const Polyline& line, const Primitives& primitives) {
+  gl::color(line.rgba);
+  for (std::size_t i = 1; i < line.points_W.size(); ++i)
+    draw_tube(line.points_W[i - 1], line.points_W[i], line.radius_m, primitives);
+  for (const Vec3& p : line.points_W) {
+    glPushMatrix();
+    glTranslated(p.x(), p.y(), p.z());
+    glScaled(line.radius_m, line.radius_m, line.radius_m);
+    glCallList(primitives.sphere);
+    glPopMatrix();
+  }
+}
+
+}  // namespace
+
+void draw_overlay_shapes(const Overlay& overlay, const Primitives& primitives) {
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(-1.0f, -2.0f);
+  for (const Marker& marker : overlay.markers) draw_marker(marker, primitives);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  // Arrows and paths show through the robot.
+  glClear(GL_DEPTH_BUFFER_BIT);
+  for (const Arrow& a : overlay.arrows) draw_arrow(a, primitives);
+  for (const Polyline& p : overlay.polylines) draw_polyline(p, primitives);
+}
+
+void draw_overlay_text(Image& image, const Overlay& overlay, int text_scale) {
+  const int scale = text_scale > 0 ? text_scale : std::max(1, image.height / kReferenceHeightPx);
+  const std::uint8_t white[4] = {255, 255, 255, 255};
+  int y = kTextMarginFontPx * scale;
+  for (const std::string& line : overlay.text) {
+    draw_text(image, kTextMarginFontPx * scale, y, line, scale, white);
+    y += text_height_px(scale);
+  }
+}
+
+}  // namespace quadsim::render
