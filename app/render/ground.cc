@@ -1,10 +1,12 @@
-// The ground: checker tiles, the step's two levels and face, the height field's mesh.
+// The ground as a mesh sampled from sim::terrain_height: flat tiles, sampled
+// tiles, and vertical faces where the height jumps.
 #include "app/render/ground.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <utility>
+#include <map>
+#include <optional>
 
 #include "app/render/gl.h"
 
@@ -13,115 +15,254 @@ namespace {
 
 constexpr double kTile_m = 0.5;         // checker square
 constexpr int kTilesHalf = 40;          // tiles each side of the patch centre (20 m)
-constexpr double kUnderField_m = 0.01;  // the plain ground below a height field's lowest point
+constexpr int kCellsPerTile = 5;        // samples 10 cm apart on uneven tiles
+// Uneven tiles farther than this many tiles from the centre (6 m, in the fog
+// beyond): a fan from the tile centre to its border samples, unless a face
+// crosses the border. Their borders match the full meshes, so no cracks.
+constexpr int kFullMeshTiles = 12;
+constexpr double kCell_m = kTile_m / kCellsPerTile;
+// Along a cell edge, a height change above this is looked at for a jump...
+constexpr double kMinJump_m = 0.002;
+// ...by this many bisections (10 cm / 2^24: the face placed to 6 nm); a jump
+// keeps at least half of kMinJump_m over that width, a slope does not.
+constexpr int kBisections = 24;
+// Normals from neighbours steeper than this (45 deg) ignore them: across a face.
+constexpr double kMaxNormalSlope = 1.0;
 const Rgba kTileLight(0.80, 0.80, 0.78, 1.0);
 const Rgba kTileDark(0.62, 0.64, 0.66, 1.0);
-const Rgba kStepSide(0.55, 0.50, 0.45, 1.0);
+const Rgba kFace(0.55, 0.50, 0.45, 1.0);
 
-ListId compile_patch() {
-  return gl::compile([] {
-    glNormal3d(0, 0, 1);
-    glBegin(GL_QUADS);
-    for (int i = -kTilesHalf; i < kTilesHalf; ++i)
-      for (int j = -kTilesHalf; j < kTilesHalf; ++j) {
-        gl::color(((i + j) & 1) ? kTileDark : kTileLight);
-        const double x = i * kTile_m, y = j * kTile_m;
-        glVertex3d(x, y, 0);
-        glVertex3d(x + kTile_m, y, 0);
-        glVertex3d(x + kTile_m, y + kTile_m, 0);
-        glVertex3d(x, y + kTile_m, 0);
+struct Vertex {
+  Vec3 p;  // tile-patch frame: world shifted by (shift_x_m, shift_y_m, 0)
+  Vec3 n;
+  Rgba rgba;
+};
+
+// One stencil value's polygons: quads (flat tiles) and triangles.
+struct Batch {
+  std::vector<Vertex> quads;
+  std::vector<Vertex> triangles;
+};
+
+// Where the height jumps along an edge: the point, and the height on each side.
+struct Crossing {
+  Vec3 p_from;  // at the point, the height from the edge's start side
+  Vec3 p_to;
+};
+
+class MeshBuilder {
+ public:
+  MeshBuilder(const sim::Terrain& terrain, double shift_x_m, double shift_y_m)
+      : terrain_(terrain), sx_(shift_x_m), sy_(shift_y_m) {}
+
+  void add_tile(int i, int j, bool full_mesh) {
+    const Rgba& rgba = ((i + j) & 1) ? kTileDark : kTileLight;
+    const double x0 = i * kTile_m, y0 = j * kTile_m;
+    std::array<std::array<double, kCellsPerTile + 1>, kCellsPerTile + 1> h{};
+    bool flat = true;
+    for (int a = 0; a <= kCellsPerTile; ++a)
+      for (int b = 0; b <= kCellsPerTile; ++b) {
+        h[a][b] = height(x0 + a * kCell_m, y0 + b * kCell_m);
+        flat = flat && h[a][b] == h[0][0];
       }
-    glEnd();
-  });
-}
+    if (flat) {
+      // One quad, as the plain checker always was.
+      Batch& batch = batches_[level_of(h[0][0])];
+      for (auto [dx, dy] : std::array<std::pair<double, double>, 4>{{{0, 0}, {kTile_m, 0}, {kTile_m, kTile_m}, {0, kTile_m}}})
+        batch.quads.push_back({Vec3(x0 + dx, y0 + dy, h[0][0]), Vec3::UnitZ(), rgba});
+      return;
+    }
+    if (!full_mesh && add_fan(x0, y0, h, rgba)) return;
+    for (int a = 0; a < kCellsPerTile; ++a)
+      for (int b = 0; b < kCellsPerTile; ++b) add_cell(x0 + a * kCell_m, y0 + b * kCell_m, rgba);
+  }
 
-// A triangle mesh through the grid points, checkered per cell.
-ListId compile_field(const sim::Terrain& t) {
-  auto point = [&](int r, int c) {
-    return Vec3((c - (t.cols - 1) / 2.0) * t.spacing_m, (r - (t.rows - 1) / 2.0) * t.spacing_m,
-                t.heights_m[static_cast<std::size_t>(r) * t.cols + c]);
-  };
-  auto normal = [&](int r, int c) {
-    const Vec3 dx = point(r, std::min(c + 1, t.cols - 1)) - point(r, std::max(c - 1, 0));
-    const Vec3 dy = point(std::min(r + 1, t.rows - 1), c) - point(std::max(r - 1, 0), c);
-    return dx.cross(dy).normalized();
-  };
-  return gl::compile([&] {
-    glBegin(GL_TRIANGLES);
-    for (int r = 0; r + 1 < t.rows; ++r)
-      for (int c = 0; c + 1 < t.cols; ++c) {
-        const Vec3 centre = point(r, c);
-        const int checker = static_cast<int>(std::floor(centre.x() / kTile_m) + std::floor(centre.y() / kTile_m));
-        gl::color((checker & 1) ? kTileDark : kTileLight);
-        for (auto [dr, dc] : std::array<std::pair<int, int>, 6>{{{0, 0}, {0, 1}, {1, 1}, {0, 0}, {1, 1}, {1, 0}}}) {
-          const Vec3 n = normal(r + dr, c + dc);
-          const Vec3 p = point(r + dr, c + dc);
-          glNormal3d(n.x(), n.y(), n.z());
-          glVertex3d(p.x(), p.y(), p.z());
+  std::map<int, Batch>& batches() { return batches_; }
+  const std::vector<double>& levels() const { return levels_; }
+  bool sloped() const { return sloped_; }
+
+ private:
+  double height(double x, double y) const { return sim::terrain_height(terrain_, x + sx_, y + sy_); }
+
+  // The stencil of a horizontal polygon at height z.
+  int level_of(double z) {
+    for (int k = 0; k < static_cast<int>(levels_.size()); ++k)
+      if (levels_[k] == z) return level_stencil(k);
+    if (static_cast<int>(levels_.size()) == kMaxLevels) {
+      sloped_ = true;
+      return kStencilSloped;
+    }
+    levels_.push_back(z);
+    return level_stencil(static_cast<int>(levels_.size()) - 1);
+  }
+
+  Vec3 point(double x, double y) const { return Vec3(x, y, height(x, y)); }
+
+  // Central differences, leaving out a neighbour across a face.
+  Vec3 normal(const Vec3& p) const {
+    auto slope = [&](const Vec3& step) {
+      double sum = 0.0;
+      int n = 0;
+      for (double sign : {1.0, -1.0}) {
+        const double dz = sign * (height(p.x() + sign * step.x(), p.y() + sign * step.y()) - p.z());
+        if (std::abs(dz) <= kMaxNormalSlope * kCell_m) {
+          sum += dz / kCell_m;
+          ++n;
         }
       }
-    glEnd();
+      return n > 0 ? sum / n : 0.0;
+    };
+    return Vec3(-slope(Vec3(kCell_m, 0, 0)), -slope(Vec3(0, kCell_m, 0)), 1.0).normalized();
+  }
+
+  std::optional<Crossing> crossing(const Vec3& from, const Vec3& to) const {
+    if (std::abs(to.z() - from.z()) <= kMinJump_m) return std::nullopt;
+    Vec3 a = from, b = to;
+    for (int k = 0; k < kBisections; ++k) {
+      const Vec3 m = point((a.x() + b.x()) / 2.0, (a.y() + b.y()) / 2.0);
+      // Keep the half with the larger change: the jump, if there is one.
+      if (std::abs(m.z() - a.z()) >= std::abs(b.z() - m.z())) b = m; else a = m;
+    }
+    if (std::abs(b.z() - a.z()) < kMinJump_m / 2.0) return std::nullopt;
+    const double x = (a.x() + b.x()) / 2.0, y = (a.y() + b.y()) / 2.0;
+    return Crossing{Vec3(x, y, a.z()), Vec3(x, y, b.z())};
+  }
+
+  void add_polygon(const std::vector<Vec3>& ps, const std::vector<Vec3>& ns, const Rgba& rgba) {
+    bool horizontal = true;
+    for (const Vec3& p : ps) horizontal = horizontal && p.z() == ps[0].z();
+    const int stencil = horizontal ? level_of(ps[0].z()) : kStencilSloped;
+    sloped_ = sloped_ || !horizontal;
+    Batch& batch = batches_[stencil];
+    for (std::size_t k = 1; k + 1 < ps.size(); ++k)
+      for (std::size_t v : {std::size_t{0}, k, k + 1})
+        batch.triangles.push_back({ps[v], horizontal ? Vec3::UnitZ() : ns[v], rgba});
+  }
+
+  // The tile as triangles from its centre to its border samples; false (and
+  // nothing added) when the height jumps across the border.
+  bool add_fan(double x0, double y0, const std::array<std::array<double, kCellsPerTile + 1>, kCellsPerTile + 1>& h,
+               const Rgba& rgba) {
+    std::vector<Vec3> border;  // counter-clockwise from (x0, y0)
+    for (int a = 0; a < kCellsPerTile; ++a) border.emplace_back(x0 + a * kCell_m, y0, h[a][0]);
+    for (int b = 0; b < kCellsPerTile; ++b) border.emplace_back(x0 + kTile_m, y0 + b * kCell_m, h[kCellsPerTile][b]);
+    for (int a = kCellsPerTile; a > 0; --a) border.emplace_back(x0 + a * kCell_m, y0 + kTile_m, h[a][kCellsPerTile]);
+    for (int b = kCellsPerTile; b > 0; --b) border.emplace_back(x0, y0 + b * kCell_m, h[0][b]);
+    for (std::size_t k = 0; k < border.size(); ++k)
+      if (crossing(border[k], border[(k + 1) % border.size()])) return false;
+    const Vec3 centre = point(x0 + kTile_m / 2.0, y0 + kTile_m / 2.0);
+    const Vec3 n_centre = normal(centre);
+    std::vector<Vec3> n(border.size());
+    for (std::size_t k = 0; k < border.size(); ++k) n[k] = normal(border[k]);
+    for (std::size_t k = 0; k < border.size(); ++k) {
+      const std::size_t next = (k + 1) % border.size();
+      add_polygon({centre, border[k], border[next]}, {n_centre, n[k], n[next]}, rgba);
+    }
+    return true;
+  }
+
+  void add_cell(double x0, double y0, const Rgba& rgba) {
+    const std::array<Vec3, 4> corner = {point(x0, y0), point(x0 + kCell_m, y0), point(x0 + kCell_m, y0 + kCell_m),
+                                        point(x0, y0 + kCell_m)};
+    std::array<std::optional<Crossing>, 4> cut;  // edge e from corner e to corner e + 1
+    int cuts = 0;
+    for (int e = 0; e < 4; ++e) cuts += (cut[e] = crossing(corner[e], corner[(e + 1) % 4])).has_value();
+    if (cuts != 2) {
+      // No jump (or a corner of one, drawn as a slope): two triangles.
+      std::array<Vec3, 4> n;
+      for (int k = 0; k < 4; ++k) n[k] = normal(corner[k]);
+      add_polygon({corner[0], corner[1], corner[2]}, {n[0], n[1], n[2]}, rgba);
+      add_polygon({corner[0], corner[2], corner[3]}, {n[0], n[2], n[3]}, rgba);
+      return;
+    }
+    int e1 = 0;
+    while (!cut[e1]) ++e1;
+    int e2 = e1 + 1;
+    while (!cut[e2]) ++e2;
+    // The two sides of the jump, each a convex polygon flat-shaded by its own normal.
+    auto side = [&](int from_edge, int to_edge) {
+      std::vector<Vec3> ps = {cut[from_edge]->p_to};
+      for (int c = (from_edge + 1) % 4; c != (to_edge + 1) % 4; c = (c + 1) % 4) ps.push_back(corner[c]);
+      ps.push_back(cut[to_edge]->p_from);
+      return ps;
+    };
+    const std::vector<Vec3> side_a = side(e1, e2), side_b = side(e2, e1);
+    for (const auto* ps : {&side_a, &side_b}) {
+      const Vec3 n = face_normal(*ps);
+      add_polygon(*ps, std::vector<Vec3>(ps->size(), n), rgba);
+    }
+    // The vertical face between them, facing the lower side.
+    const Vec3 a1 = cut[e1]->p_to, a2 = cut[e2]->p_from;  // side a's edge of it
+    const Vec3 b1 = cut[e1]->p_from, b2 = cut[e2]->p_to;  // side b's
+    const Vec3 along = a2 - a1;
+    Vec3 n = Vec3(along.y(), -along.x(), 0.0).normalized();
+    const bool a_lower = a1.z() + a2.z() < b1.z() + b2.z();
+    if ((n.dot(side_a[1] - a1) > 0.0) != a_lower) n = -n;
+    Batch& faces = batches_[0];
+    for (const Vec3& p : {a1, a2, b2, a1, b2, b1}) faces.triangles.push_back({p, n, kFace});
+  }
+
+  static Vec3 face_normal(const std::vector<Vec3>& ps) {
+    Vec3 n = (ps[1] - ps[0]).cross(ps[2] - ps[0]);
+    if (n.z() < 0.0) n = -n;
+    return n.norm() > 0.0 ? n.normalized() : Vec3::UnitZ();
+  }
+
+  const sim::Terrain& terrain_;
+  double sx_, sy_;
+  std::map<int, Batch> batches_;  // by stencil value
+  std::vector<double> levels_;
+  bool sloped_ = false;
+};
+
+void emit(GLenum mode, const std::vector<Vertex>& vertices) {
+  if (vertices.empty()) return;
+  glBegin(mode);
+  for (const Vertex& v : vertices) {
+    gl::color(v.rgba);
+    glNormal3d(v.n.x(), v.n.y(), v.n.z());
+    glVertex3d(v.p.x(), v.p.y(), v.p.z());
+  }
+  glEnd();
+}
+
+void build(const sim::Terrain& terrain, GroundMesh& mesh) {
+  MeshBuilder builder(terrain, mesh.shift_x_m, mesh.shift_y_m);
+  for (int i = -kTilesHalf; i < kTilesHalf; ++i)
+    for (int j = -kTilesHalf; j < kTilesHalf; ++j)
+      builder.add_tile(i, j, std::max(std::abs(i + 0.5), std::abs(j + 0.5)) < kFullMeshTiles);
+  if (mesh.list != 0) glDeleteLists(mesh.list, 1);
+  mesh.list = gl::compile([&] {
+    for (auto& [stencil, batch] : builder.batches()) {
+      glStencilFunc(GL_ALWAYS, stencil, 0xff);
+      emit(GL_QUADS, batch.quads);
+      emit(GL_TRIANGLES, batch.triangles);
+    }
   });
+  mesh.level_heights_m = builder.levels();
+  mesh.sloped = builder.sloped();
 }
 
 }  // namespace
 
-GroundLists compile_ground(const sim::Terrain& t) {
-  GroundLists lists;
-  lists.patch = compile_patch();
-  if (t.type == sim::Terrain::Type::kHeightField && t.rows >= 2 && t.cols >= 2) lists.field = compile_field(t);
-  return lists;
-}
-
-void draw_ground(const sim::Terrain& t, const GroundLists& lists, const Vec3& centre_W) {
+void draw_ground(const sim::Terrain& terrain, GroundMesh& mesh, const Vec3& centre_W) {
   // Shift by whole double tiles so the checker stays put in the world.
   const double period = 2.0 * kTile_m;
   const double sx = period * std::round(centre_W.x() / period);
   const double sy = period * std::round(centre_W.y() / period);
-  const double base_z = lists.field ? *std::min_element(t.heights_m.begin(), t.heights_m.end()) - kUnderField_m : 0.0;
-  // The planes mark the stencil so that shadows land on them only.
-  const bool flat_planes = t.type != sim::Terrain::Type::kHeightField;
-  if (flat_planes) glEnable(GL_STENCIL_TEST);
-  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-  glStencilFunc(GL_ALWAYS, kStencilLowerGround, 0xff);
-  glPushMatrix();
-  glTranslated(sx, sy, base_z);
-  if (t.type == sim::Terrain::Type::kStep) {
-    // Lower part: x < step_x; upper: x >= step_x, raised.
-    const double clip_lower[4] = {-1, 0, 0, t.step_x_m - sx};
-    glClipPlane(GL_CLIP_PLANE0, clip_lower);
-    glEnable(GL_CLIP_PLANE0);
-    glCallList(lists.patch);
-    const double clip_upper[4] = {1, 0, 0, -(t.step_x_m - sx)};
-    glClipPlane(GL_CLIP_PLANE0, clip_upper);
-    glTranslated(0, 0, t.step_height_m);
-    glStencilFunc(GL_ALWAYS, kStencilUpperGround, 0xff);
-    glCallList(lists.patch);
-    glDisable(GL_CLIP_PLANE0);
-  } else {
-    glCallList(lists.patch);
+  if (mesh.list == 0 || sx != mesh.shift_x_m || sy != mesh.shift_y_m) {
+    mesh.shift_x_m = sx;
+    mesh.shift_y_m = sy;
+    build(terrain, mesh);
   }
+  glEnable(GL_STENCIL_TEST);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  glPushMatrix();
+  glTranslated(sx, sy, 0.0);
+  glCallList(mesh.list);
   glPopMatrix();
   glStencilFunc(GL_ALWAYS, 0, 0xff);
-  if (t.type == sim::Terrain::Type::kStep) {
-    const double half = kTilesHalf * kTile_m;
-    gl::color(kStepSide);
-    glNormal3d(-1, 0, 0);
-    glBegin(GL_QUADS);
-    glVertex3d(t.step_x_m, sy - half, 0);
-    glVertex3d(t.step_x_m, sy + half, 0);
-    glVertex3d(t.step_x_m, sy + half, t.step_height_m);
-    glVertex3d(t.step_x_m, sy - half, t.step_height_m);
-    glEnd();
-  }
   glDisable(GL_STENCIL_TEST);
-  if (lists.field) {
-    // The height field takes shadows too (shadows.cc).
-    glEnable(GL_STENCIL_TEST);
-    glStencilFunc(GL_ALWAYS, kStencilLowerGround, 0xff);
-    glCallList(lists.field);
-    glDisable(GL_STENCIL_TEST);
-  }
 }
 
 }  // namespace quadsim::render

@@ -1,26 +1,42 @@
-// Internal to the renderer: the ground under the robot, checker tiles that
-// follow the camera, raised on a step, or a mesh through a height field.
-// The ground marks the stencil buffer where shadows may fall (shadows.h).
+// Internal to the renderer: the ground, drawn from sim::terrain_height alone,
+// so that a new terrain type needs no renderer change.
+//
+// Checker tiles (0.5 m) over 40 m x 40 m around the camera target. A tile
+// whose height samples are all equal is one flat quad; any other tile within
+// 6 m of the centre is a mesh through its samples (10 cm apart), and where the
+// height jumps along a cell edge (a discontinuity, found by bisection) the
+// cell is split there and a vertical face joins the two sides. Farther uneven
+// tiles are a fan to their border samples unless a face crosses the border.
+// Features narrower than the samples, and faces that end inside a cell, are
+// not drawn exactly. The ground marks the stencil buffer:
+// each horizontal level its own value, sloped ground another, faces none; the
+// shadows are projected onto each level and the sloped ground (shadows.h).
 #pragma once
+
+#include <vector>
 
 #include "app/render/parts.h"
 #include "sim/terrain.h"
 
 namespace quadsim::render {
 
-// Stencil values of the ground planes that take shadows (a shadowed pixel is one more).
-constexpr int kStencilLowerGround = 1;
-constexpr int kStencilUpperGround = 4;
-
-struct GroundLists {
-  ListId patch = 0;  // checker tiles on z = 0 around the origin
-  ListId field = 0;  // the height field's mesh; 0: none
+// The ground's display list for one placement of the tiles, rebuilt when the
+// camera target moves the tiles. The GL context owns the list.
+struct GroundMesh {
+  ListId list = 0;
+  double shift_x_m = 0.0;  // where the tiles' centre is
+  double shift_y_m = 0.0;
+  std::vector<double> level_heights_m;  // level k has stencil level_stencil(k)
+  bool sloped = false;                  // some ground takes kStencilSloped
 };
 
-// Needs a current GL context.
-GroundLists compile_ground(const sim::Terrain& terrain);
+// Stencil values the ground leaves (a shadowed pixel is one more).
+constexpr int kMaxLevels = 8;  // more distinct levels count as sloped ground
+constexpr int level_stencil(int level) { return 2 * level + 1; }
+constexpr int kStencilSloped = level_stencil(kMaxLevels);
 
-// The ground around centre_W, lit, with stencil marks for the shadows.
-void draw_ground(const sim::Terrain& terrain, const GroundLists& lists, const Vec3& centre_W);
+// The ground around centre_W, lit, with its stencil marks. Needs a current GL
+// context; rebuilds mesh when the tiles move (or on the first call).
+void draw_ground(const sim::Terrain& terrain, GroundMesh& mesh, const Vec3& centre_W);
 
 }  // namespace quadsim::render

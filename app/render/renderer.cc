@@ -34,7 +34,7 @@ struct SceneRenderer::Impl {
   int render_height() const { return height * options.supersample; }
   SceneOptions options;
   Primitives primitives;
-  GroundLists ground;
+  GroundMesh ground;  // built at the first frame, rebuilt as the camera moves on
   std::vector<Part> parts;
 
   void make_current() {
@@ -60,7 +60,6 @@ SceneRenderer::SceneRenderer(const RobotDescription& robot, const SceneOptions& 
   try {
     m.make_current();
     m.primitives = compile_primitives();
-    m.ground = compile_ground(options.terrain);
     m.parts = build_parts(robot, m.primitives);
   } catch (...) {
     OSMesaDestroyContext(m.context);
@@ -100,7 +99,7 @@ Image SceneRenderer::render(const std::vector<Eigen::Isometry3d>& T_WL, const Ca
 
   if (m.options.ground) {
     draw_ground(m.options.terrain, m.ground, camera.target_W);
-    if (m.options.shadows) draw_shadows(m.options.terrain, m.ground.field != 0, m.parts, T_WL);
+    if (m.options.shadows) draw_shadows(m.options.terrain, m.ground, m.parts, T_WL);
   }
   draw_parts(m.parts, T_WL, true);
   draw_overlay_shapes(overlay, m.primitives);

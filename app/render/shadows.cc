@@ -26,7 +26,7 @@ Eigen::Matrix4d shadow_matrix(double h) {
 
 }  // namespace
 
-void draw_shadows(const sim::Terrain& t, bool field_drawn, const std::vector<Part>& parts,
+void draw_shadows(const sim::Terrain& terrain, const GroundMesh& ground, const std::vector<Part>& parts,
                   const std::vector<Eigen::Isometry3d>& T_WL) {
   glDisable(GL_LIGHTING);
   glEnable(GL_BLEND);
@@ -44,22 +44,13 @@ void draw_shadows(const sim::Terrain& t, bool field_drawn, const std::vector<Par
     draw_parts(parts, T_WL, false);
     glPopMatrix();
   };
-  if (t.type == sim::Terrain::Type::kHeightField && field_drawn) {
+  for (int k = 0; k < static_cast<int>(ground.level_heights_m.size()); ++k)
+    plane(ground.level_heights_m[k], level_stencil(k));
+  if (ground.sloped) {
     // Projected onto the plane at the terrain height under the base: off by
     // the local relief times the sun's slope (about 2 cm on 3 cm bumps).
     const Vec3 base_W = T_WL.front().translation();
-    plane(sim::terrain_height(t, base_W.x(), base_W.y()), kStencilLowerGround);
-  } else if (t.type == sim::Terrain::Type::kStep) {
-    const double clip_lower[4] = {-1, 0, 0, t.step_x_m};
-    glClipPlane(GL_CLIP_PLANE0, clip_lower);
-    glEnable(GL_CLIP_PLANE0);
-    plane(0.0, kStencilLowerGround);
-    const double clip_upper[4] = {1, 0, 0, -t.step_x_m};
-    glClipPlane(GL_CLIP_PLANE0, clip_upper);
-    plane(t.step_height_m, kStencilUpperGround);
-    glDisable(GL_CLIP_PLANE0);
-  } else {
-    plane(0.0, kStencilLowerGround);
+    plane(sim::terrain_height(terrain, base_W.x(), base_W.y()), kStencilSloped);
   }
   glDisable(GL_STENCIL_TEST);
   glEnable(GL_DEPTH_TEST);
