@@ -16,10 +16,12 @@ namespace {
 constexpr double kTile_m = 0.5;         // checker square
 constexpr int kTilesHalf = 40;          // tiles each side of the patch centre (20 m)
 constexpr int kCellsPerTile = 5;        // samples 10 cm apart on uneven tiles
-// Uneven tiles farther than this many tiles from the centre (6 m, in the fog
-// beyond): a fan from the tile centre to its border samples, unless a face
-// crosses the border. Their borders match the full meshes, so no cracks.
+// Uneven tiles farther than this many tiles from the centre (6 m, the fog
+// starts at 8 m) are a fan from the tile centre to its corners, unless a face
+// crosses the border; on a side shared with a full mesh the fan takes every
+// border sample, so that no cracks open between them.
 constexpr int kFullMeshTiles = 12;
+constexpr int kTilesPerSide = 2 * kTilesHalf;
 constexpr double kCell_m = kTile_m / kCellsPerTile;
 // Along a cell edge, a height change above this is looked at for a jump...
 constexpr double kMinJump_m = 0.002;
@@ -55,26 +57,46 @@ class MeshBuilder {
   MeshBuilder(const sim::Terrain& terrain, double shift_x_m, double shift_y_m)
       : terrain_(terrain), sx_(shift_x_m), sy_(shift_y_m) {}
 
-  void add_tile(int i, int j, bool full_mesh) {
-    const Rgba& rgba = ((i + j) & 1) ? kTileDark : kTileLight;
-    const double x0 = i * kTile_m, y0 = j * kTile_m;
-    std::array<std::array<double, kCellsPerTile + 1>, kCellsPerTile + 1> h{};
-    bool flat = true;
-    for (int a = 0; a <= kCellsPerTile; ++a)
-      for (int b = 0; b <= kCellsPerTile; ++b) {
-        h[a][b] = height(x0 + a * kCell_m, y0 + b * kCell_m);
-        flat = flat && h[a][b] == h[0][0];
+  // Every tile of the patch: sampled and classified first, so that a fan
+  // knows which neighbours are full meshes.
+  void add_tiles() {
+    std::vector<Tile> tiles(static_cast<std::size_t>(kTilesPerSide) * kTilesPerSide);
+    auto at = [&](int i, int j) -> Tile* {
+      if (i < -kTilesHalf || i >= kTilesHalf || j < -kTilesHalf || j >= kTilesHalf) return nullptr;
+      return &tiles[static_cast<std::size_t>(i + kTilesHalf) * kTilesPerSide + (j + kTilesHalf)];
+    };
+    for (int i = -kTilesHalf; i < kTilesHalf; ++i)
+      for (int j = -kTilesHalf; j < kTilesHalf; ++j) *at(i, j) = sample_tile(i, j);
+    for (int i = -kTilesHalf; i < kTilesHalf; ++i)
+      for (int j = -kTilesHalf; j < kTilesHalf; ++j) {
+        const Tile& tile = *at(i, j);
+        const Rgba& rgba = ((i + j) & 1) ? kTileDark : kTileLight;
+        const double x0 = i * kTile_m, y0 = j * kTile_m;
+        switch (tile.kind) {
+          case Tile::Kind::kFlat: {
+            // One quad, as the plain checker always was.
+            Batch& batch = batches_[level_of(tile.h[0][0])];
+            for (auto [dx, dy] : std::array<std::pair<double, double>, 4>{{{0, 0}, {kTile_m, 0}, {kTile_m, kTile_m}, {0, kTile_m}}})
+              batch.quads.push_back({Vec3(x0 + dx, y0 + dy, tile.h[0][0]), Vec3::UnitZ(), rgba});
+            break;
+          }
+          case Tile::Kind::kMesh:
+            for (int a = 0; a < kCellsPerTile; ++a)
+              for (int b = 0; b < kCellsPerTile; ++b) add_cell(x0 + a * kCell_m, y0 + b * kCell_m, rgba);
+            break;
+          case Tile::Kind::kFan: {
+            // Sides in border order: bottom, right, top, left.
+            std::array<bool, 4> fine_side;
+            const std::array<std::pair<int, int>, 4> neighbour = {{{i, j - 1}, {i + 1, j}, {i, j + 1}, {i - 1, j}}};
+            for (int k = 0; k < 4; ++k) {
+              const Tile* n = at(neighbour[k].first, neighbour[k].second);
+              fine_side[k] = n != nullptr && n->kind == Tile::Kind::kMesh;
+            }
+            add_fan(x0, y0, tile.h, fine_side, rgba);
+            break;
+          }
+        }
       }
-    if (flat) {
-      // One quad, as the plain checker always was.
-      Batch& batch = batches_[level_of(h[0][0])];
-      for (auto [dx, dy] : std::array<std::pair<double, double>, 4>{{{0, 0}, {kTile_m, 0}, {kTile_m, kTile_m}, {0, kTile_m}}})
-        batch.quads.push_back({Vec3(x0 + dx, y0 + dy, h[0][0]), Vec3::UnitZ(), rgba});
-      return;
-    }
-    if (!full_mesh && add_fan(x0, y0, h, rgba)) return;
-    for (int a = 0; a < kCellsPerTile; ++a)
-      for (int b = 0; b < kCellsPerTile; ++b) add_cell(x0 + a * kCell_m, y0 + b * kCell_m, rgba);
   }
 
   std::map<int, Batch>& batches() { return batches_; }
@@ -139,17 +161,54 @@ class MeshBuilder {
         batch.triangles.push_back({ps[v], horizontal ? Vec3::UnitZ() : ns[v], rgba});
   }
 
-  // The tile as triangles from its centre to its border samples; false (and
-  // nothing added) when the height jumps across the border.
-  bool add_fan(double x0, double y0, const std::array<std::array<double, kCellsPerTile + 1>, kCellsPerTile + 1>& h,
-               const Rgba& rgba) {
-    std::vector<Vec3> border;  // counter-clockwise from (x0, y0)
-    for (int a = 0; a < kCellsPerTile; ++a) border.emplace_back(x0 + a * kCell_m, y0, h[a][0]);
-    for (int b = 0; b < kCellsPerTile; ++b) border.emplace_back(x0 + kTile_m, y0 + b * kCell_m, h[kCellsPerTile][b]);
-    for (int a = kCellsPerTile; a > 0; --a) border.emplace_back(x0 + a * kCell_m, y0 + kTile_m, h[a][kCellsPerTile]);
-    for (int b = kCellsPerTile; b > 0; --b) border.emplace_back(x0, y0 + b * kCell_m, h[0][b]);
-    for (std::size_t k = 0; k < border.size(); ++k)
-      if (crossing(border[k], border[(k + 1) % border.size()])) return false;
+  using Samples = std::array<std::array<double, kCellsPerTile + 1>, kCellsPerTile + 1>;  // [x][y]
+  struct Tile {
+    enum class Kind { kFlat, kMesh, kFan };
+    Kind kind = Kind::kFlat;
+    Samples h{};
+  };
+
+  Tile sample_tile(int i, int j) const {
+    Tile tile;
+    const double x0 = i * kTile_m, y0 = j * kTile_m;
+    bool flat = true;
+    for (int a = 0; a <= kCellsPerTile; ++a)
+      for (int b = 0; b <= kCellsPerTile; ++b) {
+        tile.h[a][b] = height(x0 + a * kCell_m, y0 + b * kCell_m);
+        flat = flat && tile.h[a][b] == tile.h[0][0];
+      }
+    if (flat) return tile;
+    tile.kind = std::max(std::abs(i + 0.5), std::abs(j + 0.5)) < kFullMeshTiles || border_has_face(x0, y0, tile.h)
+                    ? Tile::Kind::kMesh
+                    : Tile::Kind::kFan;
+    return tile;
+  }
+
+  // The tile's border samples, counter-clockwise from (x0, y0): on each side
+  // (bottom, right, top, left) every sample where fine_side, else the corner only.
+  static std::vector<Vec3> border(double x0, double y0, const Samples& h, const std::array<bool, 4>& fine_side) {
+    std::vector<Vec3> ps;
+    const int n = kCellsPerTile;
+    auto side = [&](int k, auto&& sample) {
+      for (int s = 0; s < n; s += fine_side[k] ? 1 : n) ps.push_back(sample(s));
+    };
+    side(0, [&](int s) { return Vec3(x0 + s * kCell_m, y0, h[s][0]); });
+    side(1, [&](int s) { return Vec3(x0 + kTile_m, y0 + s * kCell_m, h[n][s]); });
+    side(2, [&](int s) { return Vec3(x0 + (n - s) * kCell_m, y0 + kTile_m, h[n - s][n]); });
+    side(3, [&](int s) { return Vec3(x0, y0 + (n - s) * kCell_m, h[0][n - s]); });
+    return ps;
+  }
+
+  bool border_has_face(double x0, double y0, const Samples& h) const {
+    const std::vector<Vec3> ps = border(x0, y0, h, {true, true, true, true});
+    for (std::size_t k = 0; k < ps.size(); ++k)
+      if (crossing(ps[k], ps[(k + 1) % ps.size()])) return true;
+    return false;
+  }
+
+  // The tile as triangles from its centre to its border samples.
+  void add_fan(double x0, double y0, const Samples& h, const std::array<bool, 4>& fine_side, const Rgba& rgba) {
+    const std::vector<Vec3> border = MeshBuilder::border(x0, y0, h, fine_side);
     const Vec3 centre = point(x0 + kTile_m / 2.0, y0 + kTile_m / 2.0);
     const Vec3 n_centre = normal(centre);
     std::vector<Vec3> n(border.size());
@@ -158,7 +217,6 @@ class MeshBuilder {
       const std::size_t next = (k + 1) % border.size();
       add_polygon({centre, border[k], border[next]}, {n_centre, n[k], n[next]}, rgba);
     }
-    return true;
   }
 
   void add_cell(double x0, double y0, const Rgba& rgba) {
@@ -228,9 +286,7 @@ void emit(GLenum mode, const std::vector<Vertex>& vertices) {
 
 void build(const sim::Terrain& terrain, GroundMesh& mesh) {
   MeshBuilder builder(terrain, mesh.shift_x_m, mesh.shift_y_m);
-  for (int i = -kTilesHalf; i < kTilesHalf; ++i)
-    for (int j = -kTilesHalf; j < kTilesHalf; ++j)
-      builder.add_tile(i, j, std::max(std::abs(i + 0.5), std::abs(j + 0.5)) < kFullMeshTiles);
+  builder.add_tiles();
   if (mesh.list != 0) glDeleteLists(mesh.list, 1);
   mesh.list = gl::compile([&] {
     for (auto& [stencil, batch] : builder.batches()) {

@@ -30,6 +30,8 @@ constexpr double kMaxChangedFraction = 0.15;
 constexpr double kMeanColourTol = 3.0;
 // and adds the in-between shades of the edges (measured 502 -> 889 distinct colours).
 constexpr double kMinColourGain = 1.3;
+// A step's face has red 22 % over blue (measured 13 % and 24 % lit); tiles at most 3 %, the sky less than none.
+constexpr double kMinFaceRedOverBlue = 1.08;
 
 // The project Laikago, standing pose, base at kStandHeight_m, and a camera from its front right.
 struct Scene {
@@ -199,6 +201,40 @@ TEST_CASE("ground, step and height field render, with overlays", "[render]") {
         darker += int(image.pixel(x, y)[1]) + kShadowDarkening < int(bare.pixel(x, y)[1]);
     INFO(name << ": " << darker << " shadowed pixels");
     CHECK(darker > kMinShadowPixels);
+  }
+}
+
+TEST_CASE("a step's vertical face is drawn, up or down, from terrain_height alone", "[render][terrain]") {
+  Scene scene;
+  // Eye level halfway up the face, 2 m from it, the robot (at the origin) out of view.
+  constexpr double kStepX_m = 1.0;
+  constexpr double kStepHeight_m = 0.2;
+  for (const double sign : {1.0, -1.0}) {
+    sim::Terrain step;
+    step.type = sim::Terrain::Type::kStep;
+    step.step_x_m = kStepX_m;
+    step.step_height_m = sign * kStepHeight_m;
+    // From the lower side: x < step_x for a step up, x > step_x for a step down.
+    const double eye_x_m = kStepX_m - sign * 2.0;
+    const double eye_z_m = (sign > 0 ? 0.0 : -kStepHeight_m) + kStepHeight_m / 2.0;
+    render::Camera camera;
+    camera.eye_W = Vec3(eye_x_m, 3.0, eye_z_m);
+    camera.target_W = Vec3(kStepX_m, 3.0, eye_z_m);
+    render::SceneOptions options;
+    options.terrain = step;
+    render::SceneRenderer renderer(scene.description, options, kWidth, kHeight);
+    const render::Image image = renderer.render(scene.poses, camera);
+    options.terrain = sim::Terrain{};
+    render::SceneRenderer flat(scene.description, options, kWidth, kHeight);
+    const render::Image horizon = flat.render(scene.poses, camera);
+    // The centre pixel: the face's brown where flat ground shows the sky (without
+    // the face: the underside of the upper level's grey tiles).
+    const std::uint8_t* face = image.pixel(kWidth / 2, kHeight / 2);
+    const std::uint8_t* sky = horizon.pixel(kWidth / 2, kHeight / 2);
+    INFO("step " << step.step_height_m << " m: face rgb " << int(face[0]) << " " << int(face[1]) << " " << int(face[2])
+                 << ", sky rgb " << int(sky[0]) << " " << int(sky[1]) << " " << int(sky[2]));
+    CHECK(face[0] > kMinFaceRedOverBlue * face[2]);
+    CHECK(differs(face, sky));
   }
 }
 
