@@ -15,7 +15,7 @@
 //
 // A scene is a robot description (URDF primitives and meshes, colours from the
 // URDF materials times the mesh files' material colours), the ground (checker
-// tiles, step or height field) and overlays (arrows, markers, paths, text).
+// tiles over any terrain) and overlays (arrows, markers, paths, text).
 // World frame: z up, metres.
 #pragma once
 
@@ -87,8 +87,8 @@ struct Overlay {
 
 struct SceneOptions {
   bool ground = true;
-  sim::Terrain terrain;           // drawn as given: flat, step or height field
-  bool shadows = true;            // projected onto the ground planes (on a height field: the plane under the base)
+  sim::Terrain terrain;           // drawn from sim::terrain_height, whatever its type
+  bool shadows = true;            // exact on level ground; on sloped ground onto the plane under the base
   int text_scale = 0;             // font pixels; 0: from the image height
   // Anti-aliasing: render at this multiple of the size and average each
   // block down (1: off; 2 costs about 4x the fill time). 1 to 4.
