@@ -3,6 +3,7 @@
 # controllers/ is a dependency.
 add_library(quadsim_core
   robot_description.cc
+  urdf_chain.cc
   schema.cc
 )
 target_include_directories(quadsim_core PUBLIC ${QUADSIM_SOURCE_DIR})

@@ -12,7 +12,7 @@ function(quadsim_add_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES SKIP_RETURN_CODE 77)
 endfunction()
 
-set(parts leg mpc swing)
+set(parts core leg mpc swing)
 if(QUADSIM_WITH_SIM)
   list(APPEND parts sim app render locomotion)
 endif()

@@ -18,21 +18,9 @@
 
 #include "controllers/leg/leg_model.h"
 #include "controllers/leg/rigid_chain.h"
+#include "core/leg_chain.h"  // LaikagoLegParams
 
 namespace quadsim {
-
-struct LaikagoLegParams {
-  Vec3 p_BH = Vec3::Zero();            // abduction joint in the body frame, m
-  double abduction_axis_sign = 1.0;    // abduction axis = sign * x (+1 or -1)
-  double hip_pitch_axis_sign = 1.0;    // hip-pitch axis = sign * y (+1 or -1)
-  double knee_axis_sign = 1.0;         // knee axis = sign * y (+1 or -1)
-  Vec3 p_hip_to_pitch = Vec3::Zero();  // hip-pitch joint from the abduction joint, hip-motor frame, m
-  Vec3 p_pitch_to_knee = Vec3::Zero(); // knee joint from the hip-pitch joint, thigh frame, m
-  Vec3 p_knee_to_toe = Vec3::Zero();   // toe (foot point) from the knee, calf frame, m
-  RigidBody hip_motor;                 // link moved by q1
-  RigidBody upper_leg;                 // thigh, moved by q1, q2
-  RigidBody lower_leg;                 // calf with the toe folded in, moved by q1, q2, q3
-};
 
 // Defaults from the PyBullet Laikago (laikago_toes_zup.urdf), rotated into body
 // axes; mirrored legs differ only by signs and the per-side numbers:

@@ -14,20 +14,6 @@ Mat3 axis_rotation(const Vec3& axis, double angle) {
   return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
 }
 
-RigidBody combine(const RigidBody& a, const RigidBody& b) {
-  RigidBody out;
-  out.mass = a.mass + b.mass;
-  if (out.mass <= 0.0) return out;
-  out.com = (a.mass * a.com + b.mass * b.com) / out.mass;
-  // Parallel-axis shift of each inertia to the common centre: I + m (|d|^2 1 - d d^T).
-  const auto shifted = [&out](const RigidBody& body) {
-    const Vec3 d = body.com - out.com;
-    return Mat3(body.inertia + body.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()));
-  };
-  out.inertia = shifted(a) + shifted(b);
-  return out;
-}
-
 ChainFrames chain_frames(const ChainGeometry& geometry, const Vec3& q) {
   ChainFrames f;
   Mat3 R_parent = Mat3::Identity();

@@ -17,20 +17,10 @@
 
 #include <array>
 
+#include "core/leg_chain.h"  // RigidBody, combine()
 #include "core/types.h"
 
 namespace quadsim {
-
-// A rigid body: mass, centre of mass and inertia tensor about the centre of
-// mass, both in the axes of the link that carries it.
-struct RigidBody {
-  double mass = 0.0;                 // kg
-  Vec3 com = Vec3::Zero();           // m, link frame
-  Mat3 inertia = Mat3::Zero();       // kg m^2, about com, link axes
-};
-
-// Two bodies rigidly joined, both given in the same link frame (parallel-axis theorem).
-RigidBody combine(const RigidBody& a, const RigidBody& b);
 
 inline constexpr std::size_t kChainJoints = 3;
 
