@@ -19,3 +19,9 @@ contact:
   stiffness_N_per_m: 30000.0
   damping_Ns_per_m: 1000.0
   spinning_friction: 0.0     # Bullet's torsional friction (N m per N); PyBullet's 0.1, even 0.005, kept a trotting Laikago from turning (docs/locomotion.md)
+# Operating figures the robot model hands to the scenarios.
+nominal:
+  body_height_m: 0.42       # base origin above the ground while walking (the MPC's height command)
+  drop_height_m: 0.48       # base origin above the ground at the start of a run
+  stand_kp_Nm_per_rad: [220.0, 220.0, 220.0]   # joint PD of the stand scenario
+  stand_kd_Nms_per_rad: [1.0, 2.0, 2.0]
