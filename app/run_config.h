@@ -9,6 +9,7 @@
 #include "app/locomotion_config.h"
 #include "app/render/render_config.h"
 #include "app/swing_leg_config.h"
+#include "core/urdf_chain.h"  // kLegAxisTolerance
 #include "sim/quadruped.h"
 
 namespace quadsim::app {
@@ -52,6 +53,20 @@ struct ContactConfig {
   }
 };
 
+// The robot's operating figures: what scenarios use unless they say otherwise.
+struct NominalConfig {
+  double body_height_m = 0.42;
+  double drop_height_m = 0.48;
+  Vec3 stand_kp_Nm_per_rad = Vec3::Constant(220.0);
+  Vec3 stand_kd_Nms_per_rad = Vec3(1.0, 2.0, 2.0);
+  template <class V> void visit(V& v) {
+    v("body_height_m", body_height_m, between(0.05, 2.0));
+    v("drop_height_m", drop_height_m, between(0.05, 5.0));
+    v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative());
+    v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative());
+  }
+};
+
 struct RobotFile {
   FilePath urdf;
   std::string base_link;
@@ -62,6 +77,8 @@ struct RobotFile {
   std::vector<double> position_limits_rad;  // empty, or lower/upper for abduction, hip, knee
   double foot_radius_m = 0.0;
   ContactConfig contact;
+  double leg_axis_tolerance = kLegAxisTolerance;
+  NominalConfig nominal;
   template <class V> void visit(V& v) {
     v("urdf", urdf);
     v("base_link", base_link);
@@ -72,6 +89,8 @@ struct RobotFile {
     v("position_limits_rad", position_limits_rad);
     v("foot_radius_m", foot_radius_m, non_negative());
     v("contact", contact);
+    v("leg_axis_tolerance", leg_axis_tolerance, between(0.0, 1e-3));
+    v("nominal", nominal);
   }
 };
 

@@ -14,7 +14,7 @@ endfunction()
 
 # Areas with Bullet-free tests always; each guards its own closed-loop tests
 # with QUADSIM_WITH_SIM. sim, app and render need Bullet throughout.
-set(parts leg mpc swing locomotion)
+set(parts core leg mpc swing locomotion)
 if(QUADSIM_WITH_SIM)
   list(APPEND parts sim app render)
 endif()
