@@ -93,7 +93,7 @@ nlohmann::json bench_mpc(int problems) {
   out["benchmark"] = "mpc: condensed convex MPC on Ipopt, seeded closed-loop trot problems on the SRB model";
   // The same problems with Debian's MUMPS as Ipopt's linear solver, for the ratio.
   mpc::MpcParams with_mumps;
-  with_mumps.solver.tuning.sparse_ldl = false;
+  with_mumps.solver.tuning.linear_solver = mpc::LinearSolver::kMumps;
   const nlohmann::json mumps = mpc::run_mpc_benchmark(problems, kSeed, with_mumps);
   out["mumps"] = {{"solve_ms_p50", mumps["solve_ms_p50"]},
                   {"solve_ms_p99", mumps["solve_ms_p99"]},

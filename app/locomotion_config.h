@@ -2,6 +2,7 @@
 // command schedules, pushes, terrain and state estimation (see config_io.h).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,7 @@ struct CommandSegment {
   double vx_mps = 0.0;  // heading frame
   double vy_mps = 0.0;
   double wz_rps = 0.0;
-  double body_height_m = 0.0;  // 0: locomotion.body_height_m
+  double body_height_m = 0.0;  // 0: locomotion.body_height_m (or the robot's nominal)
   double body_pitch_rad = 0.0; // desired body pitch (positive: nose down)
   template <class V> void visit(V& v) {
     v("t_s", t_s, config::non_negative());
@@ -109,83 +110,20 @@ struct EstimationConfig {
   }
 };
 
-// MPC settings. Defaults are the reference controller's (REFERENCE.md) except
-// three, measured on the project's Laikago (docs/locomotion.md): the whole
-// robot's mass (reference 21.94 kg), height weight 30 (reference 10: 1.1 cm
-// standing offset) and force weight 1e-6 (reference 1e-5: 2-3 cm sag in trot;
-// 1e-7 made Ipopt fail at times).
-struct MpcConfig {
-  double mass_kg = 25.567;
-  Vec3 inertia_diag_kgm2 = Vec3(0.07335, 0.25068, 0.25447);
-  int horizon_steps = 10;
-  double dt_s = 0.025;
-  std::vector<double> state_weights = {5, 5, 0.2, 0, 0, 30, 0, 0, 1, 1, 1, 0, 0};
-  double force_weight = 1e-6;
-  double mu = 0.45;
-  double fz_min_N = 0.1 * 21.94 * kGravity;   // the reference's [0.1 mg, 10 mg]
-  double fz_max_N = 10.0 * 21.94 * kGravity;
-  double rate_hz = 40.0;
-  bool async = false;
-  double async_latency_s = 0.01;  // simulated compute latency of the async MPC, <= 1 / rate_hz
-  double tol = 1e-7;
-  int max_iter = 100;
-  double wall_time_budget_s = 0.02;
-  // Ipopt's linear solver: the sparse LDL^T of controllers/mpc/sparse_ldl.h
-  // (p50 about 2x faster, docs/mpc.md) or Debian's MUMPS.
-  std::string linear_solver = "sparse_ldl";
-  template <class V> void visit(V& v) {
-    v("mass_kg", mass_kg, config::positive());
-    v("inertia_diag_kgm2", inertia_diag_kgm2, config::positive());
-    v("horizon_steps", horizon_steps, config::between(1, 50));
-    v("dt_s", dt_s, config::between(0.001, 0.5));
-    v("state_weights", state_weights, config::non_negative());
-    v("force_weight", force_weight, config::non_negative());
-    v("mu", mu, config::between(0.01, 2.0));
-    v("fz_min_N", fz_min_N, config::non_negative());
-    v("fz_max_N", fz_max_N, config::positive());
-    v("rate_hz", rate_hz, config::between(1.0, 1000.0));
-    v("async", async);
-    v("async_latency_s", async_latency_s, config::between(0.0, 1.0));
-    v("tol", tol, config::between(1e-12, 1e-2));
-    v("max_iter", max_iter, config::between(1, 10000));
-    v("wall_time_budget_s", wall_time_budget_s, config::positive());
-    v("linear_solver", linear_solver, config::Choice{{"sparse_ldl", "mumps"}});
-  }
-};
-
+// The locomotion scenario: the controller's own parameters (read straight
+// into LocomotionParams, whose defaults they are) plus the schedules and what
+// the scenario does around the controller.
 struct LocomotionConfig {
-  double body_height_m = 0.42;
-  Vec3 swing_kp_per_s2 = Vec3(400.0, 700.0, 350.0);  // Table 3.4
-  Vec3 swing_kd_per_s = Vec3(180.0, 190.0, 250.0);
-  double swing_apex_m = 0.10;
-  double foothold_velocity_gain_s = 0.03;
-  double foothold_max_step_m = 0.25;
-  double early_contact_progress = 0.5;
-  double lost_contact_grace_s = 0.02;
-  double search_speed_mps = 0.5;
-  double search_depth_m = 0.15;
-  Vec3 stance_kd_Nms_per_rad = Vec3::Zero();
-  bool stance_leg_gravity_compensation = true;
-  MpcConfig mpc;
+  LocomotionParams controller;
+  std::optional<double> body_height_m;   // unset: the robot's nominal.body_height_m
   std::vector<GaitSegment> gaits;        // first entry at t_s 0
   std::vector<CommandSegment> commands;  // piecewise constant
   std::vector<PushConfig> pushes;
   double evaluation_window_s = 5.0;      // velocity statistics over the last this many seconds
   bool plots = true;                     // run scripts/plot_locomotion.py at the end
   template <class V> void visit(V& v) {
-    v("body_height_m", body_height_m, config::between(0.2, 0.6));
-    v("swing_kp_per_s2", swing_kp_per_s2, config::non_negative());
-    v("swing_kd_per_s", swing_kd_per_s, config::non_negative());
-    v("swing_apex_m", swing_apex_m, config::between(0.0, 0.3));
-    v("foothold_velocity_gain_s", foothold_velocity_gain_s, config::between(0.0, 1.0));
-    v("foothold_max_step_m", foothold_max_step_m, config::between(0.0, 1.0));
-    v("early_contact_progress", early_contact_progress, config::between(0.0, 1.0));
-    v("lost_contact_grace_s", lost_contact_grace_s, config::between(0.0, 1.0));
-    v("search_speed_mps", search_speed_mps, config::between(0.01, 5.0));
-    v("search_depth_m", search_depth_m, config::between(0.0, 0.5));
-    v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, config::non_negative());
-    v("stance_leg_gravity_compensation", stance_leg_gravity_compensation);
-    v("mpc", mpc);
+    v("body_height_m", body_height_m, config::between(0.05, 2.0));
+    controller.visit(v);
     v("gaits", gaits);
     v("commands", commands);
     v("pushes", pushes);

@@ -40,6 +40,8 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
     rc.position_limits_rad = lim;
   }
   rc.foot_radius_m = rf.foot_radius_m;
+  rc.leg_axis_tolerance = rf.leg_axis_tolerance;
+  rc.nominal = rf.nominal;
   rc.contact = {rf.contact.friction, rf.contact.stiffness_N_per_m, rf.contact.damping_Ns_per_m,
                 rf.contact.spinning_friction};
   return rc;

@@ -9,7 +9,6 @@
 #include "app/locomotion_config.h"
 #include "app/render/render_config.h"
 #include "app/swing_leg_config.h"
-#include "core/urdf_chain.h"  // kLegAxisTolerance
 #include "sim/quadruped.h"
 
 namespace quadsim::app {
@@ -53,20 +52,6 @@ struct ContactConfig {
   }
 };
 
-// The robot's operating figures: what scenarios use unless they say otherwise.
-struct NominalConfig {
-  double body_height_m = 0.42;
-  double drop_height_m = 0.48;
-  Vec3 stand_kp_Nm_per_rad = Vec3::Constant(220.0);
-  Vec3 stand_kd_Nms_per_rad = Vec3(1.0, 2.0, 2.0);
-  template <class V> void visit(V& v) {
-    v("body_height_m", body_height_m, between(0.05, 2.0));
-    v("drop_height_m", drop_height_m, between(0.05, 5.0));
-    v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative());
-    v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative());
-  }
-};
-
 struct RobotFile {
   FilePath urdf;
   std::string base_link;
@@ -78,7 +63,7 @@ struct RobotFile {
   double foot_radius_m = 0.0;
   ContactConfig contact;
   double leg_axis_tolerance = kLegAxisTolerance;
-  NominalConfig nominal;
+  sim::RobotConfig::Nominal nominal;
   template <class V> void visit(V& v) {
     v("urdf", urdf);
     v("base_link", base_link);
@@ -110,13 +95,14 @@ struct PhysicsConfig {
 };
 
 struct InitialConfig {
-  double base_height_m = 0.48;  // drop height of the base origin
+  std::optional<double> base_height_m;  // drop height of the base origin; unset: the robot's nominal.drop_height_m
   template <class V> void visit(V& v) { v("base_height_m", base_height_m, between(0.05, 5.0)); }
 };
 
+// Unset gains: the robot's nominal.stand_kp_Nm_per_rad / stand_kd_Nms_per_rad.
 struct StandConfig {
-  Vec3 kp_Nm_per_rad = Vec3::Constant(220.0);
-  Vec3 kd_Nms_per_rad = Vec3(1.0, 2.0, 2.0);
+  std::optional<Vec3> kp_Nm_per_rad;
+  std::optional<Vec3> kd_Nms_per_rad;
   template <class V> void visit(V& v) {
     v("kp_Nm_per_rad", kp_Nm_per_rad, non_negative());
     v("kd_Nms_per_rad", kd_Nms_per_rad, non_negative());

@@ -7,6 +7,8 @@
 #include <memory>
 #include <random>
 
+#include <Eigen/Eigenvalues>
+
 #include "app/locomotion_config.h"
 #include "app/observers.h"
 #include "app/quadruped_plant.h"
@@ -56,48 +58,25 @@ sim::Terrain make_terrain(const TerrainConfig& tc, unsigned seed) {
   return t;
 }
 
-LocomotionParams make_params(const LocomotionConfig& lc, const sim::RobotConfig& robot,
-                             const std::filesystem::path& file) {
-  LocomotionParams p;
-  mpc::MpcParams& m = p.mpc;
-  m.mass_kg = lc.mpc.mass_kg;
-  m.inertia_B = lc.mpc.inertia_diag_kgm2.asDiagonal();
-  m.horizon_steps = lc.mpc.horizon_steps;
-  m.dt_s = lc.mpc.dt_s;
-  if (lc.mpc.state_weights.size() != static_cast<std::size_t>(mpc::kStateDim))
-    throw input_error(file.string(), "locomotion.mpc.state_weights",
-                      "has " + std::to_string(lc.mpc.state_weights.size()) + " entries; expected 13 (roll..vz, gravity)");
-  for (int i = 0; i < mpc::kStateDim; ++i) m.state_weights[i] = lc.mpc.state_weights[i];
-  m.force_weight = lc.mpc.force_weight;
-  m.mu = lc.mpc.mu;
-  m.fz_min_N = lc.mpc.fz_min_N;
-  m.fz_max_N = lc.mpc.fz_max_N;
-  if (!(m.fz_min_N < m.fz_max_N))
-    throw input_error(file.string(), "locomotion.mpc.fz_min_N", "expected fz_min_N < fz_max_N");
-  m.solver.tol = lc.mpc.tol;
-  m.solver.max_iter = lc.mpc.max_iter;
-  m.solver.wall_time_budget_s = lc.mpc.wall_time_budget_s;
-  m.solver.tuning.sparse_ldl = lc.mpc.linear_solver == "sparse_ldl";
-  p.mpc_rate_hz = lc.mpc.rate_hz;
-  p.mpc_async = lc.mpc.async;
-  p.mpc_async_latency_s = lc.mpc.async_latency_s;
-  if (lc.mpc.async_latency_s > 1.0 / lc.mpc.rate_hz + 1e-12)
-    throw input_error(file.string(), "locomotion.mpc.async_latency_s",
+// The checks across fields of the controller's parameters, as input errors of the config file.
+const LocomotionParams& checked(const LocomotionParams& p, const std::string& file) {
+  if (!(p.mpc.fz_min_N < p.mpc.fz_max_N))
+    throw input_error(file, "locomotion.mpc.fz_min_N", "expected fz_min_N < fz_max_N");
+  if (p.mpc_async_latency_s > 1.0 / p.mpc_rate_hz + 1e-12)
+    throw input_error(file, "locomotion.mpc.async_latency_s",
                       "longer than one MPC period; expected <= 1 / locomotion.mpc.rate_hz");
-  p.swing_gains.kp_per_s2 = lc.swing_kp_per_s2;
-  p.swing_gains.kd_per_s = lc.swing_kd_per_s;
-  p.swing_apex_m = lc.swing_apex_m;
-  p.foothold.velocity_gain_s = lc.foothold_velocity_gain_s;
-  p.foothold.max_step_m = lc.foothold_max_step_m;
-  p.early_contact_progress = lc.early_contact_progress;
-  p.lost_contact_grace_s = lc.lost_contact_grace_s;
-  p.search_speed_mps = lc.search_speed_mps;
-  p.search_depth_m = lc.search_depth_m;
-  p.stance_kd_Nms_per_rad = lc.stance_kd_Nms_per_rad;
-  p.stance_leg_gravity_compensation = lc.stance_leg_gravity_compensation;
-  p.torque_limit_Nm = robot.torque_limit_Nm;
-  p.foot_radius_m = robot.foot_radius_m;
+  if (p.mpc_inertia_kgm2) {
+    const Mat3& I = *p.mpc_inertia_kgm2;
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+    if (!(I - I.transpose()).isZero(0.0) || !(eig.eigenvalues().minCoeff() > 0.0))
+      throw input_error(file, "locomotion.mpc.inertia_kgm2", "expected a symmetric positive-definite 3x3 matrix (9 numbers, row by row)");
+  }
   return p;
+}
+
+// What the controller takes from the robot model.
+LocomotionRobot locomotion_robot(const sim::RobotModel& model) {
+  return {model.legs, model.body.mass_kg, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
 }
 
 // A schedule entry counts from its t_s on, with this slack for rounding in t.
@@ -274,7 +253,8 @@ class LocomotionScenario final : public Scenario {
         gaits_(load_gaits(config.locomotion, config_path.string())),
         quadruped_(load_quadruped(config, make_terrain(config.terrain, config.seed))),
         plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
-        controller_(make_params(config.locomotion, quadruped_->config(), config_path), gaits_.front().gait) {}
+        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model()),
+                    gaits_.front().gait) {}
 
   std::string describe() const override {
     std::string gaits;
@@ -299,7 +279,8 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   const sim::RobotConfig& robot = quadruped_->config();
   prepare_out_dir(config_, options);
   render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
-  const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) + config_.initial.base_height_m);
+  const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) +
+                                     config_.initial.base_height_m.value_or(robot.nominal.drop_height_m));
   quadruped_->reset(start, robot.standing_pose_rad);
 
   LogObserver<LocomotionStep> log(options.out_dir / "log.csv", locomotion_channels(),
@@ -321,7 +302,7 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   ProgressObserver<LocomotionStep> progress_line(progress);
   Observer<LocomotionStep>* const observers[] = {&eval, &log, &video, &progress_line};
   const LoopResult loop =
-      simulate(plant_, LocomotionSchedule(lc.commands, gaits_, lc.body_height_m), controller_,
+      simulate(plant_, LocomotionSchedule(lc.commands, gaits_, lc.body_height_m.value_or(robot.nominal.body_height_m)), controller_,
                std::lround(config_.duration_s / config_.physics.dt_s), std::span<Observer<LocomotionStep>* const>(observers));
   progress.done();
 
@@ -351,9 +332,15 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["mpc_failures"] = mpc_stats.failures;
   s["mpc_budget_overruns"] = mpc_stats.budget_overruns;
   s["mpc_iterations_mean"] = mpc_stats.solves > 0 ? static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves : 0.0;
-  s["mpc_linear_solver"] = lc.mpc.linear_solver;
-  s["mpc_rate_hz"] = lc.mpc.rate_hz;
-  s["mpc_async"] = lc.mpc.async;
+  const LocomotionParams& cp = lc.controller;
+  s["mpc_linear_solver"] = cp.mpc.solver.tuning.linear_solver == mpc::LinearSolver::kMumps ? "mumps" : "sparse_ldl";
+  s["mpc_rate_hz"] = cp.mpc_rate_hz;
+  s["mpc_async"] = cp.mpc_async;
+  // The MPC's rigid body and where it came from (the robot model unless the config overrides it).
+  const Mat3 inertia = cp.mpc_inertia_kgm2.value_or(quadruped_->model().trunk.inertia);
+  s["mpc_mass_kg"] = cp.mpc_mass_kg.value_or(quadruped_->model().body.mass_kg);
+  s["mpc_inertia_kgm2"] = {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 1), inertia(1, 2), inertia(2, 2)};
+  s["mpc_body_source"] = cp.mpc_mass_kg || cp.mpc_inertia_kgm2 ? "config (locomotion.mpc overrides)" : "robot model (URDF)";
   const double per_sim_s = sim_s > 0.0 ? 1.0 / sim_s : 0.0;
   s["wall_s_per_sim_s"] = {{"physics", loop.timing.plant_s * per_sim_s},
                            {"controller", loop.timing.controller_s * per_sim_s},

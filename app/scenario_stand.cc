@@ -61,7 +61,8 @@ class StandScenario final : public Scenario {
         quadruped_(load_quadruped(config, sim::Terrain{})),
         plant_(*quadruped_, {}, config.estimation, config.seed),
         controller_(quadruped_->config().standing_pose_rad,
-                    StandGains{config.stand.kp_Nm_per_rad, config.stand.kd_Nms_per_rad}) {}
+                    StandGains{config.stand.kp_Nm_per_rad.value_or(quadruped_->config().nominal.stand_kp_Nm_per_rad),
+                               config.stand.kd_Nms_per_rad.value_or(quadruped_->config().nominal.stand_kd_Nms_per_rad)}) {}
 
   std::string describe() const override {
     const RobotDescription& d = quadruped_->physics().description();
@@ -75,7 +76,7 @@ class StandScenario final : public Scenario {
     const sim::RobotConfig& robot = quadruped_->config();
     prepare_out_dir(config_, options);
     render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
-    quadruped_->reset(Vec3(0.0, 0.0, config_.initial.base_height_m), robot.standing_pose_rad);
+    quadruped_->reset(Vec3(0.0, 0.0, config_.initial.base_height_m.value_or(robot.nominal.drop_height_m)), robot.standing_pose_rad);
 
     LogObserver<StandStep> log(options.out_dir / "log.csv", state_channels(),
                                log_decimation(config_.log.rate_hz, config_.physics.dt_s),

@@ -1,4 +1,5 @@
-# The Laikago is dropped from 0.48 m and stands with joint PD to its standing pose.
+# The robot is dropped from its nominal drop height and stands with joint PD to its
+# standing pose (the robot YAML's nominal gains; the Laikago's are thesis Table 3.1).
 robot: ../robots/laikago/laikago.yaml
 scenario: stand
 duration_s: 10.0
@@ -6,11 +7,6 @@ seed: 0
 physics:
   dt_s: 0.001
   solver_iterations: 30
-initial:
-  base_height_m: 0.48
-stand:
-  kp_Nm_per_rad: [220.0, 220.0, 220.0]   # thesis Table 3.1
-  kd_Nms_per_rad: [1.0, 2.0, 2.0]
 log:
   rate_hz: 100.0
 evaluation:

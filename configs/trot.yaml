@@ -3,8 +3,6 @@ robot: ../robots/laikago/laikago.yaml
 scenario: locomotion
 duration_s: 10.0
 seed: 0
-initial:
-  base_height_m: 0.48
 log:
   rate_hz: 100.0
 evaluation:
@@ -12,7 +10,6 @@ evaluation:
   min_base_height_m: 0.2
   max_tilt_rad: 0.8
 locomotion:
-  body_height_m: 0.42
   gaits:
     - {t_s: 0.0, gait: gaits/stand.yaml}
     - {t_s: 1.0, gait: gaits/trot.yaml}

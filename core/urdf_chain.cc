@@ -194,4 +194,8 @@ CompositeBody composite_body(const RobotDescription& d, const std::string& base_
   return out;
 }
 
+RigidBody trunk_body(const RobotDescription& d, const std::string& base_link) {
+  return merged_body(d, require_link(d, base_link));
+}
+
 }  // namespace quadsim

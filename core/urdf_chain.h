@@ -58,4 +58,9 @@ using JointAngles = std::map<std::string, double>;
 // missing or q names a joint that is absent or fixed.
 CompositeBody composite_body(const RobotDescription& d, const std::string& base_link, const JointAngles& q = {});
 
+// The base link with every link hanging from it by fixed joints, as one body
+// in base axes (the trunk, which turns with the base whatever the legs do).
+// Throws InputError when the base link is missing.
+RigidBody trunk_body(const RobotDescription& d, const std::string& base_link);
+
 }  // namespace quadsim

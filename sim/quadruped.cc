@@ -30,7 +30,7 @@ PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& co
 }
 
 Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options)
-    : config_(config), physics_(description, with_feet(std::move(options), description, config)) {
+    : model_{config}, physics_(description, with_feet(std::move(options), description, config)) {
   foot_links_ = find_feet(description, config);
   for (Leg leg : kAllLegs) {
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
@@ -51,6 +51,16 @@ Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& con
       }
     }
   }
+  // The names are known good now; the chains and the composite body follow from the URDF.
+  JointAngles standing;
+  for (Leg leg : kAllLegs) {
+    const LegNames& names = config.legs[index(leg)];
+    model_.legs[index(leg)] =
+        leg_chain_params(description, config.base_link, names.joints, names.foot, config.leg_axis_tolerance);
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) standing[names.joints[k]] = config.standing_pose_rad[static_cast<int>(k)];
+  }
+  model_.body = composite_body(description, config.base_link, standing);
+  model_.trunk = trunk_body(description, config.base_link);
 }
 
 void Quadruped::reset(const Vec3& p_W, const Vec3& leg_q) {
@@ -68,10 +78,10 @@ void Quadruped::step(const RobotCommand& command) {
   for (Leg leg : kAllLegs) {
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const int j = joints_[index(leg)][k];
-      const double limit = config_.torque_limit_Nm[k];
+      const double limit = model_.config.torque_limit_Nm[k];
       double t = std::clamp(command[index(leg)].tau[k], -limit, limit);
       // A motor past its speed limit gives no torque that would speed it up further.
-      if (std::abs(qd[j]) > config_.velocity_limit_rps[k] && t * qd[j] > 0.0) t = 0.0;
+      if (std::abs(qd[j]) > model_.config.velocity_limit_rps[k] && t * qd[j] > 0.0) t = 0.0;
       tau[j] = t;
     }
   }

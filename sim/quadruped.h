@@ -7,7 +7,10 @@
 #include <optional>
 #include <string>
 
+#include "core/leg_chain.h"
+#include "core/schema.h"
 #include "core/types.h"
+#include "core/urdf_chain.h"
 #include "sim/physics.h"
 #include "sim/urdf.h"
 
@@ -31,6 +34,32 @@ struct RobotConfig {
   std::optional<std::array<std::array<double, 2>, kJointsPerLeg>> position_limits_rad;
   double foot_radius_m = 0.0;
   ContactParams contact;
+  double leg_axis_tolerance = kLegAxisTolerance;  // how far a leg's axis may be off +-x / +-y
+  // The robot's operating figures: what scenarios use unless they set their own.
+  struct Nominal {
+    double body_height_m = 0.42;  // base origin above the ground while walking
+    double drop_height_m = 0.48;  // base origin above the ground at the start of a run
+    Vec3 stand_kp_Nm_per_rad = Vec3::Constant(220.0);  // joint PD of the stand scenario
+    Vec3 stand_kd_Nms_per_rad = Vec3(1.0, 2.0, 2.0);
+    template <class V> void visit(V& v) {
+      using namespace config;
+      v("body_height_m", body_height_m, between(0.05, 2.0));
+      v("drop_height_m", drop_height_m, between(0.05, 5.0));
+      v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative());
+      v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative());
+    }
+  } nominal;
+};
+
+// The robot as scenarios and controllers see it, built once by the Quadruped
+// from the URDF and the robot YAML and never changed after: the YAML's facts,
+// each leg's chain (kinematics and link inertias, exact as the URDF) and the
+// whole robot as one rigid body. Nothing in it is typed but the YAML.
+struct RobotModel {
+  RobotConfig config;
+  PerLeg<LaikagoLegParams> legs{};  // each leg's chain at q = 0, base axes (leg_chain_params)
+  CompositeBody body;               // the whole robot at the standing pose, base frame (composite_body)
+  RigidBody trunk;                  // the base link and what is fixed to it, base frame (trunk_body)
 };
 
 class Quadruped {
@@ -39,7 +68,8 @@ class Quadruped {
   // from the URDF, or a joint has no position limits from either source.
   Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options);
 
-  const RobotConfig& config() const { return config_; }
+  const RobotModel& model() const { return model_; }
+  const RobotConfig& config() const { return model_.config; }
   PhysicsWorld& physics() { return physics_; }
   const PhysicsWorld& physics() const { return physics_; }
 
@@ -55,7 +85,7 @@ class Quadruped {
   int foot_link(Leg leg) const { return foot_links_[index(leg)]; }
 
  private:
-  RobotConfig config_;
+  RobotModel model_;
   PhysicsWorld physics_;
   PerLeg<std::array<int, kJointsPerLeg>> joints_;  // PhysicsWorld joint indices
   PerLeg<int> foot_links_;

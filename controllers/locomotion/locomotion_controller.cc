@@ -20,10 +20,20 @@ Mat3 yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toR
 
 }  // namespace
 
-LocomotionController::LocomotionController(const LocomotionParams& params, const Gait& initial_gait)
+static mpc::MpcParams with_body(mpc::MpcParams m, const LocomotionParams& params, const LocomotionRobot& robot) {
+  m.mass_kg = params.mpc_mass_kg.value_or(robot.mass_kg);
+  m.inertia_B = params.mpc_inertia_kgm2.value_or(robot.inertia_B);
+  return m;
+}
+
+LocomotionController::LocomotionController(const LocomotionParams& params, const LocomotionRobot& robot,
+                                           const Gait& initial_gait)
     : params_(params),
+      robot_(robot),
       scheduler_(initial_gait),
-      legs_{LaikagoLeg(Leg::FR), LaikagoLeg(Leg::FL), LaikagoLeg(Leg::RR), LaikagoLeg(Leg::RL)} {
+      legs_{LaikagoLeg(robot.legs[0], "FR leg"), LaikagoLeg(robot.legs[1], "FL leg"), LaikagoLeg(robot.legs[2], "RR leg"),
+            LaikagoLeg(robot.legs[3], "RL leg")} {
+  params_.mpc = with_body(params.mpc, params, robot);
   mpc::validate(params_.mpc);
   if (params_.mpc_async)
     async_mpc_ = std::make_unique<mpc::AsyncMpc>(params_.mpc);
@@ -65,7 +75,7 @@ Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Comm
   const Vec3 v_hip_des = v_des + Vec3(0.0, 0.0, command.wz_rps).cross(r_hip_W);
   v.z() = 0.0;
   return raibert_foothold(nominal, v, v_hip_des, scheduler_.gait_at(t_td).stance_duration_s,
-                          ground_height_m_ + params_.foot_radius_m, params_.foothold);
+                          ground_height_m_ + robot_.foot_radius_m, params_.foothold);
 }
 
 void LocomotionController::update_phases(const RobotState& state, const Command& command, double t) {
@@ -102,7 +112,7 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
   int n = 0;
   for (Leg leg : kAllLegs) {
     if (control_[index(leg)].phase == LegPhase::kStance && state.legs[index(leg)].contact) {
-      sum += state.legs[index(leg)].p_foot_W.z() - params_.foot_radius_m;
+      sum += state.legs[index(leg)].p_foot_W.z() - robot_.foot_radius_m;
       ++n;
     }
   }
@@ -233,7 +243,7 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
   in.ref = ref;
   in.g_0 = R.transpose() * Vec3(0.0, 0.0, -kGravity);
   swing::SwingLawOptions options;
-  options.torque_limit_Nm = params_.torque_limit_Nm;
+  options.torque_limit_Nm = robot_.torque_limit_Nm;
   const swing::SwingTorque out = swing::proposed_swing_torque(model, in, params_.swing_gains, options);
   LegDiagnostics& d = diag_.legs[index(leg)];
   d.p_ref_W = ref_W.p;
@@ -254,7 +264,7 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
       c.foothold_W = c.stance_foot_W;
     }
     double sum = 0.0;
-    for (const LegState& ls : state.legs) sum += ls.p_foot_W.z() - params_.foot_radius_m;
+    for (const LegState& ls : state.legs) sum += ls.p_foot_W.z() - robot_.foot_radius_m;
     ground_height_m_ = sum / static_cast<double>(kNumLegs);
     next_mpc_s_ = t;
     started_ = true;

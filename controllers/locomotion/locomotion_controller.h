@@ -28,9 +28,40 @@
 
 namespace quadsim {
 
+// The MPC's defaults in the locomotion controller: the reference controller's
+// (mpc::MpcParams) except two, measured on the project's Laikago
+// (docs/locomotion.md): height weight 30 (reference 10: 1.1 cm standing
+// offset) and force weight 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7
+// made Ipopt fail at times).
+inline mpc::MpcParams locomotion_mpc_defaults() {
+  mpc::MpcParams m;
+  m.state_weights[5] = 30.0;
+  m.force_weight = 1e-6;
+  return m;
+}
+
+// What the controller takes from the robot model (sim::RobotModel): the legs'
+// chains, the MPC's rigid body, and the joint limits. The MPC's body has the
+// whole robot's mass (gravity acts on all of it) and the trunk's inertia: in
+// stance the legs pivot about their feet rather than turn with the base, and
+// the rigid composite's roll inertia (0.63 vs the trunk's 0.22 kg m^2 on the
+// Laikago) made the standing MPC over-correct and tip over (docs/locomotion.md).
+struct LocomotionRobot {
+  PerLeg<LaikagoLegParams> legs{};     // each leg's chain at q = 0, base axes
+  double mass_kg = 0.0;                // the whole robot
+  Mat3 inertia_B = Mat3::Zero();       // the trunk's, about its COM, base axes, kg m^2
+  Vec3 torque_limit_Nm = Vec3::Constant(100.0);
+  double foot_radius_m = 0.0;          // toe sphere: foot points are its centre
+};
+
+// Tuning of the controller, read from a config by visit() (core/schema.h).
 // The body height and pitch and the gait come with each step's Command.
 struct LocomotionParams {
-  mpc::MpcParams mpc;
+  mpc::MpcParams mpc = locomotion_mpc_defaults();  // its mass and inertia: see mpc_mass_kg
+  // The MPC's rigid body; unset, the robot's mass and composite inertia. Set
+  // on purpose, they override the robot model (and show in the resolved config).
+  std::optional<double> mpc_mass_kg;
+  std::optional<Mat3> mpc_inertia_kgm2;
   double mpc_rate_hz = 40.0;           // one solve per planning step by default
   // Solve on a second thread while physics continues and apply the forces
   // mpc_async_latency_s later in simulated time: both cores work, runs stay
@@ -47,8 +78,39 @@ struct LocomotionParams {
   double search_depth_m = 0.15;        // how far below the expected ground it searches
   Vec3 stance_kd_Nms_per_rad = Vec3::Constant(0.0);  // optional joint damping in stance
   bool stance_leg_gravity_compensation = true;        // add the stance leg's own G(q)
-  Vec3 torque_limit_Nm = Vec3::Constant(100.0);
-  double foot_radius_m = 0.03;         // toe sphere: foot points are its centre
+
+  template <class V> void visit(V& v) {
+    using namespace config;
+    v("swing_kp_per_s2", swing_gains.kp_per_s2, non_negative());
+    v("swing_kd_per_s", swing_gains.kd_per_s, non_negative());
+    v("swing_apex_m", swing_apex_m, between(0.0, 0.3));
+    v("foothold_velocity_gain_s", foothold.velocity_gain_s, between(0.0, 1.0));
+    v("foothold_max_step_m", foothold.max_step_m, between(0.0, 1.0));
+    v("early_contact_progress", early_contact_progress, between(0.0, 1.0));
+    v("lost_contact_grace_s", lost_contact_grace_s, between(0.0, 1.0));
+    v("search_speed_mps", search_speed_mps, between(0.01, 5.0));
+    v("search_depth_m", search_depth_m, between(0.0, 0.5));
+    v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative());
+    v("stance_leg_gravity_compensation", stance_leg_gravity_compensation);
+    MpcSection section{*this};
+    v("mpc", section);
+  }
+
+ private:
+  // The config's `mpc` section: the MPC's own parameters, how the controller
+  // schedules it, and the rigid-body overrides.
+  struct MpcSection {
+    LocomotionParams& p;
+    template <class V> void visit(V& v) {
+      using namespace config;
+      v("mass_kg", p.mpc_mass_kg, positive());
+      v("inertia_kgm2", p.mpc_inertia_kgm2);
+      p.mpc.visit(v);
+      v("rate_hz", p.mpc_rate_hz, between(1.0, 1000.0));
+      v("async", p.mpc_async);
+      v("async_latency_s", p.mpc_async_latency_s, between(0.0, 1.0));
+    }
+  };
 };
 
 // Per-leg and whole-robot diagnostics of one compute(), for the observers.
@@ -86,8 +148,9 @@ struct LocomotionOutput {
 
 class LocomotionController {
  public:
-  // The schedule starts with initial_gait at t = 0.
-  LocomotionController(const LocomotionParams& params, const Gait& initial_gait);
+  // The schedule starts with initial_gait at t = 0. Throws
+  // std::invalid_argument for parameters out of range (mpc::validate).
+  LocomotionController(const LocomotionParams& params, const LocomotionRobot& robot, const Gait& initial_gait);
   ~LocomotionController();
 
   // When the command's gait (if set) differs from the last one commanded, the
@@ -112,7 +175,8 @@ class LocomotionController {
   Vec3 swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W);
   Vec3 command_velocity_W(const Command& command, double yaw) const;
 
-  LocomotionParams params_;
+  LocomotionParams params_;  // params_.mpc carries the rigid body in use
+  LocomotionRobot robot_;
   GaitScheduler scheduler_;
   const Gait* gait_ = nullptr;  // the gait last commanded
   PerLeg<LaikagoLeg> legs_;

@@ -174,7 +174,7 @@ struct IpoptQpSolver::Impl {
 IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_unique<Impl>()) {
   impl_->options = options;
   std::lock_guard<std::mutex> lock(ipopt_mutex());
-  if (options.tuning.sparse_ldl) register_sparse_ldl_with_ipopt();
+  if (options.tuning.linear_solver == LinearSolver::kSparseLdl) register_sparse_ldl_with_ipopt();
   impl_->app = IpoptApplicationFactory();
   impl_->tnlp = new QpTnlp();
   auto& app = *impl_->app;
@@ -187,8 +187,8 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   // Mehrotra: without it the warm-started solves hit max_iter (100) every time.
   if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");
   // Our sparse LDL^T behind Ipopt's ma27 hook; MUMPS: 28.4 M, same iterations.
-  if (options.tuning.sparse_ldl) set_option(app, "linear_solver", "ma27");
-  if (!options.tuning.sparse_ldl && options.tuning.mumps_tuned) {
+  if (options.tuning.linear_solver == LinearSolver::kSparseLdl) set_option(app, "linear_solver", "ma27");
+  if (options.tuning.linear_solver == LinearSolver::kMumps && options.tuning.mumps_tuned) {
     // With MUMPS: AMD ordering (vs QAMD/AMF/PORD: +0.2/+3/+8 %), no re-allocation.
     set_option(app, "mumps_pivot_order", 0);
     set_option(app, "mumps_mem_percent", 100);
@@ -202,7 +202,7 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
     set_option(app, "jac_d_constant", "yes");
   }
   if (options.tuning.no_nlp_scaling) set_option(app, "nlp_scaling_method", "none");
-  if (!options.tuning.sparse_ldl && options.tuning.mumps_no_scaling) {
+  if (options.tuning.linear_solver == LinearSolver::kMumps && options.tuning.mumps_no_scaling) {
     // Measured: +56% instructions a solve (more delayed pivots), so off by default.
     set_option(app, "mumps_permuting_scaling", 0);
     set_option(app, "mumps_scaling", 0);

@@ -51,8 +51,12 @@ struct QpSolveResult {
 };
 
 // Ipopt's tuning switches; the defaults are the measured best (docs/mpc.md).
+// Ipopt's linear solver: our sparse LDL^T (sparse_ldl.h, registered as ma27;
+// p50 about 2x faster, docs/mpc.md) or Debian's MUMPS.
+enum class LinearSolver { kSparseLdl, kMumps };
+
 struct IpoptTuning {
-  bool sparse_ldl = true;            // linear_solver ma27 = our sparse LDL^T (sparse_ldl.h), else MUMPS
+  LinearSolver linear_solver = LinearSolver::kSparseLdl;
   bool mehrotra = true;              // mehrotra_algorithm yes
   bool fast_step = true;             // fast_step_computation yes
   bool mumps_tuned = true;           // mumps_pivot_order 0, mumps_mem_percent 100

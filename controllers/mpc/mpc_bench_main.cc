@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   auto& t = params.solver.tuning;
   for (int i = 3; i < argc; ++i) {
     const std::string s = argv[i];
-    if (s == "mumps") t.sparse_ldl = false;
+    if (s == "mumps") t.linear_solver = quadsim::mpc::LinearSolver::kMumps;
     else if (s == "no-mehrotra") t.mehrotra = false;
     else if (s == "no-fast-step") t.fast_step = false;
     else if (s == "no-mumps") t.mumps_tuned = false;

@@ -221,15 +221,15 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
        << ", dense Hessian; Ipopt " << (tuning.reoptimize ? "ReOptimizeTNLP on one application" : "OptimizeTNLP")
        << (params.solver.warm_start ? ", warm start from the shifted previous solution" : ", cold start")
        << (tuning.mehrotra ? ", mehrotra_algorithm" : "") << (tuning.fast_step ? ", fast_step_computation" : "")
-       << (tuning.sparse_ldl ? ", linear solver: sparse LDL^T (AMD order) as Ipopt's ma27"
+       << (tuning.linear_solver == LinearSolver::kSparseLdl ? ", linear solver: sparse LDL^T (AMD order) as Ipopt's ma27"
                              : tuning.mumps_tuned ? ", linear solver: MUMPS, mumps_pivot_order 0, mumps_mem_percent 100"
                                                   : ", linear solver: MUMPS")
        << (tuning.constant_derivatives ? ", constant derivatives" : "")
-       << (!tuning.sparse_ldl && tuning.mumps_no_scaling ? ", MUMPS scaling off" : "")
+       << (tuning.linear_solver == LinearSolver::kMumps && tuning.mumps_no_scaling ? ", MUMPS scaling off" : "")
        << (tuning.no_nlp_scaling ? ", no NLP scaling" : "")
        << ", tol " << params.solver.tol;
   j["formulation"] = form.str();
-  j["linear_solver"] = tuning.sparse_ldl ? "sparse_ldl" : "mumps";
+  j["linear_solver"] = tuning.linear_solver == LinearSolver::kSparseLdl ? "sparse_ldl" : "mumps";
   j["final_vx_mps"] = x[kVx];
   j["height_rms_error_m"] = std::sqrt(first.z_err_sq / problems);
   return j;

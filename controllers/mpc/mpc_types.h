@@ -11,6 +11,7 @@
 
 #include "controllers/mpc/ipopt_qp.h"
 #include "controllers/mpc/srb_model.h"
+#include "core/schema.h"
 #include "core/types.h"
 
 namespace quadsim::mpc {
@@ -50,6 +51,8 @@ struct MpcSolverOptions {
 };
 
 // Defaults are the reference controller's (motion_imitation convex MPC, Laikago).
+// visit() lists the fields a config sets (core/schema.h); the rigid body's
+// mass and inertia are the robot's, set by whoever builds the MPC.
 struct MpcParams {
   double mass_kg = 21.94;
   Mat3 inertia_B = Eigen::Vector3d(0.07335, 0.25068, 0.25447).asDiagonal();  // kg m^2
@@ -62,6 +65,21 @@ struct MpcParams {
   double fz_min_N = 0.1 * 21.94 * kGravity;   // normal force bounds of a stance foot
   double fz_max_N = 10.0 * 21.94 * kGravity;
   MpcSolverOptions solver;
+  template <class V> void visit(V& v) {
+    using namespace config;
+    v("horizon_steps", horizon_steps, between(1, 50));
+    v("dt_s", dt_s, between(0.001, 0.5));
+    v("state_weights", state_weights, non_negative());
+    v("force_weight", force_weight, non_negative());
+    v("mu", mu, between(0.01, 2.0));
+    v("fz_min_N", fz_min_N, non_negative());
+    v("fz_max_N", fz_max_N, positive());
+    v("tol", solver.tol, between(1e-12, 1e-2));
+    v("max_iter", solver.max_iter, between(1, 10000));
+    v("wall_time_budget_s", solver.wall_time_budget_s, positive());
+    v("linear_solver", solver.tuning.linear_solver,
+      Names<LinearSolver>{{{LinearSolver::kSparseLdl, "sparse_ldl"}, {LinearSolver::kMumps, "mumps"}}});
+  }
 };
 
 // Throws std::invalid_argument naming the field and value if a parameter is out of range.

@@ -23,5 +23,5 @@ contact:
 nominal:
   body_height_m: 0.42       # base origin above the ground while walking (the MPC's height command)
   drop_height_m: 0.48       # base origin above the ground at the start of a run
-  stand_kp_Nm_per_rad: [220.0, 220.0, 220.0]   # joint PD of the stand scenario
+  stand_kp_Nm_per_rad: [220.0, 220.0, 220.0]   # joint PD of the stand scenario, thesis Table 3.1
   stand_kd_Nms_per_rad: [1.0, 2.0, 2.0]

@@ -89,8 +89,8 @@ TEST_CASE("a diverging simulation stops and says when and where", "[run][diverge
 
 TEST_CASE("ERRATA 10: the MPC plans 10 steps of 0.025 s (0.25 s), not 10 x 0.25 s", "[errata][mpc]") {
   const app::LocomotionConfig defaults;
-  CHECK(defaults.mpc.horizon_steps == 10);
-  CHECK(defaults.mpc.dt_s == 0.025);
+  CHECK(defaults.controller.mpc.horizon_steps == 10);
+  CHECK(defaults.controller.mpc.dt_s == 0.025);
   const app::RunConfig trot = app::load_run_config(test::source_dir() / "configs/trot.yaml");
-  CHECK(trot.locomotion.mpc.horizon_steps * trot.locomotion.mpc.dt_s == Approx(0.25));
+  CHECK(trot.locomotion.controller.mpc.horizon_steps * trot.locomotion.controller.mpc.dt_s == Approx(0.25));
 }

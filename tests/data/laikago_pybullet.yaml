@@ -12,6 +12,7 @@ torque_limit_Nm: [100.0, 100.0, 100.0]
 velocity_limit_rps: [100.0, 100.0, 100.0]
 position_limits_rad: [-0.873, 1.0472, -1.3, 3.4, -2.164, 0.0]
 foot_radius_m: 0.03
+leg_axis_tolerance: 1e-5   # PyBullet writes pi/2 as 1.57079: its leg axes are 6.3e-6 off +-x / +-y
 contact:
   friction: 1.0
   stiffness_N_per_m: 30000.0

@@ -217,7 +217,7 @@ TEST_CASE("MPC: the sparse LDL^T and MUMPS give the same plans along a trot", "[
   // Same Ipopt iterations on the same KKT systems; only the factorisation
   // differs, so plans agree far inside Ipopt's own tolerance.
   MpcParams with_ldl, with_mumps;
-  with_mumps.solver.tuning.sparse_ldl = false;
+  with_mumps.solver.tuning.linear_solver = LinearSolver::kMumps;
   ConvexMpc a(with_ldl), b(with_mumps);
   double worst_N = 0.0;
   for (const MpcInput& in : testing::trot_sequence(with_ldl, 40, 5)) {
