@@ -29,3 +29,4 @@ target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_cont
 
 add_executable(quadsim main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)
+target_compile_definitions(quadsim PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")

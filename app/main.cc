@@ -1,6 +1,12 @@
 // quadsim: the command line.
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -13,7 +19,7 @@
 
 namespace {
 
-// Exit codes, also listed in --help.
+// Exit codes, also listed in --help and in the README's table (tests/app/cli_parity_test.cc checks each).
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
@@ -47,13 +53,58 @@ Outputs of a run (in --out, default out/<config name>/):
   summary.json          written last: sim/wall time, real-time factor, fell, diverged,
                         base height statistics, tilt, git revision and config path
 
-Exit codes: 0 ok, 2 bad input (message names file, key, value, expectation),
-            3 simulation diverged (summary says when and where), 4 robot fell,
-            5 the video failed (ffmpeg missing or failing; the other outputs are written).
+Exit codes: 0 ok, 2 bad input or command line (one line naming file, key, value, expectation;
+            nothing written), 3 simulation diverged (summary says when and where), 4 robot fell,
+            5 the video failed (ffmpeg missing or failing; the other outputs are written),
+            70 internal error (a bug in quadsim; please report it).
 )";
+
+// Set by app/CMakeLists.txt from project(VERSION).
+#ifndef QUADSIM_VERSION
+#define QUADSIM_VERSION "unknown"
+#endif
+
+constexpr const char* kCommandLine = "command line";
 
 std::filesystem::path default_out_dir(const std::filesystem::path& config) {
   return std::filesystem::path("out") / config.stem();
+}
+
+// CLI11's messages may span lines; ours are one.
+std::string one_line(std::string text) {
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  for (char& c : text)
+    if (c == '\n') c = ' ';
+  return text;
+}
+
+// --duration is checked here for the command line's sake (a number, finite,
+// > 0), then passed on verbatim as duration_s so the config's checks apply too.
+std::string duration_override(const std::string& text) {
+  double value = 0.0;
+  const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);  // from_chars takes no '+'
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value) || value <= 0.0)
+    throw quadsim::input_error(kCommandLine, "--duration", "value '" + text + "', expected a finite number of seconds > 0");
+  return "duration_s=" + text;
+}
+
+// A directory named on the command line (--out, --frames, --video's) must be
+// one a run can create or fill: checked before anything is written, by
+// validate too (a path under a file, or a read-only parent, would otherwise
+// fail mid-run as an internal error).
+void check_writable_dir(const std::string& option, const std::string& value, const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path existing = fs::absolute(dir, ec);
+  while (!fs::exists(existing, ec) && existing.has_parent_path() && existing != existing.parent_path())
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw quadsim::input_error(kCommandLine, option, "'" + value + "': '" + existing.string() + "' is not a directory");
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    throw quadsim::input_error(kCommandLine, option, "'" + value + "': cannot write into '" + existing.string() + "' (" +
+                                                         std::strerror(errno) + ")");
 }
 
 }  // namespace
@@ -64,36 +115,40 @@ int main(int argc, char** argv) {
                "Reproduces \"Control of a quadruped leg using an analytical approach\" (2021).",
                "quadsim"};
   cli.footer(kFooter);
-  cli.require_subcommand(1);
+  cli.set_version_flag("--version", std::string("quadsim ") + QUADSIM_VERSION + " (git " + app::git_revision() + ")");
 
   std::string config_file;
   std::string out_dir;
-  double duration_s = 0.0;
+  std::string duration_text;
   std::vector<std::string> overrides;
   bool quiet = false;
-  CLI::App* run = cli.add_subcommand("run", "Run a scenario and write its log, plots and summary.");
-  run->add_option("config", config_file, "Scenario YAML (e.g. configs/stand.yaml)")->required();
-  run->add_option("--out", out_dir, "Output directory (default out/<config name>)");
-  run->add_option("--duration", duration_s, "Simulated seconds; overrides duration_s")->check(CLI::PositiveNumber);
-  run->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
-  run->add_flag("--quiet", quiet, "No progress on stderr");
   std::string video_file;
   std::string frames_dir;
-  run->add_option("--video", video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
-  run->add_option("--frames", frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
+  // validate is the run's setup, so it takes the run's command line and checks all of it.
+  auto add_run_options = [&](CLI::App* sub) {
+    sub->add_option("config", config_file, "Scenario YAML (e.g. configs/stand.yaml)");
+    sub->add_option("--out", out_dir, "Output directory (default out/<config name>)");
+    sub->add_option("--duration", duration_text, "Simulated seconds; overrides duration_s");
+    sub->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
+    sub->add_flag("--quiet", quiet, "No progress on stderr");
+    sub->add_option("--video", video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
+    sub->add_option("--frames", frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
+  };
+  CLI::App* run = cli.add_subcommand("run", "Run a scenario and write its log, plots and summary.");
+  add_run_options(run);
 
   std::vector<double> figure_times;
   std::string strip_file;
   CLI::App* figures = cli.add_subcommand("render-figures", "Render a strip of frames of a scenario at given times (PNG).");
-  figures->add_option("config", config_file, "Scenario YAML")->required();
+  figures->add_option("config", config_file, "Scenario YAML");
   figures->add_option("--times", figure_times, "Simulated times of the frames, s")->required()->expected(1, -1);
   figures->add_option("--out", out_dir, "Output directory (default out/figures/<config name>)");
   figures->add_option("--strip", strip_file, "Strip PNG (default <out>/strip.png)");
   figures->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
 
-  CLI::App* validate = cli.add_subcommand("validate", "Check a scenario (and its robot and URDF) without running it.");
-  validate->add_option("config", config_file, "Scenario YAML")->required();
-  validate->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
+  CLI::App* validate = cli.add_subcommand(
+      "validate", "Check a scenario (and its robot and URDF) and run's options without running it; writes nothing.");
+  add_run_options(validate);
 
   std::string bench_what;
   int bench_steps = 5000;
@@ -101,11 +156,27 @@ int main(int argc, char** argv) {
   bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
 
-  CLI11_PARSE(cli, argc, argv);
+  // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
+  try {
+    cli.parse(argc, argv);
+    // Checked here rather than by CLI11, which reports a missing argument before an unknown one.
+    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures or bench", 0);
+    for (const CLI::App* sub : {run, validate, figures})
+      if (*sub && config_file.empty()) throw CLI::ParseError(sub->get_name() + ": expected a config file (scenario YAML)", 0);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "quadsim: error: %s: %s\n", kCommandLine, one_line(e.what()).c_str());
+    return kExitBadInput;
+  }
 
   try {
     if (*run || *validate) {
-      if (*run && duration_s > 0.0) overrides.push_back("duration_s=" + std::to_string(duration_s));
+      if (!duration_text.empty()) overrides.push_back(duration_override(duration_text));
       app::RunConfig config = app::load_run_config(config_file, overrides);
       // Paths from the command line are the user's, relative to the working directory.
       if (!video_file.empty()) {
@@ -115,13 +186,19 @@ int main(int argc, char** argv) {
       if (!frames_dir.empty()) config.video.frames_dir = std::filesystem::absolute(frames_dir).string();
       // validate is the run's setup without the loop: the same checks, nothing written.
       const std::unique_ptr<app::Scenario> scenario = app::prepare(config, config_file);
+      // The command line's output paths last, so a bad config is reported the same by run and validate.
+      const std::filesystem::path out = out_dir.empty() ? default_out_dir(config_file) : std::filesystem::path(out_dir);
+      if (*run || !out_dir.empty()) check_writable_dir("--out", out.string(), out);
+      if (!video_file.empty())
+        check_writable_dir("--video", video_file, std::filesystem::absolute(video_file).parent_path());
+      if (!frames_dir.empty()) check_writable_dir("--frames", frames_dir, frames_dir);
       if (*validate) {
         std::printf("%s: ok (%s)\n", config_file.c_str(), scenario->describe().c_str());
         return kExitOk;
       }
       app::RunOptions options;
       options.config_path = config_file;
-      options.out_dir = out_dir.empty() ? default_out_dir(config_file) : std::filesystem::path(out_dir);
+      options.out_dir = out;
       options.progress = !quiet;
       const app::RunResult result = scenario->run(options);
       std::printf("%s\n", result.summary.dump(2).c_str());
