@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
       const std::unique_ptr<app::Scenario> scenario = app::prepare(config, config_file);
       // The command line's output paths last, so a bad config is reported the same by run and validate.
       const std::filesystem::path out = out_dir.empty() ? default_out_dir(config_file) : std::filesystem::path(out_dir);
-      if (*run || !out_dir.empty()) check_writable_dir("--out", out.string(), out);
+      check_writable_dir("--out", out.string(), out);
       if (!video_file.empty())
         check_writable_dir("--video", video_file, std::filesystem::absolute(video_file).parent_path());
       if (!frames_dir.empty()) check_writable_dir("--frames", frames_dir, frames_dir);

@@ -220,6 +220,8 @@ std::vector<BadInput> bad_inputs() {
       {"unknown option", {{"run.yaml", kStand}}, "run.yaml", {"--bogus"}, {"command line", "--bogus"}},
       {"missing option argument", {{"run.yaml", kStand}}, "run.yaml", {"--duration"}, {"command line", "--duration"}},
       {"extra argument", {{"run.yaml", kStand}}, "run.yaml", {"surplus"}, {"command line", "surplus"}},
+      {"--out under a file", {{"run.yaml", kStand}, {"file", ""}}, "run.yaml", {"--out", "@DIR@/file/out"},
+       {"--out", "is not a directory"}},
   };
 }
 
@@ -268,7 +270,9 @@ TEST_CASE("validate and run: every bad input exits 2 with the same one line and 
     std::vector<std::string> validate_args = {"validate", config};
     validate_args.insert(validate_args.end(), extra.begin(), extra.end());
     // The case's arguments last, so one that lacks its value (--duration) lacks it in both.
-    std::vector<std::string> run_args = {"run", config, "--out", out.string(), "--quiet"};
+    // A case naming its own --out gets no other.
+    std::vector<std::string> run_args = {"run", config, "--quiet"};
+    if (std::find(extra.begin(), extra.end(), "--out") == extra.end()) run_args.insert(run_args.end(), {"--out", out.string()});
     run_args.insert(run_args.end(), extra.begin(), extra.end());
     const Outcome v = run_quadsim(validate_args, capture);
     const Outcome r = run_quadsim(run_args, capture);
