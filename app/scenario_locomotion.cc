@@ -60,8 +60,8 @@ sim::Terrain make_terrain(const TerrainConfig& tc, unsigned seed) {
 
 // The checks across fields of the controller's parameters, as input errors of the config file.
 const LocomotionParams& checked(const LocomotionParams& p, const std::string& file) {
-  if (!(p.mpc.fz_min_N < p.mpc.fz_max_N))
-    throw input_error(file, "locomotion.mpc.fz_min_N", "expected fz_min_N < fz_max_N");
+  if (!(p.mpc_fz_min_weights < p.mpc_fz_max_weights))
+    throw input_error(file, "locomotion.mpc.fz_min_weights", "expected fz_min_weights < fz_max_weights");
   if (p.mpc_async_latency_s > 1.0 / p.mpc_rate_hz + 1e-12)
     throw input_error(file, "locomotion.mpc.async_latency_s",
                       "longer than one MPC period; expected <= 1 / locomotion.mpc.rate_hz");
@@ -76,7 +76,7 @@ const LocomotionParams& checked(const LocomotionParams& p, const std::string& fi
 
 // What the controller takes from the robot model.
 LocomotionRobot locomotion_robot(const sim::RobotModel& model) {
-  return {model.legs, model.body.mass_kg, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
+  return {model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
 }
 
 // A schedule entry counts from its t_s on, with this slack for rounding in t.

@@ -23,6 +23,8 @@ Mat3 yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toR
 static mpc::MpcParams with_body(mpc::MpcParams m, const LocomotionParams& params, const LocomotionRobot& robot) {
   m.mass_kg = params.mpc_mass_kg.value_or(robot.mass_kg);
   m.inertia_B = params.mpc_inertia_kgm2.value_or(robot.inertia_B);
+  m.fz_min_N = params.mpc_fz_min_weights * m.mass_kg * kGravity;
+  m.fz_max_N = params.mpc_fz_max_weights * m.mass_kg * kGravity;
   return m;
 }
 
@@ -123,10 +125,16 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   const int N = params_.mpc.horizon_steps;
   const double dt = params_.mpc.dt_s;
   mpc::MpcInput in;
-  in.x0 = mpc::state_from_base(state.base);
+  // The MPC's body is the robot's centre of mass, not the base origin: the
+  // Laikago's sits 2.4 cm behind and 4.3 cm below it.
+  BaseState com = state.base;
+  const Vec3 r_com_W = state.base.R_WB * robot_.com_B;
+  com.p_W += r_com_W;
+  com.v_W += state.base.omega_W.cross(r_com_W);
+  in.x0 = mpc::state_from_base(com);
   diag_.height_ref_m = ground_height_m_ + command.body_height_m;
   diag_.pitch_ref_rad = command.body_pitch_rad;
-  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m, N, dt, diag_.pitch_ref_rad);
+  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + robot_.com_B.z(), N, dt, diag_.pitch_ref_rad);
 
   in.contact.resize(N);
   in.r_foot_W.resize(N);
@@ -148,7 +156,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
         stance = scheduler_.at(leg, tk + kTimeEpsilon_s).phase == LegPhase::kStance;
       if (!stance && k > 0) swung = true;
       in.contact[k][index(leg)] = stance;
-      const Vec3 p_com = k == 0 ? state.base.p_W : Vec3(in.x_ref[k - 1].segment<3>(mpc::kPx));
+      const Vec3 p_com = k == 0 ? com.p_W : Vec3(in.x_ref[k - 1].segment<3>(mpc::kPx));
       const Vec3 foot = (c.phase == LegPhase::kStance && !swung) ? c.stance_foot_W : c.foothold_W;
       in.r_foot_W[k][index(leg)] = foot - p_com;
     }

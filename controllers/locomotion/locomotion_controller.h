@@ -49,6 +49,7 @@ inline mpc::MpcParams locomotion_mpc_defaults() {
 struct LocomotionRobot {
   PerLeg<LaikagoLegParams> legs{};     // each leg's chain at q = 0, base axes
   double mass_kg = 0.0;                // the whole robot
+  Vec3 com_B = Vec3::Zero();           // its centre of mass at the standing pose, base frame, m
   Mat3 inertia_B = Mat3::Zero();       // the trunk's, about its COM, base axes, kg m^2
   Vec3 torque_limit_Nm = Vec3::Constant(100.0);
   double foot_radius_m = 0.0;          // toe sphere: foot points are its centre
@@ -62,6 +63,10 @@ struct LocomotionParams {
   // on purpose, they override the robot model (and show in the resolved config).
   std::optional<double> mpc_mass_kg;
   std::optional<Mat3> mpc_inertia_kgm2;
+  // A stance foot's normal force bounds, in multiples of the MPC body's weight
+  // m g (the reference controller's [0.1 m g, 10 m g]).
+  double mpc_fz_min_weights = 0.1;
+  double mpc_fz_max_weights = 10.0;
   double mpc_rate_hz = 40.0;           // one solve per planning step by default
   // Solve on a second thread while physics continues and apply the forces
   // mpc_async_latency_s later in simulated time: both cores work, runs stay
@@ -106,6 +111,8 @@ struct LocomotionParams {
       v("mass_kg", p.mpc_mass_kg, positive());
       v("inertia_kgm2", p.mpc_inertia_kgm2);
       p.mpc.visit(v);
+      v("fz_min_weights", p.mpc_fz_min_weights, non_negative());
+      v("fz_max_weights", p.mpc_fz_max_weights, positive());
       v("rate_hz", p.mpc_rate_hz, between(1.0, 1000.0));
       v("async", p.mpc_async);
       v("async_latency_s", p.mpc_async_latency_s, between(0.0, 1.0));

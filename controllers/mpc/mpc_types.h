@@ -52,7 +52,8 @@ struct MpcSolverOptions {
 
 // Defaults are the reference controller's (motion_imitation convex MPC, Laikago).
 // visit() lists the fields a config sets (core/schema.h); the rigid body's
-// mass and inertia are the robot's, set by whoever builds the MPC.
+// mass and inertia and the normal-force bounds follow from the robot, and are
+// set by whoever builds the MPC.
 struct MpcParams {
   double mass_kg = 21.94;
   Mat3 inertia_B = Eigen::Vector3d(0.07335, 0.25068, 0.25447).asDiagonal();  // kg m^2
@@ -72,8 +73,6 @@ struct MpcParams {
     v("state_weights", state_weights, non_negative());
     v("force_weight", force_weight, non_negative());
     v("mu", mu, between(0.01, 2.0));
-    v("fz_min_N", fz_min_N, non_negative());
-    v("fz_max_N", fz_max_N, positive());
     v("tol", solver.tol, between(1e-12, 1e-2));
     v("max_iter", solver.max_iter, between(1, 10000));
     v("wall_time_budget_s", solver.wall_time_budget_s, positive());
