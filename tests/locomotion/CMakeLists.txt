@@ -11,6 +11,7 @@ if(QUADSIM_WITH_SIM)
   quadsim_add_test(locomotion_tests
     closed_loop_test.cc
     golden_trot_test.cc
+    robots_test.cc
   )
   target_link_libraries(locomotion_tests PRIVATE quadsim_app)
   target_include_directories(locomotion_tests PRIVATE ${QUADSIM_SOURCE_DIR}/tests/golden)
