@@ -168,9 +168,9 @@ bool finite_numbers(std::string_view text, int count) {
 
 class XmlScan {
  public:
-  // check_numbers: also check the URDF numeric attributes (false for meshes).
-  XmlScan(const std::string& file, std::string_view xml, bool check_numbers)
-      : file_(file), xml_(xml), check_numbers_(check_numbers) {}
+  // urdf: also count links and check the URDF numeric attributes (false for meshes).
+  XmlScan(const std::string& file, std::string_view xml, bool urdf)
+      : file_(file), xml_(xml), urdf_(urdf) {}
 
   void run() {
     while (pos_ < xml_.size()) {
@@ -233,6 +233,8 @@ class XmlScan {
     if (element.empty()) throw error(at, "malformed tag");
     if (static_cast<int>(open_.size()) + 1 > kMaxXmlDepth)
       throw error(at, "XML nested deeper than " + std::to_string(kMaxXmlDepth) + " elements (the limit)");
+    if (urdf_ && open_.size() == 1 && element == "link" && ++links_ > kMaxUrdfLinks)
+      throw error(at, "more than " + std::to_string(kMaxUrdfLinks) + " links (the limit)");
 
     std::vector<std::pair<std::string_view, std::string_view>> attributes;
     bool self_closing = false;
@@ -270,7 +272,7 @@ class XmlScan {
         if (a == "name") owner += std::string(v);
       owner += "'";
     }
-    if (check_numbers_ && !owner.empty()) {
+    if (urdf_ && !owner.empty()) {
       for (const auto& [attribute, value] : attributes) {
         const int count = numeric_count(element, attribute);
         if (count > 0 && !finite_numbers(value, count)) {
@@ -292,8 +294,9 @@ class XmlScan {
 
   const std::string& file_;
   std::string_view xml_;
-  bool check_numbers_;
+  bool urdf_;
   std::size_t pos_ = 0;
+  std::size_t links_ = 0;               // <link> elements of the robot so far
   std::vector<std::string_view> open_;  // element names from the root down
   std::vector<std::string> owners_;     // the owner of each open element
 };
@@ -509,9 +512,6 @@ std::string cycle_above(const std::map<std::string, const urdf::Joint*>& parent_
 }
 
 Tree check_tree(const Context& c, const urdf::ModelInterface& model) {
-  if (model.links_.size() > kMaxUrdfLinks)
-    throw input_error(c.file, "urdf", std::to_string(model.links_.size()) + " links; the limit is " +
-                                          std::to_string(kMaxUrdfLinks));
   Tree tree;
   std::map<std::string, const urdf::Joint*> parent_joint;  // by child link
   for (const auto& [name, joint] : model.joints_) {

@@ -1,5 +1,6 @@
 quadsim_add_test(sim_tests
   urdf_test.cc
+  urdf_hostile_test.cc
   standing_test.cc
   leg_crosscheck_test.cc
   a1_leg_crosscheck_test.cc
