@@ -31,6 +31,8 @@ struct Shape {
 
 struct LinkDescription {
   std::string name;
+  // A link with an inertial has mass > 0 and a positive-definite inertia (or an
+  // ideal thin rod's); one without has both zero (sim::load_urdf checks this).
   double mass_kg = 0.0;
   Eigen::Isometry3d T_LI = Eigen::Isometry3d::Identity();  // link frame to inertial frame
   Mat3 inertia_I = Mat3::Zero();  // about the COM, inertial-frame axes, kg m^2

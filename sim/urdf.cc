@@ -90,12 +90,14 @@ std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t 
   const Fd fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY));
   if (fd.get() < 0) throw input_error(file, where, std::string("cannot open file (") + std::strerror(errno) + ")");
   struct stat st {};
-  if (::fstat(fd.get(), &st) != 0) throw input_error(file, where, std::string("cannot stat file (") + std::strerror(errno) + ")");
+  if (::fstat(fd.get(), &st) != 0)
+    throw input_error(file, where, std::string("cannot stat file (") + std::strerror(errno) + ")");
   if (!S_ISREG(st.st_mode))
     throw input_error(file, where, std::string("is ") + file_kind(st.st_mode) + "; expected a regular file");
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
-    throw input_error(file, where, "is " + std::to_string(st.st_size) + " bytes; the limit is " +
-                                       std::to_string(max_bytes) + " bytes");
+    throw input_error(
+        file, where,
+        "is " + std::to_string(st.st_size) + " bytes; the limit is " + std::to_string(max_bytes) + " bytes");
   std::string out;
   std::array<char, 1 << 16> buf;
   for (;;) {
@@ -116,31 +118,36 @@ std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t 
 // It reads tags, attributes, comments, CDATA, processing instructions and
 // declarations; text content is skipped.
 
-// Numeric attributes of URDF elements and how many numbers each holds.
-struct NumericAttribute {
-  std::string_view element, attribute;
+// Numeric attributes of URDF elements, and how many numbers each holds.
+struct NumericElement {
+  std::string_view element;
   int count;
+  std::array<std::string_view, 6> attributes;
 };
-constexpr std::array<NumericAttribute, 28> kNumericAttributes = {{
-    {"origin", "xyz", 3},           {"origin", "rpy", 3},
-    {"mass", "value", 1},           {"inertia", "ixx", 1},
-    {"inertia", "ixy", 1},          {"inertia", "ixz", 1},
-    {"inertia", "iyy", 1},          {"inertia", "iyz", 1},
-    {"inertia", "izz", 1},          {"box", "size", 3},
-    {"cylinder", "radius", 1},      {"cylinder", "length", 1},
-    {"sphere", "radius", 1},        {"capsule", "radius", 1},
-    {"capsule", "length", 1},       {"mesh", "scale", 3},
-    {"color", "rgba", 4},           {"axis", "xyz", 3},
-    {"limit", "lower", 1},          {"limit", "upper", 1},
-    {"limit", "effort", 1},         {"limit", "velocity", 1},
-    {"dynamics", "damping", 1},     {"dynamics", "friction", 1},
-    {"mimic", "multiplier", 1},     {"mimic", "offset", 1},
-    {"calibration", "rising", 1},   {"calibration", "falling", 1},
+constexpr std::array<NumericElement, 15> kNumericElements = {{
+    {"origin", 3, {"xyz", "rpy"}},
+    {"mass", 1, {"value"}},
+    {"inertia", 1, {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+    {"box", 3, {"size"}},
+    {"cylinder", 1, {"radius", "length"}},
+    {"sphere", 1, {"radius"}},
+    {"capsule", 1, {"radius", "length"}},
+    {"mesh", 3, {"scale"}},
+    {"color", 4, {"rgba"}},
+    {"axis", 3, {"xyz"}},
+    {"limit", 1, {"lower", "upper", "effort", "velocity"}},
+    {"dynamics", 1, {"damping", "friction"}},
+    {"mimic", 1, {"multiplier", "offset"}},
+    {"calibration", 1, {"rising", "falling", "reference_position"}},
+    {"safety_controller", 1, {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"}},
 }};
 
+// How many numbers `attribute` of `element` holds; 0 for a non-numeric one.
 int numeric_count(std::string_view element, std::string_view attribute) {
-  for (const auto& a : kNumericAttributes)
-    if (a.element == element && a.attribute == attribute) return a.count;
+  for (const auto& e : kNumericElements)
+    if (e.element == element)
+      for (const auto& a : e.attributes)
+        if (!a.empty() && a == attribute) return e.count;
   return 0;
 }
 
@@ -169,20 +176,25 @@ bool finite_numbers(std::string_view text, int count) {
 class XmlScan {
  public:
   // urdf: also count links and check the URDF numeric attributes (false for meshes).
-  XmlScan(const std::string& file, std::string_view xml, bool urdf)
-      : file_(file), xml_(xml), urdf_(urdf) {}
+  XmlScan(const std::string& file, std::string_view xml, bool urdf) : file_(file), xml_(xml), urdf_(urdf) {}
 
   void run() {
     while (pos_ < xml_.size()) {
       const std::size_t lt = xml_.find('<', pos_);
       if (lt == std::string_view::npos) return;
       pos_ = lt;
-      if (starts("<!--")) skip_past(lt, "-->", "unterminated comment");
-      else if (starts("<![CDATA[")) skip_past(lt, "]]>", "unterminated CDATA section");
-      else if (starts("<?")) skip_past(lt, "?>", "unterminated processing instruction");
-      else if (starts("<!")) skip_declaration(lt);
-      else if (starts("</")) end_tag(lt);
-      else start_tag(lt);
+      if (starts("<!--"))
+        skip_past(lt, "-->", "unterminated comment");
+      else if (starts("<![CDATA["))
+        skip_past(lt, "]]>", "unterminated CDATA section");
+      else if (starts("<?"))
+        skip_past(lt, "?>", "unterminated processing instruction");
+      else if (starts("<!"))
+        skip_declaration(lt);
+      else if (starts("</"))
+        end_tag(lt);
+      else
+        start_tag(lt);
     }
   }
 
@@ -259,14 +271,16 @@ class XmlScan {
       if (i >= xml_.size() || (xml_[i] != '"' && xml_[i] != '\''))
         throw error(at, "unquoted attribute value in <" + std::string(element) + ">");
       const std::size_t close = xml_.find(xml_[i], i + 1);
-      if (close == std::string_view::npos) throw error(at, "unterminated attribute value in <" + std::string(element) + ">");
+      if (close == std::string_view::npos)
+        throw error(at, "unterminated attribute value in <" + std::string(element) + ">");
       attributes.emplace_back(attribute, xml_.substr(i + 1, close - i - 1));
       i = close + 1;
     }
 
     // The link, joint or material this element belongs to ("" outside them).
     std::string owner = owners_.empty() ? "" : owners_.back();
-    if (open_.size() == 1 && open_[0] == "robot" && (element == "link" || element == "joint" || element == "material")) {
+    if (open_.size() == 1 && open_[0] == "robot" &&
+        (element == "link" || element == "joint" || element == "material")) {
       owner = std::string(element) + " '";
       for (const auto& [a, v] : attributes)
         if (a == "name") owner += std::string(v);
@@ -306,7 +320,9 @@ class XmlScan {
 // Principal moments of tensors printed to about 6 significant digits.
 constexpr double kInertiaRelativeTolerance = 1e-6;
 
-std::string format(const Vec3& v) { return "(" + shortest(v.x()) + ", " + shortest(v.y()) + ", " + shortest(v.z()) + ")"; }
+std::string format(const Vec3& v) {
+  return "(" + shortest(v.x()) + ", " + shortest(v.y()) + ", " + shortest(v.z()) + ")";
+}
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -325,7 +341,8 @@ std::filesystem::path resolve_mesh(const std::filesystem::path& urdf_dir, std::s
 
 bool is_collada(const std::filesystem::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".dae";
 }
 
@@ -348,8 +365,9 @@ void check_mesh(Context& c, const std::filesystem::path& mesh, const std::string
     throw input_error(c.file, where + " mesh '" + named + "'",
                       std::string("is ") + file_kind(st.st_mode) + "; expected a regular file (" + mesh.string() + ")");
   if (static_cast<std::uintmax_t>(st.st_size) > kMaxMeshBytes)
-    throw input_error(c.file, where + " mesh '" + named + "'",
-                      "is " + std::to_string(st.st_size) + " bytes; the limit is " + std::to_string(kMaxMeshBytes) + " bytes");
+    throw input_error(
+        c.file, where + " mesh '" + named + "'",
+        "is " + std::to_string(st.st_size) + " bytes; the limit is " + std::to_string(kMaxMeshBytes) + " bytes");
   if (is_collada(mesh)) {
     const std::string text = read_regular_file(mesh, kMaxMeshBytes, mesh.string(), "mesh");
     XmlScan(mesh.string(), text, false).run();
@@ -375,8 +393,9 @@ Shape to_shape(Context& c, const urdf::Geometry& geometry, const urdf::Pose& ori
       s.radius = cyl.radius;
       s.length = cyl.length;
       if (!(s.radius > 0.0 && s.length > 0.0))
-        throw input_error(c.file, where + " cylinder", "radius " + shortest(s.radius) + ", length " +
-                                                           shortest(s.length) + "; expected positive radius and length");
+        throw input_error(c.file, where + " cylinder",
+                          "radius " + shortest(s.radius) + ", length " + shortest(s.length) +
+                              "; expected positive radius and length");
       break;
     }
     case urdf::Geometry::SPHERE: {
@@ -392,7 +411,8 @@ Shape to_shape(Context& c, const urdf::Geometry& geometry, const urdf::Pose& ori
       s.mesh = resolve_mesh(c.path.parent_path(), mesh.filename);
       s.mesh_scale = Vec3(mesh.scale.x, mesh.scale.y, mesh.scale.z);
       if (!(s.mesh_scale.cwiseAbs().minCoeff() > 0.0))
-        throw input_error(c.file, where + " mesh scale", "value " + format(s.mesh_scale) + "; expected non-zero factors");
+        throw input_error(c.file, where + " mesh scale",
+                          "value " + format(s.mesh_scale) + "; expected non-zero factors");
       check_mesh(c, s.mesh, where, mesh.filename);
       break;
     }
@@ -410,7 +430,8 @@ void check_inertia(const Context& c, const Mat3& I, const std::string& where) {
   if (!(m(0) > tolerance) && !thin_rod)
     throw input_error(c.file, where, moments + "; expected a positive-definite tensor");
   if (!(m(0) + m(1) >= m(2) - tolerance))
-    throw input_error(c.file, where, moments + "; expected each at most the sum of the other two (triangle inequality)");
+    throw input_error(c.file, where,
+                      moments + "; expected each at most the sum of the other two (triangle inequality)");
 }
 
 LinkDescription to_link(Context& c, const urdf::Link& link) {
@@ -423,7 +444,8 @@ LinkDescription to_link(Context& c, const urdf::Link& link) {
     out.T_LI = to_isometry(in.origin);
     out.inertia_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     if (!(std::isfinite(in.mass) && in.mass > 0.0))
-      throw input_error(c.file, where + " inertial/mass value", "value " + shortest(in.mass) + "; expected a finite mass > 0 kg");
+      throw input_error(c.file, where + " inertial/mass value",
+                        "value " + shortest(in.mass) + "; expected a finite mass > 0 kg");
     if (!out.inertia_I.allFinite()) throw input_error(c.file, where + " inertial/inertia", "expected finite entries");
     check_inertia(c, out.inertia_I, where + " inertial/inertia");
   }
@@ -446,9 +468,15 @@ JointDescription to_joint(const Context& c, const urdf::Joint& joint) {
   out.name = joint.name;
   const std::string where = quoted("joint", joint.name);
   switch (joint.type) {
-    case urdf::Joint::REVOLUTE: out.type = JointDescription::Type::kRevolute; break;
-    case urdf::Joint::CONTINUOUS: out.type = JointDescription::Type::kContinuous; break;
-    case urdf::Joint::FIXED: out.type = JointDescription::Type::kFixed; break;
+    case urdf::Joint::REVOLUTE:
+      out.type = JointDescription::Type::kRevolute;
+      break;
+    case urdf::Joint::CONTINUOUS:
+      out.type = JointDescription::Type::kContinuous;
+      break;
+    case urdf::Joint::FIXED:
+      out.type = JointDescription::Type::kFixed;
+      break;
     default:
       throw input_error(c.file, where + " type", "unsupported; expected revolute, continuous or fixed");
   }
@@ -472,8 +500,9 @@ JointDescription to_joint(const Context& c, const urdf::Joint& joint) {
       out.lower_rad = joint.limits->lower;
       out.upper_rad = joint.limits->upper;
       if (!(out.lower_rad <= out.upper_rad))
-        throw input_error(c.file, where + " limit", "lower " + shortest(out.lower_rad) + ", upper " +
-                                                        shortest(out.upper_rad) + "; expected lower <= upper");
+        throw input_error(
+            c.file, where + " limit",
+            "lower " + shortest(out.lower_rad) + ", upper " + shortest(out.upper_rad) + "; expected lower <= upper");
     }
   }
   return out;
@@ -490,7 +519,7 @@ struct Tree {
 // The joints on the cycle above `link`, parent to child, as "'a' -> 'b'".
 std::string cycle_above(const std::map<std::string, const urdf::Joint*>& parent_joint, std::string link) {
   std::map<std::string, std::size_t> seen;  // link -> position in chain
-  std::vector<const urdf::Joint*> chain;     // child to parent
+  std::vector<const urdf::Joint*> chain;    // child to parent
   while (seen.count(link) == 0) {
     seen[link] = chain.size();
     const urdf::Joint* j = parent_joint.at(link);
@@ -526,20 +555,22 @@ Tree check_tree(const Context& c, const urdf::ModelInterface& model) {
       throw input_error(c.file, quoted("joint", name) + " child", quoted("link", child) + " not found");
     const auto [it, inserted] = parent_joint.emplace(child, joint.get());
     if (!inserted)
-      throw input_error(c.file, quoted("link", child), "is the child of two joints, '" + it->second->name +
-                                                           "' and '" + name + "'; expected a tree");
+      throw input_error(c.file, quoted("link", child),
+                        "is the child of two joints, '" + it->second->name + "' and '" + name + "'; expected a tree");
     tree.child_joints[parent].push_back(joint.get());
   }
   std::vector<std::string> roots;
   for (const auto& [name, link] : model.links_)
     if (parent_joint.count(name) == 0) roots.push_back(name);
   if (roots.size() > 1)
-    throw input_error(c.file, "urdf", "two roots, " + quoted("link", roots[0]) + " and " + quoted("link", roots[1]) +
-                                          " (an orphan link or a missing joint); expected one tree");
+    throw input_error(c.file, "urdf",
+                      "two roots, " + quoted("link", roots[0]) + " and " + quoted("link", roots[1]) +
+                          " (an orphan link or a missing joint); expected one tree");
   if (roots.empty()) {
     if (model.links_.empty()) throw input_error(c.file, "urdf", "no links");
-    throw input_error(c.file, "urdf", "joints " + cycle_above(parent_joint, model.links_.begin()->first) +
-                                          " form a cycle; expected a tree with one root");
+    throw input_error(c.file, "urdf",
+                      "joints " + cycle_above(parent_joint, model.links_.begin()->first) +
+                          " form a cycle; expected a tree with one root");
   }
   tree.root = roots[0];
 
@@ -556,9 +587,9 @@ Tree check_tree(const Context& c, const urdf::ModelInterface& model) {
   }
   for (const auto& [name, link] : model.links_)
     if (reached.count(name) == 0)
-      throw input_error(c.file, "urdf", "joints " + cycle_above(parent_joint, name) + " form a cycle (" +
-                                            quoted("link", name) + " does not hang from root " +
-                                            quoted("link", tree.root) + "); expected a tree");
+      throw input_error(c.file, "urdf",
+                        "joints " + cycle_above(parent_joint, name) + " form a cycle (" + quoted("link", name) +
+                            " does not hang from root " + quoted("link", tree.root) + "); expected a tree");
   return tree;
 }
 

@@ -29,10 +29,12 @@ inline constexpr std::size_t kMaxUrdfLinks = 1024;            // a quadruped has
 // an inertial whose mass is not positive or whose inertia tensor is not
 // positive-definite or violates the triangle inequality (an ideal thin rod, one
 // zero moment and two equal ones, is accepted); a movable joint with a zero
-// axis; a limit with lower > upper or a negative effort or velocity; a box,
-// cylinder or sphere of non-positive size; a mesh that is missing, not a
-// regular file, larger than kMaxMeshBytes, has a zero scale, or (COLLADA)
-// nests XML deeper than kMaxXmlDepth; an unsupported joint type.
+// axis; a limit with lower > upper or a negative effort or velocity; a box or
+// cylinder of non-positive size; a sphere of negative radius; a mesh (visual
+// or collision) that is missing, not a regular file, larger than
+// kMaxMeshBytes, has a zero scale factor, or (COLLADA) nests XML deeper than
+// kMaxXmlDepth; an unsupported joint type. Meshes are only checked here;
+// physics and renderer open them later.
 RobotDescription load_urdf(const std::filesystem::path& path);
 
 }  // namespace quadsim::sim

@@ -1,10 +1,9 @@
 // Hostile and broken URDFs: each class is refused with one InputError naming
 // the file and the link, joint, attribute or value, and none crashes or hangs.
-#include <catch2/catch.hpp>
-
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -20,9 +19,10 @@ using namespace quadsim;
 namespace {
 
 // Published total masses, kg, and how closely the loader must reproduce them.
-constexpr double kLaikagoMass_kg = 25.567;                       // PyBullet's Laikago, and the project's copy
-constexpr double kA1Mass_kg = 4.713 + 4 * (0.696 + 1.013 + 0.166 + 0.06);  // trunk + 4 x (hip, thigh, calf, foot), a1.urdf
-constexpr double kMassTolerance_kg = 1e-9;                       // a sum of a few printed numbers
+constexpr double kLaikagoMass_kg = 25.567;  // PyBullet's Laikago, and the project's copy
+constexpr double kA1Mass_kg =
+    4.713 + 4 * (0.696 + 1.013 + 0.166 + 0.06);  // trunk + 4 x (hip, thigh, calf, foot), a1.urdf
+constexpr double kMassTolerance_kg = 1e-9;       // a sum of a few printed numbers
 // Refusals must be quick: the old loader took ~26 s to crash on deep XML.
 constexpr double kMaxRefusal_s = 5.0;
 
@@ -93,7 +93,8 @@ std::string fixed_chain(int n) {
 
 // A link whose collision is the given mesh file.
 std::string mesh_robot(const std::string& filename) {
-  return robot(link("a", kInertial + "<collision><geometry><mesh filename='" + filename + "'/></geometry></collision>"));
+  return robot(
+      link("a", kInertial + "<collision><geometry><mesh filename='" + filename + "'/></geometry></collision>"));
 }
 
 }  // namespace
@@ -102,20 +103,23 @@ TEST_CASE("URDF tree: a self-loop or cycle or second parent or orphan is refused
   const auto dir = test::scratch_dir("urdf_hostile_tree");
 
   // The issue's self-loop; the old recursive walk overflowed the stack.
-  auto msg = refusal(write(dir, "self_loop.urdf",
-                           laikago_plus("<joint name='loop' type='fixed'><parent link='FR_toe'/><child link='FR_toe'/></joint>")));
+  auto msg = refusal(
+      write(dir, "self_loop.urdf",
+            laikago_plus("<joint name='loop' type='fixed'><parent link='FR_toe'/><child link='FR_toe'/></joint>")));
   CHECK_THAT(msg, Catch::Contains("self_loop.urdf") && Catch::Contains("joint 'loop'") && Catch::Contains("FR_toe") &&
                       Catch::Contains("self-loop"));
 
   // A cycle beside the tree: urdfdom still finds one root.
-  msg = refusal(write(dir, "cycle.urdf", robot(link("root") + link("x") + link("y") + fixed("x_to_y", "x", "y") +
-                                                fixed("y_to_x", "y", "x"))));
+  msg = refusal(
+      write(dir, "cycle.urdf",
+            robot(link("root") + link("x") + link("y") + fixed("x_to_y", "x", "y") + fixed("y_to_x", "y", "x"))));
   CHECK_THAT(msg, Catch::Contains("cycle.urdf") && Catch::Contains("'x_to_y'") && Catch::Contains("'y_to_x'") &&
                       Catch::Contains("cycle"));
 
   // A link with two parent joints.
-  msg = refusal(write(dir, "two_parents.urdf", robot(link("r") + link("a") + link("b") + fixed("r_a", "r", "a") +
-                                                      fixed("r_b", "r", "b") + fixed("b_a", "b", "a"))));
+  msg = refusal(write(dir, "two_parents.urdf",
+                      robot(link("r") + link("a") + link("b") + fixed("r_a", "r", "a") + fixed("r_b", "r", "b") +
+                            fixed("b_a", "b", "a"))));
   CHECK_THAT(msg, Catch::Contains("two_parents.urdf") && Catch::Contains("link 'a'") && Catch::Contains("'r_a'") &&
                       Catch::Contains("'b_a'"));
 
@@ -128,7 +132,8 @@ TEST_CASE("URDF tree: a long chain loads without recursion; past the link limit 
   const auto dir = test::scratch_dir("urdf_hostile_chain");
   const auto d = sim::load_urdf(write(dir, "at_limit.urdf", fixed_chain(static_cast<int>(sim::kMaxUrdfLinks))));
   REQUIRE(d.links.size() == sim::kMaxUrdfLinks);
-  for (std::size_t i = 1; i < d.links.size(); ++i) CHECK(d.joints[d.links[i].parent_joint].parent_link == static_cast<int>(i) - 1);
+  for (std::size_t i = 1; i < d.links.size(); ++i)
+    CHECK(d.joints[d.links[i].parent_joint].parent_link == static_cast<int>(i) - 1);
 
   auto msg = refusal(write(dir, "past_limit.urdf", fixed_chain(static_cast<int>(sim::kMaxUrdfLinks) + 1)));
   CHECK_THAT(msg, Catch::Contains("past_limit.urdf") && Catch::Contains("more than 1024 links"));
@@ -190,7 +195,8 @@ TEST_CASE("URDF and mesh files: only regular files within the size limit are rea
   std::ofstream(big_mesh).close();
   std::filesystem::resize_file(big_mesh, sim::kMaxMeshBytes + 1);
   msg = refusal(write(dir, "big_mesh.urdf", mesh_robot("big.stl")));
-  CHECK_THAT(msg, Catch::Contains("mesh 'big.stl'") && Catch::Contains("the limit is " + std::to_string(sim::kMaxMeshBytes)));
+  CHECK_THAT(
+      msg, Catch::Contains("mesh 'big.stl'") && Catch::Contains("the limit is " + std::to_string(sim::kMaxMeshBytes)));
 
   // COLLADA meshes are XML: their nesting is bounded too.
   std::string dae = "<?xml version='1.0'?>";
@@ -200,7 +206,8 @@ TEST_CASE("URDF and mesh files: only regular files within the size limit are rea
   CHECK_THAT(msg, Catch::Contains("deep.dae") && Catch::Contains("nested deeper"));
 }
 
-TEST_CASE("URDF numbers: a malformed or non-finite value is refused naming link or joint and attribute and value", "[urdf][hostile]") {
+TEST_CASE("URDF numbers: a malformed or non-finite value is refused naming link or joint and attribute and value",
+          "[urdf][hostile]") {
   const auto dir = test::scratch_dir("urdf_hostile_numbers");
   struct Case {
     std::string from, to, where, value;  // replacement in laikago.urdf; what the message must name
@@ -213,10 +220,10 @@ TEST_CASE("URDF numbers: a malformed or non-finite value is refused naming link 
       {"<origin xyz=\"0 0.02 0\"", "<origin xyz=\"0 abc 0\"", "link 'FR_hip_motor' inertial/origin xyz", "0 abc 0"},
       {"<box size=\"0.56 0.17 0.12\"/>", "<box size=\"0.56 0.17 -inf\"/>", "link 'chassis' visual/geometry/box size",
        "0.56 0.17 -inf"},
-      {"<cylinder radius=\"0.045\"", "<cylinder radius=\"0.045m\"", "link 'FR_hip_motor' visual/geometry/cylinder radius",
-       "0.045m"},
-      {"rpy=\"0 0 0\"/>\n      <geometry><box", "rpy=\"0 nan 0\"/>\n      <geometry><box", "link 'chassis' visual/origin rpy",
-       "0 nan 0"},
+      {"<cylinder radius=\"0.045\"", "<cylinder radius=\"0.045m\"",
+       "link 'FR_hip_motor' visual/geometry/cylinder radius", "0.045m"},
+      {"rpy=\"0 0 0\"/>\n      <geometry><box", "rpy=\"0 nan 0\"/>\n      <geometry><box",
+       "link 'chassis' visual/origin rpy", "0 nan 0"},
       {"<axis xyz=\"-1 0 0\"/>", "<axis xyz=\"-1 0\"/>", "joint 'FR_abduction' axis xyz", "-1 0"},
       {"effort=\"100.0\"", "effort=\"1e999\"", "joint 'FR_abduction' limit effort", "1e999"},
   };
@@ -239,9 +246,9 @@ TEST_CASE("URDF numbers: a malformed or non-finite value is refused naming link 
 TEST_CASE("URDF: what urdfdom reports and carries on past is an error", "[urdf][hostile]") {
   const auto dir = test::scratch_dir("urdf_hostile_urdfdom");
   // urdfdom logs "Mesh must contain a filename attribute" and keeps the link without its shapes.
-  const auto msg = refusal(write(dir, "no_filename.urdf",
-                                 laikago_with("<geometry><box size=\"0.56 0.17 0.12\"/></geometry>",
-                                              "<geometry><mesh/></geometry>")));
+  const auto msg = refusal(
+      write(dir, "no_filename.urdf",
+            laikago_with("<geometry><box size=\"0.56 0.17 0.12\"/></geometry>", "<geometry><mesh/></geometry>")));
   CHECK_THAT(msg, Catch::Contains("no_filename.urdf") && Catch::Contains("chassis"));
   // An inertial without a mass.
   const auto msg2 = refusal(write(dir, "no_mass.urdf", laikago_with("<mass value=\"13.715\"/>", "")));
@@ -254,10 +261,12 @@ TEST_CASE("URDF values: mass and inertia and axis and limits are checked", "[urd
     std::string from, to, expected;
   };
   const std::vector<Case> cases = {
-      {"<mass value=\"1.095\"/>", "<mass value=\"0\"/>", "link 'FR_hip_motor' inertial/mass value: value 0; expected a finite mass > 0 kg"},
+      {"<mass value=\"1.095\"/>", "<mass value=\"0\"/>",
+       "link 'FR_hip_motor' inertial/mass value: value 0; expected a finite mass > 0 kg"},
       // Shortest round-trip form: the old "%g"-style message printed -0.3.
       {"<mass value=\"1.095\"/>", "<mass value=\"-0.30000000000000004\"/>", "value -0.30000000000000004;"},
-      {"ixx=\"0.001\" ixy=\"0\"", "ixx=\"0.001\" ixy=\"0.01\"", "link 'FR_hip_motor' inertial/inertia: principal moments"},
+      {"ixx=\"0.001\" ixy=\"0\"", "ixx=\"0.001\" ixy=\"0.01\"",
+       "link 'FR_hip_motor' inertial/inertia: principal moments"},
       {"ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.002\" iyz=\"0\" izz=\"0.002\"",
        "ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.002\" iyz=\"0\" izz=\"0.004\"", "triangle inequality"},
       {"ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.002\" iyz=\"0\" izz=\"0.002\"",
@@ -278,7 +287,8 @@ TEST_CASE("shipped URDFs still load with their published masses", "[urdf][hostil
   const auto laikago = sim::load_urdf(test::source_dir() / "robots/laikago/laikago.urdf");
   CHECK(laikago.total_mass_kg() == Approx(kLaikagoMass_kg).margin(kMassTolerance_kg));
   // Links parents first, children by name (the order every index relies on).
-  const std::vector<std::string> first = {"chassis", "FL_hip_motor", "FL_upper_leg", "FL_lower_leg", "FL_toe", "FR_hip_motor"};
+  const std::vector<std::string> first = {"chassis",      "FL_hip_motor", "FL_upper_leg",
+                                          "FL_lower_leg", "FL_toe",       "FR_hip_motor"};
   for (std::size_t i = 0; i < first.size(); ++i) CHECK(laikago.links[i].name == first[i]);
 
   const auto a1 = sim::load_urdf(test::source_dir() / "robots/a1/a1.urdf");
