@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <random>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -305,4 +306,41 @@ TEST_CASE("shipped URDFs still load with their published masses", "[urdf][hostil
     CHECK_THAT(refusal(pybullet.parent_path() / variant),
                Catch::Contains("link 'chassis' inertial/inertia") && Catch::Contains("positive-definite"));
   }
+}
+
+// A cheap stand-in for a fuzzer: seeded mutations of the Laikago URDF either
+// load or throw InputError; nothing else escapes (a crash fails the run).
+TEST_CASE("URDF mutations load or throw InputError and nothing else", "[urdf][hostile]") {
+  const auto dir = test::scratch_dir("urdf_hostile_mutations");
+  const std::string original = read(test::source_dir() / "robots/laikago/laikago.urdf");
+  constexpr int kMutations = 2000;  // a few seconds; seeded, so every run tries the same files
+  constexpr std::string_view kAlphabet = "<>/=\"' \n-.,e0123456789naifx";
+  std::mt19937 rng(13);
+  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  int loaded = 0, refused = 0;
+  for (int k = 0; k < kMutations; ++k) {
+    std::string urdf = original;
+    const int edits = 1 + static_cast<int>(pick(3));
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = pick(urdf.size());
+      switch (pick(4)) {
+        case 0: urdf[at] = kAlphabet[pick(kAlphabet.size())]; break;                 // replace a byte
+        case 1: urdf.insert(at, 1, kAlphabet[pick(kAlphabet.size())]); break;       // insert a byte
+        case 2: urdf.erase(at, 1 + pick(40)); break;                                 // delete a range
+        default: urdf.insert(at, urdf.substr(pick(urdf.size()), 1 + pick(200)));   // duplicate a range
+      }
+    }
+    const auto file = write(dir, "mutant.urdf", urdf);
+    try {
+      sim::load_urdf(file);
+      ++loaded;
+    } catch (const InputError&) {
+      ++refused;
+    } catch (const std::exception& e) {
+      write(dir, "escaped_" + std::to_string(k) + ".urdf", urdf);
+      FAIL("mutation " << k << " threw a non-InputError: " << e.what());
+    }
+  }
+  INFO("loaded " << loaded << ", refused " << refused);
+  CHECK(refused > 0);
 }
