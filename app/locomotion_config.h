@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config_io.h"
+#include "core/schema.h"
 #include "controllers/locomotion/gait.h"
 #include "controllers/locomotion/locomotion_controller.h"
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/input_error.h"
 #include "core/rotation.h"
 
 namespace quadsim::app {

@@ -1,4 +1,5 @@
 #include "app/run.h"
+#include "core/input_error.h"
 
 #include "app/scenario.h"
 #include "core/rotation.h"

@@ -1,4 +1,5 @@
 #include "app/run_common.h"
+#include "app/config_io.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,5 @@
 #include "app/run_config.h"
+#include "app/config_io.h"
 
 namespace quadsim::app {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config_io.h"
+#include "core/schema.h"
 #include "app/locomotion_config.h"
 #include "app/render/render_config.h"
 #include "app/swing_leg_config.h"

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "app/locomotion_config.h"
+#include "app/config_io.h"
 #include "app/observers.h"
 #include "app/quadruped_plant.h"
 #include "app/scenario.h"

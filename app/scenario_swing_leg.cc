@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/observers.h"
+#include "core/input_error.h"
 #include "app/quadruped_plant.h"
 #include "app/render/image.h"
 #include "app/render/renderer.h"

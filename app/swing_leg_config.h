@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config_io.h"
+#include "core/schema.h"
 
 namespace quadsim::app {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "app/config_io.h"
+#include "core/schema.h"
 #include "core/types.h"
 
 namespace quadsim::render {

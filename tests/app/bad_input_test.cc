@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include "app/run.h"
+#include "core/input_error.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
 #include "sim/quadruped.h"

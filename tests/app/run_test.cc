@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "app/run.h"
+#include "app/config_io.h"
 #include "app/run_config.h"
 #include "test_paths.h"
 

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "app/run_config.h"
+#include "core/input_error.h"
 #include "sim/physics.h"
 #include "sim/quadruped.h"
 #include "sim/urdf.h"

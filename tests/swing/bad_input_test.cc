@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "app/scenario.h"
+#include "core/input_error.h"
 #include "swing_run.h"
 
 using namespace quadsim;
