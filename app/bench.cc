@@ -87,14 +87,26 @@ nlohmann::json bench_physics(int steps) {
   return out;
 }
 
+// An MPC benchmark report as JSON, field by field.
+struct JsonFieldWriter {
+  nlohmann::json& j;
+  template <class T> void operator()(const char* key, const T& x) { j[key] = x; }
+};
+static nlohmann::json to_json(const mpc::MpcBenchmarkReport& report) {
+  nlohmann::json j;
+  JsonFieldWriter w{j};
+  report.visit(w);
+  return j;
+}
+
 nlohmann::json bench_mpc(int problems) {
   constexpr unsigned kSeed = 1;
-  nlohmann::json out = mpc::run_mpc_benchmark(problems, kSeed);
+  nlohmann::json out = to_json(mpc::run_mpc_benchmark(problems, kSeed));
   out["benchmark"] = "mpc: condensed convex MPC on Ipopt, seeded closed-loop trot problems on the SRB model";
   // The same problems with Debian's MUMPS as Ipopt's linear solver, for the ratio.
   mpc::MpcParams with_mumps;
   with_mumps.solver.tuning.linear_solver = mpc::LinearSolver::kMumps;
-  const nlohmann::json mumps = mpc::run_mpc_benchmark(problems, kSeed, with_mumps);
+  const nlohmann::json mumps = to_json(mpc::run_mpc_benchmark(problems, kSeed, with_mumps));
   out["mumps"] = {{"solve_ms_p50", mumps["solve_ms_p50"]},
                   {"solve_ms_p99", mumps["solve_ms_p99"]},
                   {"iterations_mean", mumps["iterations_mean"]},

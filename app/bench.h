@@ -1,20 +1,20 @@
 // `quadsim bench <what>`: benchmark programs that print JSON figures.
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include "app/summary.h"
 
 namespace quadsim::app {
 
 // Standing robot, one entry per URDF (the project's; PyBullet's when
 // ../shared is present), each with all collision shapes and with feet only.
-nlohmann::json bench_physics(int steps);
+Summary bench_physics(int steps);
 
 // The MPC alone on a fixed, seeded sequence of trot problems (>= 300).
-nlohmann::json bench_mpc(int problems);
+Summary bench_mpc(int problems);
 
 // A 20 s trot (configs/trot.yaml, no video, no plots): real-time factor and wall
 // time per simulated second in physics, MPC, the rest of the controller (swing,
 // scheduling) and logging; with the MPC on this thread and on a second one.
-nlohmann::json bench_trot(double duration_s);
+Summary bench_trot(double duration_s);
 
 }  // namespace quadsim::app

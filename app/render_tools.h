@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "app/summary.h"
 
 #include "app/run.h"
 
@@ -20,6 +20,6 @@ void render_strip(RunConfig config, const RunOptions& options, const std::vector
 
 // `quadsim bench render`: median frame time of the project Laikago at
 // 640x480 and 1280x720, and the real-time factor of a run with video.
-nlohmann::json bench_render();
+Summary bench_render();
 
 }  // namespace quadsim::app

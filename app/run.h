@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "app/summary.h"
 
 #include "app/run_config.h"
 #include "core/types.h"
@@ -25,7 +25,7 @@ struct RunOptions {
 };
 
 struct RunResult {
-  nlohmann::json summary;
+  Summary summary;
   bool diverged = false;
   bool fell = false;
   bool video_failed = false;  // a video was asked for and ffmpeg failed; the other outputs are written

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "app/summary.h"
 
 #include "app/run.h"
 #include "app/simulate.h"
@@ -22,7 +22,7 @@ void write_atomically(const std::filesystem::path& file, const std::string& text
 void prepare_out_dir(const RunConfig& config, const RunOptions& options);
 
 // Adds git revision, config path and seed to a summary; then writes it last.
-void finish_summary(nlohmann::json& summary, const RunConfig& config, const RunOptions& options);
+void finish_summary(Summary& summary, const RunConfig& config, const RunOptions& options);
 
 // How a run ended: when it stopped and whether it fell or diverged (times < 0: it did not).
 struct RunOutcome {

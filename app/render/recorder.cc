@@ -166,7 +166,7 @@ void Recorder::on_step(double time_s, const sim::PhysicsWorld& world, const Over
   impl_->record(time_s, world, Overlay{}, info);
 }
 
-nlohmann::json Recorder::finish() {
+app::Summary Recorder::finish() {
   Impl& m = *impl_;
   if (m.video && !m.finished) {
     try {

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "app/summary.h"
 
 #include "app/render/render_config.h"
 #include "sim/physics.h"
@@ -56,7 +56,7 @@ class Recorder {
 
   // Closes the video. Returns {file, frames, fps, width, height, frames_dir,
   // snapshots, render_wall_s, error} for the summary.
-  nlohmann::json finish();
+  app::Summary finish();
   bool video_failed() const;
 
  private:

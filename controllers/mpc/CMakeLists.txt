@@ -9,7 +9,7 @@ add_library(quadsim_mpc
   mpc_benchmark.cc
 )
 target_link_libraries(quadsim_mpc
-  PUBLIC quadsim_controllers Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC quadsim_controllers Eigen3::Eigen Threads::Threads
   PRIVATE PkgConfig::IPOPT)
 
 # For measuring alternatives by hand; not installed.

@@ -5,6 +5,7 @@
 // no-constant, no-reoptimize, no-warm, no-scaling (nlp scaling off),
 // no-mumps-scaling (MUMPS scaling off); key=value sets any Ipopt option.
 #include <cstdlib>
+#include <iomanip>
 #include <iostream>
 #include <string>
 
@@ -35,6 +36,13 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::cout << quadsim::mpc::run_mpc_benchmark(problems, seed, params).dump(2) << "\n";
+  // The report as a JSON object, one field per line.
+  struct Printer {
+    const char* separator = "{\n";
+    void operator()(const char* key, const std::string& x) { std::cout << separator << "  \"" << key << "\": " << std::quoted(x), separator = ",\n"; }
+    void operator()(const char* key, double x) { std::cout << separator << "  \"" << key << "\": " << std::setprecision(17) << x, separator = ",\n"; }
+  } print;
+  quadsim::mpc::run_mpc_benchmark(problems, seed, params).visit(print);
+  std::cout << "\n}\n";
   return 0;
 }

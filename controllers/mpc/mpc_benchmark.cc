@@ -172,9 +172,9 @@ std::vector<double> median_over_passes(const std::vector<Pass>& passes, std::vec
 
 }  // namespace
 
-nlohmann::json run_mpc_benchmark(int problems, unsigned seed) { return run_mpc_benchmark(problems, seed, MpcParams{}); }
+MpcBenchmarkReport run_mpc_benchmark(int problems, unsigned seed) { return run_mpc_benchmark(problems, seed, MpcParams{}); }
 
-nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params, int passes) {
+MpcBenchmarkReport run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params, int passes) {
   if (problems < 1) throw std::invalid_argument("run_mpc_benchmark: problems must be >= 1, got " + std::to_string(problems));
   if (passes < 1) throw std::invalid_argument("run_mpc_benchmark: passes must be >= 1, got " + std::to_string(passes));
   std::vector<Pass> runs;
@@ -191,27 +191,24 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
   for (const Pass& p : runs) worst_pass_p99 = std::max(worst_pass_p99, percentile(p.solve_ms, 0.99));
   const MpcStats& st = first.stats;
   const Vector13& x = first.x_final;
-  nlohmann::json j;
-  j["problems"] = problems;
-  j["seed"] = seed;
-  j["passes"] = passes;
-  // Each problem's time is its median over the passes: a host scheduling
-  // spike hits one pass, not the solver. The worst single pass is kept too.
-  j["solve_ms_p50"] = percentile(solve_ms, 0.50);
-  j["solve_ms_p99"] = percentile(solve_ms, 0.99);
-  j["solve_ms_max"] = percentile(solve_ms, 1.0);
-  j["solve_ms_p99_worst_pass"] = worst_pass_p99;
-  // Thread CPU time: less disturbed by other processes on a shared machine.
-  j["solve_cpu_ms_p50"] = percentile(solve_cpu_ms, 0.50);
-  j["solve_cpu_ms_p99"] = percentile(solve_cpu_ms, 0.99);
-  j["iterations_mean"] = static_cast<double>(first.iterations) / problems;
-  j["iterations_p99"] = percentile(first.iteration_counts, 0.99);
-  j["iterations_max"] = percentile(first.iteration_counts, 1.0);
-  j["variables_mean"] = static_cast<double>(first.variables) / problems;
-  j["fallbacks"] = st.fallbacks;
-  j["failures"] = st.failures;
-  j["budget_overruns"] = st.budget_overruns;
-  j["reoptimizations"] = st.reoptimizations;
+  MpcBenchmarkReport j;
+  j.problems = problems;
+  j.seed = seed;
+  j.passes = passes;
+  j.solve_ms_p50 = percentile(solve_ms, 0.50);
+  j.solve_ms_p99 = percentile(solve_ms, 0.99);
+  j.solve_ms_max = percentile(solve_ms, 1.0);
+  j.solve_ms_p99_worst_pass = worst_pass_p99;
+  j.solve_cpu_ms_p50 = percentile(solve_cpu_ms, 0.50);
+  j.solve_cpu_ms_p99 = percentile(solve_cpu_ms, 0.99);
+  j.iterations_mean = static_cast<double>(first.iterations) / problems;
+  j.iterations_p99 = percentile(first.iteration_counts, 0.99);
+  j.iterations_max = percentile(first.iteration_counts, 1.0);
+  j.variables_mean = static_cast<double>(first.variables) / problems;
+  j.fallbacks = st.fallbacks;
+  j.failures = st.failures;
+  j.budget_overruns = st.budget_overruns;
+  j.reoptimizations = st.reoptimizations;
   const IpoptTuning& tuning = params.solver.tuning;
   std::ostringstream form;
   form << "condensed QP (states eliminated), stance-foot forces only, "
@@ -228,10 +225,10 @@ nlohmann::json run_mpc_benchmark(int problems, unsigned seed, const MpcParams& p
        << (tuning.linear_solver == LinearSolver::kMumps && tuning.mumps_no_scaling ? ", MUMPS scaling off" : "")
        << (tuning.no_nlp_scaling ? ", no NLP scaling" : "")
        << ", tol " << params.solver.tol;
-  j["formulation"] = form.str();
-  j["linear_solver"] = tuning.linear_solver == LinearSolver::kSparseLdl ? "sparse_ldl" : "mumps";
-  j["final_vx_mps"] = x[kVx];
-  j["height_rms_error_m"] = std::sqrt(first.z_err_sq / problems);
+  j.formulation = form.str();
+  j.linear_solver = tuning.linear_solver == LinearSolver::kSparseLdl ? "sparse_ldl" : "mumps";
+  j.final_vx_mps = x[kVx];
+  j.height_rms_error_m = std::sqrt(first.z_err_sq / problems);
   return j;
 }
 

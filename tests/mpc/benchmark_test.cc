@@ -6,15 +6,16 @@
 using namespace quadsim::mpc;
 
 TEST_CASE("MPC: benchmark reports the required fields", "[mpc][bench]") {
-  const nlohmann::json j = run_mpc_benchmark(40, 1);
-  for (const char* key : {"solve_ms_p50", "solve_ms_p99", "iterations_mean", "fallbacks", "problems", "formulation"}) {
-    INFO(key);
-    CHECK(j.contains(key));
-  }
-  CHECK(j["problems"] == 40);
-  CHECK(j["fallbacks"] == 0);
-  CHECK(j["iterations_mean"].get<double>() > 0);
+  const MpcBenchmarkReport j = run_mpc_benchmark(40, 1);
+  CHECK(j.problems == 40);
+  CHECK(j.passes == 3);
+  CHECK(j.fallbacks == 0);
+  CHECK(j.iterations_mean > 0);
+  CHECK(j.solve_ms_p50 > 0);
+  CHECK(j.solve_ms_p99 >= j.solve_ms_p50);
+  CHECK_FALSE(j.formulation.empty());
+  CHECK(j.linear_solver == "sparse_ldl");
   // The closed loop on the SRB model keeps the robot up (sanity of the problems).
-  CHECK(j["height_rms_error_m"].get<double>() < 0.05);
+  CHECK(j.height_rms_error_m < 0.05);
   CHECK_THROWS_AS(run_mpc_benchmark(0, 1), std::invalid_argument);
 }
