@@ -107,6 +107,85 @@ void check_writable_dir(const std::string& option, const std::string& value, con
                                                          std::strerror(errno) + ")");
 }
 
+// What the command line said, for the command functions below.
+struct CommandLine {
+  std::string config_file;
+  std::string out_dir;
+  std::string duration_text;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  std::string video_file;
+  std::string frames_dir;
+  std::vector<double> figure_times;
+  std::string strip_file;
+  std::string bench_what;
+  int bench_steps = 5000;
+};
+
+// run and validate: the same setup; validate stops before the loop.
+int run_command(CommandLine c, bool validate_only) {
+  using namespace quadsim;
+  if (!c.duration_text.empty()) c.overrides.push_back(duration_override(c.duration_text));
+  app::RunConfig config = app::load_run_config(c.config_file, c.overrides);
+  // Paths from the command line are the user's, relative to the working directory.
+  if (!c.video_file.empty()) {
+    config.video.enabled = true;
+    config.video.file = std::filesystem::absolute(c.video_file).string();
+  }
+  if (!c.frames_dir.empty()) config.video.frames_dir = std::filesystem::absolute(c.frames_dir).string();
+  // validate is the run's setup without the loop: the same checks, nothing written.
+  const std::unique_ptr<app::Scenario> scenario = app::prepare(config, c.config_file);
+  // The command line's output paths last, so a bad config is reported the same by run and validate.
+  const std::filesystem::path out = c.out_dir.empty() ? default_out_dir(c.config_file) : std::filesystem::path(c.out_dir);
+  check_writable_dir("--out", out.string(), out);
+  if (!c.video_file.empty())
+    check_writable_dir("--video", c.video_file, std::filesystem::absolute(c.video_file).parent_path());
+  if (!c.frames_dir.empty()) check_writable_dir("--frames", c.frames_dir, c.frames_dir);
+  if (validate_only) {
+    std::printf("%s: ok (%s)\n", c.config_file.c_str(), scenario->describe().c_str());
+    return kExitOk;
+  }
+  app::RunOptions options;
+  options.config_path = c.config_file;
+  options.out_dir = out;
+  options.progress = !c.quiet;
+  const app::RunResult result = scenario->run(options);
+  std::printf("%s\n", result.summary.dump(2).c_str());
+  if (result.diverged) {
+    std::fprintf(stderr, "quadsim: simulation diverged at t = %.4f s: %s\n",
+                 result.summary["diverged_at_s"].get<double>(), result.summary["diverged_where"].get<std::string>().c_str());
+    return kExitDiverged;
+  }
+  if (result.fell) return kExitFell;
+  return result.video_failed ? kExitVideoFailed : kExitOk;
+}
+
+int render_figures_command(const CommandLine& c) {
+  using namespace quadsim;
+  const app::RunConfig config = app::load_run_config(c.config_file, c.overrides);
+  app::RunOptions options;
+  options.config_path = c.config_file;
+  options.out_dir = c.out_dir.empty() ? std::filesystem::path("out/figures") / std::filesystem::path(c.config_file).stem()
+                                    : std::filesystem::path(c.out_dir);
+  options.progress = false;
+  const std::filesystem::path strip = c.strip_file.empty() ? options.out_dir / "strip.png" : std::filesystem::path(c.strip_file);
+  app::render_strip(config, options, c.figure_times, strip);
+  std::printf("%s\n", strip.string().c_str());
+  return kExitOk;
+}
+
+int bench_command(const CommandLine& c) {
+  using namespace quadsim;
+  constexpr int kMpcProblems = 300;      // issue 5: at least 300 trot problems
+  constexpr double kTrotDuration_s = 20.0;  // issue 6: a 20 s trot
+  const nlohmann::json figures_json = c.bench_what == "render" ? app::bench_render()
+                                      : c.bench_what == "mpc"  ? app::bench_mpc(kMpcProblems)
+                                      : c.bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
+                                                             : app::bench_physics(c.bench_steps);
+  std::printf("%s\n", figures_json.dump(2).c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,28 +196,25 @@ int main(int argc, char** argv) {
   cli.footer(kFooter);
   cli.set_version_flag("--version", std::string("quadsim ") + QUADSIM_VERSION + " (git " + app::git_revision() + ")");
 
-  std::string config_file;
-  std::string out_dir;
-  std::string duration_text;
-  std::vector<std::string> overrides;
-  bool quiet = false;
-  std::string video_file;
-  std::string frames_dir;
+  CommandLine c;
+  std::string& config_file = c.config_file;
+  std::string& out_dir = c.out_dir;
+  std::vector<std::string>& overrides = c.overrides;
   // validate is the run's setup, so it takes the run's command line and checks all of it.
   auto add_run_options = [&](CLI::App* sub) {
     sub->add_option("config", config_file, "Scenario YAML (e.g. configs/stand.yaml)");
     sub->add_option("--out", out_dir, "Output directory (default out/<config name>)");
-    sub->add_option("--duration", duration_text, "Simulated seconds; overrides duration_s");
+    sub->add_option("--duration", c.duration_text, "Simulated seconds; overrides duration_s");
     sub->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
-    sub->add_flag("--quiet", quiet, "No progress on stderr");
-    sub->add_option("--video", video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
-    sub->add_option("--frames", frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
+    sub->add_flag("--quiet", c.quiet, "No progress on stderr");
+    sub->add_option("--video", c.video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
+    sub->add_option("--frames", c.frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
   };
   CLI::App* run = cli.add_subcommand("run", "Run a scenario and write its log, plots and summary.");
   add_run_options(run);
 
-  std::vector<double> figure_times;
-  std::string strip_file;
+  std::vector<double>& figure_times = c.figure_times;
+  std::string& strip_file = c.strip_file;
   CLI::App* figures = cli.add_subcommand("render-figures", "Render a strip of frames of a scenario at given times (PNG).");
   figures->add_option("config", config_file, "Scenario YAML");
   figures->add_option("--times", figure_times, "Simulated times of the frames, s")->required()->expected(1, -1);
@@ -150,8 +226,8 @@ int main(int argc, char** argv) {
       "validate", "Check a scenario (and its robot and URDF) and run's options without running it; writes nothing.");
   add_run_options(validate);
 
-  std::string bench_what;
-  int bench_steps = 5000;
+  std::string& bench_what = c.bench_what;
+  int& bench_steps = c.bench_steps;
   CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
   bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
@@ -175,63 +251,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run || *validate) {
-      if (!duration_text.empty()) overrides.push_back(duration_override(duration_text));
-      app::RunConfig config = app::load_run_config(config_file, overrides);
-      // Paths from the command line are the user's, relative to the working directory.
-      if (!video_file.empty()) {
-        config.video.enabled = true;
-        config.video.file = std::filesystem::absolute(video_file).string();
-      }
-      if (!frames_dir.empty()) config.video.frames_dir = std::filesystem::absolute(frames_dir).string();
-      // validate is the run's setup without the loop: the same checks, nothing written.
-      const std::unique_ptr<app::Scenario> scenario = app::prepare(config, config_file);
-      // The command line's output paths last, so a bad config is reported the same by run and validate.
-      const std::filesystem::path out = out_dir.empty() ? default_out_dir(config_file) : std::filesystem::path(out_dir);
-      check_writable_dir("--out", out.string(), out);
-      if (!video_file.empty())
-        check_writable_dir("--video", video_file, std::filesystem::absolute(video_file).parent_path());
-      if (!frames_dir.empty()) check_writable_dir("--frames", frames_dir, frames_dir);
-      if (*validate) {
-        std::printf("%s: ok (%s)\n", config_file.c_str(), scenario->describe().c_str());
-        return kExitOk;
-      }
-      app::RunOptions options;
-      options.config_path = config_file;
-      options.out_dir = out;
-      options.progress = !quiet;
-      const app::RunResult result = scenario->run(options);
-      std::printf("%s\n", result.summary.dump(2).c_str());
-      if (result.diverged) {
-        std::fprintf(stderr, "quadsim: simulation diverged at t = %.4f s: %s\n",
-                     result.summary["diverged_at_s"].get<double>(), result.summary["diverged_where"].get<std::string>().c_str());
-        return kExitDiverged;
-      }
-      if (result.fell) return kExitFell;
-      return result.video_failed ? kExitVideoFailed : kExitOk;
-    }
-    if (*figures) {
-      const app::RunConfig config = app::load_run_config(config_file, overrides);
-      app::RunOptions options;
-      options.config_path = config_file;
-      options.out_dir = out_dir.empty() ? std::filesystem::path("out/figures") / std::filesystem::path(config_file).stem()
-                                        : std::filesystem::path(out_dir);
-      options.progress = false;
-      const std::filesystem::path strip = strip_file.empty() ? options.out_dir / "strip.png" : std::filesystem::path(strip_file);
-      app::render_strip(config, options, figure_times, strip);
-      std::printf("%s\n", strip.string().c_str());
-      return kExitOk;
-    }
-    if (*bench) {
-      constexpr int kMpcProblems = 300;      // issue 5: at least 300 trot problems
-      constexpr double kTrotDuration_s = 20.0;  // issue 6: a 20 s trot
-      const nlohmann::json figures_json = bench_what == "render" ? app::bench_render()
-                                          : bench_what == "mpc"  ? app::bench_mpc(kMpcProblems)
-                                          : bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
-                                                                 : app::bench_physics(bench_steps);
-      std::printf("%s\n", figures_json.dump(2).c_str());
-      return kExitOk;
-    }
+    if (*run || *validate) return run_command(c, static_cast<bool>(*validate));
+    if (*figures) return render_figures_command(c);
+    if (*bench) return bench_command(c);
   } catch (const InputError& e) {
     std::fprintf(stderr, "quadsim: error: %s\n", e.what());
     return kExitBadInput;

@@ -275,6 +275,32 @@ class LocomotionScenario final : public Scenario {
   LocomotionController controller_;
 };
 
+// The evaluator's figures of the run, into the summary.
+void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
+  const mpc::MpcStats& mpc_stats = eval.mpc;
+  s["evaluation_from_s"] = eval.eval_from_s;
+  s["vx_mean_mps"] = eval.vx.mean;
+  s["vx_cmd_mps"] = eval.vx_cmd.mean;
+  s["vx_rms_error_mps"] = eval.vx.n > 0 ? std::sqrt(eval.vx_sq_err / static_cast<double>(eval.vx.n)) : 0.0;
+  s["yaw_rate_mean_rps"] = eval.yaw_rate.mean;
+  s["yaw_rate_cmd_rps"] = eval.yaw_rate_cmd.mean;
+  s["yaw_change_rad"] = eval.yaw_change_rad;
+  s["base_height_mean_m"] = eval.height.mean;
+  s["base_height_std_m"] = eval.height.stddev();
+  s["height_ref_mean_m"] = eval.height_ref.mean;
+  s["max_tilt_rad"] = eval.max_tilt_rad;
+  s["early_contacts"] = eval.early_contacts;
+  s["lost_contacts"] = eval.lost_contacts;
+  s["swing_targets_out_of_reach"] = eval.swing_ik_clamped;
+  s["mpc_solves"] = mpc_stats.solves;
+  s["mpc_solve_ms_p50"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.5);
+  s["mpc_solve_ms_p99"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.99);
+  s["mpc_fallbacks"] = mpc_stats.fallbacks;
+  s["mpc_failures"] = mpc_stats.failures;
+  s["mpc_budget_overruns"] = mpc_stats.budget_overruns;
+  s["mpc_iterations_mean"] = mpc_stats.solves > 0 ? static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves : 0.0;
+}
+
 RunResult LocomotionScenario::run(const RunOptions& options) {
   const LocomotionConfig& lc = config_.locomotion;
   const sim::RobotConfig& robot = quadruped_->config();
@@ -310,29 +336,8 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   RunResult result;
   const double sim_s = loop.sim_time_s;
   record_outcome(outcome(loop, progress.wall_s(), eval.fell_at_s), result);
-  const mpc::MpcStats& mpc_stats = eval.mpc;
-  nlohmann::json& s = result.summary;
-  s["evaluation_from_s"] = eval.eval_from_s;
-  s["vx_mean_mps"] = eval.vx.mean;
-  s["vx_cmd_mps"] = eval.vx_cmd.mean;
-  s["vx_rms_error_mps"] = eval.vx.n > 0 ? std::sqrt(eval.vx_sq_err / static_cast<double>(eval.vx.n)) : 0.0;
-  s["yaw_rate_mean_rps"] = eval.yaw_rate.mean;
-  s["yaw_rate_cmd_rps"] = eval.yaw_rate_cmd.mean;
-  s["yaw_change_rad"] = eval.yaw_change_rad;
-  s["base_height_mean_m"] = eval.height.mean;
-  s["base_height_std_m"] = eval.height.stddev();
-  s["height_ref_mean_m"] = eval.height_ref.mean;
-  s["max_tilt_rad"] = eval.max_tilt_rad;
-  s["early_contacts"] = eval.early_contacts;
-  s["lost_contacts"] = eval.lost_contacts;
-  s["swing_targets_out_of_reach"] = eval.swing_ik_clamped;
-  s["mpc_solves"] = mpc_stats.solves;
-  s["mpc_solve_ms_p50"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.5);
-  s["mpc_solve_ms_p99"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.99);
-  s["mpc_fallbacks"] = mpc_stats.fallbacks;
-  s["mpc_failures"] = mpc_stats.failures;
-  s["mpc_budget_overruns"] = mpc_stats.budget_overruns;
-  s["mpc_iterations_mean"] = mpc_stats.solves > 0 ? static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves : 0.0;
+  Summary& s = result.summary;
+  add_statistics(eval, s);
   const LocomotionParams& cp = lc.controller;
   s["mpc_linear_solver"] = cp.mpc.solver.tuning.linear_solver == mpc::LinearSolver::kMumps ? "mumps" : "sparse_ldl";
   s["mpc_rate_hz"] = cp.mpc_rate_hz;
