@@ -7,14 +7,14 @@ add_custom_target(quadsim_revision
   BYPRODUCTS ${revision_cc}
   COMMENT "Recording the git revision")
 
+# Every scenario kind is one file, scenario_<kind>.cc (app/scenario.h lists them).
+file(GLOB scenario_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario_*.cc)
 add_library(quadsim_app
   config_io.cc
   run_config.cc
   run_common.cc
   quadruped_plant.cc
-  scenario_stand.cc
-  scenario_locomotion.cc
-  scenario_swing_leg.cc
+  ${scenario_sources}
   csv_log.cc
   run.cc
   bench.cc

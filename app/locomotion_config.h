@@ -9,6 +9,7 @@
 #include "core/schema.h"
 #include "controllers/locomotion/gait.h"
 #include "controllers/locomotion/locomotion_controller.h"
+#include "sim/terrain.h"
 
 namespace quadsim::app {
 
@@ -71,8 +72,17 @@ struct PushConfig {
   }
 };
 
+inline const config::Names<sim::Terrain::Type> kTerrainNames{{{sim::Terrain::Type::kFlat, "flat"},
+                                                               {sim::Terrain::Type::kHeightField, "heightfield"},
+                                                               {sim::Terrain::Type::kStep, "step"}}};
+inline const char* name(sim::Terrain::Type type) {
+  for (const auto& [t, n] : kTerrainNames.names)
+    if (t == type) return n;
+  return "?";
+}
+
 struct TerrainConfig {
-  std::string type = "flat";        // flat | heightfield | step
+  sim::Terrain::Type type = sim::Terrain::Type::kFlat;
   double amplitude_m = 0.0;         // heightfield: bumps up to this height
   double spacing_m = 0.1;           // heightfield grid
   double size_m = 12.0;             // heightfield side length, centred on the start
@@ -81,7 +91,7 @@ struct TerrainConfig {
   double step_height_m = 0.0;       // step: its height
   double friction = 1.0;
   template <class V> void visit(V& v) {
-    v("type", type, config::Choice{{"flat", "heightfield", "step"}});
+    v("type", type, kTerrainNames);
     v("amplitude_m", amplitude_m, config::between(0.0, 0.2));
     v("spacing_m", spacing_m, config::between(0.02, 1.0));
     v("size_m", size_m, config::between(1.0, 100.0));

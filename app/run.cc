@@ -50,11 +50,9 @@ void append_state(const RobotState& s, std::vector<double>& row) {
 }
 
 std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem::path& config_path) {
-  // scenario is a Choice, so one of these matches.
-  if (config.scenario == "stand") return prepare_stand(config, config_path);
-  if (config.scenario == "swing_leg") return prepare_swing_leg(config, config_path);
-  if (config.scenario == "locomotion") return prepare_locomotion(config, config_path);
-  throw input_error(config_path.string(), "scenario", "value '" + config.scenario + "' has no runner");
+  for (const auto& [kind, prepare_kind] : kScenarioKinds)
+    if (kind == config.scenario) return prepare_kind(config, config_path);
+  throw std::logic_error("scenario kind without an entry in kScenarioKinds (app/scenario.h)");
 }
 
 RunResult run_scenario(const RunConfig& config, const RunOptions& options) {

@@ -63,7 +63,7 @@ void prepare_out_dir(const RunConfig& config, const RunOptions& options) {
 }
 
 void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions& options) {
-  s["scenario"] = config.scenario;
+  s["scenario"] = name(config.scenario);
   s["seed"] = config.seed;
   s["config_path"] = std::filesystem::absolute(options.config_path).lexically_normal().string();
   s["git_revision"] = git_revision();

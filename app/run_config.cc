@@ -55,7 +55,7 @@ RunConfig load_run_config(const std::filesystem::path& file, const std::vector<s
   RunConfig rc;
   config::ConfigReader::read_file(file, rc, root);
   // The single-leg swing experiment has no quadruped (its leg is in swing_leg).
-  if (rc.scenario != "swing_leg" && rc.robot.path.empty())
+  if (rc.scenario != ScenarioKind::kSwingLeg && rc.robot.path.empty())
     throw input_error(file.string(), "robot", "missing; expected the robot YAML's path");
   if (rc.log.rate_hz * rc.physics.dt_s > 1.0 + 1e-12)
     throw input_error(file.string(), "log.rate_hz", "faster than the physics step; expected <= 1 / physics.dt_s");

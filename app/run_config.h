@@ -83,6 +83,16 @@ struct RobotFile {
 sim::RobotConfig load_robot(const std::filesystem::path& file);
 
 // ---- scenario YAML ----
+// What a run does; each kind is app/scenario_<kind>.cc (app/scenario.h).
+enum class ScenarioKind { kStand, kLocomotion, kSwingLeg };
+inline const config::Names<ScenarioKind> kScenarioNames{
+    {{ScenarioKind::kStand, "stand"}, {ScenarioKind::kLocomotion, "locomotion"}, {ScenarioKind::kSwingLeg, "swing_leg"}}};
+inline const char* name(ScenarioKind kind) {
+  for (const auto& [k, n] : kScenarioNames.names)
+    if (k == kind) return n;
+  return "?";
+}
+
 struct PhysicsConfig {
   double dt_s = 0.001;
   int solver_iterations = 30;
@@ -129,7 +139,7 @@ struct EvaluationConfig {
 
 struct RunConfig {
   FilePath robot;
-  std::string scenario = "stand";
+  ScenarioKind scenario = ScenarioKind::kStand;
   double duration_s = 10.0;
   unsigned seed = 0;
   PhysicsConfig physics;
@@ -144,7 +154,7 @@ struct RunConfig {
   EstimationConfig estimation;  // scenario locomotion only
   template <class V> void visit(V& v) {
     v("robot", robot);
-    v("scenario", scenario, Choice{{"stand", "swing_leg", "locomotion"}});
+    v("scenario", scenario, kScenarioNames);
     v("duration_s", duration_s, positive());
     v("seed", seed);
     v("physics", physics);

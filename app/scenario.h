@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "app/run.h"
 
@@ -27,9 +28,16 @@ class Scenario {
 // Throws InputError for any bad input; nothing is written.
 std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem::path& config_path);
 
-// The scenario kinds (scenario_<kind>.cc).
+// The scenario kinds, each in app/scenario_<kind>.cc (app/CMakeLists.txt
+// compiles every such file): a new kind is its file plus one line here.
+using PrepareFn = std::unique_ptr<Scenario> (*)(const RunConfig&, const std::filesystem::path&);
 std::unique_ptr<Scenario> prepare_stand(const RunConfig& config, const std::filesystem::path& config_path);
 std::unique_ptr<Scenario> prepare_locomotion(const RunConfig& config, const std::filesystem::path& config_path);
 std::unique_ptr<Scenario> prepare_swing_leg(const RunConfig& config, const std::filesystem::path& config_path);
+inline constexpr std::pair<ScenarioKind, PrepareFn> kScenarioKinds[] = {
+    {ScenarioKind::kStand, prepare_stand},
+    {ScenarioKind::kLocomotion, prepare_locomotion},
+    {ScenarioKind::kSwingLeg, prepare_swing_leg},
+};
 
 }  // namespace quadsim::app

@@ -94,7 +94,7 @@ TEST_CASE("every shipped locomotion config runs on the A1 and the PyBullet Laika
   std::vector<std::string> configs;
   for (const auto& entry : std::filesystem::directory_iterator(test::source_dir() / "configs")) {
     if (entry.path().extension() != ".yaml") continue;
-    if (app::load_run_config(entry.path()).scenario != "locomotion") continue;
+    if (app::load_run_config(entry.path()).scenario != app::ScenarioKind::kLocomotion) continue;
     configs.push_back(entry.path().filename().string());
   }
   REQUIRE(configs.size() >= 10);

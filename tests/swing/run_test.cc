@@ -144,7 +144,7 @@ TEST_CASE("swing: log and summary carry the issue's channels and keys", "[swing]
   CHECK(std::count(log.begin(), log.end(), '\n') == 151);
   // The resolved config is a valid config (no robot YAML needed for this scenario).
   const app::RunConfig again = app::load_run_config(r.out_dir / "config.resolved.yaml");
-  CHECK(again.scenario == "swing_leg");
+  CHECK(again.scenario == app::ScenarioKind::kSwingLeg);
   CHECK(again.duration_s == 1.5);
 }
 
