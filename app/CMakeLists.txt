@@ -1,5 +1,8 @@
 # The application: configs, runs, logs, benchmarks and the quadsim executable.
 add_subdirectory(render)
+# Checked, link-refusing, atomic output files and the out-directory lock (used by render and app).
+add_library(quadsim_output output_file.cc)
+target_include_directories(quadsim_output PUBLIC ${QUADSIM_SOURCE_DIR})
 
 set(revision_cc ${CMAKE_CURRENT_BINARY_DIR}/revision.cc)
 add_custom_target(quadsim_revision

@@ -1,20 +1,15 @@
 #include "app/csv_log.h"
 
 #include <cassert>
-#include <stdexcept>
+#include <cstdio>
 
 namespace quadsim::app {
 
-CsvLog::CsvLog(const std::filesystem::path& file, std::vector<std::string> channels) : channels_(std::move(channels)) {
-  file_ = std::fopen(file.c_str(), "w");
-  if (!file_) throw std::runtime_error(file.string() + ": cannot create the log file");
+CsvLog::CsvLog(const std::filesystem::path& file, std::vector<std::string> channels)
+    : file_(file), channels_(std::move(channels)) {
   std::string header;
   for (const auto& c : channels_) header += (header.empty() ? "" : ",") + c;
-  std::fprintf(file_, "%s\n", header.c_str());
-}
-
-CsvLog::~CsvLog() {
-  if (file_) std::fclose(file_);
+  file_.append(header + "\n");
 }
 
 void CsvLog::write(const std::vector<double>& row) {
@@ -27,8 +22,7 @@ void CsvLog::write(const std::vector<double>& row) {
     line_ += buf;
   }
   line_ += '\n';
-  std::fputs(line_.c_str(), file_);
-  std::fflush(file_);
+  file_.append(line_);
 }
 
 }  // namespace quadsim::app

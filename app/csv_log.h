@@ -1,29 +1,29 @@
 // A time-series log: CSV whose header names every channel with its unit
-// suffix (_s, _m, _rad, _N ...). Rows are flushed as they are written, so a
-// run that stops early leaves a readable file.
+// suffix (_s, _m, _rad, _N ...). Each row goes to the kernel as it is
+// written, whole or not at all, so a run that stops early (a signal, a full
+// disk) leaves a readable file whose last row is complete.
 #pragma once
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "app/output_file.h"
 
 namespace quadsim::app {
 
 class CsvLog {
  public:
-  // Throws std::runtime_error when the file cannot be created.
+  // Throws OutputError when the file cannot be created (or is a symbolic link).
   CsvLog(const std::filesystem::path& file, std::vector<std::string> channels);
-  ~CsvLog();
-  CsvLog(const CsvLog&) = delete;
-  CsvLog& operator=(const CsvLog&) = delete;
 
-  // Values in channel order; the count must match.
+  // Values in channel order; the count must match. Throws OutputError when
+  // the row cannot be written (the file then ends with the row before).
   void write(const std::vector<double>& row);
   const std::vector<std::string>& channels() const { return channels_; }
 
  private:
-  std::FILE* file_ = nullptr;
+  AppendFile file_;
   std::vector<std::string> channels_;
   std::string line_;
 };

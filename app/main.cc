@@ -12,7 +12,9 @@
 
 #include "app/bench.h"
 #include "app/render_tools.h"
+#include "app/output_file.h"
 #include "app/run.h"
+#include "app/run_common.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
 #include "core/input_error.h"
@@ -25,6 +27,9 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
 constexpr int kExitFell = 4;
 constexpr int kExitVideoFailed = 5;
+constexpr int kExitOutputFailed = 6;
+// A run stopped by a signal exits like a shell reports a signal: 128 + its number.
+constexpr int kExitSignalBase = 128;
 constexpr int kExitInternal = 70;
 
 constexpr const char* kFooter = R"(
@@ -56,6 +61,9 @@ Outputs of a run (in --out, default out/<config name>/):
 Exit codes: 0 ok, 2 bad input or command line (one line naming file, key, value, expectation;
             nothing written), 3 simulation diverged (summary says when and where), 4 robot fell,
             5 the video failed (ffmpeg missing or failing; the other outputs are written),
+            6 an output could not be written (disk full, I/O error, a symbolic link in --out),
+            128 + signal: stopped by SIGINT (130), SIGTERM (143) or SIGHUP (129) at the next step,
+            outputs written and summary.json saying "interrupted": true,
             70 internal error (a bug in quadsim; please report it).
 )";
 
@@ -200,8 +208,14 @@ int main(int argc, char** argv) {
       options.config_path = config_file;
       options.out_dir = out;
       options.progress = !quiet;
+      app::install_stop_signals();
       const app::RunResult result = scenario->run(options);
       std::printf("%s\n", result.summary.dump(2).c_str());
+      if (const int signal = app::stop_signal()) {
+        std::fprintf(stderr, "quadsim: interrupted by %s at t = %.4g s; outputs written\n",
+                     app::signal_name(signal).c_str(), result.summary["sim_time_s"].get<double>());
+        return kExitSignalBase + signal;
+      }
       if (result.diverged) {
         std::fprintf(stderr, "quadsim: simulation diverged at t = %.4f s: %s\n",
                      result.summary["diverged_at_s"].get<double>(), result.summary["diverged_where"].get<std::string>().c_str());
@@ -235,6 +249,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "quadsim: error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const app::OutputError& e) {
+    std::fprintf(stderr, "quadsim: error: %s; the run stopped\n", e.what());
+    return kExitOutputFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
     return kExitInternal;

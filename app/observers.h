@@ -14,7 +14,8 @@
 
 namespace quadsim::app {
 
-// One CSV row every `every` steps; `append` adds a step's values in channel order.
+// One CSV row every `every` steps; `append` adds a step's values in channel
+// order. Also the place a stop signal stops the run (app/run_common.h).
 template <class StepT>
 class LogObserver final : public Observer<StepT> {
  public:
@@ -23,11 +24,15 @@ class LogObserver final : public Observer<StepT> {
       : log_(file, std::move(channels)), every_(every), append_(std::move(append)) {
     row_.reserve(log_.channels().size());
   }
+  // Throws OutputError when a row cannot be written: the run stops at once.
   std::optional<Stop> on_step(const StepT& step) override {
-    if (step.index % every_ != 0) return std::nullopt;
-    row_.clear();
-    append_(step, row_);
-    log_.write(row_);
+    if (step.index % every_ == 0) {
+      row_.clear();
+      append_(step, row_);
+      log_.write(row_);
+    }
+    // Every scenario logs, so a stop signal (SIGINT, SIGTERM, SIGHUP) ends every run here, at the next step.
+    if (const int signal = stop_signal()) return Stop{Stop::Kind::kInterrupted, signal_name(signal)};
     return std::nullopt;
   }
 

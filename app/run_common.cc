@@ -3,12 +3,22 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
 #include <vector>
 
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <thread>
+
+#include "core/input_error.h"
+
+extern char** environ;
 
 namespace quadsim::app {
 namespace {
@@ -16,49 +26,144 @@ constexpr double kProgressMinDuration_s = 3.0;
 constexpr const char* kPython = "/usr/bin/python3";
 // The plot scripts exit with this when matplotlib cannot be imported.
 constexpr int kPlotNoMatplotlib = 3;
+// A plot of an hour-long log takes about a minute; past this the script is stuck.
+constexpr double kPlotDeadline_s = 300.0;
+// How often a waiting parent looks at its child and the stop flag.
+constexpr auto kChildPoll = std::chrono::milliseconds(20);
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal) {
+  // A second signal: the user insists; die of it as if unhandled.
+  if (g_stop_signal != 0) {
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+    return;
+  }
+  g_stop_signal = signal;
+}
+
+// An output path from the config, as config.resolved.yaml stores it: relative
+// to the out directory. One outside it (named on the command line) keeps only
+// its file name, so a re-run of the resolved config writes into its own out
+// directory and never over the first run's file.
+std::string relative_output(const std::string& path, const std::filesystem::path& out_dir) {
+  const std::filesystem::path p(path);
+  if (path.empty() || p.is_relative()) return path;
+  const std::filesystem::path rel =
+      p.lexically_normal().lexically_relative(std::filesystem::absolute(out_dir).lexically_normal());
+  if (!rel.empty() && *rel.begin() != "..") return rel.string();
+  return p.filename().string();
+}
+
+// A relative output path in a config must stay inside the out directory.
+void check_inside(const std::string& path, const RunOptions& options, const std::string& key) {
+  const std::filesystem::path p = std::filesystem::path(path).lexically_normal();
+  if (p.is_relative() && !p.empty() && *p.begin() == "..")
+    throw input_error(options.config_path.string(), key,
+                      "value '" + path + "' leaves the out directory; outputs stay inside it (name another on the command line)");
+}
 }  // namespace
+
+void install_stop_signals() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  // Restarted system calls: third-party code never sees EINTR; our waits poll the flag.
+  action.sa_flags = SA_RESTART;
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &action, nullptr);
+}
+
+int stop_signal() { return g_stop_signal; }
+
+std::string signal_name(int signal) {
+  switch (signal) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "signal " + std::to_string(signal);
+  }
+}
+
+ChildResult run_child(const std::vector<std::string>& args, double deadline_s) {
+  ChildResult result;
+  std::vector<std::string> args_copy = args;
+  std::vector<char*> argv;
+  for (auto& a : args_copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) {
+    result.error = std::string("cannot start ") + args[0] + ": " + std::strerror(rc);
+    return result;
+  }
+  result.started = true;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(deadline_s);
+  for (;;) {
+    int status = 0;
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) {
+      result.status = status;
+      return result;
+    }
+    if (r < 0 && errno != EINTR) {
+      result.error = "lost " + args[0] + " (" + std::strerror(errno) + ")";
+      return result;
+    }
+    result.timed_out = std::chrono::steady_clock::now() >= deadline;
+    result.interrupted = stop_signal() != 0;
+    if (result.timed_out || result.interrupted) {
+      ::kill(-pid, SIGKILL);  // the whole group: a script's own children too
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      result.status = status;
+      return result;
+    }
+    std::this_thread::sleep_for(kChildPoll);
+  }
+}
 
 std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title,
                             const std::vector<std::string>& extra_args) {
   const std::string path = std::string(QUADSIM_SOURCE_DIR) + "/scripts/" + script;
+  if (stop_signal() != 0) return "not run: the run was interrupted by " + signal_name(stop_signal());
   if (access(kPython, X_OK) != 0) return std::string(kPython) + " not found; install python3-matplotlib";
   std::vector<std::string> args = {kPython, path, out_dir.string(), "--title", title};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = fork();
-  if (pid < 0) return "cannot fork the plot script";
-  if (pid == 0) {
-    execv(kPython, argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return "lost the plot script";
+  const ChildResult child = run_child(args, kPlotDeadline_s);
+  if (!child.started) return child.error;
+  if (child.interrupted) return path + " killed: the run was interrupted by " + signal_name(stop_signal());
+  if (child.timed_out)
+    return path + " killed: still running after " + std::to_string(static_cast<int>(kPlotDeadline_s)) + " s";
+  if (!child.error.empty()) return child.error;
+  const int status = child.status;
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
   if (WIFEXITED(status) && WEXITSTATUS(status) == kPlotNoMatplotlib)
     return std::string(kPython) + " has no matplotlib; install python3-matplotlib";
   return path + " failed (status " + std::to_string(status) + ")";
 }
 
-void write_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  std::filesystem::rename(tmp, file);
-}
+void write_atomically(const std::filesystem::path& file, const std::string& text) { write_file_atomically(file, text); }
 
-void prepare_out_dir(const RunConfig& config, const RunOptions& options) {
-  std::filesystem::create_directories(options.out_dir);
-  std::filesystem::remove(options.out_dir / "summary.json");
+OutDirLock prepare_out_dir(const RunConfig& config, const RunOptions& options) {
+  check_inside(config.video.file, options, "video.file");
+  check_inside(config.video.frames_dir, options, "video.frames_dir");
+  OutDirLock lock(options.out_dir);
+  RunConfig resolved = config;
+  resolved.video.file = relative_output(config.video.file, options.out_dir);
+  resolved.video.frames_dir = relative_output(config.video.frames_dir, options.out_dir);
   write_atomically(options.out_dir / "config.resolved.yaml",
                    "# Resolved configuration of " + options.config_path.string() + " (quadsim " + git_revision() +
-                       "): every value, defaults included.\n" + config::to_yaml(config));
+                       "): every value, defaults included; output paths relative to the out directory.\n" +
+                       config::to_yaml(resolved));
+  return lock;
 }
 
 void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions& options) {
@@ -66,6 +171,10 @@ void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions
   s["seed"] = config.seed;
   s["config_path"] = std::filesystem::absolute(options.config_path).lexically_normal().string();
   s["git_revision"] = git_revision();
+  const int signal = stop_signal();
+  s["interrupted"] = signal != 0;
+  s["signal"] = signal != 0 ? nlohmann::json(signal_name(signal)) : nlohmann::json(nullptr);
+  s["interrupted_at_s"] = signal != 0 && s.contains("sim_time_s") ? s["sim_time_s"] : nlohmann::json(nullptr);
   write_atomically(options.out_dir / "summary.json", s.dump(2) + "\n");
 }
 

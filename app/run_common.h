@@ -9,20 +9,34 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/output_file.h"
 #include "app/run.h"
 #include "app/simulate.h"
 
 namespace quadsim::app {
 
-// Writes file via a temporary and a rename, so readers never see half a file.
+// Writes file via a fsynced temporary and a rename, so readers never see half
+// a file (app/output_file.h). Throws OutputError.
 void write_atomically(const std::filesystem::path& file, const std::string& text);
 
-// Creates the out directory, removes a stale summary.json and writes
-// config.resolved.yaml. Call only once all inputs have been loaded.
-void prepare_out_dir(const RunConfig& config, const RunOptions& options);
+// Creates and locks the out directory (the returned lock holds it until the
+// run ends) and writes config.resolved.yaml, its output paths relative to the
+// out directory. A previous summary.json stays until the new one replaces it.
+// Call only once all inputs have been loaded. Throws InputError for an
+// unusable or busy out directory, or a config output path outside it.
+[[nodiscard]] OutDirLock prepare_out_dir(const RunConfig& config, const RunOptions& options);
 
-// Adds git revision, config path and seed to a summary; then writes it last.
+// Adds git revision, config path, seed and whether a signal interrupted the
+// run (interrupted, signal, interrupted_at_s) to a summary; then writes it last.
 void finish_summary(nlohmann::json& summary, const RunConfig& config, const RunOptions& options);
+
+// SIGINT, SIGTERM and SIGHUP ask the run to stop at its next step (the log
+// observer turns it into a Stop); a second one ends the process at once.
+void install_stop_signals();
+// The signal that asked the run to stop, 0 if none.
+int stop_signal();
+// "SIGINT", "SIGTERM", "SIGHUP", else "signal <n>".
+std::string signal_name(int signal);
 
 // How a run ended: when it stopped and whether it fell or diverged (times < 0: it did not).
 struct RunOutcome {
@@ -64,10 +78,24 @@ class Progress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// How a child process ended.
+struct ChildResult {
+  bool started = false;
+  bool timed_out = false;    // killed (with its process group) past the deadline
+  bool interrupted = false;  // killed because a stop signal came
+  int status = 0;            // waitpid status when it exited by itself
+  std::string error;         // why it did not start
+};
+// Runs argv[0] (a path, no shell) in its own process group (so a terminal's
+// Ctrl-C reaches quadsim only) and waits at most deadline_s; kills it past
+// that or on a stop signal.
+ChildResult run_child(const std::vector<std::string>& argv, double deadline_s);
+
 // Runs /usr/bin/python3 scripts/<script> OUT_DIR --title TITLE [EXTRA...]
-// without a shell (Debian's matplotlib; the pyenv python3 on PATH lacks it).
-// Returns "" on success, else what went wrong, for a message; the run's
-// outputs stay. A script exits 3 when it cannot import matplotlib.
+// without a shell (Debian's matplotlib; the pyenv python3 on PATH lacks it),
+// killed past kPlotDeadline_s. Returns "" on success, else what went wrong,
+// for a message; the run's outputs stay. A script exits 3 when it cannot
+// import matplotlib. Not run once a stop signal came.
 std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title,
                             const std::vector<std::string>& extra_args = {});
 

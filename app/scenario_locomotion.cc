@@ -277,7 +277,7 @@ class LocomotionScenario final : public Scenario {
 RunResult LocomotionScenario::run(const RunOptions& options) {
   const LocomotionConfig& lc = config_.locomotion;
   const sim::RobotConfig& robot = quadruped_->config();
-  prepare_out_dir(config_, options);
+  const OutDirLock out_lock = prepare_out_dir(config_, options);
   render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
   const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) +
                                      config_.initial.base_height_m.value_or(robot.nominal.drop_height_m));

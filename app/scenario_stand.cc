@@ -74,7 +74,7 @@ class StandScenario final : public Scenario {
 
   RunResult run(const RunOptions& options) override {
     const sim::RobotConfig& robot = quadruped_->config();
-    prepare_out_dir(config_, options);
+    const OutDirLock out_lock = prepare_out_dir(config_, options);
     render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
     quadruped_->reset(Vec3(0.0, 0.0, config_.initial.base_height_m.value_or(robot.nominal.drop_height_m)), robot.standing_pose_rad);
 

@@ -407,7 +407,7 @@ class SwingLegScenario final : public Scenario {
 
 RunResult SwingLegScenario::run(const RunOptions& options) {
   const SwingLegConfig& c = config_.swing_leg;
-  prepare_out_dir(config_, options);
+  const OutDirLock out_lock = prepare_out_dir(config_, options);
   // At rest at the first reference point.
   setup_.plant->reset(swing::circle_reference(*setup_.controller_model, setup_.circle, setup_.branch, 0.0).joint.q);
   const double dt = config_.physics.dt_s;

@@ -22,7 +22,7 @@ namespace quadsim::app {
 
 // Why a run ended before its last step.
 struct Stop {
-  enum class Kind { kFell, kDiverged } kind = Kind::kFell;
+  enum class Kind { kFell, kDiverged, kInterrupted } kind = Kind::kFell;  // kInterrupted: a stop signal
   std::string where;
 };
 

@@ -17,5 +17,5 @@ add_library(quadsim_render
 )
 target_include_directories(quadsim_render PUBLIC ${QUADSIM_SOURCE_DIR})
 target_link_libraries(quadsim_render
-  PUBLIC quadsim_sim yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC quadsim_output quadsim_sim yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::OSMESA PkgConfig::ASSIMP PNG::PNG)

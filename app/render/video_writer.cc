@@ -1,15 +1,19 @@
 #include "app/render/video_writer.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -18,6 +22,13 @@ namespace quadsim::render {
 namespace {
 
 constexpr std::size_t kLogTailChars = 400;
+// How often close() looks at a finishing ffmpeg.
+constexpr auto kWaitPoll = std::chrono::milliseconds(20);
+
+int milliseconds_until(std::chrono::steady_clock::time_point deadline) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  return static_cast<int>(std::max<long long>(0, left.count()));
+}
 
 std::string fps_text(double fps) {
   std::ostringstream s;
@@ -62,7 +73,7 @@ VideoWriter::VideoWriter(const VideoSettings& settings) : settings_(settings) {
   argv.push_back(nullptr);
 
   // Open ffmpeg's log here: a failed open inside posix_spawn would read as "no ffmpeg".
-  const int log_fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int log_fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (log_fd < 0) {
     const std::string why = std::strerror(errno);
     ::close(pipe_fds[0]);
@@ -75,7 +86,12 @@ VideoWriter::VideoWriter(const VideoSettings& settings) : settings_(settings) {
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, log_fd, STDERR_FILENO);
-  const int rc = posix_spawnp(&pid_, settings.ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  const int rc = posix_spawnp(&pid_, settings.ffmpeg.c_str(), &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   ::close(log_fd);
   ::close(pipe_fds[0]);
@@ -86,6 +102,17 @@ VideoWriter::VideoWriter(const VideoSettings& settings) : settings_(settings) {
                      (rc == ENOENT ? " (install ffmpeg, or set video.ffmpeg to its path)" : ""));
   }
   fd_ = pipe_fds[1];
+  // Non-blocking, so a stalled ffmpeg is noticed (poll with a deadline) rather than waited on forever.
+  ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) | O_NONBLOCK);
+}
+
+void VideoWriter::kill_ffmpeg() {
+  if (pid_ < 0) return;
+  ::kill(-pid_, SIGKILL);
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
 }
 
 VideoWriter::~VideoWriter() {
@@ -108,10 +135,22 @@ void VideoWriter::write(const Image& frame) {
                      " for a video of " + std::to_string(settings_.width) + "x" + std::to_string(settings_.height));
   const std::uint8_t* p = frame.rgba.data();
   std::size_t left = frame.rgba.size();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(kFrameDeadline_s));
   while (left > 0) {
     const ssize_t n = ::write(fd_, p, left);
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
+      pollfd pfd{fd_, POLLOUT, 0};
+      const int ready = ::poll(&pfd, 1, milliseconds_until(deadline));
+      if (ready == 0) {
+        ::close(fd_);
+        fd_ = -1;
+        kill_ffmpeg();
+        throw VideoError(failure("took no input for " + std::to_string(static_cast<int>(kFrameDeadline_s)) +
+                                 " s and was killed, after " + std::to_string(frames_) + " frames"));
+      }
+      continue;  // writable, hung up (the write then says EPIPE) or interrupted
+    }
     if (n < 0) {
-      if (errno == EINTR) continue;
       const int err = errno;
       ::close(fd_);
       fd_ = -1;
@@ -134,10 +173,16 @@ void VideoWriter::close() {
   }
   if (pid_ < 0) return;
   int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(kFinishDeadline_s));
   pid_t r;
-  do {
-    r = waitpid(pid_, &status, 0);
-  } while (r < 0 && errno == EINTR);
+  while ((r = waitpid(pid_, &status, WNOHANG)) == 0 || (r < 0 && errno == EINTR)) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      kill_ffmpeg();
+      throw VideoError(failure("did not finish within " + std::to_string(static_cast<int>(kFinishDeadline_s)) +
+                               " s of the end of the stream and was killed"));
+    }
+    std::this_thread::sleep_for(kWaitPoll);
+  }
   pid_ = -1;
   if (r < 0) throw VideoError(failure("could not be waited for"));
   if (WIFSIGNALED(status)) throw VideoError(failure("was killed by signal " + std::to_string(WTERMSIG(status))));

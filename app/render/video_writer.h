@@ -1,9 +1,13 @@
 // Streams RGBA frames to an ffmpeg process that encodes H.264 (yuv420p) MP4.
 //
 // ffmpeg is started with posix_spawnp and an argument vector, never through a
-// shell, so any path is safe. Its stderr goes to a log file next to the video
-// (<video>.ffmpeg.log). SIGPIPE is ignored process-wide once a writer exists,
-// so a dying ffmpeg shows up as a write error, not a killed process.
+// shell, so any path is safe, in its own process group (a terminal's Ctrl-C
+// reaches quadsim, which then ends the stream properly). Its stderr goes to a
+// log file next to the video (<video>.ffmpeg.log). SIGPIPE is ignored
+// process-wide once a writer exists, so a dying ffmpeg shows up as a write
+// error, not a killed process. An ffmpeg that takes no frame for
+// kFrameDeadline_s, or does not finish within kFinishDeadline_s of the end of
+// the stream, is killed and reported as a VideoError.
 #pragma once
 
 #include <filesystem>
@@ -14,6 +18,11 @@
 #include "app/render/image.h"
 
 namespace quadsim::render {
+
+// Longest wait for ffmpeg to take one frame (ultrafast x264 takes milliseconds).
+inline constexpr double kFrameDeadline_s = 10.0;
+// Longest wait for ffmpeg to finish the file once the stream ends (+faststart rewrites it once).
+inline constexpr double kFinishDeadline_s = 60.0;
 
 // ffmpeg is missing, could not start, or failed; the message says which and why.
 class VideoError : public std::runtime_error {
@@ -48,6 +57,8 @@ class VideoWriter {
 
  private:
   std::string failure(const std::string& what) const;
+  // Kills ffmpeg's process group and reaps it.
+  void kill_ffmpeg();
 
   VideoSettings settings_;
   std::filesystem::path log_;
