@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "quadsim_process.h"
 #include "test_paths.h"
 
 extern char** environ;
@@ -28,6 +29,8 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
 constexpr int kExitFell = 4;
 constexpr int kExitVideoFailed = 5;
+constexpr int kExitOutputFailed = 6;
+constexpr int kExitSignalBase = 128;
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -331,6 +334,8 @@ TEST_CASE("quadsim --version prints the version and the git revision", "[cli]") 
 }
 
 TEST_CASE("every exit code in the README's table comes from a real case", "[cli][exit-codes]") {
+  // A disk a crashed earlier run left mounted in the scratch directory would keep it from being cleared.
+  ::umount2((std::filesystem::path(QUADSIM_BINARY_DIR) / "test_scratch" / "cli_exit_codes" / "disk").c_str(), MNT_DETACH);
   const auto root = test::scratch_dir("cli_exit_codes");
   const std::string stand = kSource + "/configs/stand.yaml";
   // The divergence robot of tests/app/run_test.cc: limits off, damping far past the step's stability limit.
@@ -359,8 +364,41 @@ TEST_CASE("every exit code in the README's table comes from a real case", "[cli]
   // 70, an internal error, is a bug in quadsim: no input is known to produce it (the last ones,
   // unusable output directories, are bad input now), so no case can; it stays documented.
   const std::set<int> kNoCase = {70};
-
   std::set<int> produced;
+
+  // 6: a write fails; the disk is filled for real (a 64 KiB tmpfs, root only, as CI runs).
+  {
+    const auto disk_dir = root / "disk";
+    ::umount2(disk_dir.c_str(), MNT_DETACH);  // one a crashed earlier run left
+    test::SmallDisk disk(disk_dir, "size=64k");
+    REQUIRE(disk.mounted());
+    const Outcome o = run_quadsim({"run", stand, "--out", (disk_dir / "out").string(), "--quiet", "--duration", "60"}, root);
+    INFO("disk full, stderr: " << o.err);
+    CHECK(o.exit_code == kExitOutputFailed);
+    produced.insert(o.exit_code);
+  }
+  // 128 + signal: a run stopped by SIGHUP (129), SIGINT (130), SIGTERM (143) once it is stepping.
+  for (const int signal : {SIGHUP, SIGINT, SIGTERM}) {
+    const auto signal_out = root / ("signal" + std::to_string(signal));
+    test::QuadsimProcess run({"run", stand, "--out", signal_out.string(), "--quiet", "--duration", "300"}, root);
+    REQUIRE(run.started());
+    // The header is about 2 KiB; a longer log means the loop is stepping.
+    constexpr std::uintmax_t kSteppingLogBytes = 8 * 1024;
+    constexpr double kStartTimeout_s = 60.0;
+    REQUIRE(test::wait_until(
+        [&] {
+          std::error_code ec;
+          return std::filesystem::file_size(signal_out / "log.csv", ec) > kSteppingLogBytes && !ec;
+        },
+        kStartTimeout_s));
+    REQUIRE(::kill(run.pid(), signal) == 0);
+    const int status = run.wait();
+    INFO("signal " << signal << ", stderr: " << run.err());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == kExitSignalBase + signal);
+    produced.insert(WEXITSTATUS(status));
+  }
+
   for (const ExitCase& c : cases) {
     std::string joined;
     for (const std::string& a : c.args) joined += a + " ";
