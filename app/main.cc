@@ -211,6 +211,11 @@ int main(int argc, char** argv) {
       app::install_stop_signals();
       const app::RunResult result = scenario->run(options);
       std::printf("%s\n", result.summary.dump(2).c_str());
+      // The summary on stdout is an output too (a pipe, a file on a full disk): checked.
+      if (std::fflush(stdout) != 0) {
+        std::fprintf(stderr, "quadsim: error: cannot write the summary to stdout: %s\n", std::strerror(errno));
+        return kExitOutputFailed;
+      }
       if (const int signal = app::stop_signal()) {
         std::fprintf(stderr, "quadsim: interrupted by %s at t = %.4g s; outputs written\n",
                      app::signal_name(signal).c_str(), result.summary["sim_time_s"].get<double>());

@@ -26,7 +26,7 @@ constexpr double kProgressMinDuration_s = 3.0;
 constexpr const char* kPython = "/usr/bin/python3";
 // The plot scripts exit with this when matplotlib cannot be imported.
 constexpr int kPlotNoMatplotlib = 3;
-// A plot of an hour-long log takes about a minute; past this the script is stuck.
+// Generous for an hour-long log; past this the script is taken to be stuck.
 constexpr double kPlotDeadline_s = 300.0;
 // How often a waiting parent looks at its child and the stop flag.
 constexpr auto kChildPoll = std::chrono::milliseconds(20);

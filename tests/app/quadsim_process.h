@@ -37,8 +37,10 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
 // A running quadsim; stdout and stderr go to files under capture_dir.
 class QuadsimProcess {
  public:
-  QuadsimProcess(const std::vector<std::string>& args, const std::filesystem::path& capture_dir)
-      : out_file_(capture_dir / "stdout.txt"), err_file_(capture_dir / "stderr.txt") {
+  // stdout_file: where stdout goes instead of capture_dir/stdout.txt (e.g. /dev/full).
+  QuadsimProcess(const std::vector<std::string>& args, const std::filesystem::path& capture_dir,
+                 const std::filesystem::path& stdout_file = {})
+      : out_file_(stdout_file.empty() ? capture_dir / "stdout.txt" : stdout_file), err_file_(capture_dir / "stderr.txt") {
     std::vector<std::string> argv_s = {QUADSIM_EXE};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
     std::vector<char*> argv;

@@ -106,6 +106,19 @@ TEST_CASE("a full disk stops the run at once with exit 6, one message, whole log
   CHECK(temporaries(out).empty());
 }
 
+TEST_CASE("a summary printed to a full stdout is a failed write: exit 6", "[reliability][disk-full]") {
+  const auto root = test::scratch_dir("reliability_dev_full");
+  QuadsimProcess run({"run", kStand, "--out", (root / "out").string(), "--quiet", "--duration", "0.05"}, root, "/dev/full");
+  REQUIRE(run.started());
+  const int status = run.wait();
+  const std::string err = run.err();
+  INFO("stderr: " << err);
+  CHECK(exit_code(status) == kExitOutputFailed);
+  CHECK(test::line_count(err) == 1);
+  CHECK_THAT(err, Catch::Contains("stdout") && Catch::Contains("No space left on device"));
+  CHECK(std::filesystem::exists(root / "out" / "summary.json"));  // the out directory's copy is whole
+}
+
 TEST_CASE("an atomic write to a full disk leaves the old file whole and no temporary", "[reliability][disk-full]") {
   const auto root = disk_scratch_dir("reliability_atomic");
   test::SmallDisk disk(root / "disk", kSmallDisk);
