@@ -75,11 +75,6 @@ struct PushConfig {
 inline const config::Names<sim::Terrain::Type> kTerrainNames{{{sim::Terrain::Type::kFlat, "flat"},
                                                                {sim::Terrain::Type::kHeightField, "heightfield"},
                                                                {sim::Terrain::Type::kStep, "step"}}};
-inline const char* name(sim::Terrain::Type type) {
-  for (const auto& [t, n] : kTerrainNames.names)
-    if (t == type) return n;
-  return "?";
-}
 
 struct TerrainConfig {
   sim::Terrain::Type type = sim::Terrain::Type::kFlat;

@@ -168,7 +168,7 @@ OutDirLock prepare_out_dir(const RunConfig& config, const RunOptions& options) {
 }
 
 void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions& options) {
-  s["scenario"] = name(config.scenario);
+  s["scenario"] = kScenarioNames(config.scenario);
   s["seed"] = config.seed;
   s["config_path"] = std::filesystem::absolute(options.config_path).lexically_normal().string();
   s["git_revision"] = git_revision();

@@ -87,11 +87,6 @@ sim::RobotConfig load_robot(const std::filesystem::path& file);
 enum class ScenarioKind { kStand, kLocomotion, kSwingLeg };
 inline const config::Names<ScenarioKind> kScenarioNames{
     {{ScenarioKind::kStand, "stand"}, {ScenarioKind::kLocomotion, "locomotion"}, {ScenarioKind::kSwingLeg, "swing_leg"}}};
-inline const char* name(ScenarioKind kind) {
-  for (const auto& [k, n] : kScenarioNames.names)
-    if (k == kind) return n;
-  return "?";
-}
 
 struct PhysicsConfig {
   double dt_s = 0.001;

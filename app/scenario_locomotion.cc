@@ -262,7 +262,7 @@ class LocomotionScenario final : public Scenario {
     for (const GaitChange& g : gaits_) gaits += (gaits.empty() ? "" : " -> ") + g.gait.name;
     return "robot " + quadruped_->config().source.string() + ", gaits " + gaits + ", " +
            std::to_string(config_.locomotion.commands.size()) + " command segments, " +
-           std::to_string(config_.locomotion.pushes.size()) + " pushes, terrain " + name(config_.terrain.type);
+           std::to_string(config_.locomotion.pushes.size()) + " pushes, terrain " + kTerrainNames(config_.terrain.type);
   }
 
   RunResult run(const RunOptions& options) override;
@@ -353,7 +353,7 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
                            {"mpc", eval.mpc_solve_total_s * per_sim_s},
                            {"observers", loop.timing.observers_s * per_sim_s}};
   s["final_position_m"] = {eval.final_position_W.x(), eval.final_position_W.y(), eval.final_position_W.z()};
-  s["terrain"] = name(config_.terrain.type);
+  s["terrain"] = kTerrainNames(config_.terrain.type);
   s["robot_path"] = robot.source.string();
   s["state_source"] = plant_.state_source();
   if (lc.plots) {

@@ -108,8 +108,8 @@ int movable_joint_index(const RobotDescription& d, const std::string& name) {
   return -1;
 }
 
-ThesisLegParams leg_params(const std::string& inertia, ThesisDynamicsModel model) {
-  return inertia == "rod" ? thesis_leg_params_rod(model) : thesis_leg_params_isotropic(model);
+ThesisLegParams leg_params(ThesisInertia inertia, ThesisDynamicsModel model) {
+  return inertia == ThesisInertia::kRod ? thesis_leg_params_rod(model) : thesis_leg_params_isotropic(model);
 }
 
 // Everything a run needs, loaded and checked.
@@ -124,14 +124,13 @@ struct SwingSetup {
 
 swing::SwingParams law_params(const SwingLegConfig& c) {
   swing::SwingParams p;
-  p.law = c.controller == "proposed" ? swing::SwingLaw::kProposed : swing::SwingLaw::kJacobianTranspose;
+  p.law = c.controller;
   p.proposed = {c.gains.kp_per_s2, c.gains.kd_per_s};
   const SwingJacobianTransposeConfig& jt = c.jacobian_transpose;
-  p.jacobian_transpose = {jt.error_space == "joint" ? swing::ErrorSpace::kJoint : swing::ErrorSpace::kCartesian,
+  p.jacobian_transpose = {jt.error_space,
                           jt.kp_N_per_rad, jt.kd_Ns_per_rad, jt.kp_N_per_m, jt.kd_Ns_per_m};
-  p.options.feedback_sign =
-      c.feedback_sign == "corrected" ? swing::FeedbackSign::kCorrected : swing::FeedbackSign::kPrinted;
-  p.options.feedforward = c.feedforward == "corrected" ? swing::Feedforward::kCorrected : swing::Feedforward::kPrinted;
+  p.options.feedback_sign = c.feedback_sign;
+  p.options.feedforward = c.feedforward;
   p.options.singular_sigma_m = c.singular_sigma_m;
   p.options.singular_damping = c.singular_damping;
   p.options.torque_limit_Nm = c.torque_limit_Nm;
@@ -139,10 +138,11 @@ swing::SwingParams law_params(const SwingLegConfig& c) {
 }
 
 std::string law_name(const SwingLegConfig& c) {
-  std::string s = c.controller == "proposed" ? "law (ii) proposed"
-                                             : "law (i) J^T, " + c.jacobian_transpose.error_space + " errors";
-  if (c.feedback_sign == "printed") s += ", printed sign";
-  if (c.feedforward == "printed") s += ", printed J q''";
+  std::string s = c.controller == swing::SwingLaw::kProposed
+                      ? "law (ii) proposed"
+                      : std::string("law (i) J^T, ") + kErrorSpaceNames(c.jacobian_transpose.error_space) + " errors";
+  if (c.feedback_sign == swing::FeedbackSign::kPrinted) s += ", printed sign";
+  if (c.feedforward == swing::Feedforward::kPrinted) s += ", printed J q''";
   return s;
 }
 
@@ -167,15 +167,13 @@ SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path
   const SwingLegConfig& c = config.swing_leg;
   const std::string file = config_file.string();
   SwingSetup s;
-  const ThesisDynamicsModel controller_dynamics =
-      c.controller_dynamics == "exact" ? ThesisDynamicsModel::kExact : ThesisDynamicsModel::kAppendix;
-  s.controller_model = std::make_unique<ThesisLeg>(leg_params(c.inertia, controller_dynamics));
+  s.controller_model = std::make_unique<ThesisLeg>(leg_params(c.inertia, c.controller_dynamics));
   s.circle = {c.reference.centre_m, c.reference.radius_m, c.reference.period_s, c.reference.start_angle_rad};
-  s.branch = c.reference.knee_branch == "backward" ? KneeBranch::kBackward : KneeBranch::kForward;
+  s.branch = c.reference.knee_branch;
   s.law = law_params(c);
   check_reach(c, s, file);
 
-  if (c.plant == "analytic") {
+  if (c.plant == SwingPlantKind::kAnalytic) {
     // The plant is the exact rigid-body model (equal to the appendix model for isotropic inertias).
     s.plant = std::make_unique<AnalyticPlant>(leg_params(c.inertia, ThesisDynamicsModel::kExact), config.physics.dt_s);
   } else {
@@ -204,8 +202,8 @@ SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path
   }
   char title[256];
   std::snprintf(title, sizeof title, "%s: %s, %s plant, %s inertia, r = %.1f cm, T = %.2f s",
-                std::filesystem::path(file).filename().c_str(), law_name(c).c_str(), c.plant.c_str(),
-                c.inertia.c_str(), 100.0 * c.reference.radius_m, c.reference.period_s);
+                std::filesystem::path(file).filename().c_str(), law_name(c).c_str(), kSwingPlantNames(c.plant),
+                kInertiaNames(c.inertia), 100.0 * c.reference.radius_m, c.reference.period_s);
   s.title = title;
   return s;
 }
@@ -431,9 +429,9 @@ RunResult SwingLegScenario::run(const RunOptions& options) {
   nlohmann::json& s = result.summary;
   const long n = eval.n_stats;
   auto stat = [&](double v) { return n > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  s["controller"] = c.controller;
+  s["controller"] = kLawNames(c.controller);
   s["law"] = law_name(c);
-  s["plant"] = c.plant;
+  s["plant"] = kSwingPlantNames(c.plant);
   s["foot_error_max_m"] = stat(eval.err_max);
   s["foot_error_rms_m"] = stat(n > 0 ? std::sqrt(eval.err_sq / static_cast<double>(n)) : 0.0);
   s["foot_error_max_whole_run_m"] = eval.err_max_all;
@@ -443,10 +441,10 @@ RunResult SwingLegScenario::run(const RunOptions& options) {
   s["torque_max_nm"] = eval.torque_max;
   s["saturated_steps"] = eval.saturated_steps;
   s["near_singular_steps"] = eval.near_singular_steps;
-  s["urdf_path"] = c.plant == "bullet" ? c.urdf.path.string() : "";
-  s["inertia"] = c.inertia;
-  s["controller_dynamics"] = c.controller_dynamics;
-  s["state_source"] = c.plant == "bullet" ? "Bullet ground truth" : "analytic plant state";
+  s["urdf_path"] = c.plant == SwingPlantKind::kBullet ? c.urdf.path.string() : "";
+  s["inertia"] = kInertiaNames(c.inertia);
+  s["controller_dynamics"] = kDynamicsNames(c.controller_dynamics);
+  s["state_source"] = c.plant == SwingPlantKind::kBullet ? "Bullet ground truth" : "analytic plant state";
   if (c.plots) {
     s["figure_error"] = render_leg_figure(c, setup_.plant->state().q, foot_path.path, options.out_dir / "leg_foot_path.png");
     const std::string problem = run_plot_script("plot_swing_leg.py", options.out_dir, setup_.title,

@@ -5,22 +5,37 @@
 #include <string>
 #include <vector>
 
+#include "controllers/leg/leg_model.h"
+#include "controllers/leg/thesis_leg.h"
+#include "controllers/swing/swing_controller.h"
 #include "core/schema.h"
 
 namespace quadsim::app {
+
+// The experiment's enumerated options and their YAML names.
+enum class SwingPlantKind { kAnalytic, kBullet };
+enum class ThesisInertia { kIsotropic, kRod };
+inline const config::Names<SwingPlantKind> kSwingPlantNames{{{SwingPlantKind::kAnalytic, "analytic"}, {SwingPlantKind::kBullet, "bullet"}}};
+inline const config::Names<ThesisInertia> kInertiaNames{{{ThesisInertia::kIsotropic, "isotropic"}, {ThesisInertia::kRod, "rod"}}};
+inline const config::Names<ThesisDynamicsModel> kDynamicsNames{{{ThesisDynamicsModel::kAppendix, "appendix"}, {ThesisDynamicsModel::kExact, "exact"}}};
+inline const config::Names<swing::SwingLaw> kLawNames{{{swing::SwingLaw::kProposed, "proposed"}, {swing::SwingLaw::kJacobianTranspose, "jacobian_transpose"}}};
+inline const config::Names<swing::FeedbackSign> kFeedbackSignNames{{{swing::FeedbackSign::kCorrected, "corrected"}, {swing::FeedbackSign::kPrinted, "printed"}}};
+inline const config::Names<swing::Feedforward> kFeedforwardNames{{{swing::Feedforward::kCorrected, "corrected"}, {swing::Feedforward::kPrinted, "printed"}}};
+inline const config::Names<swing::ErrorSpace> kErrorSpaceNames{{{swing::ErrorSpace::kJoint, "joint"}, {swing::ErrorSpace::kCartesian, "cartesian"}}};
+inline const config::Names<KneeBranch> kKneeBranchNames{{{KneeBranch::kBackward, "backward"}, {KneeBranch::kForward, "forward"}}};
 
 struct SwingReferenceConfig {
   double radius_m = 0.025;                         // thesis: 2.5 cm
   double period_s = 1.0;                           // thesis: about 1 s
   Vec3 centre_m = Vec3(0.0, 0.0, -0.40);           // frame 0; knee bent 1.29 rad, far from singularities
   double start_angle_rad = -1.5707963267948966;    // -pi/2: the bottom of the circle
-  std::string knee_branch = "backward";            // KneeBranch of the inverse kinematics
+  KneeBranch knee_branch = KneeBranch::kBackward;  // of the inverse kinematics
   template <class V> void visit(V& v) {
     v("radius_m", radius_m, config::non_negative());
     v("period_s", period_s, config::between(0.01, 100.0));
     v("centre_m", centre_m);
     v("start_angle_rad", start_angle_rad, config::between(-7.0, 7.0));
-    v("knee_branch", knee_branch, config::Choice{{"backward", "forward"}});
+    v("knee_branch", knee_branch, kKneeBranchNames);
   }
 };
 
@@ -36,13 +51,13 @@ struct SwingProposedGainsConfig {
 
 // Law (i): tau = J^T (feedback) + FFT, with joint errors (as the thesis) or Cartesian (as its ref. [6]).
 struct SwingJacobianTransposeConfig {
-  std::string error_space = "joint";
+  swing::ErrorSpace error_space = swing::ErrorSpace::kJoint;
   Vec3 kp_N_per_rad = Vec3(400.0, 700.0, 350.0);
   Vec3 kd_Ns_per_rad = Vec3(180.0, 190.0, 250.0);
   Vec3 kp_N_per_m = Vec3::Constant(2000.0);
   Vec3 kd_Ns_per_m = Vec3::Constant(50.0);
   template <class V> void visit(V& v) {
-    v("error_space", error_space, config::Choice{{"joint", "cartesian"}});
+    v("error_space", error_space, kErrorSpaceNames);
     v("kp_N_per_rad", kp_N_per_rad, config::non_negative());
     v("kd_Ns_per_rad", kd_Ns_per_rad, config::non_negative());
     v("kp_N_per_m", kp_N_per_m, config::non_negative());
@@ -51,15 +66,15 @@ struct SwingJacobianTransposeConfig {
 };
 
 struct SwingLegConfig {
-  std::string plant = "analytic";        // analytic: RK4 of M q'' + C q' + G = tau; bullet: the URDF in Bullet
+  SwingPlantKind plant = SwingPlantKind::kAnalytic;  // analytic: RK4 of M q'' + C q' + G = tau; bullet: the URDF in Bullet
   config::FilePath urdf;                         // the leg, for plant bullet (relative to the config)
   std::vector<std::string> joints = {"joint1", "joint2", "joint3"};  // URDF joints: abduction, hip, knee
   std::string foot_link = "foot";        // URDF link whose origin is the foot point
-  std::string inertia = "isotropic";     // ThesisLeg params: isotropic (eq. 2.35) or rod
-  std::string controller_dynamics = "appendix";  // the controller's model: appendix (D-F) or exact
-  std::string controller = "proposed";   // proposed (law ii) or jacobian_transpose (law i)
-  std::string feedback_sign = "corrected";  // corrected, or printed (eqs. 3.4 / Fig. 3.19: -Kp, -Kd)
-  std::string feedforward = "corrected";    // corrected (J' q'), or printed (eq. 3.5: J q'')
+  ThesisInertia inertia = ThesisInertia::kIsotropic;  // ThesisLeg params: isotropic (eq. 2.35) or rod
+  ThesisDynamicsModel controller_dynamics = ThesisDynamicsModel::kAppendix;  // the controller's model: appendix (D-F) or exact
+  swing::SwingLaw controller = swing::SwingLaw::kProposed;  // proposed (law ii) or jacobian_transpose (law i)
+  swing::FeedbackSign feedback_sign = swing::FeedbackSign::kCorrected;  // corrected, or printed (eqs. 3.4 / Fig. 3.19: -Kp, -Kd)
+  swing::Feedforward feedforward = swing::Feedforward::kCorrected;  // corrected (J' q'), or printed (eq. 3.5: J q'')
   SwingReferenceConfig reference;
   SwingProposedGainsConfig gains;
   SwingJacobianTransposeConfig jacobian_transpose;
@@ -69,15 +84,15 @@ struct SwingLegConfig {
   double diverged_foot_error_m = 0.1;    // foot error beyond which the run has diverged (stops)
   bool plots = true;                     // run scripts/plot_swing_leg.py on the log at the end
   template <class V> void visit(V& v) {
-    v("plant", plant, config::Choice{{"analytic", "bullet"}});
+    v("plant", plant, kSwingPlantNames);
     v("urdf", urdf);
     v("joints", joints);
     v("foot_link", foot_link);
-    v("inertia", inertia, config::Choice{{"isotropic", "rod"}});
-    v("controller_dynamics", controller_dynamics, config::Choice{{"appendix", "exact"}});
-    v("controller", controller, config::Choice{{"proposed", "jacobian_transpose"}});
-    v("feedback_sign", feedback_sign, config::Choice{{"corrected", "printed"}});
-    v("feedforward", feedforward, config::Choice{{"corrected", "printed"}});
+    v("inertia", inertia, kInertiaNames);
+    v("controller_dynamics", controller_dynamics, kDynamicsNames);
+    v("controller", controller, kLawNames);
+    v("feedback_sign", feedback_sign, kFeedbackSignNames);
+    v("feedforward", feedforward, kFeedforwardNames);
     v("reference", reference);
     v("gains", gains);
     v("jacobian_transpose", jacobian_transpose);

@@ -43,6 +43,12 @@ struct FilePath {
 template <typename E>
 struct Names {
   std::vector<std::pair<E, const char*>> names;
+  // The YAML name of a value ("?" for one the list lacks).
+  const char* operator()(E value) const {
+    for (const auto& [v, n] : names)
+      if (v == value) return n;
+    return "?";
+  }
 };
 
 }  // namespace quadsim::config
