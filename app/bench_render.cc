@@ -37,7 +37,7 @@ double time_frames(const std::filesystem::path& robot_yaml, int width, int heigh
   options.supersample = supersample;
   render::SceneRenderer renderer(description, options, width, height);
   render::CameraConfig camera;
-  camera.mode = "orbit";
+  camera.mode = render::CameraMode::kOrbit;
   camera.orbit_rate_deg_per_s = kDegPerFrame;
   const auto poses = render::link_poses(quadruped.physics());
   render::Overlay overlay;

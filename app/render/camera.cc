@@ -54,12 +54,12 @@ std::optional<Eigen::Vector2d> project(const Camera& camera, int width_px, int h
 Camera resolve_camera(const CameraConfig& c, double time_s, const Vec3& p_base_W) {
   Camera cam;
   cam.fov_deg = c.fov_deg;
-  if (c.mode == "fixed") {
+  if (c.mode == CameraMode::kFixed) {
     cam.eye_W = c.position_m;
     cam.target_W = c.target_m;
     return cam;
   }
-  const double azimuth = (c.azimuth_deg + (c.mode == "orbit" ? c.orbit_rate_deg_per_s * time_s : 0.0)) * kDegToRad;
+  const double azimuth = (c.azimuth_deg + (c.mode == CameraMode::kOrbit ? c.orbit_rate_deg_per_s * time_s : 0.0)) * kDegToRad;
   const double elevation = c.elevation_deg * kDegToRad;
   cam.target_W = Vec3(p_base_W.x(), p_base_W.y(), 0.0) + c.target_offset_m;
   cam.eye_W = cam.target_W + c.distance_m * Vec3(std::cos(elevation) * std::cos(azimuth),

@@ -15,8 +15,12 @@ namespace quadsim::render {
 //           azimuth_deg (around world z, from +x) and elevation_deg;
 //   orbit:  as follow, the azimuth turning at orbit_rate_deg_per_s;
 //   fixed:  from position_m towards target_m.
+enum class CameraMode { kFollow, kFixed, kOrbit };
+inline const config::Names<CameraMode> kCameraModeNames{
+    {{CameraMode::kFollow, "follow"}, {CameraMode::kFixed, "fixed"}, {CameraMode::kOrbit, "orbit"}}};
+
 struct CameraConfig {
-  std::string mode = "follow";
+  CameraMode mode = CameraMode::kFollow;
   double distance_m = 1.8;
   double azimuth_deg = -60.0;     // -90: from the robot's right side (-y)
   double elevation_deg = 18.0;
@@ -26,7 +30,7 @@ struct CameraConfig {
   Vec3 target_m = Vec3(0.0, 0.0, 0.3);
   double fov_deg = 40.0;          // vertical field of view
   template <class V> void visit(V& v) {
-    v("mode", mode, config::Choice{{"follow", "fixed", "orbit"}});
+    v("mode", mode, kCameraModeNames);
     v("distance_m", distance_m, config::between(0.1, 100.0));
     v("azimuth_deg", azimuth_deg, config::between(-360.0, 360.0));
     v("elevation_deg", elevation_deg, config::between(-89.0, 89.0));
