@@ -10,6 +10,20 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything built here (scripts/test.sh
+# runs the whole suite in such a tree, build-asan). -O1: ASan's recommended speed/cost trade.
+option(QUADSIM_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+# libFuzzer instrumentation (clang only) and the harnesses' fuzzer executables (tests/fuzz).
+option(QUADSIM_FUZZ "Instrument for libFuzzer and build the fuzzers (needs clang; implies QUADSIM_SANITIZE)" OFF)
+if(QUADSIM_FUZZ)
+  set(QUADSIM_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(QUADSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Every dependency comes from Debian's packages (see scripts/setup.sh).
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

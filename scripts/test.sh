@@ -1,7 +1,52 @@
 #!/usr/bin/env bash
-# Sets up (packages, configure, build) and runs the whole test suite.
+# Sets up (packages, configure, build) and runs the whole test suite three ways:
+# the Release build; the same suite under AddressSanitizer + UBSan (build-asan);
+# the libFuzzer harnesses, 60 s each, in a clang tree (build-fuzz). See docs/reliability.md.
 # Usage: scripts/test.sh             (as root on a fresh machine)
+#   QUADSIM_FUZZ_SECONDS=N    seconds per fuzzer (default 60; 0 skips fuzzing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900
+jobs="$(nproc)"
+launcher=()
+if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+step() { echo "test: $1 ($(date +%T), ${SECONDS} s in)" >&2; }
+
+step "Release suite"
+ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
+
+# configure_build DIR LOG_NAME CMAKE_ARGS... -- TARGETS...: quiet unless it fails.
+configure_build() {
+  local dir="$1"; shift
+  local args=() targets=()
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do args+=("$1"); shift; done
+  [ $# -gt 0 ] && shift
+  targets=("$@")
+  mkdir -p "$dir"
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${args[@]}" > "$dir/configure.log" 2>&1 \
+    || { cat "$dir/configure.log" >&2; exit 1; }
+  if ! cmake --build "$dir" -j "$jobs" ${targets[@]:+--target "${targets[@]}"} > "$dir/build.log" 2>&1; then
+    grep -E "error|Error" -A3 "$dir/build.log" >&2 || tail -40 "$dir/build.log" >&2
+    exit 1
+  fi
+}
+
+# Sanitizer reports fail the test that triggers them; leaks inside third-party
+# libraries only are suppressed (each entry justified in the file).
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+
+step "ASan + UBSan build"
+configure_build build-asan -DQUADSIM_SANITIZE=ON
+step "ASan + UBSan suite"
+ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800
+
+fuzz_seconds="${QUADSIM_FUZZ_SECONDS:-60}"
+if [ "$fuzz_seconds" -gt 0 ]; then
+  step "fuzzer build (clang)"
+  CC=clang CXX=clang++ configure_build build-fuzz -DQUADSIM_FUZZ=ON -- fuzz_scenario fuzz_robot fuzz_gait
+  step "fuzzers, ${fuzz_seconds} s each"
+  tests/fuzz/run.sh build-fuzz "$fuzz_seconds"
+fi
+step "all passed"
