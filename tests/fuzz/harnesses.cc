@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -149,13 +148,22 @@ int gait(const std::uint8_t* data, std::size_t size) {
 }
 
 std::string robot_input(const std::filesystem::path& robot_yaml) {
-  std::string yaml = read_text(robot_yaml);
-  std::smatch m;
-  const std::regex urdf_line(R"((^|\n)urdf:[ \t]*([^\n#]*[^\n# \t]))");
-  if (!std::regex_search(yaml, m, urdf_line)) return yaml;
-  const std::filesystem::path urdf = robot_yaml.parent_path() / m[2].str();
-  yaml.replace(static_cast<std::size_t>(m.position(2)), static_cast<std::size_t>(m.length(2)), "robot.urdf");
-  return yaml + std::string(kUrdfSeparator) + read_text(urdf);
+  // The top-level "urdf: <path>" line, as the shipped robot YAMLs write it.
+  std::stringstream in(read_text(robot_yaml));
+  std::string yaml, urdf_text;
+  constexpr std::string_view kKey = "urdf:";
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(kKey, 0) == 0 && urdf_text.empty()) {
+      std::stringstream value(line.substr(kKey.size()));
+      std::string path;
+      value >> path;
+      urdf_text = read_text(robot_yaml.parent_path() / path);
+      line = "urdf: robot.urdf";
+    }
+    yaml += line + "\n";
+  }
+  if (!yaml.empty()) yaml.pop_back();  // the separator brings its own newline
+  return yaml + std::string(kUrdfSeparator) + urdf_text;
 }
 
 }  // namespace quadsim::fuzz
