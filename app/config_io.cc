@@ -160,6 +160,10 @@ void ConfigReader::operator()(const char* key, std::vector<std::string>& x) {
 
 void ConfigReader::finish() const {
   for (const auto& kv : node_) {
+    // A mapping or list as a key ("? [a]: 1") has no name to look up (as<string> would throw).
+    if (!kv.first.IsScalar())
+      throw input_error(file_.string(), path_.empty() ? "(top level)" : path_,
+                        "line " + std::to_string(kv.first.Mark().line + 1) + ": a key that is not a plain name");
     const std::string key = kv.first.as<std::string>();
     if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
     std::string allowed;

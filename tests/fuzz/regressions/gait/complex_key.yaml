@@ -1,0 +1,3 @@
+# Thesis ing]
+? stance_duration_s:
+stance_duration_s: 1.3
