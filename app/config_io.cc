@@ -173,7 +173,9 @@ void ConfigReader::finish() const {
 }
 
 YAML::Node load_yaml(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) throw input_error(file.string(), "(file)", "not found");
+  // The error_code form: a name too long or unreadable is "not found", not an exception.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw input_error(file.string(), "(file)", "not found");
   try {
     return YAML::LoadFile(file.string());
   } catch (const YAML::ParserException& e) {

@@ -8,7 +8,8 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
   config::ConfigReader::read_file(file, rf, config::load_yaml(file));
   const std::string f = file.string();
   if (rf.urdf.path.empty()) throw input_error(f, "urdf", "missing; expected the path of the robot's URDF");
-  if (!std::filesystem::is_regular_file(rf.urdf.path))
+  std::error_code ec;  // a name too long for the file system is not found, not an exception
+  if (!std::filesystem::is_regular_file(rf.urdf.path, ec))
     throw input_error(f, "urdf", "file '" + rf.urdf.path.string() + "' not found");
   if (rf.position_limits_rad.size() != 0 && rf.position_limits_rad.size() != 2 * kJointsPerLeg)
     throw input_error(f, "position_limits_rad", "expected [] or 6 numbers: lower, upper for abduction, hip, knee");
