@@ -72,30 +72,9 @@ struct PushConfig {
   }
 };
 
-inline const config::Names<sim::Terrain::Type> kTerrainNames{{{sim::Terrain::Type::kFlat, "flat"},
-                                                               {sim::Terrain::Type::kHeightField, "heightfield"},
-                                                               {sim::Terrain::Type::kStep, "step"}}};
-
-struct TerrainConfig {
-  sim::Terrain::Type type = sim::Terrain::Type::kFlat;
-  double amplitude_m = 0.0;         // heightfield: bumps up to this height
-  double spacing_m = 0.1;           // heightfield grid
-  double size_m = 12.0;             // heightfield side length, centred on the start
-  double flat_radius_m = 0.6;       // heightfield: flat where the robot starts
-  double step_x_m = 1.0;            // step: its edge
-  double step_height_m = 0.0;       // step: its height
-  double friction = 1.0;
-  template <class V> void visit(V& v) {
-    v("type", type, kTerrainNames);
-    v("amplitude_m", amplitude_m, config::between(0.0, 0.2));
-    v("spacing_m", spacing_m, config::between(0.02, 1.0));
-    v("size_m", size_m, config::between(1.0, 100.0));
-    v("flat_radius_m", flat_radius_m, config::between(0.0, 10.0));
-    v("step_x_m", step_x_m, config::between(-50.0, 50.0));
-    v("step_height_m", step_height_m, config::between(-0.3, 0.3));
-    v("friction", friction, config::between(0.0, 5.0));
-  }
-};
+// The scenario's `terrain` section is sim::TerrainSpec (sim/terrain.h).
+using TerrainConfig = sim::TerrainSpec;
+using sim::kTerrainNames;
 
 // The controller sees the simulator's true state, optionally with noise (std devs).
 struct EstimationConfig {

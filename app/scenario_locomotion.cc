@@ -19,45 +19,6 @@
 namespace quadsim::app {
 namespace {
 
-// A seeded height field of bumps up to amplitude_m, smoothed over neighbours,
-// flat around the start.
-sim::Terrain make_terrain(const TerrainConfig& tc, unsigned seed) {
-  sim::Terrain t;
-  t.friction = tc.friction;
-  if (tc.type == sim::Terrain::Type::kFlat) return t;
-  if (tc.type == sim::Terrain::Type::kStep) {
-    t.type = sim::Terrain::Type::kStep;
-    t.step_x_m = tc.step_x_m;
-    t.step_height_m = tc.step_height_m;
-    return t;
-  }
-  t.type = sim::Terrain::Type::kHeightField;
-  t.spacing_m = tc.spacing_m;
-  t.rows = t.cols = static_cast<int>(std::lround(tc.size_m / tc.spacing_m)) + 1;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, tc.amplitude_m);
-  std::vector<double> raw(static_cast<std::size_t>(t.rows) * t.cols);
-  for (double& h : raw) h = u(rng);
-  t.heights_m.assign(raw.size(), 0.0);
-  const double half = (t.cols - 1) / 2.0;
-  for (int r = 0; r < t.rows; ++r) {
-    for (int c = 0; c < t.cols; ++c) {
-      const double x = (c - half) * t.spacing_m, y = (r - half) * t.spacing_m;
-      if (std::hypot(x, y) < tc.flat_radius_m) continue;
-      double sum = 0.0;
-      int n = 0;
-      for (int dr = -1; dr <= 1; ++dr)
-        for (int dc = -1; dc <= 1; ++dc) {
-          const int rr = std::clamp(r + dr, 0, t.rows - 1), cc = std::clamp(c + dc, 0, t.cols - 1);
-          sum += raw[static_cast<std::size_t>(rr) * t.cols + cc];
-          ++n;
-        }
-      // Smoothing shrinks the peaks; rescale so bumps still reach the amplitude.
-      t.heights_m[static_cast<std::size_t>(r) * t.cols + c] = std::min(tc.amplitude_m, 1.5 * sum / n);
-    }
-  }
-  return t;
-}
 
 // The checks across fields of the controller's parameters, as input errors of the config file.
 const LocomotionParams& checked(const LocomotionParams& p, const std::string& file) {
@@ -252,7 +213,7 @@ class LocomotionScenario final : public Scenario {
   LocomotionScenario(const RunConfig& config, const std::filesystem::path& config_path)
       : config_(config),
         gaits_(load_gaits(config.locomotion, config_path.string())),
-        quadruped_(load_quadruped(config, make_terrain(config.terrain, config.seed))),
+        quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
         plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
         controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model()),
                     gaits_.front().gait) {}
