@@ -4,8 +4,6 @@
 // the same single line, writing nothing.
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <fstream>
@@ -17,7 +15,6 @@
 #include "quadsim_process.h"
 #include "test_paths.h"
 
-extern char** environ;
 
 
 
@@ -48,24 +45,11 @@ struct Outcome {
 
 // Runs quadsim with args (no shell), stdout and stderr captured in files under capture_dir.
 Outcome run_quadsim(const std::vector<std::string>& args, const std::filesystem::path& capture_dir) {
-  const std::string out_file = (capture_dir / "stdout.txt").string(), err_file = (capture_dir / "stderr.txt").string();
-  std::vector<std::string> argv_s = {QUADSIM_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(spawned == 0);
-  int status = 0;
-  REQUIRE(waitpid(pid, &status, 0) == pid);
+  test::QuadsimProcess p(args, capture_dir);
+  REQUIRE(p.started());
+  const int status = p.wait();
   REQUIRE(WIFEXITED(status));
-  return {WEXITSTATUS(status), read(out_file), read(err_file)};
+  return {WEXITSTATUS(status), p.out(), p.err()};
 }
 
 // Every path under dir, to see that a failed command wrote nothing.
