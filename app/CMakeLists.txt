@@ -23,6 +23,7 @@ add_library(quadsim_app
   bench.cc
   bench_render.cc
   render_figures.cc
+  sweep_expr.cc
   ${revision_cc}
 )
 add_dependencies(quadsim_app quadsim_revision)
