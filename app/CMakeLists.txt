@@ -24,6 +24,10 @@ add_library(quadsim_app
   bench_render.cc
   render_figures.cc
   sweep_expr.cc
+  sweep.cc
+  sweep_run.cc
+  sweep_slurm.cc
+  sweep_aggregate.cc
   ${revision_cc}
 )
 add_dependencies(quadsim_app quadsim_revision)

@@ -158,6 +158,27 @@ void ConfigReader::operator()(const char* key, std::vector<std::string>& x) {
   }
 }
 
+std::string flow_text(const YAML::Node& node) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+void ConfigReader::operator()(const char* key, YamlText& x) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  x.text = flow_text(n);
+}
+
+void ConfigReader::operator()(const char* key, std::vector<YamlText>& x) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsSequence()) throw error(key, n, "expected a list of values");
+  x.clear();
+  for (std::size_t i = 0; i < n.size(); ++i) x.push_back({flow_text(n[i])});
+}
+
 void ConfigReader::finish() const {
   for (const auto& kv : node_) {
     // A mapping or list as a key ("? [a]: 1") has no name to look up (as<string> would throw).

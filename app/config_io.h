@@ -66,6 +66,9 @@ class ConfigReader {
   }
   void operator()(const char* key, std::vector<double>& x, Range r = any());
   void operator()(const char* key, std::vector<std::string>& x);
+  void operator()(const char* key, YamlText& x);
+  // A list of YAML values of any shape.
+  void operator()(const char* key, std::vector<YamlText>& x);
   // An enum, written in YAML as one of its names.
   template <typename E>
     requires std::is_enum_v<E>
@@ -157,6 +160,12 @@ class ConfigWriter {
     if (x.path.empty()) out_ << YAML::Null;
     else out_ << YAML::DoubleQuoted << x.path.string();
   }
+  void write(const YamlText& x) { out_ << YAML::Load(x.text); }
+  void write(const std::vector<YamlText>& x) {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (const auto& v : x) write(v);
+    out_ << YAML::EndSeq;
+  }
   template <int R, int C>
   void write(const Eigen::Matrix<double, R, C>& x) {
     out_ << YAML::Flow << YAML::BeginSeq;
@@ -196,6 +205,9 @@ class ConfigWriter {
 
   YAML::Emitter& out_;
 };
+
+// A node as one line of flow-style YAML ("[0, 150, 0]", "trot", "0.5").
+std::string flow_text(const YAML::Node& node);
 
 // Loads a YAML file; a missing file or malformed YAML is an InputError.
 YAML::Node load_yaml(const std::filesystem::path& file);

@@ -17,6 +17,9 @@
 #include "app/run_common.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
+#include "app/sweep.h"
+#include "app/sweep_run.h"
+#include "app/sweep_slurm.h"
 #include "core/input_error.h"
 
 namespace {
@@ -28,6 +31,7 @@ constexpr int kExitDiverged = 3;
 constexpr int kExitFell = 4;
 constexpr int kExitVideoFailed = 5;
 constexpr int kExitOutputFailed = 6;
+constexpr int kExitSlurmFailed = 7;
 // A run stopped by a signal exits like a shell reports a signal: 128 + its number.
 constexpr int kExitSignalBase = 128;
 constexpr int kExitInternal = 70;
@@ -51,6 +55,14 @@ Examples:
   quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
   quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
   quadsim bench render                           frame cost and real-time factor with video
+  quadsim sweep configs/sweeps/speed_gaits.yaml --jobs 2      a study: every point its own run, then
+                                                 sweep.csv, sweep.json and plots in out/sweeps/speed_gaits/
+  quadsim sweep configs/sweeps/terrain.yaml --dry-run         list the points without running them
+  quadsim sweep configs/sweeps/push_recovery.yaml --backend slurm --partition short --wait
+  quadsim sweep aggregate out/sweeps/speed_gaits             rebuild the table and plots from the points
+
+A sweep exits 0 when it ran, whatever its points did: a point that fell, diverged,
+crashed or timed out is a result (its status and reason are in sweep.csv).
 
 Outputs of a run (in --out, default out/<config name>/):
   config.resolved.yaml  every value used, defaults included (a valid config itself)
@@ -62,6 +74,7 @@ Exit codes: 0 ok, 2 bad input or command line (one line naming file, key, value,
             nothing written), 3 simulation diverged (summary says when and where), 4 robot fell,
             5 the video failed (ffmpeg missing or failing; the other outputs are written),
             6 an output could not be written (disk full, I/O error, a symbolic link in --out),
+            7 sweep --backend slurm: sbatch or squeue failed (not installed, no controller, bad partition),
             128 + signal: stopped by SIGINT (130), SIGTERM (143) or SIGHUP (129) at the next step,
             outputs written and summary.json saying "interrupted": true,
             70 internal error (a bug in quadsim; please report it).
@@ -127,6 +140,18 @@ struct CommandLine {
   std::vector<double> figure_times;
   std::string strip_file;
   std::string bench_what;
+  // sweep
+  std::string sweep_dir;
+  int sweep_index = -1;
+  int jobs = 0;
+  std::string backend = "local";
+  bool resume = false;
+  bool dry_run = false;
+  bool wait = false;
+  std::string partition;
+  double time_min = 0.0;
+  int mem_mb = 0;
+  int throttle = -1;
   int bench_steps = 5000;
 };
 
@@ -205,6 +230,57 @@ int bench_command(const CommandLine& c) {
   return kExitOk;
 }
 
+// The executable itself, for the sweep's workers and array tasks.
+std::filesystem::path self_executable() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find quadsim's own executable: " + ec.message());
+  return self;
+}
+
+int sweep_command(const CommandLine& c, bool aggregate, bool point) {
+  using namespace quadsim;
+  if (point) return app::run_point(c.sweep_dir, c.sweep_index, self_executable());
+  if (aggregate) {
+    app::aggregate_sweep(c.sweep_dir, c.quiet);
+    return kExitOk;
+  }
+  const app::SweepPlan plan = app::load_sweep(c.config_file);
+  if (c.dry_run) {
+    std::printf("%s", app::describe_points(plan).c_str());
+    std::printf("%zu points\n", plan.points.size());
+    return kExitOk;
+  }
+  app::SweepOptions options;
+  options.out_dir = c.out_dir.empty() ? std::filesystem::path("out/sweeps") / std::filesystem::path(c.config_file).stem()
+                                      : std::filesystem::path(c.out_dir);
+  check_writable_dir("--out", options.out_dir.string(), options.out_dir);
+  options.backend = c.backend == "slurm" ? app::SweepBackend::kSlurm : app::SweepBackend::kLocal;
+  options.jobs = c.jobs;
+  options.resume = c.resume;
+  options.wait = c.wait;
+  options.quiet = c.quiet;
+  options.slurm = plan.spec.slurm;
+  if (!c.partition.empty()) options.slurm.partition = c.partition;
+  if (c.time_min > 0.0) options.slurm.time_min = c.time_min;
+  if (c.mem_mb > 0) options.slurm.mem_mb = c.mem_mb;
+  if (c.throttle >= 0) options.slurm.throttle = c.throttle;
+  options.quadsim = self_executable();
+  app::install_stop_signals();
+  const app::SweepOutcome outcome = app::run_sweep(plan, options);
+  if (options.backend == app::SweepBackend::kSlurm && !c.wait && !outcome.slurm_job_id.empty()) {
+    std::printf("%s\n", outcome.slurm_job_id.c_str());
+    std::fprintf(stderr, "sweep: when job %s has ended: quadsim sweep aggregate %s\n", outcome.slurm_job_id.c_str(),
+                 std::filesystem::absolute(options.out_dir).lexically_normal().c_str());
+  }
+  if (outcome.interrupted_by != 0) {
+    std::fprintf(stderr, "quadsim: sweep interrupted by %s; finished points kept, re-run to resume\n",
+                 app::signal_name(outcome.interrupted_by).c_str());
+    return kExitSignalBase + outcome.interrupted_by;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -251,13 +327,39 @@ int main(int argc, char** argv) {
   bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
 
+  CLI::App* sweep = cli.add_subcommand("sweep", "Run a study: a base scenario over a grid or sample of parameters and seeds,\n"
+                                                "every point its own process, locally or as a Slurm job array.");
+  sweep->add_option("sweep_file", config_file, "Sweep YAML (e.g. configs/sweeps/speed_gaits.yaml; docs/sweeps.md)");
+  sweep->add_option("--out", out_dir, "Output directory (default out/sweeps/<sweep name>); re-running into it resumes");
+  sweep->add_option("--jobs,-j", c.jobs, "Local worker processes (default: the number of cores)")->check(CLI::Range(1, 1024));
+  sweep->add_option("--backend", c.backend, "Where the points run: local or slurm")->check(CLI::IsMember({"local", "slurm"}));
+  sweep->add_flag("--resume", c.resume, "Run only the points not done yet (the default into an existing out dir; "
+                                        "with this flag, an out dir with no earlier sweep is an error)");
+  sweep->add_flag("--dry-run", c.dry_run, "Check the sweep file and print its points; run and write nothing");
+  sweep->add_flag("--wait", c.wait, "slurm: wait for the job array to end, then aggregate");
+  sweep->add_flag("--quiet", c.quiet, "No progress on stderr");
+  sweep->add_option("--partition", c.partition, "slurm: partition (overrides slurm.partition)");
+  sweep->add_option("--time-min", c.time_min, "slurm: time limit per task, minutes (overrides slurm.time_min)")
+      ->check(CLI::Range(1.0, 10080.0));
+  sweep->add_option("--mem-mb", c.mem_mb, "slurm: memory per task, MB (overrides slurm.mem_mb)")->check(CLI::Range(64, 1048576));
+  sweep->add_option("--throttle", c.throttle, "slurm: at most this many tasks at once (%N; 0 = no limit)")
+      ->check(CLI::Range(0, 100000));
+  CLI::App* sweep_aggregate = sweep->add_subcommand("aggregate", "Rebuild sweep.csv, sweep.json and the plots from a sweep's out directory.");
+  sweep_aggregate->add_option("dir", c.sweep_dir, "The sweep's out directory")->required();
+  sweep_aggregate->add_flag("--quiet", c.quiet, "No summary line on stderr");
+  CLI::App* sweep_point = sweep->add_subcommand("point", "Run one point of a sweep (what each worker and Slurm array task runs).");
+  sweep_point->add_option("dir", c.sweep_dir, "The sweep's out directory")->required();
+  sweep_point->add_option("index", c.sweep_index, "The point's index")->required()->check(CLI::NonNegativeNumber);
+
   // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
   try {
     cli.parse(argc, argv);
     // Checked here rather than by CLI11, which reports a missing argument before an unknown one.
-    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures or bench", 0);
+    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench or sweep", 0);
     for (const CLI::App* sub : {run, validate, figures})
       if (*sub && config_file.empty()) throw CLI::ParseError(sub->get_name() + ": expected a config file (scenario YAML)", 0);
+    if (*sweep && !*sweep_aggregate && !*sweep_point && config_file.empty())
+      throw CLI::ParseError("sweep: expected a sweep file (or: sweep aggregate DIR)", 0);
   } catch (const CLI::CallForHelp& e) {
     return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -273,9 +375,13 @@ int main(int argc, char** argv) {
     if (*run || *validate) return run_command(c, static_cast<bool>(*validate));
     if (*figures) return render_figures_command(c);
     if (*bench) return bench_command(c);
+    if (*sweep) return sweep_command(c, static_cast<bool>(*sweep_aggregate), static_cast<bool>(*sweep_point));
   } catch (const InputError& e) {
     std::fprintf(stderr, "quadsim: error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const app::SlurmError& e) {
+    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
+    return kExitSlurmFailed;
   } catch (const app::OutputError& e) {
     std::fprintf(stderr, "quadsim: error: %s; the run stopped\n", e.what());
     return kExitOutputFailed;

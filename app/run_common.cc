@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -86,8 +87,7 @@ std::string signal_name(int signal) {
   }
 }
 
-ChildResult run_child(const std::vector<std::string>& args, double deadline_s) {
-  ChildResult result;
+int start_child(const std::vector<std::string>& args, std::string& error, const ChildOutput& output) {
   std::vector<std::string> args_copy = args;
   std::vector<char*> argv;
   for (auto& a : args_copy) argv.push_back(a.data());
@@ -98,13 +98,29 @@ ChildResult run_child(const std::vector<std::string>& args, double deadline_s) {
   posix_spawnattr_init(&attr);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
   posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  // Never through a link (O_NOFOLLOW), like every other output quadsim writes.
+  constexpr int kFlags = O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC;
+  if (!output.stdout_file.empty())
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, output.stdout_file.c_str(), kFlags & ~O_CLOEXEC, 0644);
+  if (!output.stderr_file.empty())
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, output.stderr_file.c_str(), kFlags & ~O_CLOEXEC, 0644);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) {
-    result.error = std::string("cannot start ") + args[0] + ": " + std::strerror(rc);
-    return result;
+    error = std::string("cannot start ") + args[0] + ": " + std::strerror(rc);
+    return -1;
   }
+  return pid;
+}
+
+ChildResult run_child(const std::vector<std::string>& args, double deadline_s, const ChildOutput& output) {
+  ChildResult result;
+  const pid_t pid = start_child(args, result.error, output);
+  if (pid < 0) return result;
   result.started = true;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(deadline_s);
   for (;;) {

@@ -86,10 +86,18 @@ struct ChildResult {
   int status = 0;            // waitpid status when it exited by itself
   std::string error;         // why it did not start
 };
-// Runs argv[0] (a path, no shell) in its own process group (so a terminal's
-// Ctrl-C reaches quadsim only) and waits at most deadline_s; kills it past
-// that or on a stop signal.
-ChildResult run_child(const std::vector<std::string>& argv, double deadline_s);
+// Where a child's stdout and stderr go: a file each ("" = inherited), created
+// or truncated, never through a link.
+struct ChildOutput {
+  std::filesystem::path stdout_file;
+  std::filesystem::path stderr_file;
+};
+// Starts argv[0] (a path, no shell) in its own process group (so a terminal's
+// Ctrl-C reaches quadsim only). Returns its pid, or -1 with error set.
+int start_child(const std::vector<std::string>& argv, std::string& error, const ChildOutput& output = {});
+// start_child, then waits at most deadline_s; kills it (its group) past that
+// or on a stop signal.
+ChildResult run_child(const std::vector<std::string>& argv, double deadline_s, const ChildOutput& output = {});
 
 // Runs /usr/bin/python3 scripts/<script> OUT_DIR --title TITLE [EXTRA...]
 // without a shell (Debian's matplotlib; the pyenv python3 on PATH lacks it),

@@ -34,6 +34,13 @@ struct Choice {
   std::vector<std::string> allowed;
 };
 
+// A YAML value of any shape kept as its text (flow style: "0.5", "trot",
+// "[0, 150, 0]"), for values whose type only a later reader knows: a sweep's
+// axis values are checked by the scenario's own schema, through --set.
+struct YamlText {
+  std::string text;
+};
+
 // A path written relative to the YAML file that names it; stored absolute.
 struct FilePath {
   std::filesystem::path path;

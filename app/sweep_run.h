@@ -1,0 +1,65 @@
+// Running a sweep: its out directory, the point supervisor, the local pool,
+// the Slurm backend and the aggregate.
+//
+// OUT/
+//   plan.json            the expanded points (what `sweep point` runs; written first)
+//   points/<id>/         one run's outputs, plus point.json (how it ended) and run.stderr
+//   slurm/               sweep.sbatch, the array tasks' stdout/stderr, job id
+//   sweep.csv, sweep.json, sweep_*.png / .svg   the aggregate (written atomically)
+//
+// A point is done when its point.json exists, carries the plan's hash and was
+// not interrupted; a re-run into the same OUT (or --resume) runs only the
+// points that are not done. Failed points (exit code != 0, timeout, crash)
+// are results: they are done and tabulated, never retried silently.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "app/sweep.h"
+
+namespace quadsim::app {
+
+enum class SweepBackend { kLocal, kSlurm };
+
+struct SweepOptions {
+  std::filesystem::path out_dir;
+  SweepBackend backend = SweepBackend::kLocal;
+  int jobs = 0;                  // local workers; 0 = the number of cores
+  bool resume = false;           // insist that OUT holds an earlier run of a sweep
+  bool wait = false;             // slurm: poll until the array ends, then aggregate
+  bool quiet = false;
+  SlurmOptions slurm;            // the sweep file's, with the command line's overrides applied
+  std::filesystem::path quadsim; // the executable the points run (absolute)
+};
+
+// What a sweep did, for its exit code and its last line.
+struct SweepOutcome {
+  int points = 0;
+  int skipped = 0;     // already done
+  int ran = 0;
+  int failed = 0;      // ran and exited non-zero (fell, diverged, crashed, timed out)
+  int interrupted_by = 0;  // the stop signal that ended the sweep, 0 if none
+  std::string slurm_job_id;  // slurm backend
+};
+
+// Writes plan.json, runs the points that are not done (locally, or submits
+// them to Slurm), and aggregates (local, or slurm with wait). Throws
+// InputError for an unusable out directory or a failed submission, and
+// OutputError when an output cannot be written.
+SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options);
+
+// `quadsim sweep point OUT INDEX`: runs one point of OUT/plan.json as a child
+// `quadsim run` (killed past the sweep's timeout_s) and writes its point.json.
+// Returns 0 once point.json is written, whatever the run did.
+int run_point(const std::filesystem::path& out_dir, int index, const std::filesystem::path& quadsim);
+
+// Rebuilds sweep.csv, sweep.json and the plots from plan.json and the point
+// directories. Returns the number of points that are done.
+int aggregate_sweep(const std::filesystem::path& out_dir, bool quiet);
+
+// The points as `--dry-run` prints them: one line each.
+std::string describe_points(const SweepPlan& plan);
+
+}  // namespace quadsim::app
