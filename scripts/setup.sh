@@ -11,6 +11,7 @@ packages=(
   libosmesa6-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev catch2
   ffmpeg python3 python3-matplotlib python3-numpy
   clang libclang-rt-14-dev llvm   # the fuzzers (scripts/test.sh): Debian's clang, its libFuzzer, llvm-symbolizer
+  slurmctld slurmd slurm-client munge   # the Slurm sweep backend's test: scripts/slurm_cluster.sh runs a private cluster
 )
 
 missing=()
