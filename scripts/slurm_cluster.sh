@@ -39,6 +39,8 @@ cmd=$1
 state=$(realpath -m -- "$2")
 # slurm.conf has no quoting for paths.
 case "$state" in *[[:space:]]*) die "STATE_DIR must not contain white space: '$state'" ;; esac
+# The munge socket's path must fit a sockaddr_un (108 bytes).
+[ ${#state} -le 80 ] || die "STATE_DIR is too long for a unix socket path (${#state} > 80 characters): $state"
 
 # The pid from NAME.pid if that process is alive and is ours (its command line
 # names STATE_DIR), so a stale pid file never kills a recycled pid.

@@ -3,6 +3,7 @@ quadsim_add_test(app_tests
   cli_parity_test.cc
   reliability_test.cc
   run_test.cc
+  slurm_cluster_test.cc
 )
 target_link_libraries(app_tests PRIVATE quadsim_app)
 target_compile_definitions(app_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
