@@ -16,6 +16,8 @@
 # stop: cancels this cluster's jobs (only this cluster's: it talks to its own
 #   slurmctld), then stops exactly the pids in STATE_DIR's pid files (TERM, up to
 #   10 s, then KILL). Idempotent; STATE_DIR itself is left for the caller to delete.
+# STATE_DIR: at most 80 characters and no white space (the munge socket's path
+#   must fit a sockaddr_un; slurm.conf cannot quote paths).
 # Needs root (the daemons run as root, SlurmUser=root), the Debian packages
 # slurmctld slurmd slurm-client munge, and python3 (to find free ports).
 set -euo pipefail
@@ -82,9 +84,9 @@ stop_daemons() {
 stop_cluster() {
   # Jobs first, while slurmctld can still cancel them: slurmstepd outlives slurmd.
   if live_pid slurmctld > /dev/null && [ -f "$state/slurm.conf" ]; then
-    local jobs
-    jobs=$(SLURM_CONF="$state/slurm.conf" squeue -h -o %F 2> /dev/null | sort -u)
-    [ -z "$jobs" ] || SLURM_CONF="$state/slurm.conf" scancel --quiet --full $jobs 2> /dev/null || true
+    local jobs=()
+    mapfile -t jobs < <(SLURM_CONF="$state/slurm.conf" squeue -h -o %F 2> /dev/null | sort -u)
+    [ ${#jobs[@]} -eq 0 ] || SLURM_CONF="$state/slurm.conf" scancel --quiet --full "${jobs[@]}" 2> /dev/null || true
     local waited=0
     while [ -n "$(SLURM_CONF="$state/slurm.conf" squeue -h -t R,CG -o %i 2> /dev/null)" ] &&
       [ "$waited" -lt $((kStopTimeout_s * 10)) ]; do

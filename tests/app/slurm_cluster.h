@@ -69,8 +69,12 @@ class SlurmCluster {
     ShellCommand start(script() + " start " + shell_quote(state_dir_.string()));
     if (start.wait() != 0) {
       std::filesystem::remove_all(state_dir_);
-      throw std::runtime_error("SlurmCluster: scripts/slurm_cluster.sh start failed (exit " +
-                               std::to_string(start.wait()) + "):\n" + start.output());
+      // The script's last line is its one-line reason; the log lines before it follow.
+      std::string text = start.output();
+      while (!text.empty() && text.back() == '\n') text.pop_back();
+      const std::string reason = text.substr(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+      throw std::runtime_error("SlurmCluster: " + reason + " (scripts/slurm_cluster.sh exit " +
+                               std::to_string(start.wait()) + "); its whole output:\n" + start.output());
     }
     std::ifstream env_file(state_dir_ / "env");
     for (std::string line; std::getline(env_file, line);)
