@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -188,6 +189,14 @@ void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions
   s["seed"] = config.seed;
   s["config_path"] = std::filesystem::absolute(options.config_path).lexically_normal().string();
   s["git_revision"] = git_revision();
+  // Under Slurm (a sweep's array task), which job and task ran this.
+  const char* job = std::getenv("SLURM_JOB_ID");
+  const char* array_job = std::getenv("SLURM_ARRAY_JOB_ID");
+  const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
+  s["slurm"] = job == nullptr ? nlohmann::json(nullptr)
+                              : nlohmann::json{{"job_id", job},
+                                               {"array_job_id", array_job ? nlohmann::json(array_job) : nlohmann::json(nullptr)},
+                                               {"array_task_id", task ? nlohmann::json(task) : nlohmann::json(nullptr)}};
   const int signal = stop_signal();
   s["interrupted"] = signal != 0;
   s["signal"] = signal != 0 ? nlohmann::json(signal_name(signal)) : nlohmann::json(nullptr);

@@ -10,6 +10,7 @@
 #include "app/config_io.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
+#include "app/sweep_expr.h"
 #include "core/input_error.h"
 
 namespace quadsim::app {
@@ -231,6 +232,13 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
   const std::vector<unsigned> seeds = seeds_of(spec, base_config, file);
   for (const auto& key : spec.metrics)
     if (key.empty()) throw input_error(file, "metrics", "an empty key");
+  if (!spec.success.empty()) {
+    try {
+      Criterion::parse(spec.success);
+    } catch (const CriterionError& e) {
+      throw input_error(file, "success", "'" + spec.success + "': " + e.what());
+    }
+  }
 
   // Every point whole: cross-field rules see the combination.
   std::set<std::filesystem::path> robots_checked;

@@ -1,5 +1,6 @@
 #include "app/sweep_slurm.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +47,17 @@ std::string find_on_path(const std::string& name) {
 std::string first_line(const std::string& text) {
   const auto end = text.find('\n');
   return end == std::string::npos ? text : text.substr(0, end);
+}
+
+// A command's messages as one line: its distinct lines joined by "; ".
+std::string one_line(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(line);
+  std::string joined;
+  for (const auto& l : lines) joined += (joined.empty() ? "" : "; ") + l;
+  return joined;
 }
 
 // Runs a Slurm command with its output in OUT/slurm/<stem>.stdout / .stderr;
@@ -150,7 +162,7 @@ std::string submit_slurm_array(const fs::path& out_dir, const SweepPlan& plan, c
   const SlurmRun r = run_slurm({sbatch, "--parsable", script.string()}, slurm_dir, "sbatch", kSbatchDeadline_s);
   if (r.exit_code != 0)
     throw SlurmError("sbatch failed" + (r.exit_code >= 0 ? " (exit " + std::to_string(r.exit_code) + ")" : std::string()) +
-                     ": " + first_line(r.err.empty() ? r.out : r.err));
+                     ": " + one_line(r.err.empty() ? r.out : r.err));
   // --parsable: "jobid" or "jobid;cluster".
   std::string job = first_line(r.out);
   job = job.substr(0, job.find(';'));

@@ -120,6 +120,9 @@ write_conf() {
   local node cpus
   node=$(hostname -s)
   cpus=$(nproc)
+  # The node's memory as Slurm sees it (MB, 90 % of MemTotal: slurmd refuses a node configured above what it has);
+  # without it a task asking for --mem is never placed.
+  mem_mb=$(awk '/^MemTotal:/ {printf "%d", $2 / 1024 * 0.9}' /proc/meminfo)
   cat > "$state/slurm.conf" << EOF
 # Written by scripts/slurm_cluster.sh; every path is under this directory.
 ClusterName=$cluster
@@ -156,7 +159,7 @@ InactiveLimit=0
 SchedulerParameters=batch_sched_delay=0
 # Finished jobs leave squeue after 5 s, not 300 s; below 6 s, sbatch --wait polls every 2 s, not 8 s.
 MinJobAge=5
-NodeName=$node NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
+NodeName=$node NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=$kPartition Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF
 }

@@ -5,6 +5,7 @@ quadsim_add_test(app_tests
   run_test.cc
   slurm_cluster_test.cc
   sweep_expr_test.cc
+  sweep_test.cc
 )
 target_link_libraries(app_tests PRIVATE quadsim_app)
 target_compile_definitions(app_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")

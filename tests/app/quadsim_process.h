@@ -37,9 +37,10 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
 // A running quadsim; stdout and stderr go to files under capture_dir.
 class QuadsimProcess {
  public:
-  // stdout_file: where stdout goes instead of capture_dir/stdout.txt (e.g. /dev/full).
+  // stdout_file: where stdout goes instead of capture_dir/stdout.txt (e.g. /dev/full);
+  // extra_env: NAME=VALUE entries added to (or replacing in) the test's environment.
   QuadsimProcess(const std::vector<std::string>& args, const std::filesystem::path& capture_dir,
-                 const std::filesystem::path& stdout_file = {})
+                 const std::filesystem::path& stdout_file = {}, const std::vector<std::string>& extra_env = {})
       : out_file_(stdout_file.empty() ? capture_dir / "stdout.txt" : stdout_file), err_file_(capture_dir / "stderr.txt") {
     std::vector<std::string> argv_s = {QUADSIM_EXE};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -50,7 +51,18 @@ class QuadsimProcess {
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, out_file_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&fa, 2, err_file_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    std::vector<std::string> env_s = extra_env;
+    for (char** e = environ; *e != nullptr; ++e) {
+      const std::string entry = *e;
+      const std::string name = entry.substr(0, entry.find('='));
+      const bool replaced = std::any_of(extra_env.begin(), extra_env.end(),
+                                        [&](const std::string& x) { return x.substr(0, x.find('=')) == name; });
+      if (!replaced) env_s.push_back(entry);
+    }
+    std::vector<char*> envp;
+    for (std::string& e : env_s) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), envp.data()) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&fa);
   }
   ~QuadsimProcess() {
