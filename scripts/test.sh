@@ -44,7 +44,7 @@ ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800
 fuzz_seconds="${QUADSIM_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then
   step "fuzzer build (clang)"
-  CC=clang CXX=clang++ configure_build build-fuzz -DQUADSIM_FUZZ=ON -- fuzz_scenario fuzz_robot fuzz_gait
+  CC=clang CXX=clang++ configure_build build-fuzz -DQUADSIM_FUZZ=ON -- fuzz_scenario fuzz_robot fuzz_gait fuzz_criterion
   step "fuzzers, ${fuzz_seconds} s each"
   tests/fuzz/run.sh build-fuzz "$fuzz_seconds"
 fi

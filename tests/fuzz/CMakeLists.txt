@@ -8,7 +8,7 @@ quadsim_add_test(fuzz_regressions regressions_test.cc)
 target_link_libraries(fuzz_regressions PRIVATE quadsim_fuzz_harnesses)
 
 if(QUADSIM_FUZZ)
-  foreach(harness scenario robot gait)
+  foreach(harness scenario robot gait criterion)
     add_executable(fuzz_${harness} fuzz_main.cc)
     target_compile_definitions(fuzz_${harness} PRIVATE QUADSIM_FUZZ_HARNESS=${harness})
     target_link_libraries(fuzz_${harness} PRIVATE quadsim_fuzz_harnesses)

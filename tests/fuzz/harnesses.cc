@@ -11,7 +11,7 @@
 
 #include "app/config_io.h"
 #include "app/run_config.h"
-#include "app/config_io.h"
+#include "app/sweep_expr.h"
 #include "controllers/locomotion/gait.h"
 #include "core/input_error.h"
 #include "sim/quadruped.h"
@@ -146,6 +146,56 @@ int gait(const std::uint8_t* data, std::size_t size) {
              std::to_string(s.elapsed_s) + " s, remaining " + std::to_string(s.remaining_s) + " s");
     }
   }
+  return 0;
+}
+
+int criterion(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  // Every message names a column inside the text, or one past its end.
+  auto check_message = [&](const app::CriterionError& e) {
+    const std::string what = e.what();
+    int column = 0;
+    if (std::sscanf(what.c_str(), "column %d: ", &column) != 1 || column < 1 ||
+        column > static_cast<int>(size) + 1)
+      fail("criterion error without a valid column: " + what);
+  };
+  // A value per key from its first letter: every type, NaN, and a missing key.
+  const app::CriterionLookup lookup = [](const std::string& key) -> std::optional<app::Value> {
+    switch (key.front()) {
+      case 'b': return app::Value(true);
+      case 'f': return app::Value(false);
+      case 's': return app::Value(std::string("trot"));
+      case 'n': return app::Value(std::nan(""));
+      case 'i': return app::Value(HUGE_VAL);
+      case 'm': return std::nullopt;
+      default: return app::Value(0.5);
+    }
+  };
+  std::optional<app::Criterion> parsed;
+  try {
+    parsed = app::Criterion::parse(text);
+  } catch (const app::CriterionError& e) {
+    check_message(e);
+    return 0;
+  }
+  const app::Criterion& c = *parsed;
+  if (c.text() != text) fail("criterion text() differs from its input");
+  for (const std::string& key : c.identifiers())
+    if (key.empty() || text.find(key) == std::string_view::npos) fail("criterion identifier not in its text: " + key);
+  const app::Criterion again = app::Criterion::parse(text);
+  if (again.identifiers() != c.identifiers()) fail("two parses of one criterion list different identifiers");
+  // Evaluation outcome as text ("true", "false" or the message), which must not depend on the parse.
+  auto outcome = [&](const app::Criterion& criterion) -> std::string {
+    try {
+      return criterion.evaluate(lookup) ? "true" : "false";
+    } catch (const app::CriterionError& e) {
+      check_message(e);
+      return e.what();
+    }
+  };
+  const std::string first = outcome(c);
+  const std::string second = outcome(again);
+  if (first != second) fail("criterion evaluated twice: '" + first + "' then '" + second + "'");
   return 0;
 }
 

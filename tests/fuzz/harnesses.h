@@ -33,6 +33,13 @@ inline constexpr std::string_view kUrdfSeparator = "\n#@@URDF@@\n";
 // validate() and schedule every leg over a few cycles with finite times.
 int gait(const std::uint8_t* data, std::size_t size);
 
+// A sweep success criterion (app::Criterion): parsed, then evaluated against a
+// lookup that gives each key a fixed value chosen by its first letter (number,
+// bool, string, NaN, or missing), so type and missing-key errors are reached.
+// Checks: text() is the input, every identifier occurs in it, a second parse
+// and evaluation agree, and every error message starts "column N: ".
+int criterion(const std::uint8_t* data, std::size_t size);
+
 // A robot harness input from a shipped robot YAML and the URDF it names.
 std::string robot_input(const std::filesystem::path& robot_yaml);
 

@@ -66,3 +66,11 @@ TEST_CASE("fuzz gait: shipped gaits and regressions", "[fuzz]") {
   for (const auto& f : seeds) replay(fuzz::gait, read_text(f), f);
   replay_regressions(fuzz::gait, "gait");
 }
+
+TEST_CASE("fuzz criterion: seed criteria and regressions", "[fuzz]") {
+  std::stringstream seeds(read_text(test::source_dir() / "tests/fuzz/criterion_seeds.txt"));
+  int n = 0;
+  for (std::string line; std::getline(seeds, line); ++n) replay(fuzz::criterion, line, "criterion seed: " + line);
+  REQUIRE(n > 0);
+  replay_regressions(fuzz::criterion, "criterion");
+}

@@ -3,7 +3,7 @@
 # the regressions, and fails if any finds a crash, hang, leak or sanitizer report.
 # Usage: tests/fuzz/run.sh BUILD_DIR [SECONDS_EACH] [HARNESS...]
 #   BUILD_DIR: a tree configured with -DQUADSIM_FUZZ=ON (clang), fuzz_* built.
-#   SECONDS_EACH: default 60. HARNESS: scenario, robot, gait (default all).
+#   SECONDS_EACH: default 60. HARNESS: scenario, robot, gait, criterion (default all).
 # A failing input is left in BUILD_DIR/fuzz-artifacts/; copy it to
 # tests/fuzz/regressions/<harness>/ once fixed, so ctest replays it.
 set -euo pipefail
@@ -13,7 +13,7 @@ build="$(cd "$1" && pwd)"
 seconds="${2:-60}"
 shift $(( $# < 2 ? $# : 2 ))
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario robot gait)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario robot gait criterion)
 
 # Per-input limits: a hang or a runaway allocation is a finding, not a stall.
 timeout_s=20
@@ -31,6 +31,10 @@ seed() {  # seed HARNESS DIR: the shipped inputs for HARNESS, into DIR
         { sed -E 's/^urdf:[[:space:]]*[^#[:space:]]+/urdf: robot.urdf/' "$yaml"; printf '#@@URDF@@\n'; cat "$urdf"; } \
           > "$2/$(basename "$yaml")"
       done ;;
+    criterion)
+      # One criterion per line of criterion_seeds.txt, each its own input.
+      n=0
+      while IFS= read -r line; do printf '%s' "$line" > "$2/seed-$n"; n=$((n + 1)); done < "$here/criterion_seeds.txt" ;;
   esac
   if [ -d "$here/regressions/$1" ]; then cp "$here/regressions/$1"/* "$2"/ 2>/dev/null || true; fi
 }
