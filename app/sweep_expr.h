@@ -19,7 +19,7 @@
 //
 // Numbers follow IEEE 754: 1 / 0 is inf, sqrt(-1) is NaN, and comparisons
 // with NaN are false, except `!=`, which is true; min and max of a NaN are
-// NaN. A number literal a double cannot hold (1e999) is a parse error.
+// NaN. A number literal a double cannot hold (1e999, 1e-400) is a parse error.
 //
 // Errors are CriterionError (an InputError) with a one-line message that
 // starts with the 1-based byte column in the text:

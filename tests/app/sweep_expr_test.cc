@@ -193,6 +193,7 @@ TEST_CASE("criterion parse errors name the column and what was expected", "[swee
   CHECK(parse_error("a. > 1") == "column 3: expected a key name after '.', got ' '");
   CHECK(parse_error("a.") == "column 3: expected a key name after '.', got the end of the text");
   CHECK(parse_error("1e999 > 0") == "column 1: expected a number a double can hold, got '1e999'");
+  CHECK(parse_error("x > 1e-400") == "column 5: expected a number a double can hold, got '1e-400'");
   // Too deep, for each way of nesting; one level less parses.
   const int depth = Criterion::kMaxDepth;
   const std::string too_deep_message = "expected at most " + std::to_string(depth) +
