@@ -22,6 +22,7 @@ add_library(quadsim_app
   run.cc
   bench.cc
   bench_render.cc
+  bench_sweep.cc
   render_figures.cc
   sweep_expr.cc
   sweep.cc

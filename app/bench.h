@@ -17,4 +17,10 @@ Summary bench_mpc(int problems);
 // scheduling) and logging; with the MPC on this thread and on a second one.
 Summary bench_trot(double duration_s);
 
+// A sweep of 8 five-second trot points run with 1 and with 2 local workers:
+// points per minute, parallel efficiency, per-point overhead (a point's wall
+// time beyond its simulation loop); and, when sbatch reaches a controller,
+// Slurm's submission-to-first-task latency.
+Summary bench_sweep();
+
 }  // namespace quadsim::app

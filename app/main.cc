@@ -55,6 +55,8 @@ Examples:
   quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
   quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
   quadsim bench render                           frame cost and real-time factor with video
+  quadsim bench sweep                            sweep throughput with 1 and 2 workers, per-point overhead,
+                                                 Slurm submit-to-start latency when a controller answers
   quadsim sweep configs/sweeps/speed_gaits.yaml --jobs 2      a study: every point its own run, then
                                                  sweep.csv, sweep.json and plots in out/sweeps/speed_gaits/
   quadsim sweep configs/sweeps/terrain.yaml --dry-run         list the points without running them
@@ -225,6 +227,7 @@ int bench_command(const CommandLine& c) {
   const nlohmann::json figures_json = c.bench_what == "render" ? app::bench_render()
                                       : c.bench_what == "mpc"  ? app::bench_mpc(kMpcProblems)
                                       : c.bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
+                                      : c.bench_what == "sweep" ? app::bench_sweep()
                                                              : app::bench_physics(c.bench_steps);
   std::printf("%s\n", figures_json.dump(2).c_str());
   return kExitOk;
@@ -324,7 +327,7 @@ int main(int argc, char** argv) {
   std::string& bench_what = c.bench_what;
   int& bench_steps = c.bench_steps;
   CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
-  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render"}));
+  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render", "sweep"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
 
   CLI::App* sweep = cli.add_subcommand("sweep", "Run a study: a base scenario over a grid or sample of parameters and seeds,\n"

@@ -37,6 +37,8 @@ def label(v):
         return f"{v:g}"
     if isinstance(v, list):
         return "[" + ", ".join(label(x) for x in v) + "]"
+    if isinstance(v, dict):  # a whole section (e.g. terrain): its values, keys shortened
+        return " ".join(label(x) if k == "type" else f"{k.split('_')[0]} {label(x)}" for k, x in v.items())
     if isinstance(v, str) and "/" in v:
         return pathlib.Path(v).stem  # a gait file: its name
     return str(v)
