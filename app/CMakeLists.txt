@@ -10,6 +10,14 @@ add_custom_target(quadsim_revision
   BYPRODUCTS ${revision_cc}
   COMMENT "Recording the git revision")
 
+# The report page's own JS and CSS (app/report/), embedded into the binary.
+set(report_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
+add_custom_command(OUTPUT ${report_assets_cc}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${report_assets_cc} -DJS=${CMAKE_CURRENT_SOURCE_DIR}/report/replay.js
+          -DCSS=${CMAKE_CURRENT_SOURCE_DIR}/report/report.css -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
+  DEPENDS report/replay.js report/report.css report/embed.cmake
+  COMMENT "Embedding the report's replay.js and report.css")
+
 # Every scenario kind is one file, scenario_<kind>.cc (app/scenario.h lists them).
 file(GLOB scenario_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario_*.cc)
 add_library(quadsim_app
@@ -23,6 +31,8 @@ add_library(quadsim_app
   bench.cc
   bench_render.cc
   render_figures.cc
+  report.cc
+  ${report_assets_cc}
   ${revision_cc}
 )
 add_dependencies(quadsim_app quadsim_revision)

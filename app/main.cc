@@ -13,6 +13,7 @@
 #include "app/bench.h"
 #include "app/render_tools.h"
 #include "app/output_file.h"
+#include "app/report.h"
 #include "app/run.h"
 #include "app/run_common.h"
 #include "app/run_config.h"
@@ -51,10 +52,12 @@ Examples:
   quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
   quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
   quadsim bench render                           frame cost and real-time factor with video
+  quadsim report out/trot                        rebuild a run's report.html (3D replay, plots, timeline)
 
 Outputs of a run (in --out, default out/<config name>/):
   config.resolved.yaml  every value used, defaults included (a valid config itself)
   log.csv               time series; the header names each channel with its unit suffix
+  report.html           the run on one page, offline: summary, config, plots, video, events, 3D replay
   summary.json          written last: sim/wall time, real-time factor, fell, diverged,
                         base height statistics, tilt, git revision and config path
 
@@ -251,11 +254,15 @@ int main(int argc, char** argv) {
   bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
 
+  std::string report_dir;
+  CLI::App* report = cli.add_subcommand("report", "Rebuild a finished run's report.html from its out directory.");
+  report->add_option("out_dir", report_dir, "A run's out directory")->required();
+
   // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
   try {
     cli.parse(argc, argv);
     // Checked here rather than by CLI11, which reports a missing argument before an unknown one.
-    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures or bench", 0);
+    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench or report", 0);
     for (const CLI::App* sub : {run, validate, figures})
       if (*sub && config_file.empty()) throw CLI::ParseError(sub->get_name() + ": expected a config file (scenario YAML)", 0);
   } catch (const CLI::CallForHelp& e) {
@@ -273,6 +280,11 @@ int main(int argc, char** argv) {
     if (*run || *validate) return run_command(c, static_cast<bool>(*validate));
     if (*figures) return render_figures_command(c);
     if (*bench) return bench_command(c);
+    if (*report) {
+      app::write_report_from_dir(report_dir);
+      std::printf("%s\n", (std::filesystem::path(report_dir) / app::kReportFileName).string().c_str());
+      return kExitOk;
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "quadsim: error: %s\n", e.what());
     return kExitBadInput;

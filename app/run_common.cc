@@ -1,4 +1,5 @@
 #include "app/run_common.h"
+#include "app/report.h"
 #include "app/config_io.h"
 
 #include <algorithm>
@@ -176,6 +177,7 @@ void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions
   s["interrupted"] = signal != 0;
   s["signal"] = signal != 0 ? nlohmann::json(signal_name(signal)) : nlohmann::json(nullptr);
   s["interrupted_at_s"] = signal != 0 && s.contains("sim_time_s") ? s["sim_time_s"] : nlohmann::json(nullptr);
+  write_report(options.out_dir, config, s);
   write_atomically(options.out_dir / "summary.json", s.dump(2) + "\n");
 }
 

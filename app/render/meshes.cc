@@ -14,25 +14,31 @@
 namespace quadsim::render {
 namespace {
 
-// One material's triangles of a mesh file, in the file's frame.
-struct SubMesh {
-  std::vector<float> positions;  // xyz per vertex, 3 vertices per triangle
-  std::vector<float> normals;
-  Rgba rgba = Rgba::Ones();
-};
+ListId compile_submesh(const MeshTriangles& sub) {
+  return gl::compile([&] {
+    glBegin(GL_TRIANGLES);
+    for (std::size_t i = 0; i < sub.positions.size(); i += 3) {
+      glNormal3fv(&sub.normals[i]);
+      glVertex3fv(&sub.positions[i]);
+    }
+    glEnd();
+  });
+}
 
-std::vector<SubMesh> load_mesh(const std::filesystem::path& file) {
+}  // namespace
+
+std::vector<MeshTriangles> load_mesh(const std::filesystem::path& file) {
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices |
                          aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mNumMeshes == 0)
     throw RenderError("cannot read mesh '" + file.string() + "': " + importer.GetErrorString());
-  std::map<unsigned, SubMesh> by_material;
+  std::map<unsigned, MeshTriangles> by_material;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || !mesh->HasNormals()) continue;
-    SubMesh& sub = by_material[mesh->mMaterialIndex];
+    MeshTriangles& sub = by_material[mesh->mMaterialIndex];
     const aiMaterial* material = scene->mMaterials[mesh->mMaterialIndex];
     aiColor4D diffuse(1, 1, 1, 1);
     // A file without materials gets assimp's default one: then the URDF colour alone counts.
@@ -50,29 +56,16 @@ std::vector<SubMesh> load_mesh(const std::filesystem::path& file) {
       }
     }
   }
-  std::vector<SubMesh> out;
+  std::vector<MeshTriangles> out;
   for (auto& [index, sub] : by_material)
     if (!sub.positions.empty()) out.push_back(std::move(sub));
   if (out.empty()) throw RenderError("mesh '" + file.string() + "' has no triangles");
   return out;
 }
 
-ListId compile_submesh(const SubMesh& sub) {
-  return gl::compile([&] {
-    glBegin(GL_TRIANGLES);
-    for (std::size_t i = 0; i < sub.positions.size(); i += 3) {
-      glNormal3fv(&sub.normals[i]);
-      glVertex3fv(&sub.positions[i]);
-    }
-    glEnd();
-  });
-}
-
-}  // namespace
-
 std::vector<MeshList> compile_mesh(const std::filesystem::path& file) {
   std::vector<MeshList> lists;
-  for (const SubMesh& sub : load_mesh(file)) lists.push_back({compile_submesh(sub), sub.rgba});
+  for (const MeshTriangles& sub : load_mesh(file)) lists.push_back({compile_submesh(sub), sub.rgba});
   return lists;
 }
 

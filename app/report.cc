@@ -1,0 +1,499 @@
+// The run report: report.html and the data files its replay loads.
+#include "app/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "app/output_file.h"
+#include "app/render/meshes.h"
+#include "core/input_error.h"
+#include "sim/terrain.h"
+#include "sim/urdf.h"
+
+namespace quadsim::app {
+
+// The page's own source files (app/report/), embedded by app/report/embed.cmake.
+extern const std::string_view kEmbeddedReplayJs;
+extern const std::string_view kEmbeddedReportCss;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::array<const char*, kJointsPerLeg> kJointLabels = {"abduction", "hip", "knee"};
+// Terrain relief is sampled this far around the base's path, and at most this finely.
+constexpr double kTerrainMargin_m = 2.0;
+constexpr double kTerrainMinSpacing_m = 0.02;
+constexpr double kStepTerrainSpacing_m = 0.05;  // a step's edge is a ramp this wide in the replay
+constexpr int kMaxTerrainSamplesPerSide = 400;
+// The timeline lists at most this many contact events of each kind; the rest are counted.
+constexpr int kMaxListedContactEvents = 200;
+
+// log.csv as columns.
+struct Log {
+  std::vector<std::string> channels;
+  std::vector<std::vector<double>> columns;
+  int find(const std::string& name) const {
+    const auto it = std::find(channels.begin(), channels.end(), name);
+    return it == channels.end() ? -1 : static_cast<int>(it - channels.begin());
+  }
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+};
+
+std::string read_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw input_error(file.string(), "file", "cannot be read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Log read_log(const fs::path& file) {
+  std::istringstream in(read_file(file));
+  Log log;
+  std::string line;
+  if (!std::getline(in, line) || line.empty()) throw input_error(file.string(), "header", "missing");
+  std::istringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) log.channels.push_back(name);
+  log.columns.resize(log.channels.size());
+  // A row cut short (an interrupted run) ends the log.
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    const char* p = line.c_str();
+    while (*p != '\0') {
+      char* end = nullptr;
+      row.push_back(std::strtod(p, &end));
+      if (end == p) break;
+      p = *end == ',' ? end + 1 : end;
+    }
+    if (row.size() != log.channels.size()) break;
+    for (std::size_t c = 0; c < row.size(); ++c) log.columns[c].push_back(row[c]);
+  }
+  return log;
+}
+
+// The channels the replay uses; the others (velocities, torques, references of the
+// controller) stay in log.csv only, to keep log.js small.
+bool replay_channel(const std::string& c) {
+  static const char* const kExact[] = {"time_s",        "base_x_m",       "base_y_m",    "base_z_m",
+                                       "base_roll_rad", "base_pitch_rad", "base_yaw_rad", "base_vx_mps",
+                                       "cmd_vx_mps",    "cmd_vy_mps",     "cmd_wz_rps"};
+  for (const char* e : kExact)
+    if (c == e) return true;
+  static const char* const kSuffixes[] = {"_q_rad", "_contact_bool", "_stance_bool", "_N", "_m"};
+  const bool leg = c.size() > 3 && c[2] == '_';
+  if (!leg || c.find("_q_ref_") != std::string::npos || c.find("scheduled") != std::string::npos) return false;
+  for (const char* s : kSuffixes)
+    if (c.ends_with(s)) return true;
+  return false;
+}
+
+std::string number(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.7g", x);
+  return buf;
+}
+
+std::string log_js(const Log& log, double rate_hz) {
+  std::string out = "window.QUADSIM_LOG = {\"rate_hz\": " + number(rate_hz) + ", \"rows\": " +
+                    std::to_string(log.rows()) + ", \"channels\": {\n";
+  bool first = true;
+  for (std::size_t c = 0; c < log.channels.size(); ++c) {
+    if (!replay_channel(log.channels[c])) continue;
+    out += (first ? "" : ",\n") + nlohmann::json(log.channels[c]).dump() + ": [";
+    first = false;
+    for (std::size_t r = 0; r < log.columns[c].size(); ++r) out += (r ? "," : "") + number(log.columns[c][r]);
+    out += "]";
+  }
+  return out + "}};\n";
+}
+
+nlohmann::json pose_json(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return {{"p", {T.translation().x(), T.translation().y(), T.translation().z()}}, {"q", {q.x(), q.y(), q.z(), q.w()}}};
+}
+
+// The URDF tree as the page's forward kinematics needs it; meshes as triangles.
+nlohmann::json robot_json(const RobotDescription& robot, const sim::RobotConfig& config) {
+  std::map<std::string, std::string> channel_of_joint;
+  for (Leg leg : kAllLegs)
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k)
+      channel_of_joint[config.legs[index(leg)].joints[k]] = std::string(name(leg)) + "_" + kJointLabels[k] + "_q_rad";
+  nlohmann::json meshes = nlohmann::json::array();
+  std::map<fs::path, int> mesh_index;
+  nlohmann::json links = nlohmann::json::array();
+  for (const LinkDescription& link : robot.links) {
+    nlohmann::json visuals = nlohmann::json::array();
+    for (const Shape& s : link.visuals) {
+      nlohmann::json v = pose_json(s.T_LS);
+      v["rgba"] = {s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]};
+      switch (s.type) {
+        case Shape::Type::kBox: v["type"] = "box"; v["size"] = {s.box_size.x(), s.box_size.y(), s.box_size.z()}; break;
+        case Shape::Type::kCylinder: v["type"] = "cylinder"; v["radius"] = s.radius; v["length"] = s.length; break;
+        case Shape::Type::kSphere: v["type"] = "sphere"; v["radius"] = s.radius; break;
+        case Shape::Type::kMesh: {
+          auto [it, added] = mesh_index.try_emplace(s.mesh, static_cast<int>(meshes.size()));
+          if (added) {
+            nlohmann::json parts = nlohmann::json::array();
+            std::vector<render::MeshTriangles> triangles;
+            try {
+              triangles = render::load_mesh(s.mesh);
+            } catch (const render::RenderError& e) {
+              throw input_error(s.mesh.string(), "link " + link.name, e.what());
+            }
+            for (const render::MeshTriangles& m : triangles)
+              parts.push_back({{"positions", m.positions}, {"rgba", {m.rgba[0], m.rgba[1], m.rgba[2], m.rgba[3]}}});
+            meshes.push_back({{"file", s.mesh.filename().string()}, {"parts", parts}});
+          }
+          v["type"] = "mesh";
+          v["mesh"] = it->second;
+          v["scale"] = {s.mesh_scale.x(), s.mesh_scale.y(), s.mesh_scale.z()};
+          break;
+        }
+      }
+      visuals.push_back(v);
+    }
+    links.push_back({{"name", link.name}, {"parent_joint", link.parent_joint}, {"visuals", visuals}});
+  }
+  nlohmann::json joints = nlohmann::json::array();
+  for (const JointDescription& j : robot.joints) {
+    nlohmann::json o = pose_json(j.T_PJ);
+    o["name"] = j.name;
+    o["parent"] = j.parent_link;
+    o["child"] = j.child_link;
+    o["movable"] = j.type != JointDescription::Type::kFixed;
+    o["axis"] = {j.axis_J.x(), j.axis_J.y(), j.axis_J.z()};
+    const auto it = channel_of_joint.find(j.name);
+    o["channel"] = it == channel_of_joint.end() ? nlohmann::json(nullptr) : nlohmann::json(it->second);
+    joints.push_back(o);
+  }
+  nlohmann::json feet = nlohmann::json::object();
+  for (Leg leg : kAllLegs) feet[std::string(name(leg))] = config.legs[index(leg)].foot;
+  return {{"name", robot.name}, {"links", links}, {"joints", joints}, {"meshes", meshes}, {"feet", feet},
+          {"foot_radius_m", config.foot_radius_m}};
+}
+
+// Heights on a grid around the base's path, from sim::terrain_height (as the video's renderer draws it).
+nlohmann::json terrain_json(const RunConfig& config, const Log& log) {
+  const sim::Terrain terrain = sim::make_terrain(config.terrain, config.seed);
+  if (terrain.type == sim::Terrain::Type::kFlat) return {{"type", "flat"}};
+  double x_lo = 0.0, x_hi = 0.0, y_lo = 0.0, y_hi = 0.0;
+  const int ix = log.find("base_x_m"), iy = log.find("base_y_m");
+  if (ix >= 0 && iy >= 0 && log.rows() > 0) {
+    const auto [xa, xb] = std::minmax_element(log.columns[ix].begin(), log.columns[ix].end());
+    const auto [ya, yb] = std::minmax_element(log.columns[iy].begin(), log.columns[iy].end());
+    x_lo = *xa, x_hi = *xb, y_lo = *ya, y_hi = *yb;
+  }
+  x_lo -= kTerrainMargin_m, x_hi += kTerrainMargin_m, y_lo -= kTerrainMargin_m, y_hi += kTerrainMargin_m;
+  const double side_m = std::max(x_hi - x_lo, y_hi - y_lo);
+  double spacing_m = terrain.type == sim::Terrain::Type::kHeightField ? terrain.spacing_m : kStepTerrainSpacing_m;
+  spacing_m = std::max({spacing_m, kTerrainMinSpacing_m, side_m / kMaxTerrainSamplesPerSide});
+  const int nx = static_cast<int>(std::ceil((x_hi - x_lo) / spacing_m)) + 1;
+  const int ny = static_cast<int>(std::ceil((y_hi - y_lo) / spacing_m)) + 1;
+  std::vector<double> heights;
+  heights.reserve(static_cast<std::size_t>(nx) * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) heights.push_back(sim::terrain_height(terrain, x_lo + i * spacing_m, y_lo + j * spacing_m));
+  return {{"type", "grid"}, {"x0_m", x_lo}, {"y0_m", y_lo}, {"spacing_m", spacing_m}, {"nx", nx}, {"ny", ny},
+          {"heights_m", heights}};
+}
+
+struct Event {
+  double t_s;
+  std::string kind;  // gait, command, push, early_contact, lost_contact, fall, diverged, interrupted
+  std::string text;
+};
+
+// Rising edges of a leg's 0/1 channel, as events.
+void contact_events(const Log& log, const std::string& suffix, const std::string& kind, const std::string& what,
+                    std::vector<Event>& events, int& total) {
+  const int it = log.find("time_s");
+  for (Leg leg : kAllLegs) {
+    const int c = log.find(std::string(name(leg)) + suffix);
+    if (c < 0 || it < 0) continue;
+    for (std::size_t r = 1; r < log.rows(); ++r)
+      if (log.columns[c][r] > 0.5 && log.columns[c][r - 1] <= 0.5) {
+        if (++total <= kMaxListedContactEvents) events.push_back({log.columns[it][r], kind, std::string(name(leg)) + " " + what});
+      }
+  }
+}
+
+std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+// What the timeline lists, and what it cannot (said on the page).
+struct Timeline {
+  std::vector<Event> events;
+  std::vector<std::string> notes;
+};
+
+Timeline timeline(const RunConfig& config, const Summary& summary, const Log& log) {
+  Timeline tl;
+  if (config.scenario == ScenarioKind::kLocomotion) {
+    const LocomotionConfig& lc = config.locomotion;
+    for (const GaitSegment& g : lc.gaits) tl.events.push_back({g.t_s, "gait", "gait " + g.gait.path.stem().string()});
+    for (const CommandSegment& c : lc.commands)
+      tl.events.push_back({c.t_s, "command", fmt("command vx %.3g m/s, vy %.3g m/s, wz %.3g rad/s", c.vx_mps, c.vy_mps, c.wz_rps)});
+    for (const PushConfig& p : lc.pushes)
+      tl.events.push_back({p.t_s, "push", fmt("push (%.4g, %.4g, %.4g) N", p.force_N.x(), p.force_N.y(), p.force_N.z()) +
+                                              fmt(" for %.3g s", p.duration_s)});
+    int early = 0, lost = 0;
+    contact_events(log, "_early_contact_bool", "early_contact", "early contact", tl.events, early);
+    contact_events(log, "_lost_contact_bool", "lost_contact", "lost contact", tl.events, lost);
+    if (early > kMaxListedContactEvents || lost > kMaxListedContactEvents)
+      tl.notes.push_back("Contact events: " + std::to_string(early) + " early, " + std::to_string(lost) + " lost; the first " +
+                         std::to_string(kMaxListedContactEvents) + " of each kind are listed.");
+    tl.notes.push_back("Gait and command changes and pushes are the config's schedule (the log carries no gait name, and a "
+                       "gait change waits for the next instant with all four feet in stance); contact events are "
+                       "rising edges of the log's early/lost-contact channels, at the log's rate.");
+  } else {
+    tl.notes.push_back("This scenario logs no gait, command, push or contact events.");
+  }
+  auto at = [&](const char* key) { return summary.contains(key) && summary[key].is_number() ? summary[key].get<double>() : -1.0; };
+  if (summary.value("fell", false)) tl.events.push_back({at("fell_at_s"), "fall", "fell (base too low or tilted)"});
+  if (summary.value("diverged", false))
+    tl.events.push_back({at("diverged_at_s"), "diverged", "diverged: " + summary.value("diverged_where", std::string())});
+  if (summary.value("interrupted", false))
+    tl.events.push_back({at("interrupted_at_s"), "interrupted", "interrupted by " + summary.value("signal", std::string("a signal"))});
+  std::stable_sort(tl.events.begin(), tl.events.end(), [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
+  return tl;
+}
+
+std::string json_cell(const nlohmann::json& v) {
+  if (v.is_string()) return html_escape(v.get<std::string>());
+  if (v.is_number_float()) return html_escape(number(v.get<double>()));
+  return html_escape(v.dump());
+}
+
+// The summary as rows; nested objects (video, per-segment figures) as their own small tables.
+std::string summary_table(const Summary& summary) {
+  std::string out = "<table class=\"summary\" id=\"summary\">\n";
+  for (const auto& [key, value] : summary.items()) {
+    out += "<tr><th>" + html_escape(key) + "</th><td>";
+    if (value.is_object()) {
+      out += "<table class=\"nested\">";
+      for (const auto& [k, v] : value.items()) out += "<tr><th>" + html_escape(k) + "</th><td>" + json_cell(v) + "</td></tr>";
+      out += "</table>";
+    } else if (value.is_array() && !value.empty() && value.front().is_object()) {
+      // Per-segment figures: one row per segment, one column per key of the first.
+      out += "<table class=\"nested\"><tr>";
+      for (const auto& [k, v] : value.front().items()) out += "<th>" + html_escape(k) + "</th>";
+      out += "</tr>";
+      for (const nlohmann::json& row : value) {
+        out += "<tr>";
+        for (const auto& [k, v] : value.front().items()) out += "<td>" + json_cell(row.value(k, nlohmann::json())) + "</td>";
+        out += "</tr>";
+      }
+      out += "</table>";
+    } else {
+      out += json_cell(value);
+    }
+    out += "</td></tr>\n";
+  }
+  return out + "</table>\n";
+}
+
+std::vector<std::string> plot_files(const fs::path& out_dir) {
+  std::vector<std::string> plots;
+  for (const fs::directory_entry& e : fs::directory_iterator(out_dir))
+    if (e.is_regular_file() && e.path().extension() == ".png") plots.push_back(e.path().filename().string());
+  std::sort(plots.begin(), plots.end());
+  return plots;
+}
+
+// The video, when the run made one inside the out directory.
+std::string video_file(const fs::path& out_dir, const Summary& summary) {
+  if (!summary.contains("video") || !summary["video"].is_object()) return "";
+  const nlohmann::json& file = summary["video"].value("file", nlohmann::json());
+  if (!file.is_string()) return "";
+  const fs::path p = fs::path(file.get<std::string>());
+  const fs::path rel = p.is_absolute() ? p.lexically_relative(fs::absolute(out_dir)) : p;
+  if (rel.empty() || *rel.begin() == ".." || !fs::is_regular_file(out_dir / rel)) return "";
+  return rel.generic_string();
+}
+
+std::string page(const fs::path& out_dir, const RunConfig& config, const Summary& summary, const Timeline& tl,
+                 const std::string& config_text, bool replay) {
+  const std::string title = fs::path(summary.value("config_path", std::string("run"))).filename().string() + " @ " +
+                            summary.value("git_revision", std::string("?"));
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>quadsim report: " +
+                  html_escape(title) + "</title>\n<link rel=\"stylesheet\" href=\"report/report.css\">\n";
+  // First of all scripts: catches errors of every later one for the page's self-check.
+  h += R"(<script>
+window.QUADSIM_ERRORS = [];
+// Errors after the self-check was written go into it too.
+function quadsimError(text) {
+  QUADSIM_ERRORS.push(text);
+  var pre = document.getElementById('quadsim-test');
+  if (!pre) return;
+  var check = pre.textContent ? JSON.parse(pre.textContent) : { ready: false };
+  check.errors = QUADSIM_ERRORS;
+  pre.textContent = JSON.stringify(check);
+}
+// Capture phase: a script or image that fails to load reports here too.
+window.addEventListener('error', function (e) {
+  quadsimError(e.message ? e.message + ' (' + (e.filename || '') + ':' + (e.lineno || 0) + ')'
+                         : 'cannot load ' + (e.target && (e.target.src || e.target.href)));
+}, true);
+(function () {
+  var original = console.error;
+  console.error = function () { quadsimError(Array.prototype.join.call(arguments, ' ')); original.apply(console, arguments); };
+})();
+</script>
+</head>
+<body>
+)";
+  h += "<header><h1>quadsim report</h1><p>" + html_escape(title) + "</p></header>\n<main>\n";
+  const bool fell = summary.value("fell", false), diverged = summary.value("diverged", false);
+  h += std::string("<p class=\"outcome ") + (fell || diverged ? "bad" : "ok") + "\" id=\"outcome\">" +
+       (diverged ? "The simulation diverged." : fell ? "The robot fell." : "The run finished without a fall.") + "</p>\n";
+  if (replay) {
+    h += R"(<section id="replay-section"><h2>3D replay</h2>
+<div id="viewport"></div>
+<div id="controls">
+<button id="play" type="button">Play</button>
+<button id="step-back" type="button" title="previous log row">&#9664;|</button>
+<button id="step-forward" type="button" title="next log row">|&#9654;</button>
+<label>speed <select id="speed"><option>0.1</option><option>0.25</option><option>0.5</option><option selected>1</option><option>2</option><option>4</option></select></label>
+<input id="slider" type="range" min="0" max="1000" step="1" value="0">
+<span id="time-display">t = 0.000 s</span>
+</div>
+<div id="toggles">
+<label><input type="checkbox" id="follow" checked> follow camera</label>
+</div>
+<div id="events-strip"></div>
+<p class="note" id="replay-note"></p>
+</section>
+)";
+  } else {
+    h += "<section id=\"replay-section\"><h2>3D replay</h2><p class=\"note\">No replay: this scenario's log carries no "
+         "base pose (the single-leg experiment).</p></section>\n";
+  }
+  h += "<section><h2>Summary</h2>\n" + summary_table(summary) + "</section>\n";
+  h += "<section><h2>Events</h2>\n<table class=\"events\" id=\"timeline\"><tr><th>t, s</th><th>kind</th><th>event</th></tr>\n";
+  for (const Event& e : tl.events)
+    h += "<tr class=\"event-" + e.kind + "\" data-kind=\"" + e.kind + "\" data-t=\"" + number(e.t_s) + "\"><td>" +
+         number(e.t_s) + "</td><td>" + e.kind + "</td><td>" + html_escape(e.text) + "</td></tr>\n";
+  h += "</table>\n";
+  for (const std::string& n : tl.notes) h += "<p class=\"note\">" + html_escape(n) + "</p>\n";
+  h += "</section>\n";
+  const std::string video = video_file(out_dir, summary);
+  if (!video.empty()) h += "<section><h2>Video</h2><video controls src=\"" + html_escape(video) + "\"></video></section>\n";
+  const std::vector<std::string> plots = plot_files(out_dir);
+  if (!plots.empty()) {
+    h += "<section><h2>Plots</h2>\n<div class=\"plots\">\n";
+    for (const std::string& p : plots)
+      h += "<figure><a href=\"" + html_escape(p) + "\"><img src=\"" + html_escape(p) + "\" alt=\"" + html_escape(p) +
+           "\"></a><figcaption>" + html_escape(p) + "</figcaption></figure>\n";
+    h += "</div></section>\n";
+  }
+  h += "<section><h2>Configuration</h2><details><summary>config.resolved.yaml (every value, defaults included)</summary><pre>" +
+       html_escape(config_text) + "</pre></details></section>\n";
+  h += "</main>\n<pre id=\"quadsim-test\" hidden></pre>\n";
+  if (replay) {
+    for (const char* s : {"three.min.js", "OrbitControls.js", "scene.js", "log.js", "replay.js"})
+      h += std::string("<script src=\"report/") + s + "\"></script>\n";
+  }
+  (void)config;
+  return h + "</body>\n</html>\n";
+}
+
+void write_report_impl(const fs::path& out_dir, const RunConfig& config, const Summary& summary) {
+  const fs::path assets = out_dir / kReportAssetsDir;
+  write_report_assets(assets);
+  const Log log = read_log(out_dir / "log.csv");
+  const bool replay = log.find("base_x_m") >= 0 && log.find("base_yaw_rad") >= 0;
+  const Timeline tl = timeline(config, summary, log);
+  if (replay) {
+    const sim::RobotConfig robot = load_robot(config.robot.path);
+    nlohmann::json scene = {{"robot", robot_json(sim::load_urdf(robot.urdf), robot)},
+                            {"terrain", terrain_json(config, log)},
+                            {"log_rate_hz", config.log.rate_hz},
+                            {"duration_s", config.duration_s}};
+    nlohmann::json pushes = nlohmann::json::array();
+    if (config.scenario == ScenarioKind::kLocomotion)
+      for (const PushConfig& p : config.locomotion.pushes)
+        pushes.push_back({{"t_s", p.t_s}, {"duration_s", p.duration_s}, {"force_N", {p.force_N.x(), p.force_N.y(), p.force_N.z()}},
+                          {"point_B_m", {p.point_B_m.x(), p.point_B_m.y(), p.point_B_m.z()}}});
+    scene["pushes"] = pushes;
+    nlohmann::json events = nlohmann::json::array();
+    for (const Event& e : tl.events) events.push_back({{"t_s", e.t_s}, {"kind", e.kind}, {"text", e.text}});
+    scene["events"] = events;
+    write_file_atomically(assets / "scene.js", "window.QUADSIM_SCENE = " + scene.dump() + ";\n");
+    write_file_atomically(assets / "log.js", log_js(log, config.log.rate_hz));
+  }
+  const fs::path resolved = out_dir / "config.resolved.yaml";
+  const std::string config_text = fs::exists(resolved) ? read_file(resolved) : std::string();
+  write_file_atomically(out_dir / kReportFileName, page(out_dir, config, summary, tl, config_text, replay));
+}
+
+}  // namespace
+
+std::string html_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+void write_report_assets(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::is_symlink(dir, ec)) throw OutputError(dir.string() + ": is a symbolic link; the report is not written through it");
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(dir.string() + ": cannot create: " + ec.message());
+  // Copied, never fetched: the page works offline.
+  for (const char* file : {"three.min.js", "examples/js/controls/OrbitControls.js"}) {
+    const fs::path from = fs::path(kThreeDir) / file;
+    std::ifstream in(from, std::ios::binary);
+    if (!in)
+      throw OutputError("report: " + from.string() + " is missing; install Debian's libjs-three (scripts/setup.sh)");
+    std::stringstream s;
+    s << in.rdbuf();
+    write_file_atomically(dir / from.filename(), s.str());
+  }
+  write_file_atomically(dir / "replay.js", kEmbeddedReplayJs);
+  write_file_atomically(dir / "report.css", kEmbeddedReportCss);
+}
+
+void write_report(const fs::path& out_dir, const RunConfig& config, const Summary& summary) {
+  try {
+    write_report_impl(out_dir, config, summary);
+  } catch (const InputError& e) {
+    // During a run every input has loaded already; one gone since is an output failure of the report.
+    throw OutputError(std::string("report: ") + e.what());
+  }
+}
+
+void write_report_from_dir(const fs::path& out_dir) {
+  for (const char* f : {"summary.json", "config.resolved.yaml", "log.csv"})
+    if (!fs::is_regular_file(out_dir / f))
+      throw input_error(out_dir.string(), "report", std::string("not a finished run's out directory (no ") + f + ")");
+  Summary summary;
+  try {
+    summary = nlohmann::json::parse(read_file(out_dir / "summary.json"));
+  } catch (const nlohmann::json::exception& e) {
+    throw input_error((out_dir / "summary.json").string(), "json", e.what());
+  }
+  const RunConfig config = load_run_config(out_dir / "config.resolved.yaml");
+  const OutDirLock lock(out_dir);  // not while a run writes there
+  write_report_impl(out_dir, config, summary);
+}
+
+}  // namespace quadsim::app

@@ -1,0 +1,50 @@
+// A run's HTML report: one page, report.html in the out directory, that shows
+// the summary, the resolved config, the plots, the video, an event timeline and
+// an interactive 3D replay (three.js), and works offline from file://.
+//
+// Beside the page, in <out>/report/: three.min.js and OrbitControls.js copied
+// from Debian's libjs-three (kThreeDir), the page's own replay.js and
+// report.css (app/report/, embedded at build time), scene.js (the robot's URDF
+// geometry, the terrain, the events; window.QUADSIM_SCENE) and log.js (the log
+// channels the replay needs, as columns; window.QUADSIM_LOG). Scripts assign
+// globals because a page on file:// cannot fetch() files beside it.
+//
+// The replay poses the URDF tree by forward kinematics from the logged base
+// pose and joint angles, interpolating between log rows: the log rate
+// (log.rate_hz, 100 Hz by default) bounds what it can show (docs/report.md).
+//
+// What throws: OutputError when a file cannot be written (as every output of a
+// run) or libjs-three is missing; InputError (write_report_from_dir) when the
+// directory is not a finished run's or its inputs (robot, URDF) cannot be read.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "app/run_config.h"
+#include "app/summary.h"
+
+namespace quadsim::app {
+
+// Where Debian's libjs-three installs three.js (revision 111, global THREE).
+inline constexpr const char* kThreeDir = "/usr/share/javascript/three";
+// The page's name in an out directory, and the folder of what it loads.
+inline constexpr const char* kReportFileName = "report.html";
+inline constexpr const char* kReportAssetsDir = "report";
+
+// Writes report.html and report/ into out_dir from the run's config and
+// summary (not yet on disk when a run calls it) and the log, plots and video
+// in out_dir.
+void write_report(const std::filesystem::path& out_dir, const RunConfig& config, const Summary& summary);
+
+// `quadsim report OUT_DIR`: the same from what a finished run left
+// (summary.json, config.resolved.yaml, log.csv). InputError when one is missing.
+void write_report_from_dir(const std::filesystem::path& out_dir);
+
+// For other pages (a sweep's report): the shared assets (three.js,
+// OrbitControls, report.css, replay.js) into dir, and HTML escaping.
+void write_report_assets(const std::filesystem::path& dir);
+std::string html_escape(std::string_view text);
+
+}  // namespace quadsim::app
