@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/output_file.h"
+#include "app/run_common.h"
 #include "app/render/meshes.h"
 #include "core/input_error.h"
 #include "sim/terrain.h"
@@ -249,6 +250,14 @@ Timeline timeline(const RunConfig& config, const Summary& summary, const Log& lo
     int early = 0, lost = 0;
     contact_events(log, "_early_contact_bool", "early_contact", "early contact", tl.events, early);
     contact_events(log, "_lost_contact_bool", "lost_contact", "lost contact", tl.events, lost);
+    // The controller flags a contact event for one physics step; rows between log samples miss most of them.
+    for (const auto& [key, seen] : {std::pair<const char*, int>{"early_contacts", early}, {"lost_contacts", lost}}) {
+      const int counted = summary.value(key, 0);
+      if (counted > seen)
+        tl.notes.push_back(std::string("The summary counts ") + std::to_string(counted) + " " + key + "; the log shows " +
+                           std::to_string(seen) + ": a contact event lasts one physics step and the log keeps one row in " +
+                           std::to_string(log_decimation(config.log.rate_hz, config.physics.dt_s)) + " steps.");
+    }
     if (early > kMaxListedContactEvents || lost > kMaxListedContactEvents)
       tl.notes.push_back("Contact events: " + std::to_string(early) + " early, " + std::to_string(lost) + " lost; the first " +
                          std::to_string(kMaxListedContactEvents) + " of each kind are listed.");

@@ -22,6 +22,7 @@
   var kSkyColour = 0xdbe5f2;
   var kForceScale_m_per_N = 0.002;        // a 100 N ground force is a 0.2 m arrow
   var kPushScale_m_per_N = 0.004;
+  var kMarkerLift_m = 0.006;              // footholds drawn this far above a foot's lowest point: soft contacts sink ~3 mm
   var kSliderSteps = 10000;
   var kCanvasAspect = 0.5625;             // 16:9
   var kBlankTolerance = 8;                // per channel, of 255: a pixel this close to the sky is background
@@ -70,6 +71,7 @@
   // --- The robot: one group per link, posed in world coordinates each frame.
   var scene = new THREE.Scene();
   scene.background = new THREE.Color(kSkyColour);
+  scene.fog = new THREE.Fog(kSkyColour, 8, 30);  // the far ground fades into the sky instead of aliasing
   var robot = SCENE.robot;
   function material(rgba) {
     return new THREE.MeshLambertMaterial({ color: new THREE.Color(rgba[0], rgba[1], rgba[2]),
@@ -235,7 +237,7 @@
       }
       if (footholdMarks) {
         footholdMarks[k].visible = swing;
-        footholdMarks[k].position.copy(vec(leg + '_foothold_', '_m', s)).setZ(value(leg + '_foothold_z_m', s) - footR + 0.002);
+        footholdMarks[k].position.copy(vec(leg + '_foothold_', '_m', s)).setZ(value(leg + '_foothold_z_m', s) - footR + kMarkerLift_m);
       }
       if (swingMarks) {
         swingMarks[k].visible = swing;

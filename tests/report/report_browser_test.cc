@@ -1,0 +1,269 @@
+// The run report (app/report.h) in headless Chromium: a short trot's page
+// loads from file:// without a console error, draws its 3D canvas, poses the
+// robot where the log says, and its slider, step and overlay toggles work; a
+// run that fell shows the fall in its timeline; `quadsim report` rebuilds a page.
+//
+// The page writes its self-check into <pre id="quadsim-test"> (app/report/replay.js);
+// --dump-dom prints the DOM after the page ran, so no DevTools client is needed.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "chromium.h"
+#include "quadsim_process.h"
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using quadsim::test::QuadsimProcess;
+using quadsim::test::read_text;
+
+namespace {
+
+// log.js keeps 7 significant digits; positions under 10 m round to 1e-6 m. (The page's
+// FK of the URDF matched Bullet's link poses to 1e-7 m when measured.)
+constexpr double kPoseTolerance_m = 1e-5;
+// 7 digits of angles under pi.
+constexpr double kAngleTolerance_rad = 1e-5;
+// Ground plane and robot fill most of the default view; a blank canvas covers nothing.
+constexpr double kMinCoveredFraction = 0.2;
+// Virtual time the page gets before the DOM is dumped: it draws its first frame at load.
+constexpr int kVirtualTimeBudget_ms = 5000;
+// Wall-clock deadline of one chromium run (a loaded 2-core CI machine took 10 s).
+constexpr double kChromiumDeadline_s = 180.0;
+// A screenshot of the page is an image of this size at least (a blank PNG is a few kB).
+constexpr std::uintmax_t kMinScreenshotBytes = 20000;
+constexpr double kTrotDuration_s = 2.5;
+
+struct LogColumns {
+  std::map<std::string, std::vector<double>> c;
+  std::size_t rows() const { return c.at("time_s").size(); }
+};
+
+LogColumns read_log(const fs::path& file) {
+  std::istringstream in(read_text(file));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::istringstream h(line);
+  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  LogColumns log;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size() && std::getline(r, cell, ','); ++i) log.c[names[i]].push_back(std::stod(cell));
+  }
+  return log;
+}
+
+// Runs quadsim to the end; its exit code.
+int run_quadsim(const std::vector<std::string>& args, const fs::path& capture) {
+  QuadsimProcess p(args, capture);
+  REQUIRE(p.started());
+  const int status = p.wait();
+  INFO("stderr: " << p.err());
+  REQUIRE(WIFEXITED(status));
+  return WEXITSTATUS(status);
+}
+
+std::string page_url(const fs::path& out, const std::string& hash) {
+  return "file://" + fs::absolute(out / "report.html").string() + (hash.empty() ? "" : "#" + hash);
+}
+
+// The DOM after the page ran; FAILS (never skips) when chromium cannot run.
+std::string dump_dom(const fs::path& out, const std::string& hash, const fs::path& scratch) {
+  REQUIRE(fs::exists(quadsim::test::kChromium));
+  const quadsim::test::ChromiumResult r =
+      quadsim::test::run_chromium({"--window-size=1280,1000", "--virtual-time-budget=" + std::to_string(kVirtualTimeBudget_ms), "--dump-dom"},
+                                  page_url(out, hash), scratch / "dom.html", scratch / "chromium_stderr.txt", scratch / "profile",
+                                  kChromiumDeadline_s);
+  INFO("chromium stderr: " << read_text(scratch / "chromium_stderr.txt").substr(0, 4000));
+  REQUIRE(r.started);
+  REQUIRE_FALSE(r.timed_out);
+  REQUIRE(r.exit_code == 0);
+  std::printf("chromium --dump-dom took %.2f s wall\n", r.wall_s);
+  return read_text(scratch / "dom.html");
+}
+
+std::string unescape(std::string s) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}}) {
+    for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
+  }
+  return s;
+}
+
+// The page's self-check JSON.
+json self_check(const std::string& dom) {
+  const std::regex pre(R"re(<pre id="quadsim-test"[^>]*>([^<]*)</pre>)re");
+  std::smatch m;
+  INFO("DOM head: " << dom.substr(0, 2000));
+  REQUIRE(std::regex_search(dom, m, pre));
+  INFO("self-check: " << m[1].str());
+  REQUIRE_FALSE(m[1].str().empty());
+  return json::parse(unescape(m[1].str()));
+}
+
+// The first row at or after t_s where the leg is in swing (stance_bool 0).
+std::size_t swing_row(const LogColumns& log, const std::string& leg, double t_s) {
+  const std::vector<double>& t = log.c.at("time_s");
+  const std::vector<double>& stance = log.c.at(leg + "_stance_bool");
+  for (std::size_t i = 0; i + 1 < log.rows(); ++i)
+    if (t[i] >= t_s && stance[i] < 0.5) return i;
+  FAIL("no row with " << leg << " in swing after " << t_s << " s");
+  return 0;
+}
+
+void check_pose(const json& pose, const LogColumns& log, std::size_t row) {
+  INFO("page pose " << pose.dump() << " vs log row " << row << " (t = " << log.c.at("time_s")[row] << " s)");
+  CHECK(std::abs(pose["t"].get<double>() - log.c.at("time_s")[row]) < 1e-9);
+  const char* axes[] = {"x", "y", "z"};
+  const char* angles[] = {"roll", "pitch", "yaw"};
+  for (int i = 0; i < 3; ++i) {
+    CHECK(std::abs(pose["base_p_m"][i].get<double>() - log.c.at(std::string("base_") + axes[i] + "_m")[row]) < kPoseTolerance_m);
+    CHECK(std::abs(pose["base_rpy_rad"][i].get<double>() - log.c.at(std::string("base_") + angles[i] + "_rad")[row]) <
+          kAngleTolerance_rad);
+  }
+  // The feet: the page's forward kinematics of the URDF against Bullet's logged foot positions.
+  for (const char* leg : {"FR", "FL", "RR", "RL"})
+    for (int i = 0; i < 3; ++i)
+      CHECK(std::abs(pose["feet_m"][leg][i].get<double>() - log.c.at(std::string(leg) + "_foot_" + axes[i] + "_m")[row]) <
+            kPoseTolerance_m);
+}
+
+fs::path artifact(const std::string& name) {
+  const fs::path dir = fs::path(QUADSIM_BINARY_DIR) / "artifacts";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+void screenshot(const fs::path& out, const std::string& hash, const fs::path& png, const fs::path& scratch) {
+  fs::remove(png);
+  const quadsim::test::ChromiumResult r = quadsim::test::run_chromium(
+      {"--window-size=1280,1100", "--virtual-time-budget=" + std::to_string(kVirtualTimeBudget_ms), "--screenshot=" + png.string()},
+      page_url(out, hash), scratch / "shot_stdout.txt", scratch / "shot_stderr.txt", scratch / "profile_shot", kChromiumDeadline_s);
+  REQUIRE(r.started);
+  REQUIRE_FALSE(r.timed_out);
+  REQUIRE(fs::exists(png));
+  CHECK(fs::file_size(png) > kMinScreenshotBytes);
+  std::printf("report screenshot: %s\n", png.c_str());
+}
+
+}  // namespace
+
+TEST_CASE("report browser: a trot's page loads clean, poses the robot as the log says, its controls work",
+          "[report][browser]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_trot");
+  const fs::path out = scratch / "out";
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/trot.yaml").string(), "--out", out.string(),
+                       "--duration", std::to_string(kTrotDuration_s), "--quiet"},
+                      scratch) == 0);
+  for (const char* f : {"report.html", "report/three.min.js", "report/OrbitControls.js", "report/replay.js",
+                        "report/report.css", "report/scene.js", "report/log.js"})
+    REQUIRE(fs::is_regular_file(out / f));
+  // Offline: every script and stylesheet the page names sits beside it.
+  const std::string html = read_text(out / "report.html");
+  CHECK(html.find("http://") == std::string::npos);
+  CHECK(html.find("https://") == std::string::npos);
+
+  // Two times with legs in swing (so every overlay has something to show), and one between rows.
+  const LogColumns log = read_log(out / "log.csv");
+  const std::size_t row_a = swing_row(log, "FR", 1.3);
+  const std::size_t row_b = swing_row(log, "FL", log.c.at("time_s")[row_a] + 0.4);
+  const double t_a = log.c.at("time_s")[row_a], t_b = log.c.at("time_s")[row_b];
+  const double t_mid = 0.5 * (t_a + log.c.at("time_s")[row_a + 1]);
+  char hash[128];
+  std::snprintf(hash, sizeof hash, "t=%.10g,%.10g,%.10g&test=1", t_a, t_b, t_mid);
+  const json check = self_check(dump_dom(out, hash, scratch));
+  INFO("self-check: " << check.dump());
+
+  REQUIRE(check.value("ready", false));
+  CHECK(check["errors"].empty());
+  CHECK(check["canvas"]["covered_fraction"].get<double>() > kMinCoveredFraction);
+  CHECK(check["rows"].get<std::size_t>() == log.rows());
+  REQUIRE(check["poses"].size() == 3);
+  check_pose(check["poses"][0], log, row_a);
+  check_pose(check["poses"][1], log, row_b);
+  // Between rows the base is interpolated: halfway, the mean of the two rows.
+  for (int i = 0; i < 3; ++i) {
+    const std::string c = std::string("base_") + "xyz"[i] + "_m";
+    CHECK(std::abs(check["poses"][2]["base_p_m"][i].get<double>() - 0.5 * (log.c.at(c)[row_a] + log.c.at(c)[row_a + 1])) <
+          kPoseTolerance_m);
+  }
+
+  // The slider sets the time and moves the robot; step-forward goes one log row on.
+  const json& slider = check["slider"];
+  CHECK(std::abs(slider["t"].get<double>() - slider["expected_t"].get<double>()) < 1e-9);
+  CHECK(std::abs(slider["pose_after"]["base_p_m"][0].get<double>() - slider["pose_before"]["base_p_m"][0].get<double>()) >
+        0.01);
+  CHECK(check["step"]["row_after"].get<int>() == check["step"]["row_before"].get<int>() + 1);
+  CHECK(check["play_started"].get<bool>());
+  // Each overlay a trot's log carries has a toggle that shows or hides it and changes the picture.
+  for (const char* key : {"forces", "mpc", "contacts", "footholds", "swing"}) {
+    INFO("overlay " << key);
+    REQUIRE(check["toggles"].contains(key));
+    const json& t = check["toggles"][key];
+    CHECK(t["visible_after"].get<bool>() != t["visible_before"].get<bool>());
+    CHECK(t["hash_after"] != t["hash_before"]);
+    CHECK(t["restored"].get<bool>());
+  }
+  screenshot(out, "t=" + std::to_string(t_a), artifact("report_trot.png"), scratch);
+}
+
+TEST_CASE("report browser: a run that fell shows the fall in its timeline", "[report][browser]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_fall");
+  const fs::path out = scratch / "out";
+  // Joint gains far too weak to carry the robot: it sinks and falls within a second.
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/stand.yaml").string(), "--out", out.string(),
+                       "--duration", "2", "--set", "stand.kp_Nm_per_rad=[5,5,5]", "--quiet"},
+                      scratch) == 4);
+  const std::string html = read_text(out / "report.html");
+  CHECK(html.find("data-kind=\"fall\"") != std::string::npos);
+  const std::string dom = dump_dom(out, "", scratch);
+  const json check = self_check(dom);
+  INFO("self-check: " << check.dump());
+  REQUIRE(check.value("ready", false));
+  CHECK(check["errors"].empty());
+  CHECK(check["canvas"]["covered_fraction"].get<double>() > kMinCoveredFraction);
+  // The timeline's fall: a table row and a mark the page placed on the strip under the slider.
+  CHECK(dom.find("data-kind=\"fall\"") != std::string::npos);
+  CHECK(dom.find("mark event-fall") != std::string::npos);
+  CHECK(dom.find("The robot fell.") != std::string::npos);
+  screenshot(out, "", artifact("report_fall.png"), scratch);
+}
+
+TEST_CASE("report: quadsim report rebuilds a run's page, and a directory that is not a run's is exit 2 with one line",
+          "[report]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_cli");
+  const fs::path out = scratch / "out";
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/stand.yaml").string(), "--out", out.string(),
+                       "--duration", "0.3", "--quiet"},
+                      scratch) == 0);
+  fs::remove(out / "report.html");
+  fs::remove_all(out / "report");
+  REQUIRE(run_quadsim({"report", out.string()}, scratch) == 0);
+  CHECK(fs::is_regular_file(out / "report.html"));
+  CHECK(fs::is_regular_file(out / "report/scene.js"));
+
+  const fs::path empty = scratch / "empty";
+  fs::create_directories(empty);
+  QuadsimProcess p({"report", empty.string()}, scratch);
+  const int status = p.wait();
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  const std::string err = p.err();
+  INFO("stderr: " << err);
+  CHECK(quadsim::test::line_count(err) == 1);
+  CHECK(err.find("not a finished run's out directory") != std::string::npos);
+  CHECK_FALSE(fs::exists(empty / "report.html"));
+}
