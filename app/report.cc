@@ -101,15 +101,25 @@ std::string number(double x) {
   return buf;
 }
 
+std::string number6(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
 std::string log_js(const Log& log, double rate_hz) {
   std::string out = "window.QUADSIM_LOG = {\"rate_hz\": " + number(rate_hz) + ", \"rows\": " +
                     std::to_string(log.rows()) + ", \"channels\": {\n";
   bool first = true;
   for (std::size_t c = 0; c < log.channels.size(); ++c) {
     if (!replay_channel(log.channels[c])) continue;
-    out += (first ? "" : ",\n") + nlohmann::json(log.channels[c]).dump() + ": [";
+    if (!first) out += ",\n";
     first = false;
-    for (std::size_t r = 0; r < log.columns[c].size(); ++r) out += (r ? "," : "") + number(log.columns[c][r]);
+    out += nlohmann::json(log.channels[c]).dump() + ": [";
+    for (std::size_t r = 0; r < log.columns[c].size(); ++r) {
+      if (r > 0) out += ',';
+      out += number(log.columns[c][r]);
+    }
     out += "]";
   }
   return out + "}};\n";
@@ -148,8 +158,13 @@ nlohmann::json robot_json(const RobotDescription& robot, const sim::RobotConfig&
             } catch (const render::RenderError& e) {
               throw input_error(s.mesh.string(), "link " + link.name, e.what());
             }
-            for (const render::MeshTriangles& m : triangles)
-              parts.push_back({{"positions", m.positions}, {"rgba", {m.rgba[0], m.rgba[1], m.rgba[2], m.rgba[3]}}});
+            for (const render::MeshTriangles& m : triangles) {
+              // 6 significant digits (sub-micrometre on a robot's parts) keep scene.js a third the size.
+              std::vector<double> positions;
+              positions.reserve(m.positions.size());
+              for (float x : m.positions) positions.push_back(std::strtod(number6(x).c_str(), nullptr));
+              parts.push_back({{"positions", positions}, {"rgba", {m.rgba[0], m.rgba[1], m.rgba[2], m.rgba[3]}}});
+            }
             meshes.push_back({{"file", s.mesh.filename().string()}, {"parts", parts}});
           }
           v["type"] = "mesh";

@@ -86,6 +86,10 @@
     g.name = link.name;
     g.matrixAutoUpdate = false;
     link.visuals.forEach(function (v) {
+      // A zero-size primitive draws nothing (three.js would take 0 as its default size, 1 m).
+      if ((v.type === 'sphere' || v.type === 'cylinder') && !(v.radius > 0)) return;
+      if (v.type === 'box' && !(v.size[0] > 0 && v.size[1] > 0 && v.size[2] > 0)) return;
+      if (v.type === 'cylinder' && !(v.length > 0)) return;
       var o;
       if (v.type === 'box') {
         o = new THREE.Mesh(new THREE.BoxBufferGeometry(v.size[0], v.size[1], v.size[2]), material(v.rgba));
@@ -185,9 +189,22 @@
     overlays[key] = { group: g, label: label };
     return g;
   }
+  // A solid arrow along +y of its group (three.js's ArrowHelper draws a 1-pixel line shaft).
+  var kShaftRadius_m = 0.006, kHeadRadius_m = 0.016, kHeadLength_m = 0.04;
+  var shaftGeometry = new THREE.CylinderBufferGeometry(kShaftRadius_m, kShaftRadius_m, 1, 10).translate(0, 0.5, 0);
+  var headGeometry = new THREE.ConeBufferGeometry(kHeadRadius_m, kHeadLength_m, 14).translate(0, -kHeadLength_m / 2, 0);
+  function makeArrow(colour, onTop) {
+    var m = new THREE.MeshLambertMaterial({ color: colour, depthTest: !onTop });
+    var g = new THREE.Group();
+    g.add(new THREE.Mesh(shaftGeometry, m));
+    g.add(new THREE.Mesh(headGeometry, m));
+    // Drawn over the robot when onTop (a push acts inside the body).
+    if (onTop) g.children.forEach(function (o) { o.renderOrder = 10; });
+    return g;
+  }
   function arrows(group, colour) {
     return kLegs.map(function () {
-      var a = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.1, colour, 0.04, 0.025);
+      var a = makeArrow(colour, false);
       group.add(a);
       return a;
     });
@@ -212,17 +229,21 @@
   var footholdMarks = gFootholds && markers(gFootholds, new THREE.CircleBufferGeometry(0.04, 24), 0xff7f0e);
   var swingMarks = gSwing && markers(gSwing, new THREE.SphereBufferGeometry(footR * 1.5, 12, 8), 0x9467bd, true);
   var pushArrows = gPushes && SCENE.pushes.map(function () {
-    var a = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 0.1, 0xe377c2, 0.08, 0.05);
+    var a = makeArrow(0xe377c2, true);
     gPushes.add(a);
     return a;
   });
+  var yAxis = new THREE.Vector3(0, 1, 0);
   function setArrow(a, origin, f, scale) {
     var len = f.length() * scale;
     a.visible = len > 1e-3;
     if (!a.visible) return;
     a.position.copy(origin);
-    a.setDirection(f.clone().normalize());
-    a.setLength(len, Math.min(0.04, 0.4 * len), Math.min(0.025, 0.25 * len));
+    a.quaternion.setFromUnitVectors(yAxis, f.clone().normalize());
+    var head = Math.min(kHeadLength_m, 0.4 * len);
+    a.children[0].scale.set(1, len - head, 1);
+    a.children[1].scale.set(head / kHeadLength_m, head / kHeadLength_m, head / kHeadLength_m);
+    a.children[1].position.set(0, len, 0);
   }
   function poseOverlays(t, s) {
     kLegs.forEach(function (leg, k) {

@@ -267,3 +267,38 @@ TEST_CASE("report: quadsim report rebuilds a run's page, and a directory that is
   CHECK(err.find("not a finished run's out directory") != std::string::npos);
   CHECK_FALSE(fs::exists(empty / "report.html"));
 }
+
+TEST_CASE("report browser: a mesh robot on rough ground with a push: meshes, terrain, push arrow and event",
+          "[report][browser]") {
+  // The PyBullet Laikago: OBJ meshes and fixed joints, so the page's FK and mesh export are both exercised.
+  quadsim::test::require_shared("robots/laikago-pybullet/laikago_toes_zup.urdf");
+  const fs::path scratch = quadsim::test::scratch_dir("report_mesh_push");
+  const fs::path out = scratch / "out";
+  constexpr double kPushAt_s = 1.6;
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/trot.yaml").string(), "--out", out.string(),
+                       "--duration", std::to_string(kTrotDuration_s), "--quiet",
+                       "--set", "robot=" + (quadsim::test::source_dir() / "tests/data/laikago_pybullet.yaml").string(),
+                       "--set", "terrain.type=heightfield", "--set", "terrain.amplitude_m=0.015",
+                       "--set", "locomotion.pushes=[{t_s: 1.6, duration_s: 0.2, force_N: [0, 80, 0], point_B_m: [0, 0, 0]}]"},
+                      scratch) == 0);
+  const std::string scene = read_text(out / "report/scene.js");
+  CHECK(scene.find("\"positions\"") != std::string::npos);       // mesh triangles
+  CHECK(scene.find("\"type\":\"grid\"") != std::string::npos);   // terrain relief
+  const std::string html = read_text(out / "report.html");
+  CHECK(html.find("data-kind=\"push\"") != std::string::npos);
+
+  const LogColumns log = read_log(out / "log.csv");
+  const std::size_t row = swing_row(log, "FR", kPushAt_s + 0.05);
+  char hash[96];
+  std::snprintf(hash, sizeof hash, "t=%.10g&test=1", log.c.at("time_s")[row]);
+  REQUIRE(log.c.at("time_s")[row] < kPushAt_s + 0.2);  // inside the push, so its arrow shows
+  const json check = self_check(dump_dom(out, hash, scratch));
+  INFO("self-check: " << check.dump());
+  REQUIRE(check.value("ready", false));
+  CHECK(check["errors"].empty());
+  CHECK(check["canvas"]["covered_fraction"].get<double>() > kMinCoveredFraction);
+  check_pose(check["poses"][0], log, row);
+  REQUIRE(check["toggles"].contains("pushes"));
+  CHECK(check["toggles"]["pushes"]["hash_after"] != check["toggles"]["pushes"]["hash_before"]);
+  screenshot(out, hash, artifact("report_mesh_push_rough.png"), scratch);
+}
