@@ -32,6 +32,7 @@ add_library(quadsim_app
   bench_render.cc
   render_figures.cc
   report.cc
+  report_data.cc
   ${report_assets_cc}
   ${revision_cc}
 )

@@ -13,6 +13,8 @@
 // pose and joint angles, interpolating between log rows: the log rate
 // (log.rate_hz, 100 Hz by default) bounds what it can show (docs/report.md).
 //
+// The HTML is app/report.cc; the data files and the timeline app/report_data.cc.
+//
 // What throws: OutputError when a file cannot be written (as every output of a
 // run) or libjs-three is missing; InputError (write_report_from_dir) when the
 // directory is not a finished run's or its inputs (robot, URDF) cannot be read.

@@ -1,0 +1,48 @@
+// Internal to the run report (app/report.cc): what its page and replay are
+// made of, apart from the HTML. The log as columns, the replay's data files
+// (log.js, scene.js) and the event timeline.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/run_config.h"
+#include "app/summary.h"
+
+namespace quadsim::app::report {
+
+// log.csv as columns; a last row cut short (an interrupted run) is dropped.
+struct Log {
+  std::vector<std::string> channels;
+  std::vector<std::vector<double>> columns;
+  int find(const std::string& name) const;  // -1 if absent
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+};
+// Throws InputError when the file cannot be read or has no header.
+Log read_log(const std::filesystem::path& file);
+std::string read_file(const std::filesystem::path& file);
+
+// A number as the page shows it (7 significant digits; "null" when not finite).
+std::string number(double x);
+
+struct Event {
+  double t_s;
+  std::string kind;  // gait, command, push, early_contact, lost_contact, fall, diverged, interrupted
+  std::string text;
+};
+// The events, in time order, and what the timeline cannot show (said on the page).
+struct Timeline {
+  std::vector<Event> events;
+  std::vector<std::string> notes;
+};
+Timeline timeline(const RunConfig& config, const Summary& summary, const Log& log);
+
+// report/log.js: window.QUADSIM_LOG, the replay's channels as columns.
+std::string log_js(const Log& log, double rate_hz);
+// report/scene.js: window.QUADSIM_SCENE, the robot's URDF tree (meshes as
+// triangles), the terrain around the base's path, pushes and events.
+// Throws InputError when the robot, its URDF or a mesh cannot be read.
+std::string scene_js(const RunConfig& config, const Log& log, const Timeline& timeline);
+
+}  // namespace quadsim::app::report
