@@ -13,6 +13,7 @@
 #include "app/bench.h"
 #include "app/render_tools.h"
 #include "app/output_file.h"
+#include "app/report.h"
 #include "app/run.h"
 #include "app/run_common.h"
 #include "app/run_config.h"
@@ -65,10 +66,12 @@ Examples:
 
 A sweep exits 0 when it ran, whatever its points did: a point that fell, diverged,
 crashed or timed out is a result (its status and reason are in sweep.csv).
+  quadsim report out/trot                        rebuild a run's report.html (3D replay, plots, timeline)
 
 Outputs of a run (in --out, default out/<config name>/):
   config.resolved.yaml  every value used, defaults included (a valid config itself)
   log.csv               time series; the header names each channel with its unit suffix
+  report.html           the run on one page, offline: summary, config, plots, video, events, 3D replay
   summary.json          written last: sim/wall time, real-time factor, fell, diverged,
                         base height statistics, tilt, git revision and config path
 
@@ -353,12 +356,15 @@ int main(int argc, char** argv) {
   CLI::App* sweep_point = sweep->add_subcommand("point", "Run one point of a sweep (what each worker and Slurm array task runs).");
   sweep_point->add_option("dir", c.sweep_dir, "The sweep's out directory")->required();
   sweep_point->add_option("index", c.sweep_index, "The point's index")->required()->check(CLI::NonNegativeNumber);
+  std::string report_dir;
+  CLI::App* report = cli.add_subcommand("report", "Rebuild a finished run's report.html from its out directory.");
+  report->add_option("out_dir", report_dir, "A run's out directory")->required();
 
   // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
   try {
     cli.parse(argc, argv);
     // Checked here rather than by CLI11, which reports a missing argument before an unknown one.
-    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench or sweep", 0);
+    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench, sweep or report", 0);
     for (const CLI::App* sub : {run, validate, figures})
       if (*sub && config_file.empty()) throw CLI::ParseError(sub->get_name() + ": expected a config file (scenario YAML)", 0);
     if (*sweep && !*sweep_aggregate && !*sweep_point && config_file.empty())
@@ -379,6 +385,11 @@ int main(int argc, char** argv) {
     if (*figures) return render_figures_command(c);
     if (*bench) return bench_command(c);
     if (*sweep) return sweep_command(c, static_cast<bool>(*sweep_aggregate), static_cast<bool>(*sweep_point));
+    if (*report) {
+      app::write_report_from_dir(report_dir);
+      std::printf("%s\n", (std::filesystem::path(report_dir) / app::kReportFileName).string().c_str());
+      return kExitOk;
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "quadsim: error: %s\n", e.what());
     return kExitBadInput;

@@ -1,0 +1,243 @@
+// The run report: report.html and the data files its replay loads.
+#include "app/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "app/output_file.h"
+#include "app/report_data.h"
+#include "core/input_error.h"
+
+namespace quadsim::app {
+
+// The page's own source files (app/report/), embedded by app/report/embed.cmake.
+extern const std::string_view kEmbeddedReplayJs;
+extern const std::string_view kEmbeddedReportCss;
+
+namespace {
+
+namespace fs = std::filesystem;
+using report::Event;
+using report::Log;
+using report::number;
+using report::read_file;
+using report::Timeline;
+
+std::string json_cell(const nlohmann::json& v) {
+  if (v.is_string()) return html_escape(v.get<std::string>());
+  if (v.is_number_float()) return html_escape(number(v.get<double>()));
+  return html_escape(v.dump());
+}
+
+// The summary as rows; nested objects (video, per-segment figures) as their own small tables.
+std::string summary_table(const Summary& summary) {
+  std::string out = "<table class=\"summary\" id=\"summary\">\n";
+  for (const auto& [key, value] : summary.items()) {
+    out += "<tr><th>" + html_escape(key) + "</th><td>";
+    if (value.is_object()) {
+      out += "<table class=\"nested\">";
+      for (const auto& [k, v] : value.items()) out += "<tr><th>" + html_escape(k) + "</th><td>" + json_cell(v) + "</td></tr>";
+      out += "</table>";
+    } else if (value.is_array() && !value.empty() && value.front().is_object()) {
+      // Per-segment figures: one row per segment, one column per key of the first.
+      out += "<table class=\"nested\"><tr>";
+      for (const auto& [k, v] : value.front().items()) out += "<th>" + html_escape(k) + "</th>";
+      out += "</tr>";
+      for (const nlohmann::json& row : value) {
+        out += "<tr>";
+        for (const auto& [k, v] : value.front().items()) out += "<td>" + json_cell(row.value(k, nlohmann::json())) + "</td>";
+        out += "</tr>";
+      }
+      out += "</table>";
+    } else {
+      out += json_cell(value);
+    }
+    out += "</td></tr>\n";
+  }
+  return out + "</table>\n";
+}
+
+std::vector<std::string> plot_files(const fs::path& out_dir) {
+  std::vector<std::string> plots;
+  for (const fs::directory_entry& e : fs::directory_iterator(out_dir))
+    if (e.is_regular_file() && e.path().extension() == ".png") plots.push_back(e.path().filename().string());
+  std::sort(plots.begin(), plots.end());
+  return plots;
+}
+
+// The video, when the run made one inside the out directory.
+std::string video_file(const fs::path& out_dir, const Summary& summary) {
+  if (!summary.contains("video") || !summary["video"].is_object()) return "";
+  const nlohmann::json& file = summary["video"].value("file", nlohmann::json());
+  if (!file.is_string()) return "";
+  const fs::path p = fs::path(file.get<std::string>());
+  const fs::path rel = p.is_absolute() ? p.lexically_relative(fs::absolute(out_dir)) : p;
+  if (rel.empty() || *rel.begin() == ".." || !fs::is_regular_file(out_dir / rel)) return "";
+  return rel.generic_string();
+}
+
+std::string page(const fs::path& out_dir, const Summary& summary, const Timeline& tl,
+                 const std::string& config_text, bool replay) {
+  const std::string title = fs::path(summary.value("config_path", std::string("run"))).filename().string() + " @ " +
+                            summary.value("git_revision", std::string("?"));
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>quadsim report: " +
+                  html_escape(title) + "</title>\n<link rel=\"stylesheet\" href=\"report/report.css\">\n";
+  // First of all scripts: catches errors of every later one for the page's self-check.
+  h += R"(<script>
+window.QUADSIM_ERRORS = [];
+// Errors after the self-check was written go into it too.
+function quadsimError(text) {
+  QUADSIM_ERRORS.push(text);
+  var pre = document.getElementById('quadsim-test');
+  if (!pre) return;
+  var check = pre.textContent ? JSON.parse(pre.textContent) : { ready: false };
+  check.errors = QUADSIM_ERRORS;
+  pre.textContent = JSON.stringify(check);
+}
+// Capture phase: a script or image that fails to load reports here too.
+window.addEventListener('error', function (e) {
+  quadsimError(e.message ? e.message + ' (' + (e.filename || '') + ':' + (e.lineno || 0) + ')'
+                         : 'cannot load ' + (e.target && (e.target.src || e.target.href)));
+}, true);
+(function () {
+  var original = console.error;
+  console.error = function () { quadsimError(Array.prototype.join.call(arguments, ' ')); original.apply(console, arguments); };
+})();
+</script>
+</head>
+<body>
+)";
+  h += "<header><h1>quadsim report</h1><p>" + html_escape(title) + "</p></header>\n<main>\n";
+  const bool fell = summary.value("fell", false), diverged = summary.value("diverged", false);
+  h += std::string("<p class=\"outcome ") + (fell || diverged ? "bad" : "ok") + "\" id=\"outcome\">" +
+       (diverged ? "The simulation diverged." : fell ? "The robot fell." : "The run finished without a fall.") + "</p>\n";
+  if (replay) {
+    h += R"(<section id="replay-section"><h2>3D replay</h2>
+<div id="viewport"></div>
+<div id="controls">
+<button id="play" type="button">Play</button>
+<button id="step-back" type="button" title="previous log row">&#9664;|</button>
+<button id="step-forward" type="button" title="next log row">|&#9654;</button>
+<label>speed <select id="speed"><option>0.1</option><option>0.25</option><option>0.5</option><option selected>1</option><option>2</option><option>4</option></select></label>
+<input id="slider" type="range" min="0" max="1000" step="1" value="0">
+<span id="time-display">t = 0.000 s</span>
+</div>
+<div id="toggles">
+<label><input type="checkbox" id="follow" checked> follow camera</label>
+</div>
+<div id="events-strip"></div>
+<p class="note" id="replay-note"></p>
+</section>
+)";
+  } else {
+    h += "<section id=\"replay-section\"><h2>3D replay</h2><p class=\"note\">No replay: this scenario's log carries no "
+         "base pose (the single-leg experiment).</p></section>\n";
+  }
+  h += "<section><h2>Summary</h2>\n" + summary_table(summary) + "</section>\n";
+  h += "<section><h2>Events</h2>\n<table class=\"events\" id=\"timeline\"><tr><th>t, s</th><th>kind</th><th>event</th></tr>\n";
+  for (const Event& e : tl.events)
+    h += "<tr class=\"event-" + e.kind + "\" data-kind=\"" + e.kind + "\" data-t=\"" + number(e.t_s) + "\"><td>" +
+         number(e.t_s) + "</td><td>" + e.kind + "</td><td>" + html_escape(e.text) + "</td></tr>\n";
+  h += "</table>\n";
+  for (const std::string& n : tl.notes) h += "<p class=\"note\">" + html_escape(n) + "</p>\n";
+  h += "</section>\n";
+  const std::string video = video_file(out_dir, summary);
+  if (!video.empty()) h += "<section><h2>Video</h2><video controls src=\"" + html_escape(video) + "\"></video></section>\n";
+  const std::vector<std::string> plots = plot_files(out_dir);
+  if (!plots.empty()) {
+    h += "<section><h2>Plots</h2>\n<div class=\"plots\">\n";
+    for (const std::string& p : plots)
+      h += "<figure><a href=\"" + html_escape(p) + "\"><img src=\"" + html_escape(p) + "\" alt=\"" + html_escape(p) +
+           "\"></a><figcaption>" + html_escape(p) + "</figcaption></figure>\n";
+    h += "</div></section>\n";
+  }
+  h += "<section><h2>Configuration</h2><details><summary>config.resolved.yaml (every value, defaults included)</summary><pre>" +
+       html_escape(config_text) + "</pre></details></section>\n";
+  h += "</main>\n<pre id=\"quadsim-test\" hidden></pre>\n";
+  if (replay) {
+    for (const char* s : {"three.min.js", "OrbitControls.js", "scene.js", "log.js", "replay.js"})
+      h += std::string("<script src=\"report/") + s + "\"></script>\n";
+  }
+  return h + "</body>\n</html>\n";
+}
+
+void write_report_impl(const fs::path& out_dir, const RunConfig& config, const Summary& summary) {
+  const fs::path assets = out_dir / kReportAssetsDir;
+  write_report_assets(assets);
+  const Log log = report::read_log(out_dir / "log.csv");
+  const bool replay = log.find("base_x_m") >= 0 && log.find("base_yaw_rad") >= 0;
+  const Timeline tl = report::timeline(config, summary, log);
+  if (replay) {
+    write_file_atomically(assets / "scene.js", scene_js(config, log, tl));
+    write_file_atomically(assets / "log.js", report::log_js(log, config.log.rate_hz));
+  }
+  const fs::path resolved = out_dir / "config.resolved.yaml";
+  const std::string config_text = fs::exists(resolved) ? read_file(resolved) : std::string();
+  write_file_atomically(out_dir / kReportFileName, page(out_dir, summary, tl, config_text, replay));
+}
+
+}  // namespace
+
+std::string html_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+void write_report_assets(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::is_symlink(dir, ec)) throw OutputError(dir.string() + ": is a symbolic link; the report is not written through it");
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(dir.string() + ": cannot create: " + ec.message());
+  // Copied, never fetched: the page works offline.
+  for (const char* file : {"three.min.js", "examples/js/controls/OrbitControls.js"}) {
+    const fs::path from = fs::path(kThreeDir) / file;
+    std::ifstream in(from, std::ios::binary);
+    if (!in)
+      throw OutputError("report: " + from.string() + " is missing; install Debian's libjs-three (scripts/setup.sh)");
+    std::stringstream s;
+    s << in.rdbuf();
+    write_file_atomically(dir / from.filename(), s.str());
+  }
+  write_file_atomically(dir / "replay.js", kEmbeddedReplayJs);
+  write_file_atomically(dir / "report.css", kEmbeddedReportCss);
+}
+
+void write_report(const fs::path& out_dir, const RunConfig& config, const Summary& summary) {
+  try {
+    write_report_impl(out_dir, config, summary);
+  } catch (const InputError& e) {
+    // During a run every input has loaded already; one gone since is an output failure of the report.
+    throw OutputError(std::string("report: ") + e.what());
+  }
+}
+
+void write_report_from_dir(const fs::path& out_dir) {
+  for (const char* f : {"summary.json", "config.resolved.yaml", "log.csv"})
+    if (!fs::is_regular_file(out_dir / f))
+      throw input_error(out_dir.string(), "report", std::string("not a finished run's out directory (no ") + f + ")");
+  Summary summary;
+  try {
+    summary = nlohmann::json::parse(read_file(out_dir / "summary.json"));
+  } catch (const nlohmann::json::exception& e) {
+    throw input_error((out_dir / "summary.json").string(), "json", e.what());
+  }
+  const RunConfig config = load_run_config(out_dir / "config.resolved.yaml");
+  const OutDirLock lock(out_dir);  // not while a run writes there
+  write_report_impl(out_dir, config, summary);
+}
+
+}  // namespace quadsim::app
