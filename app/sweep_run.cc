@@ -350,6 +350,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   const bool earlier = fs::exists(out_dir / kPlanFile);
   if (options.resume && !earlier)
     throw input_error("command line", "--resume", "'" + out_dir.string() + "' holds no earlier sweep (no plan.json)");
+  if (options.backend == SweepBackend::kSlurm) check_slurm_submission(out_dir, plan, options);
   // The sweep holds its directory; each point's run holds its own.
   OutDirLock lock(out_dir);
   const Json plan_j = plan_json(plan);

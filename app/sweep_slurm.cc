@@ -139,20 +139,28 @@ std::string slurm_batch_script(const fs::path& out_dir, const std::string& name,
   return script;
 }
 
-std::string submit_slurm_array(const fs::path& out_dir, const SweepPlan& plan, const std::vector<int>& todo,
-                               const SweepOptions& options) {
+void check_slurm_submission(const fs::path& out_dir, const SweepPlan& plan, const SweepOptions& options) {
   if (options.slurm.time_min * 60.0 < plan.spec.timeout_s + kTimeMargin_s)
-    throw input_error(plan.file.string(), "slurm.time_min",
-                      "value " + std::to_string(options.slurm.time_min) + " min is shorter than timeout_s (" +
-                          std::to_string(plan.spec.timeout_s) + " s) + 1 min; Slurm would kill points the sweep times out");
+  {
+    char text[160];
+    std::snprintf(text, sizeof text, "value %g min is shorter than timeout_s (%g s) + 1 min; Slurm would kill points the sweep times out",
+                  options.slurm.time_min, plan.spec.timeout_s);
+    throw input_error(plan.file.string(), "slurm.time_min (or --time-min)", text);
+  }
   for (const auto& path : {out_dir.string(), options.quadsim.string()})
     if (!shell_safe(path))
       throw input_error("command line", "--out", "'" + path + "': the slurm backend needs paths without spaces or quotes");
   for (const char c : options.slurm.partition)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ','))
       throw input_error(plan.file.string(), "slurm.partition", "'" + options.slurm.partition + "': expected a partition name");
+  if (find_on_path("sbatch").empty())
+    throw SlurmError("sbatch not found on PATH; install slurm-client, or use --backend local");
+}
+
+std::string submit_slurm_array(const fs::path& out_dir, const SweepPlan& plan, const std::vector<int>& todo,
+                               const SweepOptions& options) {
+  check_slurm_submission(out_dir, plan, options);
   const std::string sbatch = find_on_path("sbatch");
-  if (sbatch.empty()) throw SlurmError("sbatch not found on PATH; install slurm-client, or use --backend local");
   const fs::path slurm_dir = out_dir / "slurm";
   std::error_code ec;
   fs::create_directories(slurm_dir, ec);

@@ -32,6 +32,11 @@ std::string slurm_array_list(const std::vector<int>& indices);
 std::string slurm_batch_script(const std::filesystem::path& out_dir, const std::string& name, const std::vector<int>& todo,
                                const SweepOptions& options, double timeout_s);
 
+// What can be checked before anything is written: the time limit covers the
+// point timeout, paths and partition are safe in a batch script (InputError),
+// sbatch is on PATH (SlurmError).
+void check_slurm_submission(const std::filesystem::path& out_dir, const SweepPlan& plan, const SweepOptions& options);
+
 // Writes the script, submits it; returns the job id. Throws SlurmError.
 std::string submit_slurm_array(const std::filesystem::path& out_dir, const SweepPlan& plan, const std::vector<int>& todo,
                                const SweepOptions& options);

@@ -27,6 +27,7 @@ constexpr int kExitDiverged = 3;
 constexpr int kExitFell = 4;
 constexpr int kExitVideoFailed = 5;
 constexpr int kExitOutputFailed = 6;
+constexpr int kExitSlurmFailed = 7;
 constexpr int kExitSignalBase = 128;
 
 std::string read(const std::filesystem::path& p) {
@@ -44,8 +45,9 @@ struct Outcome {
 };
 
 // Runs quadsim with args (no shell), stdout and stderr captured in files under capture_dir.
-Outcome run_quadsim(const std::vector<std::string>& args, const std::filesystem::path& capture_dir) {
-  test::QuadsimProcess p(args, capture_dir);
+Outcome run_quadsim(const std::vector<std::string>& args, const std::filesystem::path& capture_dir,
+                    const std::vector<std::string>& env = {}) {
+  test::QuadsimProcess p(args, capture_dir, {}, env);
   REQUIRE(p.started());
   const int status = p.wait();
   REQUIRE(WIFEXITED(status));
@@ -391,6 +393,17 @@ TEST_CASE("every exit code in the README's table comes from a real case", "[cli]
     INFO("stderr: " << o.err);
     CHECK(o.exit_code == c.code);
     produced.insert(c.code);
+  }
+  // 7: a sweep's Slurm submission fails; here sbatch is not on PATH (tests/app/sweep_test.cc has a
+  // real cluster refusing a partition too).
+  {
+    write(root / "sweep.yaml", "base: " + stand + "\naxes: [{key: duration_s, values: [0.1]}]\n");
+    const Outcome o = run_quadsim({"sweep", (root / "sweep.yaml").string(), "--out", (root / "sweep").string(), "--backend",
+                                   "slurm", "--quiet"},
+                                  root, {"PATH=" + root.string()});
+    INFO("sweep without sbatch, stderr: " << o.err);
+    CHECK(o.exit_code == kExitSlurmFailed);
+    produced.insert(o.exit_code);
   }
   std::set<int> accounted = produced;
   accounted.insert(kNoCase.begin(), kNoCase.end());

@@ -370,4 +370,10 @@ TEST_CASE("sweep: no sbatch on PATH is one clear line, exit 7", "[sweep]") {
   CHECK(run_quadsim({"sweep", file.string(), "--out", (dir / "out").string(), "--backend", "slurm", "--time-min", "5"}, dir,
                 &err, {"PATH=" + dir.string()}) == kExitSlurmFailed);
   CHECK(err.find("sbatch not found on PATH") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out"));
+  // A Slurm time limit shorter than the point timeout would let Slurm kill what the sweep should record.
+  CHECK(run_quadsim({"sweep", file.string(), "--out", (dir / "out").string(), "--backend", "slurm", "--time-min", "2"}, dir,
+                    &err) == kExitBadInput);
+  CHECK(err.find("slurm.time_min") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out"));
 }
