@@ -5,6 +5,9 @@
 // YAML (unknown keys, wrong types and out-of-range values are InputErrors that
 // name file, key, value and what was expected); ConfigWriter emits every field,
 // defaults included. YAML keys therefore always equal the struct fields.
+//
+// --set overrides ("a.b[1].c=value") are checked against the same visit
+// functions (SchemaWalker), so a key the schema lacks blames the command line.
 #pragma once
 
 #include <cmath>
@@ -12,6 +15,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <string_view>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -27,13 +31,28 @@ namespace quadsim::config {
 
 std::string scalar_text(const YAML::Node& node);
 
+// A number in shortest round-trip form ("1e-09", "0.001", "1e+17"), for messages.
+std::string number_text(double x);
+
+// Empty when text is valid UTF-8; else what is wrong ("byte 0xff at offset 6").
+std::string utf8_problem(std::string_view text);
+// text with every byte that is not valid UTF-8 written as \xNN, for messages.
+std::string printable(std::string_view text);
+
+// Where a message blames a key that a --set override wrote.
+inline constexpr const char* kCommandLine = "command line";
+
 class ConfigReader {
  public:
-  ConfigReader(YAML::Node node, std::filesystem::path file, std::string path);
+  // overridden: the key paths --set wrote ("physics.dt_s", "locomotion.commands[1]");
+  // an error at or below one of them names the command line, not the file.
+  ConfigReader(YAML::Node node, std::filesystem::path file, std::string path,
+               const std::vector<std::string>* overridden = nullptr);
 
   // Parses a whole file into a visitable struct (throws InputError).
   template <typename T>
-  static void read_file(const std::filesystem::path& file, T& out, const YAML::Node& root);
+  static void read_file(const std::filesystem::path& file, T& out, const YAML::Node& root,
+                        const std::vector<std::string>* overridden = nullptr);
 
   void operator()(const char* key, double& x, Range r = any());
   void operator()(const char* key, int& x, Range r = any());
@@ -87,7 +106,7 @@ class ConfigReader {
     const YAML::Node child = take(key);
     if (!child) return;
     if (!child.IsMap()) throw error(key, child, "expected a mapping");
-    ConfigReader sub(child, file_, join(key));
+    ConfigReader sub(child, file_, join(key), overridden_);
     section.visit(sub);
     sub.finish();
   }
@@ -102,7 +121,7 @@ class ConfigReader {
     for (std::size_t i = 0; i < child.size(); ++i) {
       if (!child[i].IsMap()) throw error(key, child[i], "expected a list of mappings");
       T item;
-      ConfigReader sub(child[i], file_, join(key) + "[" + std::to_string(i) + "]");
+      ConfigReader sub(child[i], file_, join(key) + "[" + std::to_string(i) + "]", overridden_);
       item.visit(sub);
       sub.finish();
       items.push_back(std::move(item));
@@ -114,8 +133,13 @@ class ConfigReader {
   const std::filesystem::path& file() const { return file_; }
   std::string join(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
   InputError error(const char* key, const YAML::Node& value, const std::string& expected) const;
+  // "<file>: <key path>: <problem>", or "command line: --set <key path>: ..." for a key --set wrote.
+  InputError error_at(const std::string& key_path, const std::string& problem) const;
 
  private:
+  // Reads an integer of type I, range-checked in I itself before any conversion.
+  template <typename I>
+  I integer(const char* key, const YAML::Node& node, Range r) const;
   YAML::Node take(const char* key);
   // Reads n numbers of a list into out; false when the key is absent.
   bool numbers(const char* key, double* out, int n, Range r);
@@ -127,7 +151,11 @@ class ConfigReader {
   std::filesystem::path file_;
   std::string path_;
   std::vector<std::string> known_;
+  const std::vector<std::string>* overridden_ = nullptr;
 };
+
+// Whether key_path lies at or below one of the overridden key paths (see ConfigReader).
+bool overridden_by(const std::string& key_path, const std::vector<std::string>& overridden);
 
 class ConfigWriter {
  public:
@@ -197,11 +225,110 @@ class ConfigWriter {
   YAML::Emitter& out_;
 };
 
-// Loads a YAML file; a missing file or malformed YAML is an InputError.
+// Loads a YAML file; a missing file, malformed YAML or a key given twice in
+// one mapping (yaml-cpp would keep the first silently) is an InputError.
 YAML::Node load_yaml(const std::filesystem::path& file);
 
-// Applies "a.b.c=value" overrides (value parsed as YAML) to a loaded tree.
-void apply_override(YAML::Node& root, const std::filesystem::path& file, const std::string& assignment);
+// One step of a --set key: a field name, or a list index ("a.b[1][2].c" is a, b, [1], [2], c).
+struct KeyStep {
+  std::string name;       // empty for an index
+  std::size_t index = 0;  // for an index
+  bool is_index = false;
+};
+
+// "key.path=value", split; the value parsed as YAML. Throws InputError naming --set.
+struct Override {
+  std::string key;  // as written, e.g. "locomotion.commands[1].vx_mps"
+  std::vector<KeyStep> steps;
+  YAML::Node value;
+};
+Override parse_override(const std::string& assignment);
+
+// Checks an override's key against a visitable struct's fields (throws
+// InputError "command line: --set <key>: ..." for an unknown key, an index on a
+// field that is not a list, or a missing index where a list of mappings is).
+class SchemaWalker {
+ public:
+  SchemaWalker(const Override& o, std::size_t step, std::string at) : o_(o), step_(step), at_(std::move(at)) {}
+
+  template <typename T, typename... Constraint>
+  void operator()(const char* key, T& field, const Constraint&...) {
+    known_.emplace_back(key);
+    if (found_ || o_.steps[step_].name != key) return;
+    found_ = true;
+    descend(field, step_ + 1, at_.empty() ? std::string(key) : at_ + "." + key);
+  }
+  // After the visit: throws when no field matched.
+  void finish() const;
+
+ private:
+  template <typename T> struct is_optional : std::false_type {};
+  template <typename T> struct is_optional<std::optional<T>> : std::true_type {};
+  template <typename T> struct is_vector : std::false_type {};
+  template <typename T> struct is_vector<std::vector<T>> : std::true_type {};
+  template <typename T>
+  static constexpr bool kVisitable = requires(T t, SchemaWalker& w) { t.visit(w); };
+
+  template <typename T>
+  void descend(T& field, std::size_t step, const std::string& at) const {
+    const bool end = step == o_.steps.size();
+    if constexpr (is_optional<T>::value) {
+      typename T::value_type value{};
+      descend(value, step, at);
+    } else if constexpr (requires { T::RowsAtCompileTime; }) {
+      leaf_list(step, at);
+    } else if constexpr (is_vector<T>::value) {
+      if constexpr (kVisitable<typename T::value_type>) {
+        if (end) return;
+        if (!o_.steps[step].is_index) throw fail(at + " is a list; expected " + at + "[index]." + o_.steps[step].name);
+        typename T::value_type item{};
+        descend(item, step + 1, at + "[" + std::to_string(o_.steps[step].index) + "]");
+      } else {
+        leaf_list(step, at);
+      }
+    } else if constexpr (kVisitable<T>) {  // after Eigen, whose matrices have a visit() too
+      if (end) return;
+      if (o_.steps[step].is_index) throw fail(at + " is a mapping, not a list");
+      SchemaWalker sub(o_, step, at);
+      field.visit(sub);
+      sub.finish();
+    } else if (!end) {
+      throw fail(at + " is a single value, not a " + (o_.steps[step].is_index ? "list" : "mapping"));
+    }
+  }
+  // A list of numbers or names: the whole list, or one element of it.
+  void leaf_list(std::size_t step, const std::string& at) const {
+    if (step == o_.steps.size()) return;
+    if (!o_.steps[step].is_index) throw fail(at + " is a list of values, not a mapping");
+    if (step + 1 != o_.steps.size()) throw fail(at + "[" + std::to_string(o_.steps[step].index) + "] is a single value");
+  }
+  InputError fail(const std::string& problem) const;
+
+  const Override& o_;
+  std::size_t step_;
+  std::string at_;
+  bool found_ = false;
+  std::vector<std::string> known_;
+};
+
+// Writes one override into a loaded tree: the one element its key names, its
+// aliases expanded first so that no other use of a shared node changes.
+// Throws InputError for an index past the end of a list (naming its length).
+void write_override(YAML::Node& root, const std::filesystem::path& file, const Override& o);
+
+// The key path an override wrote, in ConfigReader's form ("a.b[1].c").
+std::string key_path(const Override& o);
+
+// Parses "key.path=value", checks the key against T's schema, then writes it.
+template <typename T>
+void apply_override(YAML::Node& root, const std::filesystem::path& file, const std::string& assignment) {
+  const Override o = parse_override(assignment);
+  T schema{};
+  SchemaWalker walker(o, 0, "");
+  schema.visit(walker);
+  walker.finish();
+  write_override(root, file, o);
+}
 
 template <typename T>
 std::string to_yaml(const T& config) {
@@ -215,9 +342,10 @@ std::string to_yaml(const T& config) {
 }
 
 template <typename T>
-void ConfigReader::read_file(const std::filesystem::path& file, T& out, const YAML::Node& root) {
+void ConfigReader::read_file(const std::filesystem::path& file, T& out, const YAML::Node& root,
+                             const std::vector<std::string>* overridden) {
   if (!root.IsMap()) throw input_error(file.string(), "(top level)", "expected a mapping of keys");
-  ConfigReader r(root, file, "");
+  ConfigReader r(root, file, "", overridden);
   out.visit(r);
   r.finish();
 }

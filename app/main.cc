@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <optional>
+#include <utility>
 
 #include <unistd.h>
 
@@ -86,16 +88,22 @@ std::string one_line(std::string text) {
   return text;
 }
 
-// --duration is checked here for the command line's sake (a number, finite,
-// > 0), then passed on verbatim as duration_s so the config's checks apply too.
-std::string duration_override(const std::string& text) {
+// --duration: a number, finite and > 0 here; its step count is checked against
+// the config's physics.dt_s once that is loaded (app::step_count).
+double duration_value(const std::string& text) {
   double value = 0.0;
   const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);  // from_chars takes no '+'
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value) || value <= 0.0)
     throw quadsim::input_error(kCommandLine, "--duration", "value '" + text + "', expected a finite number of seconds > 0");
-  return "duration_s=" + text;
+  return value;
+}
+
+// Every path on the command line must be valid UTF-8 (app::check_utf8_path says why).
+void check_utf8_paths(const std::vector<std::pair<const char*, std::string>>& paths) {
+  for (const auto& [option, path] : paths)
+    if (!path.empty()) quadsim::app::check_utf8_path(kCommandLine, option, path);
 }
 
 // A directory named on the command line (--out, --frames, --video's) must be
@@ -133,8 +141,13 @@ struct CommandLine {
 // run and validate: the same setup; validate stops before the loop.
 int run_command(CommandLine c, bool validate_only) {
   using namespace quadsim;
-  if (!c.duration_text.empty()) c.overrides.push_back(duration_override(c.duration_text));
+  check_utf8_paths({{"config", c.config_file}, {"--out", c.out_dir}, {"--video", c.video_file}, {"--frames", c.frames_dir}});
+  const std::optional<double> duration_s = c.duration_text.empty() ? std::nullopt : std::optional(duration_value(c.duration_text));
   app::RunConfig config = app::load_run_config(c.config_file, c.overrides);
+  if (duration_s) {
+    app::step_count(*duration_s, config.physics.dt_s, kCommandLine, "--duration");
+    config.duration_s = *duration_s;
+  }
   // Paths from the command line are the user's, relative to the working directory.
   if (!c.video_file.empty()) {
     config.video.enabled = true;
@@ -181,6 +194,7 @@ int run_command(CommandLine c, bool validate_only) {
 
 int render_figures_command(const CommandLine& c) {
   using namespace quadsim;
+  check_utf8_paths({{"config", c.config_file}, {"--out", c.out_dir}, {"--strip", c.strip_file}});
   const app::RunConfig config = app::load_run_config(c.config_file, c.overrides);
   app::RunOptions options;
   options.config_path = c.config_file;

@@ -1,4 +1,8 @@
 #include "app/run_config.h"
+
+#include <cmath>
+#include <map>
+
 #include "app/config_io.h"
 
 namespace quadsim::app {
@@ -19,6 +23,13 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
   rc.urdf = rf.urdf.path;
   rc.base_link = rf.base_link;
   const PerLeg<const LegNamesConfig*> legs = {&rf.legs.FR, &rf.legs.FL, &rf.legs.RR, &rf.legs.RL};
+  // Each joint and each foot belongs to one leg: a name seen twice is a copy-paste slip.
+  std::map<std::string, std::string> owner;  // joint or foot name -> the key that named it first
+  const auto claim = [&](const std::string& what, const std::string& name_, const std::string& key) {
+    const auto [it, fresh] = owner.emplace(name_, key);
+    if (!fresh)
+      throw input_error(f, key, what + " '" + name_ + "' is also " + it->second + "; expected each leg's own joints and foot");
+  };
   for (Leg leg : kAllLegs) {
     const LegNamesConfig& ln = *legs[index(leg)];
     const std::string key = "legs." + std::string(name(leg));
@@ -26,7 +37,13 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
       throw input_error(f, key + ".joints", "has " + std::to_string(ln.joints.size()) +
                                                 " names; expected 3 (abduction, hip, knee)");
     if (ln.foot.empty()) throw input_error(f, key + ".foot", "missing; expected the foot link's name");
-    for (std::size_t k = 0; k < kJointsPerLeg; ++k) rc.legs[index(leg)].joints[k] = ln.joints[k];
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      claim("joint", ln.joints[k], key + ".joints[" + std::to_string(k) + "]");
+      rc.legs[index(leg)].joints[k] = ln.joints[k];
+    }
+    if (ln.foot == rf.base_link)
+      throw input_error(f, key + ".foot", "link '" + ln.foot + "' is the base link; expected the link at the end of the leg");
+    claim("foot link", ln.foot, key + ".foot");
     rc.legs[index(leg)].foot = ln.foot;
   }
   rc.standing_pose_rad = rf.standing_pose_rad;
@@ -49,20 +66,56 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
   return rc;
 }
 
+void check_utf8_path(const std::string& where, const std::string& key, const std::string& path) {
+  std::error_code ec;  // absolute() of a path whose directory is gone still gives a text to check
+  const std::string full = std::filesystem::absolute(path, ec).string();
+  for (const std::string& text : {path, full})
+    if (const std::string bad = config::utf8_problem(text); !bad.empty())
+      throw input_error(where, key, "path '" + config::printable(text) + "' is not valid UTF-8 (" + bad +
+                                        "); expected a UTF-8 path (summary.json records it as text)");
+}
+
+long step_count(double duration_s, double dt_s, const std::string& where, const std::string& key) {
+  const double steps = std::round(duration_s / dt_s);  // as the scenarios' lround
+  const std::string value = "value " + config::number_text(duration_s) + " s";
+  if (!(std::isfinite(duration_s) && duration_s > 0.0))
+    throw input_error(where, key, value + ", expected a finite number of seconds > 0");
+  if (!(steps >= 1.0))
+    throw input_error(where, key, value + " is less than one physics step of " + config::number_text(dt_s) +
+                                      " s; expected at least " + config::number_text(0.5 * dt_s) + " s");
+  if (!(steps <= static_cast<double>(kMaxSteps)))
+    throw input_error(where, key, value + " is " + config::number_text(steps) + " physics steps of " +
+                                      config::number_text(dt_s) + " s; expected at most " + std::to_string(kMaxSteps) +
+                                      " steps (2^53), " + config::number_text(static_cast<double>(kMaxSteps) * dt_s) + " s");
+  return static_cast<long>(steps);
+}
+
 RunConfig load_run_config(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  // The file's own name first: messages and summary.json quote it.
+  check_utf8_path(config::kCommandLine, "config", file.string());
   YAML::Node root = config::load_yaml(file);
   if (!root.IsMap()) throw input_error(file.string(), "(top level)", "expected a mapping of keys");
-  for (const auto& o : overrides) config::apply_override(root, file, o);
+  std::vector<std::string> overridden;
+  for (const auto& o : overrides) {
+    config::apply_override<RunConfig>(root, file, o);
+    overridden.push_back(config::key_path(config::parse_override(o)));
+  }
   RunConfig rc;
-  config::ConfigReader::read_file(file, rc, root);
+  config::ConfigReader::read_file(file, rc, root, &overridden);
+  // Cross-field problems name the command line when --set wrote the key.
+  const auto blame = [&](const std::string& key) {
+    return config::overridden_by(key, overridden) ? std::string(config::kCommandLine) : file.string();
+  };
+  const auto where = [&](const std::string& key) { return config::overridden_by(key, overridden) ? "--set " + key : key; };
   // The single-leg swing experiment has no quadruped (its leg is in swing_leg).
   if (rc.scenario != ScenarioKind::kSwingLeg && rc.robot.path.empty())
     throw input_error(file.string(), "robot", "missing; expected the robot YAML's path");
   if (rc.log.rate_hz * rc.physics.dt_s > 1.0 + 1e-12)
-    throw input_error(file.string(), "log.rate_hz", "faster than the physics step; expected <= 1 / physics.dt_s");
+    throw input_error(blame("log.rate_hz"), where("log.rate_hz"), "faster than the physics step; expected <= 1 / physics.dt_s");
   for (const auto& [key, px] : {std::pair{"video.width", rc.video.width}, std::pair{"video.height", rc.video.height}})
     if (px % 2 != 0)
-      throw input_error(file.string(), key, "value " + std::to_string(px) + " is odd; expected an even number (H.264 yuv420p)");
+      throw input_error(blame(key), where(key), "value " + std::to_string(px) + " is odd; expected an even number (H.264 yuv420p)");
+  step_count(rc.duration_s, rc.physics.dt_s, blame("duration_s"), where("duration_s"));
   return rc;
 }
 

@@ -20,6 +20,8 @@ using config::non_negative;
 using config::positive;
 
 // ---- robot YAML ----
+// Beyond the fields' ranges, load_robot checks that no joint or foot link is
+// named by two legs (or twice by one) and that no foot is the base link.
 struct LegNamesConfig {
   std::vector<std::string> joints;  // abduction, hip, knee
   std::string foot;
@@ -132,6 +134,13 @@ struct EvaluationConfig {
   }
 };
 
+// Above 2^53 steps a double no longer counts steps exactly (the time t = k dt repeats).
+inline constexpr long kMaxSteps = 1L << 53;
+
+// The physics steps of a run of duration_s at dt_s (rounded, as the scenarios
+// do). Throws InputError "<where>: <key>: ..." unless finite, >= 1 and <= kMaxSteps.
+long step_count(double duration_s, double dt_s, const std::string& where, const std::string& key);
+
 struct RunConfig {
   FilePath robot;
   ScenarioKind scenario = ScenarioKind::kStand;
@@ -165,7 +174,15 @@ struct RunConfig {
   }
 };
 
-// Loads a scenario, applies --set overrides and checks cross-field rules (throws InputError).
+// Throws InputError "<where>: <key>: ..." unless path, and its absolute form
+// (the working directory's bytes too), is valid UTF-8. Paths are refused rather
+// than escaped: summary.json records them, JSON text is UTF-8, and an escaped
+// path would no longer name the file.
+void check_utf8_path(const std::string& where, const std::string& key, const std::string& path);
+
+// Loads a scenario, applies --set overrides ("key.path[index].key=value", each
+// key checked against RunConfig's fields) and checks cross-field rules (throws
+// InputError; a problem with a key --set wrote names the command line).
 RunConfig load_run_config(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
 }  // namespace quadsim::app

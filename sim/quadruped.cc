@@ -55,8 +55,13 @@ Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& con
   JointAngles standing;
   for (Leg leg : kAllLegs) {
     const LegNames& names = config.legs[index(leg)];
-    model_.legs[index(leg)] =
-        leg_chain_params(description, config.base_link, names.joints, names.foot, config.leg_axis_tolerance);
+    // The URDF's verdict on the chain, named by the robot YAML key that chose the names.
+    try {
+      model_.legs[index(leg)] =
+          leg_chain_params(description, config.base_link, names.joints, names.foot, config.leg_axis_tolerance);
+    } catch (const InputError& e) {
+      throw input_error(config.source.string(), "legs." + std::string(name(leg)), e.what());
+    }
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) standing[names.joints[k]] = config.standing_pose_rad[static_cast<int>(k)];
   }
   model_.body = composite_body(description, config.base_link, standing);
