@@ -41,8 +41,6 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
       claim("joint", ln.joints[k], key + ".joints[" + std::to_string(k) + "]");
       rc.legs[index(leg)].joints[k] = ln.joints[k];
     }
-    if (ln.foot == rf.base_link)
-      throw input_error(f, key + ".foot", "link '" + ln.foot + "' is the base link; expected the link at the end of the leg");
     claim("foot link", ln.foot, key + ".foot");
     rc.legs[index(leg)].foot = ln.foot;
   }

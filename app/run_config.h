@@ -21,7 +21,7 @@ using config::positive;
 
 // ---- robot YAML ----
 // Beyond the fields' ranges, load_robot checks that no joint or foot link is
-// named by two legs (or twice by one) and that no foot is the base link.
+// named by two legs (or twice by one); sim::Quadruped checks the names against the URDF.
 struct LegNamesConfig {
   std::vector<std::string> joints;  // abduction, hip, knee
   std::string foot;

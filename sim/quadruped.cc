@@ -32,6 +32,11 @@ PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& co
 Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options)
     : model_{config}, physics_(description, with_feet(std::move(options), description, config)) {
   foot_links_ = find_feet(description, config);
+  // A foot that is the base would make the whole robot one "leg" (and its contact the chassis').
+  for (Leg leg : kAllLegs)
+    if (config.legs[index(leg)].foot == config.base_link)
+      throw input_error(config.source.string(), "legs." + std::string(name(leg)) + ".foot",
+                        "link '" + config.base_link + "' is the base link; expected the link at the end of the leg");
   for (Leg leg : kAllLegs) {
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const std::string& joint = config.legs[index(leg)].joints[k];

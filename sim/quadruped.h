@@ -64,8 +64,9 @@ struct RobotModel {
 
 class Quadruped {
  public:
-  // Throws InputError naming the robot YAML when a joint or link is missing
-  // from the URDF, or a joint has no position limits from either source.
+  // Throws InputError naming the robot YAML (and its key) when a joint or link
+  // is missing from the URDF, a joint has no position limits from either
+  // source, a foot is the base link, or a leg is not one chain (leg_chain_params).
   Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options);
 
   const RobotModel& model() const { return model_; }

@@ -1,6 +1,7 @@
 quadsim_add_test(app_tests
   bad_input_test.cc
   cli_parity_test.cc
+  config_input_test.cc
   reliability_test.cc
   run_test.cc
 )

@@ -1,0 +1,132 @@
+// Config input edge cases of issues 13 and 14.1 that need the loaded values:
+// --set reaches one list element (and only it, aliases included), integers
+// keep their full range, step counts are bounded. The error messages of the
+// same classes are in cli_parity_test.cc, through the real binary.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "app/config_io.h"
+#include "app/run_config.h"
+#include "core/input_error.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+const std::filesystem::path kConfigs = test::source_dir() / "configs";
+
+std::filesystem::path write(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const auto p = dir / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+template <typename F>
+std::string input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  FAIL("expected an InputError");
+  return {};
+}
+
+const std::string kRobot = "robot: " + (test::source_dir() / "robots/laikago/laikago.yaml").string() + "\n";
+
+}  // namespace
+
+TEST_CASE("set: a list index sets that element only", "[config][set]") {
+  const app::RunConfig base = app::load_run_config(kConfigs / "trot.yaml");
+  const app::RunConfig rc = app::load_run_config(kConfigs / "trot.yaml", {"locomotion.commands[1].vx_mps=0.8"});
+  REQUIRE(rc.locomotion.commands.size() == base.locomotion.commands.size());
+  CHECK(rc.locomotion.commands[1].vx_mps == 0.8);
+  CHECK(rc.locomotion.commands[1].t_s == base.locomotion.commands[1].t_s);
+  CHECK(rc.locomotion.commands[0].vx_mps == base.locomotion.commands[0].vx_mps);
+
+  const app::RunConfig push = app::load_run_config(kConfigs / "push.yaml", {"locomotion.pushes[0].force_N=[0,150,0]"});
+  REQUIRE(push.locomotion.pushes.size() == 1);
+  CHECK(push.locomotion.pushes[0].force_N == Vec3(0.0, 150.0, 0.0));
+  CHECK(push.locomotion.pushes[0].t_s == 5.0);
+  // Two indices on one path: an element of a list inside a list item.
+  const app::RunConfig z = app::load_run_config(kConfigs / "push.yaml", {"locomotion.pushes[0].force_N[2]=-20"});
+  CHECK(z.locomotion.pushes[0].force_N == Vec3(0.0, 100.0, -20.0));
+}
+
+TEST_CASE("set: key syntax, nested indices", "[config][set]") {
+  // The scenario schema has no list of lists; the tree edit is generic, checked on plain YAML.
+  YAML::Node root = YAML::Load("a: [[1, 2], [3, 4]]\nb: {c: 5}\n");
+  const config::Override o = config::parse_override("a[1][0]=30");
+  REQUIRE(o.steps.size() == 3);
+  CHECK(config::key_path(o) == "a[1][0]");
+  config::write_override(root, "t.yaml", o);
+  CHECK(root["a"][1][0].as<int>() == 30);
+  CHECK(root["a"][1][1].as<int>() == 4);
+  CHECK(root["a"][0][0].as<int>() == 1);
+  const std::string msg = input_error_of([&] { config::write_override(root, "t.yaml", config::parse_override("a[0][2]=1")); });
+  CHECK_THAT(msg, Catch::StartsWith("command line: --set a[0][2]: ") && Catch::Contains("index 2 is past the end of a[0]") &&
+                      Catch::Contains("2 items"));
+  for (const char* bad : {"a[=1", "a[-1]=1", "a]=1", "a.=1", ".a=1", "a..b=1", "a[0]b=1", "a[99999999999999999999999]=1"})
+    CHECK_THAT(input_error_of([&] { config::parse_override(bad); }), Catch::StartsWith("command line: --set "));
+}
+
+TEST_CASE("set: through a YAML alias only the place named changes", "[config][set]") {
+  const auto dir = test::scratch_dir("set_alias");
+  const auto file = write(dir, "alias.yaml", kRobot + "stand:\n  kp_Nm_per_rad: &gains [200, 200, 200]\n  kd_Nms_per_rad: *gains\n");
+  const app::RunConfig one = app::load_run_config(file, {"stand.kp_Nm_per_rad[0]=300"});
+  CHECK(*one.stand.kp_Nm_per_rad == Vec3(300.0, 200.0, 200.0));
+  CHECK(*one.stand.kd_Nms_per_rad == Vec3(200.0, 200.0, 200.0));
+  const app::RunConfig whole = app::load_run_config(file, {"stand.kd_Nms_per_rad=[1,2,3]"});
+  CHECK(*whole.stand.kp_Nm_per_rad == Vec3(200.0, 200.0, 200.0));
+  CHECK(*whole.stand.kd_Nms_per_rad == Vec3(1.0, 2.0, 2.0 + 1.0));
+  // An aliased mapping: a list item shared by two places.
+  const auto pushes = write(dir, "pushes.yaml", kRobot + "scenario: locomotion\nlocomotion:\n  pushes:\n"
+                                                "    - &p {t_s: 1.0, duration_s: 0.1, force_N: [0, 100, 0]}\n    - *p\n");
+  const app::RunConfig p = app::load_run_config(pushes, {"locomotion.pushes[1].t_s=2.0"});
+  REQUIRE(p.locomotion.pushes.size() == 2);
+  CHECK(p.locomotion.pushes[0].t_s == 1.0);
+  CHECK(p.locomotion.pushes[1].t_s == 2.0);
+}
+
+TEST_CASE("integers: the whole range of their type, nothing past it", "[config][integers]") {
+  const auto stand = kConfigs / "stand.yaml";
+  CHECK(app::load_run_config(stand, {"seed=4294967295"}).seed == 4294967295u);
+  CHECK(app::load_run_config(stand, {"seed=3000000000"}).seed == 3000000000u);
+  CHECK(app::load_run_config(stand, {"physics.solver_iterations=2147483647"}).physics.solver_iterations == 2147483647);
+  for (const char* bad : {"seed=4294967296", "seed=4294967297", "seed=-1", "seed=99999999999999999999",
+                          "physics.solver_iterations=4294967296", "physics.solver_iterations=2147483648",
+                          "physics.solver_iterations=-4294967295", "physics.solver_iterations=1.5"}) {
+    INFO(bad);
+    const std::string msg = input_error_of([&] { app::load_run_config(stand, {bad}); });
+    CHECK_THAT(msg, Catch::StartsWith("command line: --set ") && Catch::Contains("expected an integer"));
+  }
+}
+
+TEST_CASE("step counts: at least one, at most 2^53", "[config][duration]") {
+  constexpr double kDt_s = 0.001;
+  CHECK(app::step_count(10.0, kDt_s, "f", "k") == 10000);
+  CHECK(app::step_count(0.0005, kDt_s, "f", "k") == 1);  // rounds up to one step, as the scenarios' lround
+  CHECK(app::step_count(static_cast<double>(app::kMaxSteps) * kDt_s, kDt_s, "f", "k") == app::kMaxSteps);
+  for (double bad : {0.0, -1.0, 1e-9, 0.0004, 1e17, std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN()}) {
+    INFO(bad);
+    const std::string msg = input_error_of([&] { app::step_count(bad, kDt_s, "f", "k"); });
+    CHECK_THAT(msg, Catch::StartsWith("f: k: value "));
+    CHECK_THAT(msg, !Catch::Contains("0.000000"));  // small numbers print readably
+  }
+  CHECK(config::number_text(0.0005) == "0.0005");
+  CHECK(config::number_text(1e-9) == "1e-09");
+  CHECK(config::number_text(0.1) == "0.1");
+}
+
+TEST_CASE("UTF-8 checks", "[config][utf8]") {
+  CHECK(config::utf8_problem("plain/path.yaml").empty());
+  CHECK(config::utf8_problem("caf\xc3\xa9/\xe2\x82\xac/\xf0\x9f\x90\x95").empty());
+  CHECK(config::utf8_problem("a\xff") == "byte 0xff at offset 1");
+  CHECK(config::utf8_problem("\xc3") == "byte 0xc3 at offset 0");           // truncated sequence
+  CHECK(config::utf8_problem("\xc0\xaf") == "byte 0xc0 at offset 0");       // overlong '/'
+  CHECK(config::utf8_problem("\xed\xa0\x80") == "byte 0xed at offset 0");   // a surrogate
+  CHECK(config::printable("o\xfeut") == "o\\xfeut");
+}
