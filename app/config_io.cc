@@ -422,17 +422,23 @@ InputError SchemaWalker::fail(const std::string& problem) const {
 
 namespace {
 
+// Expanding aliases may multiply a small file ("billion laughs"); no real config comes near this.
+constexpr std::size_t kMaxExpandedNodes = 1000000;
+
 // A deep copy in which every use of an alias is a node of its own (keys keep their marks).
-YAML::Node unshared(const YAML::Node& n) {
+YAML::Node unshared(const YAML::Node& n, std::size_t& budget, const std::filesystem::path& file) {
+  if (budget-- == 0)
+    throw input_error(file.string(), "(file)", "its aliases expand to more than " + std::to_string(kMaxExpandedNodes) +
+                                                   " nodes (the limit for --set)");
   switch (n.Type()) {
     case YAML::NodeType::Map: {
       YAML::Node out(YAML::NodeType::Map);
-      for (const auto& kv : n) out.force_insert(kv.first, unshared(kv.second));
+      for (const auto& kv : n) out.force_insert(kv.first, unshared(kv.second, budget, file));
       return out;
     }
     case YAML::NodeType::Sequence: {
       YAML::Node out(YAML::NodeType::Sequence);
-      for (const auto& item : n) out.push_back(unshared(item));
+      for (const auto& item : n) out.push_back(unshared(item, budget, file));
       return out;
     }
     case YAML::NodeType::Scalar: {
@@ -449,7 +455,8 @@ YAML::Node unshared(const YAML::Node& n) {
 
 void write_override(YAML::Node& root, const std::filesystem::path& file, const Override& o) {
   // Aliases share one node: assigning through one would change every use.
-  root = unshared(root);
+  std::size_t budget = kMaxExpandedNodes;
+  root = unshared(root, budget, file);
   // yaml-cpp nodes are handles: walk with reset() so assignment edits the tree, not a copy.
   YAML::Node node;
   node.reset(root);

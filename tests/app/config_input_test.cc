@@ -90,6 +90,20 @@ TEST_CASE("set: through a YAML alias only the place named changes", "[config][se
   CHECK(p.locomotion.pushes[1].t_s == 2.0);
 }
 
+TEST_CASE("set: aliases that expand without bound are refused", "[config][set]") {
+  const auto dir = test::scratch_dir("set_laughs");
+  // Ten levels of ten aliases each: 10^10 nodes once expanded.
+  std::string laughs = "l0: &l0 [0]\n";
+  for (int level = 1; level <= 10; ++level) {
+    laughs += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) laughs += std::string(k ? ", " : "") + "*l" + std::to_string(level - 1);
+    laughs += "]\n";
+  }
+  const auto file = write(dir, "laughs.yaml", kRobot + laughs);
+  const std::string msg = input_error_of([&] { app::load_run_config(file, {"seed=1"}); });
+  CHECK_THAT(msg, Catch::Contains("laughs.yaml") && Catch::Contains("aliases expand to more than"));
+}
+
 TEST_CASE("integers: the whole range of their type, nothing past it", "[config][integers]") {
   const auto stand = kConfigs / "stand.yaml";
   CHECK(app::load_run_config(stand, {"seed=4294967295"}).seed == 4294967295u);
