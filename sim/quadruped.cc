@@ -32,6 +32,11 @@ PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& co
 Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options)
     : model_{config}, physics_(description, with_feet(std::move(options), description, config)) {
   foot_links_ = find_feet(description, config);
+  // A foot that is the base would make the whole robot one "leg" (and its contact the chassis').
+  for (Leg leg : kAllLegs)
+    if (config.legs[index(leg)].foot == config.base_link)
+      throw input_error(config.source.string(), "legs." + std::string(name(leg)) + ".foot",
+                        "link '" + config.base_link + "' is the base link; expected the link at the end of the leg");
   for (Leg leg : kAllLegs) {
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const std::string& joint = config.legs[index(leg)].joints[k];
@@ -55,8 +60,13 @@ Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& con
   JointAngles standing;
   for (Leg leg : kAllLegs) {
     const LegNames& names = config.legs[index(leg)];
-    model_.legs[index(leg)] =
-        leg_chain_params(description, config.base_link, names.joints, names.foot, config.leg_axis_tolerance);
+    // The URDF's verdict on the chain, named by the robot YAML key that chose the names.
+    try {
+      model_.legs[index(leg)] =
+          leg_chain_params(description, config.base_link, names.joints, names.foot, config.leg_axis_tolerance);
+    } catch (const InputError& e) {
+      throw input_error(config.source.string(), "legs." + std::string(name(leg)), e.what());
+    }
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) standing[names.joints[k]] = config.standing_pose_rad[static_cast<int>(k)];
   }
   model_.body = composite_body(description, config.base_link, standing);
