@@ -2,6 +2,7 @@
 #pragma once
 
 #include "app/summary.h"
+#include "app/sweep_run.h"
 
 namespace quadsim::app {
 
@@ -21,6 +22,6 @@ Summary bench_trot(double duration_s);
 // points per minute, parallel efficiency, per-point overhead (a point's wall
 // time beyond its simulation loop); and, when sbatch reaches a controller,
 // Slurm's submission-to-first-task latency.
-Summary bench_sweep();
+Summary bench_sweep(const PointRunner& runner);
 
 }  // namespace quadsim::app

@@ -71,14 +71,14 @@ Json slurm_latency(const fs::path& dir) {
 
 }  // namespace
 
-Summary bench_sweep() {
+Summary bench_sweep(const PointRunner& runner) {
   char tmpl[] = "/tmp/quadsim_bench_sweep.XXXXXX";
   if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("bench sweep: cannot create a temporary directory");
   const fs::path dir = tmpl;
   const fs::path file = dir / "bench.yaml";
   // Plots off: a point's plots are post-processing, not the per-point overhead measured here.
   write_file_atomically(file, "base: " + (fs::path(QUADSIM_SOURCE_DIR) / "configs/trot.yaml").string() +
-                                  "\nset: [duration_s=" + std::to_string(kPointDuration_s) +
+                                  "\nset: [duration_s=5" +
                                   ", locomotion.plots=false, estimation.velocity_noise_mps=0.01]\n"
                                   "axes: [{key: 'locomotion.commands[1].vx_mps', values: [0.3, 0.5, 0.7, 0.9]}]\n"
                                   "seeds: 2\nmetrics: [vx_mean_mps]\n");
@@ -87,19 +87,23 @@ Summary bench_sweep() {
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   Json result;
   result["points"] = kPoints;
-  result["point"] = "configs/trot.yaml, " + std::to_string(kPointDuration_s) + " s, plots off";
-  double wall[3] = {0, 0, 0};
+  result["point"] = "configs/trot.yaml, 5 s, plots off";
+  // Rounds alternate 1 and 2 workers, so both see the same machine; medians over rounds.
+  constexpr int kRounds = 3;
+  std::vector<double> walls[3];
   std::vector<double> overhead_fraction, overhead_s;
   double mean_loop_s = 0.0;
+  std::vector<double> report_s, setup_fraction;
+  for (int round = 0; round < kRounds; ++round)
   for (const int jobs : {1, 2}) {
     SweepOptions options;
-    options.out_dir = dir / ("jobs" + std::to_string(jobs));
+    options.out_dir = dir / ("round" + std::to_string(round) + "_jobs" + std::to_string(jobs));
     options.jobs = jobs;
     options.quiet = true;
     options.quadsim = self;
-    const auto t0 = std::chrono::steady_clock::now();
-    run_sweep(plan, options);
-    wall[jobs] = seconds_since(t0);
+    options.runner = runner;
+    // The points' wall time, without the aggregate's plots (serial, and not per point).
+    walls[jobs].push_back(run_sweep(plan, options).points_wall_s);
     if (jobs == 1) {
       // A point's wall time (as its supervisor measured it) minus its simulation loop's.
       for (const auto& p : plan.points) {
@@ -110,11 +114,15 @@ Summary bench_sweep() {
         const double point_s = (*record)["wall_s"].get<double>();
         const double loop_s = (*summary)["wall_time_s"].get<double>();
         overhead_s.push_back(point_s - loop_s);
-        mean_loop_s += loop_s / kPoints;
+        report_s.push_back(summary->value("report_wall_s", 0.0));
+        setup_fraction.push_back((point_s - loop_s - report_s.back()) / point_s);
+        mean_loop_s += loop_s / (kPoints * kRounds);
         overhead_fraction.push_back((point_s - loop_s) / point_s);
       }
     }
   }
+  const double wall[3] = {0.0, percentile(walls[1], 0.5), percentile(walls[2], 0.5)};
+  result["rounds"] = kRounds;
   result["wall_s_1_worker"] = wall[1];
   result["wall_s_2_workers"] = wall[2];
   result["points_per_minute_1_worker"] = kPoints / wall[1] * 60.0;
@@ -124,13 +132,18 @@ Summary bench_sweep() {
   // What the pool itself adds per point (the supervisor process, polling), beyond the points' own wall time.
   double points_s = 0.0;
   for (const double o : overhead_s) points_s += o;
-  result["pool_overhead_s_per_point"] = wall[1] / kPoints - (points_s / std::max<std::size_t>(1, overhead_s.size()) +
+  result["wall_s_1_worker_rounds"] = walls[1];
+  result["wall_s_2_workers_rounds"] = walls[2];
+  result["pool_overhead_s_per_point_1_worker"] = wall[1] / kPoints - (points_s / std::max<std::size_t>(1, overhead_s.size()) +
                                                               mean_loop_s);
   result["per_point_overhead_s_median"] = percentile(overhead_s, 0.5);
   result["per_point_overhead_fraction_median"] = percentile(overhead_fraction, 0.5);
   result["per_point_overhead_fraction_max"] = percentile(overhead_fraction, 1.0);
-  result["overhead_is"] = "process start, config, robot and URDF load, setup and writing outputs: a point's wall time "
-                          "(as its supervisor measures it) minus its simulation loop's, as a fraction of the point's";
+  result["per_point_report_s_median"] = percentile(report_s, 0.5);
+  result["per_point_start_load_setup_fraction_median"] = percentile(setup_fraction, 0.5);
+  result["overhead_is"] = "a point's wall time (fork to exit, as its supervisor measures it) minus its simulation loop's, "
+                          "as a fraction of the point's: process start, config, robot and URDF load, controller set-up, "
+                          "writing outputs and report.html; start_load_setup leaves out the report";
   result["slurm"] = slurm_latency(dir);
   fs::remove_all(dir, ec);
   return result;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <utility>
@@ -237,6 +238,9 @@ int render_figures_command(const CommandLine& c) {
   return kExitOk;
 }
 
+int run_point_in_process(const std::string& base, const std::filesystem::path& out_dir,
+                         const std::vector<std::string>& overrides);
+
 int bench_command(const CommandLine& c) {
   using namespace quadsim;
   constexpr int kMpcProblems = 300;      // issue 5: at least 300 trot problems
@@ -244,7 +248,7 @@ int bench_command(const CommandLine& c) {
   const nlohmann::json figures_json = c.bench_what == "render" ? app::bench_render()
                                       : c.bench_what == "mpc"  ? app::bench_mpc(kMpcProblems)
                                       : c.bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
-                                      : c.bench_what == "sweep" ? app::bench_sweep()
+                                      : c.bench_what == "sweep" ? app::bench_sweep(run_point_in_process)
                                                              : app::bench_physics(c.bench_steps);
   std::printf("%s\n", figures_json.dump(2).c_str());
   return kExitOk;
@@ -258,9 +262,40 @@ std::filesystem::path self_executable() {
   return self;
 }
 
+// A command's exceptions as exit codes, each with one line on stderr.
+int guarded(const std::function<int()>& command) {
+  using namespace quadsim;
+  try {
+    return command();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const app::SlurmError& e) {
+    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
+    return kExitSlurmFailed;
+  } catch (const app::OutputError& e) {
+    std::fprintf(stderr, "quadsim: error: %s; the run stopped\n", e.what());
+    return kExitOutputFailed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}
+
+// A sweep's point, exactly as `quadsim run BASE --out DIR --quiet --set ...` runs it.
+int run_point_in_process(const std::string& base, const std::filesystem::path& out_dir,
+                         const std::vector<std::string>& overrides) {
+  CommandLine c;
+  c.config_file = base;
+  c.out_dir = out_dir.string();
+  c.overrides = overrides;
+  c.quiet = true;
+  return guarded([&] { return run_command(c, false); });
+}
+
 int sweep_command(const CommandLine& c, bool aggregate, bool point) {
   using namespace quadsim;
-  if (point) return app::run_point(c.sweep_dir, c.sweep_index, self_executable());
+  if (point) return app::run_point(c.sweep_dir, c.sweep_index, run_point_in_process);
   if (aggregate) {
     app::aggregate_sweep(c.sweep_dir, c.quiet);
     return kExitOk;
@@ -286,6 +321,7 @@ int sweep_command(const CommandLine& c, bool aggregate, bool point) {
   if (c.mem_mb > 0) options.slurm.mem_mb = c.mem_mb;
   if (c.throttle >= 0) options.slurm.throttle = c.throttle;
   options.quadsim = self_executable();
+  options.runner = run_point_in_process;
   app::install_stop_signals();
   const app::SweepOutcome outcome = app::run_sweep(plan, options);
   if (options.backend == app::SweepBackend::kSlurm && !c.wait && !outcome.slurm_job_id.empty()) {
@@ -394,7 +430,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  try {
+  return guarded([&]() -> int {
     if (*run || *validate) return run_command(c, static_cast<bool>(*validate));
     if (*figures) return render_figures_command(c);
     if (*bench) return bench_command(c);
@@ -402,20 +438,7 @@ int main(int argc, char** argv) {
     if (*report) {
       app::write_report_from_dir(report_dir);
       std::printf("%s\n", (std::filesystem::path(report_dir) / app::kReportFileName).string().c_str());
-      return kExitOk;
     }
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const app::SlurmError& e) {
-    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
-    return kExitSlurmFailed;
-  } catch (const app::OutputError& e) {
-    std::fprintf(stderr, "quadsim: error: %s; the run stopped\n", e.what());
-    return kExitOutputFailed;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
-    return kExitInternal;
-  }
-  return kExitOk;
+    return kExitOk;
+  });
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -61,10 +62,14 @@ Json load_plan(const fs::path& out_dir) {
 namespace {
 
 // How often the pool looks at its workers and prints progress.
-constexpr auto kPoolPoll = std::chrono::milliseconds(20);
+// Short: a point's wall time, as its supervisor measures it, includes this latency.
+constexpr auto kPoolPoll = std::chrono::milliseconds(2);
 constexpr double kProgressPeriod_s = 1.0;
+constexpr double kProgressQuiet_s = 30.0;
 // A worker asked to stop gets this long to record its point before it is killed.
 constexpr double kStopGrace_s = 10.0;
+// A point's child exits with this when it cannot redirect its output (before anything runs).
+constexpr int kExitPointSetup = 71;
 
 // A YAML value's text as JSON: numbers, bools and strings as such, lists as arrays.
 Json yaml_to_json(const YAML::Node& n) {
@@ -151,126 +156,65 @@ std::string hms(double s) {
   return buffer;
 }
 
-// The local pool: `jobs` point supervisors at a time.
-void run_local(const fs::path& out_dir, const std::vector<int>& todo, const SweepOptions& options, SweepOutcome& outcome,
-               const Json& plan) {
-  struct Worker {
-    int pid;
-    int index;
-    std::chrono::steady_clock::time_point started;
-  };
-  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<Worker> running;
-  std::size_t next = 0;
-  const auto start = std::chrono::steady_clock::now();
-  auto last_print = start - std::chrono::hours(1);
-  double busy_s = 0.0;  // summed wall time of finished points, for the ETA
-  int finished = 0;
-  auto print_progress = [&](bool force) {
-    const auto now = std::chrono::steady_clock::now();
-    if (options.quiet || (!force && now - last_print < std::chrono::duration<double>(kProgressPeriod_s))) return;
-    last_print = now;
-    const double elapsed = std::chrono::duration<double>(now - start).count();
-    const int left = static_cast<int>(todo.size()) - finished;
-    std::string eta = "?";
-    if (finished > 0) eta = hms(busy_s / finished * left / std::min<double>(jobs, std::max(1, left)));
-    std::fprintf(stderr, "sweep: %d/%zu points done (%d failed, %zu running, %d already done), %s elapsed, ETA %s\n",
-                 finished, todo.size(), outcome.failed, running.size(), outcome.skipped, hms(elapsed).c_str(),
-                 left == 0 ? "0:00" : eta.c_str());
-  };
-  auto reap = [&](const Worker& w, int status) {
-    ++finished;
-    ++outcome.ran;
-    busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w.started).count();
-    const std::string id = plan["points"][w.index]["id"];
-    const auto record = read_json(out_dir / kPointsDir / id / kPointFile);
-    if (!record) {
-      ++outcome.failed;
-      std::fprintf(stderr, "sweep: point %d: its supervisor ended (status %d) without recording it\n", w.index, status);
-    } else if (record->value("exit_code", -1) != 0) {
-      ++outcome.failed;
-    }
-  };
-  bool stopping = false;
-  auto stop_deadline = std::chrono::steady_clock::now();
-  while (next < todo.size() || !running.empty()) {
-    if (!stopping && stop_signal() != 0) {
-      // Ask each worker to record its point as interrupted; kill those that do not in time.
-      stopping = true;
-      for (const auto& w : running) ::kill(-w.pid, SIGTERM);
-      stop_deadline = std::chrono::steady_clock::now() +
-                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(kStopGrace_s));
-    }
-    if (stopping && std::chrono::steady_clock::now() > stop_deadline)
-      for (const auto& w : running) ::kill(-w.pid, SIGKILL);
-    while (!stopping && next < todo.size() && static_cast<int>(running.size()) < jobs) {
-      const int index = todo[next++];
-      std::string error;
-      const std::vector<std::string> argv = {options.quadsim.string(), "sweep", "point", out_dir.string(),
-                                             std::to_string(index)};
-      const int pid = start_child(argv, error);
-      if (pid < 0) throw std::runtime_error(error);
-      running.push_back({pid, index, std::chrono::steady_clock::now()});
-    }
-    for (std::size_t i = 0; i < running.size();) {
-      int status = 0;
-      const int r = waitpid(running[i].pid, &status, WNOHANG);
-      if (r == running[i].pid || (r < 0 && errno == ECHILD)) {
-        reap(running[i], status);
-        running.erase(running.begin() + static_cast<long>(i));
-      } else {
-        ++i;
-      }
-    }
-    print_progress(false);
-    std::this_thread::sleep_for(kPoolPoll);
-  }
-  print_progress(true);
-  outcome.interrupted_by = stop_signal();
+// A point's run in flight: a forked child of the supervisor (the sweep's
+// process locally, `sweep point` under Slurm) running `quadsim run` in-process.
+struct PointProcess {
+  int index = -1;
+  int pid = -1;
+  std::chrono::steady_clock::time_point started;
+  bool timed_out = false;    // killed past the sweep's timeout_s
+  bool interrupted = false;  // stopped because the sweep was
+};
+
+fs::path point_dir(const fs::path& out_dir, const Json& plan, int index) {
+  return out_dir / kPointsDir / plan["points"][index]["id"].get<std::string>();
 }
 
-}  // namespace
-
-std::string describe_points(const SweepPlan& plan) {
-  std::string text;
-  for (const auto& p : plan.points) {
-    text += p.id();
-    for (std::size_t a = 0; a < p.values.size(); ++a) text += "  " + plan.axis_keys[a] + "=" + p.values[a];
-    text += "  seed=" + std::to_string(p.seed) + "\n";
-  }
-  return text;
-}
-
-int run_point(const fs::path& out_dir, int index, const fs::path& quadsim) {
-  const Json plan = load_plan(out_dir);
-  const Json& points = plan["points"];
-  if (index < 0 || index >= static_cast<int>(points.size()))
-    throw input_error((out_dir / kPlanFile).string(), "points",
-                      "no point " + std::to_string(index) + "; expected 0 to " + std::to_string(points.size() - 1));
-  const Json& point = points[index];
-  const std::string id = point["id"];
-  const fs::path dir = out_dir / kPointsDir / id;
+// Forks the point's run. The child (its own process group, so a terminal's
+// Ctrl-C reaches the supervisor only) writes stdout to /dev/null and stderr to
+// run.stderr, runs the point as `quadsim run` would and exits with run's code.
+// A fork, not an exec: the supervisor has already paid for loading quadsim's
+// libraries, which is most of a short point's overhead.
+PointProcess start_point(const fs::path& out_dir, const Json& plan, int index, const PointRunner& runner) {
+  const Json& point = plan["points"][index];
+  const fs::path dir = point_dir(out_dir, plan, index);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw OutputError("cannot create " + dir.string() + ": " + ec.message());
   // A stale record or summary from an interrupted attempt must not describe this one.
   fs::remove(dir / kPointFile, ec);
   fs::remove(dir / "summary.json", ec);
-
-  std::vector<std::string> argv = {quadsim.string(), "run", plan["base"].get<std::string>(), "--out", dir.string(), "--quiet"};
-  for (const auto& o : point["overrides"]) {
-    argv.push_back("--set");
-    argv.push_back(o.get<std::string>());
+  const std::string base = plan["base"];
+  const std::vector<std::string> overrides = point["overrides"];
+  const fs::path err_file = dir / "run.stderr";
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const int pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    const int out = ::open("/dev/null", O_WRONLY);
+    const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
+    if (out < 0 || err < 0 || ::dup2(out, STDOUT_FILENO) < 0 || ::dup2(err, STDERR_FILENO) < 0) ::_exit(kExitPointSetup);
+    ::close(out);
+    ::close(err);
+    const int code = runner(base, dir, overrides);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::_exit(code);  // not exit(): the supervisor's atexit handlers and buffers are not the child's
   }
-  const double timeout_s = plan.value("timeout_s", 600.0);
-  install_stop_signals();
-  const auto start = std::chrono::steady_clock::now();
-  const ChildResult child = run_child(argv, timeout_s, {"/dev/null", dir / "run.stderr"});
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return {index, pid, std::chrono::steady_clock::now()};
+}
 
+// Writes the point's point.json from how its child ended (waitpid status).
+void finish_point(const fs::path& out_dir, const Json& plan, const PointProcess& p, int status) {
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - p.started).count();
+  const Json& point = plan["points"][p.index];
+  const fs::path dir = point_dir(out_dir, plan, p.index);
+  const double timeout_s = plan.value("timeout_s", 600.0);
   Json record;
-  record["index"] = index;
-  record["id"] = id;
+  record["index"] = p.index;
+  record["id"] = point["id"];
   record["hash"] = point["hash"];
   record["seed"] = point["seed"];
   Json axes = Json::object();
@@ -288,40 +232,36 @@ int run_point(const fs::path& out_dir, int index, const fs::path& quadsim) {
   record["slurm_array_task_id"] = env_or_empty("SLURM_ARRAY_TASK_ID").empty() ? Json(nullptr)
                                                                               : Json(env_or_empty("SLURM_ARRAY_TASK_ID"));
   const auto summary = read_json(dir / "summary.json");
-  std::string status, reason;
+  std::string state, reason;
   int exit_code = -1;
   bool interrupted = false;
-  if (!child.started) {
-    status = "not_started";
-    reason = child.error;
-  } else if (child.interrupted) {
-    status = "interrupted";
-    interrupted = true;
-    reason = "the sweep was stopped by " + signal_name(stop_signal());
-  } else if (child.timed_out) {
-    status = "timeout";
+  if (p.timed_out) {
+    state = "timeout";
     exit_code = 128 + SIGKILL;
     char buffer[96];
     std::snprintf(buffer, sizeof buffer, "still running after the timeout of %g s; killed", timeout_s);
     reason = buffer;
-  } else if (WIFSIGNALED(child.status)) {
-    status = "crashed";
-    exit_code = 128 + WTERMSIG(child.status);
-    reason = std::string("killed by signal ") + std::to_string(WTERMSIG(child.status)) + " (" +
-             strsignal(WTERMSIG(child.status)) + ")";
+  } else if (p.interrupted || (WIFEXITED(status) && WEXITSTATUS(status) > 128)) {
+    // Stopped by the sweep, or by a signal that was not the sweep's (a Slurm time limit, scancel).
+    state = "interrupted";
+    interrupted = true;
+    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    reason = p.interrupted ? "the sweep was stopped by " + signal_name(stop_signal()) : "stopped by a signal";
+  } else if (WIFSIGNALED(status)) {
+    state = "crashed";
+    exit_code = 128 + WTERMSIG(status);
+    reason = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
   } else {
-    exit_code = WEXITSTATUS(child.status);
+    exit_code = WEXITSTATUS(status);
     switch (exit_code) {
-      case 0: status = "ok"; break;
-      case 2: status = "bad_input"; break;
-      case 3: status = "diverged"; break;
-      case 4: status = "fell"; break;
-      case 5: status = "video_failed"; break;
-      case 6: status = "output_failed"; break;
-      default: status = exit_code > 128 ? "interrupted" : "error"; break;
+      case 0: state = "ok"; break;
+      case 2: state = "bad_input"; break;
+      case 3: state = "diverged"; break;
+      case 4: state = "fell"; break;
+      case 5: state = "video_failed"; break;
+      case 6: state = "output_failed"; break;
+      default: state = "error"; break;
     }
-    // A run stopped by a signal that was not the sweep's (a Slurm time limit, scancel) is interrupted too.
-    interrupted = exit_code > 128;
     if (exit_code == 4 && summary && (*summary)["fell_at_s"].is_number()) {
       char buffer[64];
       std::snprintf(buffer, sizeof buffer, "fell at t = %.3f s", (*summary)["fell_at_s"].get<double>());
@@ -330,16 +270,142 @@ int run_point(const fs::path& out_dir, int index, const fs::path& quadsim) {
       char buffer[64];
       std::snprintf(buffer, sizeof buffer, "diverged at t = %.4f s: ", (*summary)["diverged_at_s"].get<double>());
       reason = buffer + summary->value("diverged_where", std::string());
+    } else if (exit_code == kExitPointSetup) {
+      reason = "could not open " + (dir / "run.stderr").string();
     } else if (exit_code != 0) {
       reason = last_line(dir / "run.stderr");
     }
   }
-  record["status"] = status;
+  record["status"] = state;
   record["exit_code"] = exit_code;
   record["interrupted"] = interrupted;
   record["reason"] = reason;
   record["summary"] = summary.has_value();
   write_file_atomically(dir / kPointFile, record.dump(2) + "\n");
+}
+
+// Supervises running points until all have ended: past timeout_s a point is
+// killed (its process group); on a stop signal each gets SIGTERM (its run
+// stops at the next step and writes an interrupted summary) and, past
+// kStopGrace_s, SIGKILL. Calls on_end for each that ended (after point.json).
+class PointSupervisor {
+ public:
+  PointSupervisor(const fs::path& out_dir, const Json& plan) : out_dir_(out_dir), plan_(plan) {
+    timeout_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(plan.value("timeout_s", 600.0)));
+  }
+  void add(PointProcess p) { running_.push_back(p); }
+  std::size_t running() const { return running_.size(); }
+  // One look at every point; returns the indices that ended.
+  std::vector<int> poll() {
+    const auto now = std::chrono::steady_clock::now();
+    if (stop_signal() != 0 && !stopping_) {
+      stopping_ = true;
+      stop_deadline_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(kStopGrace_s));
+      for (auto& p : running_) {
+        p.interrupted = true;
+        ::kill(-p.pid, SIGTERM);
+      }
+    }
+    std::vector<int> ended;
+    for (std::size_t i = 0; i < running_.size();) {
+      PointProcess& p = running_[i];
+      if (!p.timed_out && !p.interrupted && now - p.started > timeout_) {
+        p.timed_out = true;
+        ::kill(-p.pid, SIGKILL);
+      }
+      if (stopping_ && now > stop_deadline_) ::kill(-p.pid, SIGKILL);
+      int status = 0;
+      const int r = ::waitpid(p.pid, &status, WNOHANG);
+      if (r == p.pid) {
+        finish_point(out_dir_, plan_, p, status);
+        ended.push_back(p.index);
+        running_.erase(running_.begin() + static_cast<long>(i));
+      } else {
+        ++i;
+      }
+    }
+    return ended;
+  }
+
+ private:
+  fs::path out_dir_;
+  const Json& plan_;
+  std::vector<PointProcess> running_;
+  std::chrono::steady_clock::duration timeout_{};
+  bool stopping_ = false;
+  std::chrono::steady_clock::time_point stop_deadline_;
+};
+
+// The local pool: at most `jobs` points at a time, each a forked child.
+void run_local(const fs::path& out_dir, const std::vector<int>& todo, const SweepOptions& options, SweepOutcome& outcome,
+               const Json& plan) {
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  PointSupervisor supervisor(out_dir, plan);
+  std::size_t next = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_print = start - std::chrono::hours(1);
+  double busy_s = 0.0;  // summed wall time of finished points, for the ETA
+  int finished = 0;
+  int printed_finished = -1;
+  auto print_progress = [&](bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    // On each finished point (at most once a second), else every kProgressQuiet_s.
+    const double since = std::chrono::duration<double>(now - last_print).count();
+    const bool news = finished != printed_finished && since >= kProgressPeriod_s;
+    if (options.quiet || (!force && !news && since < kProgressQuiet_s)) return;
+    last_print = now;
+    printed_finished = finished;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const int left = static_cast<int>(todo.size()) - finished;
+    std::string eta = "?";
+    if (finished > 0) eta = hms(busy_s / finished * left / std::min<double>(jobs, std::max(1, left)));
+    std::fprintf(stderr, "sweep: %d/%zu points done (%d failed, %zu running, %d already done), %s elapsed, ETA %s\n",
+                 finished, todo.size(), outcome.failed, supervisor.running(), outcome.skipped, hms(elapsed).c_str(),
+                 left == 0 ? "0:00" : eta.c_str());
+  };
+  while (next < todo.size() || supervisor.running() > 0) {
+    while (stop_signal() == 0 && next < todo.size() && static_cast<int>(supervisor.running()) < jobs)
+      supervisor.add(start_point(out_dir, plan, todo[next++], options.runner));
+    for (const int index : supervisor.poll()) {
+      ++finished;
+      ++outcome.ran;
+      const auto record = read_json(point_dir(out_dir, plan, index) / kPointFile);
+      if (record) busy_s += record->value("wall_s", 0.0);
+      if (!record || record->value("exit_code", -1) != 0) ++outcome.failed;
+    }
+    if (stop_signal() != 0 && supervisor.running() == 0) break;
+    print_progress(false);
+    std::this_thread::sleep_for(kPoolPoll);
+  }
+  print_progress(true);
+  outcome.interrupted_by = stop_signal();
+  outcome.points_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::string describe_points(const SweepPlan& plan) {
+  std::string text;
+  for (const auto& p : plan.points) {
+    text += p.id();
+    for (std::size_t a = 0; a < p.values.size(); ++a) text += "  " + plan.axis_keys[a] + "=" + p.values[a];
+    text += "  seed=" + std::to_string(p.seed) + "\n";
+  }
+  return text;
+}
+
+int run_point(const fs::path& out_dir, int index, const PointRunner& runner) {
+  const Json plan = load_plan(out_dir);
+  const Json& points = plan["points"];
+  if (index < 0 || index >= static_cast<int>(points.size()))
+    throw input_error((out_dir / kPlanFile).string(), "points",
+                      "no point " + std::to_string(index) + "; expected 0 to " + std::to_string(points.size() - 1));
+  install_stop_signals();
+  PointSupervisor supervisor(out_dir, plan);
+  supervisor.add(start_point(out_dir, plan, index, runner));
+  while (supervisor.poll().empty()) std::this_thread::sleep_for(kPoolPoll);
   return 0;
 }
 

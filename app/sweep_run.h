@@ -14,14 +14,22 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/sweep.h"
 
 namespace quadsim::app {
 
 enum class SweepBackend { kLocal, kSlurm };
+
+// Runs one point as `quadsim run BASE --out DIR --quiet --set ...` would, in
+// this process, and returns run's exit code (the CLI provides it, so a point
+// and a plain run are the same code path with the same exit codes).
+using PointRunner = std::function<int(const std::string& base, const std::filesystem::path& out_dir,
+                                      const std::vector<std::string>& overrides)>;
 
 struct SweepOptions {
   std::filesystem::path out_dir;
@@ -31,7 +39,8 @@ struct SweepOptions {
   bool wait = false;             // slurm: poll until the array ends, then aggregate
   bool quiet = false;
   SlurmOptions slurm;            // the sweep file's, with the command line's overrides applied
-  std::filesystem::path quadsim; // the executable the points run (absolute)
+  std::filesystem::path quadsim; // the executable Slurm's array tasks run (absolute)
+  PointRunner runner;            // how a local point runs (in a forked child)
 };
 
 // What a sweep did, for its exit code and its last line.
@@ -42,6 +51,7 @@ struct SweepOutcome {
   int failed = 0;      // ran and exited non-zero (fell, diverged, crashed, timed out)
   int interrupted_by = 0;  // the stop signal that ended the sweep, 0 if none
   std::string slurm_job_id;  // slurm backend
+  double points_wall_s = 0.0;  // local: from the first point's start to the last one's end (no aggregate)
 };
 
 // Writes plan.json, runs the points that are not done (locally, or submits
@@ -50,10 +60,11 @@ struct SweepOutcome {
 // OutputError when an output cannot be written.
 SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options);
 
-// `quadsim sweep point OUT INDEX`: runs one point of OUT/plan.json as a child
-// `quadsim run` (killed past the sweep's timeout_s) and writes its point.json.
-// Returns 0 once point.json is written, whatever the run did.
-int run_point(const std::filesystem::path& out_dir, int index, const std::filesystem::path& quadsim);
+// `quadsim sweep point OUT INDEX` (what a Slurm array task runs): runs one
+// point of OUT/plan.json in a forked child (killed past the sweep's
+// timeout_s) and writes its point.json. Returns 0 once point.json is
+// written, whatever the run did.
+int run_point(const std::filesystem::path& out_dir, int index, const PointRunner& runner);
 
 // Rebuilds sweep.csv, sweep.json and the plots from plan.json and the point
 // directories. Returns the number of points that are done.

@@ -244,6 +244,18 @@ TEST_CASE("sweep: local points are isolated runs; a falling point is a result; j
     CHECK(test::read_text(point / "log.csv") == test::read_text(out1 / "points" / p["id"].get<std::string>() / "log.csv"));
   }
   CHECK(comparable(sweep) == comparable(read_json(out1 / "sweep.json")));
+  // A point is exactly the plain run of its overrides: the same log as `quadsim run` gives.
+  {
+    const Json& p = sweep["points"][3];
+    std::vector<std::string> args = {"run", kStand, "--out", (dir / "plain").string(), "--quiet"};
+    for (const auto& o : read_json(out2 / "plan.json")["points"][3]["overrides"]) {
+      args.push_back("--set");
+      args.push_back(o.get<std::string>());
+    }
+    REQUIRE(run_quadsim(args, dir) == kExitOk);
+    CHECK(test::read_text(dir / "plain" / "log.csv") ==
+          test::read_text(out2 / "points" / p["id"].get<std::string>() / "log.csv"));
+  }
   const std::string csv = test::read_text(out2 / "sweep.csv");
   CHECK(csv.rfind("index,id,stand.kp_Nm_per_rad,seed,status,exit_code,success,wall_s,", 0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 9);
