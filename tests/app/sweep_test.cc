@@ -248,7 +248,8 @@ TEST_CASE("sweep: local points are isolated runs; a falling point is a result; j
   {
     const Json& p = sweep["points"][3];
     std::vector<std::string> args = {"run", kStand, "--out", (dir / "plain").string(), "--quiet"};
-    for (const auto& o : read_json(out2 / "plan.json")["points"][3]["overrides"]) {
+    const Json plan = read_json(out2 / "plan.json");
+    for (const auto& o : plan["points"][3]["overrides"]) {
       args.push_back("--set");
       args.push_back(o.get<std::string>());
     }
