@@ -243,6 +243,9 @@ void Stats::add(double x) {
   m2 += d * (x - mean);
 }
 
+Summary mean_or_null(const Stats& stats) { return stats.n > 0 ? Summary(stats.mean) : Summary(nullptr); }
+Summary stddev_or_null(const Stats& stats) { return stats.n > 0 ? Summary(stats.stddev()) : Summary(nullptr); }
+
 double Stats::stddev() const { return n > 1 ? std::sqrt(m2 / static_cast<double>(n)) : 0.0; }
 
 Progress::Progress(bool enabled, double duration_s)

@@ -61,6 +61,11 @@ struct Stats {
   double stddev() const;
 };
 
+// A statistic of no samples is null in a summary, never 0 (a run that fell
+// before its evaluation window has no mean velocity, and 0 would read as one).
+Summary mean_or_null(const Stats& stats);
+Summary stddev_or_null(const Stats& stats);
+
 // "t = 3.2 / 10 s (32%) 45x real time" on stderr, once a wall second, for
 // runs of at least 3 simulated seconds.
 class Progress {

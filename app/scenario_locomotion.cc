@@ -240,15 +240,15 @@ class LocomotionScenario final : public Scenario {
 void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   const mpc::MpcStats& mpc_stats = eval.mpc;
   s["evaluation_from_s"] = eval.eval_from_s;
-  s["vx_mean_mps"] = eval.vx.mean;
-  s["vx_cmd_mps"] = eval.vx_cmd.mean;
-  s["vx_rms_error_mps"] = eval.vx.n > 0 ? std::sqrt(eval.vx_sq_err / static_cast<double>(eval.vx.n)) : 0.0;
-  s["yaw_rate_mean_rps"] = eval.yaw_rate.mean;
-  s["yaw_rate_cmd_rps"] = eval.yaw_rate_cmd.mean;
+  s["vx_mean_mps"] = mean_or_null(eval.vx);
+  s["vx_cmd_mps"] = mean_or_null(eval.vx_cmd);
+  s["vx_rms_error_mps"] = eval.vx.n > 0 ? Summary(std::sqrt(eval.vx_sq_err / static_cast<double>(eval.vx.n))) : Summary(nullptr);
+  s["yaw_rate_mean_rps"] = mean_or_null(eval.yaw_rate);
+  s["yaw_rate_cmd_rps"] = mean_or_null(eval.yaw_rate_cmd);
   s["yaw_change_rad"] = eval.yaw_change_rad;
-  s["base_height_mean_m"] = eval.height.mean;
-  s["base_height_std_m"] = eval.height.stddev();
-  s["height_ref_mean_m"] = eval.height_ref.mean;
+  s["base_height_mean_m"] = mean_or_null(eval.height);
+  s["base_height_std_m"] = stddev_or_null(eval.height);
+  s["height_ref_mean_m"] = mean_or_null(eval.height_ref);
   s["max_tilt_rad"] = eval.max_tilt_rad;
   s["early_contacts"] = eval.early_contacts;
   s["lost_contacts"] = eval.lost_contacts;
@@ -259,7 +259,8 @@ void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   s["mpc_fallbacks"] = mpc_stats.fallbacks;
   s["mpc_failures"] = mpc_stats.failures;
   s["mpc_budget_overruns"] = mpc_stats.budget_overruns;
-  s["mpc_iterations_mean"] = mpc_stats.solves > 0 ? static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves : 0.0;
+  s["mpc_iterations_mean"] =
+      mpc_stats.solves > 0 ? Summary(static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves) : Summary(nullptr);
 }
 
 RunResult LocomotionScenario::run(const RunOptions& options) {

@@ -99,8 +99,8 @@ class StandScenario final : public Scenario {
     RunResult result;
     record_outcome(outcome(loop, progress.wall_s(), evaluator.fell_at_s), result);
     nlohmann::json& s = result.summary;
-    s["base_height_mean_m"] = evaluator.height.mean;
-    s["base_height_std_m"] = evaluator.height.stddev();
+    s["base_height_mean_m"] = mean_or_null(evaluator.height);
+    s["base_height_std_m"] = stddev_or_null(evaluator.height);
     s["max_tilt_rad"] = evaluator.max_tilt_rad;
     s["max_foot_slide_m"] = evaluator.max_foot_slide_m;
     s["statistics_from_s"] = config_.evaluation.settle_s;

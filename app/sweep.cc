@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <set>
@@ -21,6 +22,14 @@ std::string number_text(double x) {
   char buffer[64];
   const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
   return ec == std::errc() ? std::string(buffer, end) : std::to_string(x);
+}
+
+// A grid value as a person would write it: 15 significant digits drop the
+// last-bit noise of from + i * step (0.6, not 0.6000000000000001).
+std::string grid_text(double x) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.15g", x);
+  return number_text(std::strtod(buffer, nullptr));
 }
 
 // A uniform double in [0, 1) from the engine's raw 64 bits: the standard fixes
@@ -66,8 +75,8 @@ Axis expand_axis(const SweepAxis& a, const std::string& file, const std::string&
     for (int i = 0; i < r.count; ++i) {
       const double s = r.count == 1 ? 0.0 : static_cast<double>(i) / (r.count - 1);
       axis.values.push_back(r.scale == AxisScale::kLog
-                                ? number_text(std::exp(std::log(r.from) + s * (std::log(r.to) - std::log(r.from))))
-                                : number_text(r.from + s * (r.to - r.from)));
+                                ? grid_text(std::exp(std::log(r.from) + s * (std::log(r.to) - std::log(r.from))))
+                                : grid_text(r.from + s * (r.to - r.from)));
     }
     // The end points exactly as written, not as the formula rounds them.
     axis.values.front() = number_text(r.from);

@@ -13,8 +13,9 @@ Writes into SWEEP_DIR, each as .png and .svg:
                                   plots.metric, else the first metric)
              sweep_<metric>       the plot metric against the first axis, a line per
                                   value of the second
-Points that are not done are left out; points that fell or failed count as
-unsuccessful and their metrics (if their summary has them) are still drawn.
+Points that are not done are left out. Metric plots draw only the points that
+ran to the end (status ok): a run that fell has no figure for the part it did
+not run. The success plots count every done point.
 Exits 3 when matplotlib is missing (Debian: python3-matplotlib).
 """
 import argparse
@@ -37,8 +38,9 @@ def label(v):
         return f"{v:g}"
     if isinstance(v, list):
         return "[" + ", ".join(label(x) for x in v) + "]"
-    if isinstance(v, dict):  # a whole section (e.g. terrain): its values, keys shortened
-        return " ".join(label(x) if k == "type" else f"{k.split('_')[0]} {label(x)}" for k, x in v.items())
+    if isinstance(v, dict):  # a whole section (e.g. terrain): its type first, then key=value
+        head = [label(v["type"])] if "type" in v else []
+        return " ".join(head + [f"{k}={label(x)}" for k, x in v.items() if k != "type"])
     if isinstance(v, str) and "/" in v:
         return pathlib.Path(v).stem  # a gait file: its name
     return str(v)
@@ -65,6 +67,13 @@ def number(v):
     return math.nan
 
 
+def category_ticks(ax, xp, xs):
+    """Category names under an axis, slanted when they would not fit side by side."""
+    names = [label(x) for x in xs]
+    slant = sum(len(n) for n in names) > 60
+    ax.set_xticks(xp, names, rotation=30 if slant else 0, ha="right" if slant else "center")
+
+
 def save(fig, out_dir, stem):
     fig.tight_layout()
     for ext in ("png", "svg"):
@@ -76,7 +85,8 @@ def safe(name):
     return "".join(c if c.isalnum() or c in "_-" else "_" for c in name)
 
 
-def one_axis(sweep, points, out_dir, title):
+def one_axis(sweep, done, out_dir, title):
+    points = [p for p in done if p["status"] == "ok"]
     axis = sweep["axes"][0]
     xs = ordered([p["values"][axis] for p in points])
     pos = {label(x): i for i, x in enumerate(xs)}
@@ -98,7 +108,7 @@ def one_axis(sweep, points, out_dir, title):
         ax.plot(xp, mean, "o-", color="C0", label="mean over seeds")
         ax.fill_between(xp, lo, hi, color="C0", alpha=0.2, label="min-max over seeds")
         if not xnum:
-            ax.set_xticks(xp, [label(x) for x in xs])
+            category_ticks(ax, xp, xs)
         ax.set_xlabel(axis)
         ax.set_ylabel(metric)
         ax.grid(True, alpha=0.3)
@@ -106,14 +116,18 @@ def one_axis(sweep, points, out_dir, title):
         ax.set_title(f"{metric} vs {axis}\n{title}", fontsize=9)
         save(fig, out_dir, f"sweep_{safe(metric)}")
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    xs = ordered([p["values"][axis] for p in done])
+    xnum = numeric(xs)
     rate = []
     for x in xs:
-        group = [p["success"] for p in points if label(p["values"][axis]) == label(x)]
+        group = [p["success"] for p in done if label(p["values"][axis]) == label(x)]
         rate.append(100.0 * sum(group) / len(group) if group else math.nan)
     xp = [float(x) for x in xs] if xnum else list(range(len(xs)))
-    ax.plot(xp, rate, "o-", color="C2")
-    if not xnum:
-        ax.set_xticks(xp, [label(x) for x in xs])
+    if xnum:
+        ax.plot(xp, rate, "o-", color="C2")
+    else:
+        ax.bar(xp, rate, color="C2")
+        category_ticks(ax, xp, xs)
     ax.set_ylim(-5, 105)
     ax.set_xlabel(axis)
     ax.set_ylabel("success rate [%]")
@@ -162,10 +176,11 @@ def two_axes(sweep, points, out_dir, title):
         vals = [number(p["metrics"].get(metric)) for p in group]
         vals = [v for v in vals if not math.isnan(v)]
         return float(np.mean(vals)) if vals else math.nan
-    grid = [[mean(cell(x, y)) for x in xs] for y in ys]
+    grid = [[mean([p for p in cell(x, y) if p["status"] == "ok"]) for x in xs] for y in ys]
     if all(math.isnan(v) for row in grid for v in row):
         return
-    heat_map(grid, xs, ys, ax0, ax1, metric, f"mean {metric} ({note})\n{title}", out_dir, f"sweep_{safe(metric)}_map",
+    heat_map(grid, xs, ys, ax0, ax1, metric, f"mean {metric} ({note}; runs that fell left out)\n{title}", out_dir,
+             f"sweep_{safe(metric)}_map",
              lambda v: f"{v:.3g}", "viridis")
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     xnum = numeric(xs)
@@ -173,7 +188,7 @@ def two_axes(sweep, points, out_dir, title):
     for k, y in enumerate(ys):
         ax.plot(xp, [grid[k][j] for j in range(len(xs))], "o-", label=f"{ax1} = {label(y)}")
     if not xnum:
-        ax.set_xticks(xp, [label(x) for x in xs])
+        category_ticks(ax, xp, xs)
     ax.set_xlabel(ax0)
     ax.set_ylabel(f"{metric} (mean, {note})")
     ax.grid(True, alpha=0.3)

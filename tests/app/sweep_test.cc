@@ -123,7 +123,7 @@ TEST_CASE("sweep: log ranges, zip, random and Latin hypercube samples", "[sweep]
     const auto plan = plan_of("axes: [{key: duration_s, range: {from: 0.1, to: 10, count: 3, scale: log}}]\n");
     REQUIRE(plan.points.size() == 3);
     CHECK(plan.points[0].values[0] == "0.1");
-    CHECK(std::stod(plan.points[1].values[0]) == Approx(1.0).epsilon(1e-12));
+    CHECK(plan.points[1].values[0] == "1");  // exp(log 0.1 + log 100 / 2), its last-bit noise rounded off
     CHECK(plan.points[2].values[0] == "10");
   }
   SECTION("zip") {
