@@ -14,8 +14,9 @@ add_custom_target(quadsim_revision
 set(report_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
 add_custom_command(OUTPUT ${report_assets_cc}
   COMMAND ${CMAKE_COMMAND} -DOUT=${report_assets_cc} -DJS=${CMAKE_CURRENT_SOURCE_DIR}/report/replay.js
-          -DCSS=${CMAKE_CURRENT_SOURCE_DIR}/report/report.css -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
-  DEPENDS report/replay.js report/report.css report/embed.cmake
+          -DCSS=${CMAKE_CURRENT_SOURCE_DIR}/report/report.css -DSWEEP_JS=${CMAKE_CURRENT_SOURCE_DIR}/report/sweep.js
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
+  DEPENDS report/replay.js report/report.css report/sweep.js report/embed.cmake
   COMMENT "Embedding the report's replay.js and report.css")
 
 # Every scenario kind is one file, scenario_<kind>.cc (app/scenario.h lists them).
@@ -37,6 +38,7 @@ add_library(quadsim_app
   sweep_run.cc
   sweep_slurm.cc
   sweep_aggregate.cc
+  sweep_report.cc
   report.cc
   report_data.cc
   ${report_assets_cc}

@@ -44,6 +44,11 @@ void write_report(const std::filesystem::path& out_dir, const RunConfig& config,
 // (summary.json, config.resolved.yaml, log.csv). InputError when one is missing.
 void write_report_from_dir(const std::filesystem::path& out_dir);
 
+// sweep_report.html in a sweep's out directory from its sweep.json document:
+// counts, plots (sweep_*.png, linking the SVG), and the table, sortable and
+// filterable (app/report/sweep.js), each id linking to the point's report.html.
+void write_sweep_report(const std::filesystem::path& out_dir, const Summary& sweep);
+
 // For other pages (a sweep's report): the shared assets (three.js,
 // OrbitControls, report.css, replay.js) into dir, and HTML escaping.
 void write_report_assets(const std::filesystem::path& dir);

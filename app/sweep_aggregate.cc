@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "app/output_file.h"
+#include "app/report.h"
 #include "app/run.h"
 #include "app/run_common.h"
 #include "app/sweep_expr.h"
@@ -155,9 +156,10 @@ int aggregate_sweep(const fs::path& out_dir, bool quiet) {
       run_plot_script("plot_sweep.py", out_dir, fs::path(plan.value("sweep_file", std::string("sweep"))).filename().string() +
                                                     " @ " + git_revision());
   if (!problem.empty()) std::fprintf(stderr, "sweep: warning: no plots: %s\n", problem.c_str());
+  write_sweep_report(out_dir, sweep);
   if (!quiet)
     std::fprintf(stderr, "sweep: %d of %zu points done (%d exited non-zero, %d succeeded, %d not done); %s\n", done,
-                 plan["points"].size(), failed, succeeded, missing, (out_dir / "sweep.csv").c_str());
+                 plan["points"].size(), failed, succeeded, missing, (out_dir / "sweep_report.html").c_str());
   return done;
 }
 

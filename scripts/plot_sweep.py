@@ -93,6 +93,8 @@ def one_axis(sweep, done, out_dir, title):
     xnum = numeric(xs)
     xval = (lambda v: float(v)) if xnum else (lambda v: pos[label(v)])
     for metric in sweep["metrics"]:
+        if all(isinstance(p["metrics"].get(metric), bool) for p in done):
+            continue  # a flag (fell): the success plot shows it; over runs that ended it is constant
         ys = [number(p["metrics"].get(metric)) for p in points]
         if all(math.isnan(y) for y in ys):
             continue

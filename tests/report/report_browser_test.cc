@@ -82,11 +82,11 @@ std::string page_url(const fs::path& out, const std::string& hash) {
 }
 
 // The DOM after the page ran; FAILS (never skips) when chromium cannot run.
-std::string dump_dom(const fs::path& out, const std::string& hash, const fs::path& scratch) {
+std::string dump_dom_of(const std::string& url, const fs::path& scratch) {
   REQUIRE(fs::exists(quadsim::test::kChromium));
   const quadsim::test::ChromiumResult r =
       quadsim::test::run_chromium({"--window-size=1280,1000", "--virtual-time-budget=" + std::to_string(kVirtualTimeBudget_ms), "--dump-dom"},
-                                  page_url(out, hash), scratch / "dom.html", scratch / "chromium_stderr.txt", scratch / "profile",
+                                  url, scratch / "dom.html", scratch / "chromium_stderr.txt", scratch / "profile",
                                   kChromiumDeadline_s);
   INFO("chromium stderr: " << read_text(scratch / "chromium_stderr.txt").substr(0, 4000));
   REQUIRE(r.started);
@@ -94,6 +94,9 @@ std::string dump_dom(const fs::path& out, const std::string& hash, const fs::pat
   REQUIRE(r.exit_code == 0);
   std::printf("chromium --dump-dom took %.2f s wall\n", r.wall_s);
   return read_text(scratch / "dom.html");
+}
+std::string dump_dom(const fs::path& out, const std::string& hash, const fs::path& scratch) {
+  return dump_dom_of(page_url(out, hash), scratch);
 }
 
 std::string unescape(std::string s) {
@@ -301,4 +304,46 @@ TEST_CASE("report browser: a mesh robot on rough ground with a push: meshes, ter
   REQUIRE(check["toggles"].contains("pushes"));
   CHECK(check["toggles"]["pushes"]["hash_after"] != check["toggles"]["pushes"]["hash_before"]);
   screenshot(out, hash, artifact("report_mesh_push_rough.png"), scratch);
+}
+
+TEST_CASE("report browser: a sweep's page lists its points, sorts, filters and links each point's report",
+          "[report][sweep]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_sweep");
+  const fs::path file = scratch / "gains.yaml";
+  // Two stand gains (one falls at once) x two seeds: four short points.
+  quadsim::test::write_text(file, "base: " + (quadsim::test::source_dir() / "configs/stand.yaml").string() +
+                                      "\nset: [duration_s=1.5]\naxes: [{key: stand.kp_Nm_per_rad, values: [[0, 0, 0], [200, 200, 200]]}]\n"
+                                      "seeds: 2\nmetrics: [base_height_mean_m, fell]\nsuccess: \"fell == false\"\n");
+  const fs::path out = scratch / "out";
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, scratch) == 0);
+  REQUIRE(fs::exists(out / "sweep_report.html"));
+  const std::string page = "file://" + fs::absolute(out / "sweep_report.html").string();
+  constexpr int kPoints = 4;
+  {
+    const json c = self_check(dump_dom_of(page, scratch));
+    CHECK(c["errors"].empty());
+    CHECK(c["rows_total"] == kPoints);
+    CHECK(c["rows_shown"] == kPoints);
+    CHECK(c["links"] == kPoints);  // every point has its own report.html
+    CHECK(c["first_id"].get<std::string>().rfind("0000-", 0) == 0);
+  }
+  {
+    const json c = self_check(dump_dom_of(page + "#status=failed", scratch));
+    CHECK(c["rows_shown"] == 2);  // the two that fell
+  }
+  {
+    const json c = self_check(dump_dom_of(page + "#filter=fell&sort=index&desc=1", scratch));
+    CHECK(c["rows_shown"] == 2);
+    CHECK(c["desc"] == true);
+    CHECK(c["first_id"].get<std::string>().rfind("0001-", 0) == 0);  // the falling points are 0 and 1; descending
+  }
+  const fs::path artifacts = fs::path(QUADSIM_BINARY_DIR) / "artifacts";
+  fs::create_directories(artifacts);
+  const fs::path png = artifacts / "sweep_report.png";
+  const quadsim::test::ChromiumResult r = quadsim::test::run_chromium(
+      {"--window-size=1280,1100", "--virtual-time-budget=" + std::to_string(kVirtualTimeBudget_ms), "--screenshot=" + png.string()},
+      page, scratch / "shot_stdout.txt", scratch / "shot_stderr.txt", scratch / "profile_shot", kChromiumDeadline_s);
+  REQUIRE(r.exit_code == 0);
+  CHECK(fs::file_size(png) > kMinScreenshotBytes);
+  std::printf("sweep report screenshot: %s\n", png.c_str());
 }

@@ -1,0 +1,75 @@
+// sweep_report.html: one page for a sweep (app/report.h).
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include "app/output_file.h"
+#include "app/report.h"
+#include "app/run.h"
+
+namespace quadsim::app {
+
+extern const std::string_view kEmbeddedReportCss;
+extern const std::string_view kEmbeddedSweepJs;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// JSON inside a <script>: "</" would end the element early.
+std::string script_safe(std::string json) {
+  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3)) json.replace(at, 2, "<\\/");
+  return json;
+}
+
+}  // namespace
+
+void write_sweep_report(const fs::path& out_dir, const Summary& sweep) {
+  Summary data = sweep;
+  for (auto& p : data["points"])
+    p["has_report"] = fs::exists(out_dir / "points" / p["id"].get<std::string>() / kReportFileName);
+  const fs::path assets = out_dir / kReportAssetsDir;
+  std::error_code ec;
+  fs::create_directories(assets, ec);
+  if (ec) throw OutputError("cannot create " + assets.string() + ": " + ec.message());
+  write_file_atomically(assets / "report.css", kEmbeddedReportCss);
+  write_file_atomically(assets / "sweep.js", kEmbeddedSweepJs);
+
+  const std::string name = fs::path(sweep.value("sweep_file", std::string("sweep"))).filename().string();
+  const Summary& c = sweep["counts"];
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(name) +
+                     " - quadsim sweep</title>\n<link rel=\"stylesheet\" href=\"report/report.css\">\n</head>\n<body>\n";
+  html += "<h1>Sweep " + html_escape(name) + "</h1>\n<p>Base scenario <code>" +
+          html_escape(sweep.value("base", std::string())) + "</code>; sweep file <code>" +
+          html_escape(sweep.value("sweep_file", std::string())) + "</code>; planned by quadsim " +
+          html_escape(sweep.value("planned_by", std::string())) + ", aggregated by " + html_escape(git_revision()) + ".</p>\n";
+  html += "<p>" + c["done"].dump() + " of " + c["points"].dump() + " points done: " + c["exit_ok"].dump() + " ran to the end, " +
+          c["failed"].dump() + " exited non-zero (fell, diverged, crashed or timed out), " + c["succeeded"].dump() +
+          " succeeded" + (sweep.value("success_criterion", std::string()).empty()
+                              ? std::string(" (exit code 0)")
+                              : " (<code>" + html_escape(sweep["success_criterion"].get<std::string>()) + "</code>)") +
+          ", " + c["not_done"].dump() + " not done. Table: <a href=\"sweep.csv\">sweep.csv</a>, <a href=\"sweep.json\">sweep.json</a>.</p>\n";
+  html += "<h2>Plots</h2>\n<div class=\"plots\">\n";
+  std::vector<std::string> plots;
+  for (const auto& e : fs::directory_iterator(out_dir, ec))
+    if (e.path().extension() == ".png" && e.path().filename().string().rfind("sweep_", 0) == 0)
+      plots.push_back(e.path().filename().string());
+  std::sort(plots.begin(), plots.end());
+  for (const auto& png : plots) {
+    const std::string svg = fs::path(png).replace_extension(".svg").string();
+    html += "<figure><a href=\"" + html_escape(svg) + "\"><img src=\"" + html_escape(png) + "\" alt=\"" + html_escape(png) +
+            "\"></a><figcaption>" + html_escape(png) + " (click for SVG)</figcaption></figure>\n";
+  }
+  if (plots.empty()) html += "<p>No plots (see the sweep's stderr: matplotlib missing, or no numeric metric).</p>\n";
+  html += "</div>\n<h2>Points</h2>\n<p>Filter <input id=\"filter\" type=\"search\" placeholder=\"any text in a row\"> "
+          "<select id=\"status\"><option value=\"all\">all</option><option value=\"ok\">ran to the end</option>"
+          "<option value=\"failed\">exited non-zero</option><option value=\"success\">succeeded</option>"
+          "<option value=\"no_success\">did not succeed</option></select> <span id=\"count\"></span>. "
+          "Click a heading to sort; an id links to that point's own report.</p>\n"
+          "<div class=\"table-wrap\"><table id=\"sweep-table\" class=\"summary\"></table></div>\n"
+          "<pre id=\"quadsim-test\" hidden></pre>\n<script>window.QUADSIM_SWEEP = " +
+          script_safe(data.dump()) + ";</script>\n<script src=\"report/sweep.js\"></script>\n</body>\n</html>\n";
+  write_file_atomically(out_dir / "sweep_report.html", html);
+}
+
+}  // namespace quadsim::app
