@@ -121,7 +121,7 @@ def _command_text(c):
     parts = []
     for key, name, unit in (("vx_mps", "vx", "m/s"), ("vy_mps", "vy", "m/s"), ("wz_rps", "wz", "rad/s")):
         v = c.get(key)
-        if isinstance(v, float) and v != 0.0:
+        if isinstance(v, (int, float)) and not isinstance(v, bool) and v != 0:
             parts.append(f"{name} {v:g} {unit}")
     return "cmd " + (", ".join(parts) if parts else "stop")
 
@@ -341,7 +341,6 @@ def _layout(fig):
 
 def save(fig, out_dir, stem):
     """Lay out, move legends off the data, check the title fits, write stem.png and stem.svg."""
-    fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     # Layout moves the axes, so the check runs after each layout until one passes.
     for attempt in range(4):
