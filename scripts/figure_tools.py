@@ -179,17 +179,23 @@ def mark_events(axes, events, t_end_s=None):
 
 # ---- legends that miss the data --------------------------------------------------------
 
-def _segments_hit_box(xy, box):
-    """True when a polyline (N x 2, display coords) enters box (x0, y0, x1, y1)."""
-    xy = xy[np.all(np.isfinite(xy), axis=1)] if len(xy) else xy
+def _segments_hit_box(xy, box, connected=True):
+    """True when a polyline (N x 2, display coords) enters box (x0, y0, x1, y1).
+
+    A non-finite point breaks the line (matplotlib draws no segment to it); with
+    connected False only the points count (a marker-only line)."""
     if len(xy) == 0:
         return False
+    finite = np.all(np.isfinite(xy), axis=1)
     x0, y0, x1, y1 = box
-    inside = (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)
+    with np.errstate(invalid="ignore"):
+        inside = finite & (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)
     if inside.any():
         return True
-    if len(xy) < 2:
+    if len(xy) < 2 or not connected:
         return False
+    drawn = finite[:-1] & finite[1:]
+    xy = np.where(np.isfinite(xy), xy, 0.0)
     # Liang-Barsky clip of every segment against the box, vectorised.
     p, q = xy[:-1], xy[1:]
     d = q - p
@@ -203,7 +209,7 @@ def _segments_hit_box(xy, box):
         tmin, tmax = np.minimum(ta, tb), np.maximum(ta, tb)
         t0 = np.where(zero, t0, np.maximum(t0, tmin))
         t1 = np.where(zero, t1, np.minimum(t1, tmax))
-    return bool((ok & (t0 <= t1)).any())
+    return bool((drawn & ok & (t0 <= t1)).any())
 
 
 def _data_paths(ax):
@@ -216,7 +222,7 @@ def _data_paths(ax):
             continue
         xy = np.asarray(line.get_xydata(), dtype=float)
         if len(xy):
-            paths.append(line.get_transform().transform(xy))
+            paths.append((line.get_transform().transform(xy), line.get_linestyle() not in ("None", "", " ")))
     for coll in ax.collections:
         if not coll.get_visible():
             continue
@@ -225,17 +231,17 @@ def _data_paths(ax):
             verts = path.vertices
             if len(verts):
                 xy = trans.transform(verts)
-                paths.append(xy)
-                # A filled shape: its box counts as covered, not only its outline.
-                paths.append(np.array([[xy[:, 0].min(), xy[:, 1].min()], [xy[:, 0].max(), xy[:, 1].max()],
-                                       [xy[:, 0].min(), xy[:, 1].max()], [xy[:, 0].max(), xy[:, 1].min()]]))
+                paths.append((xy, True))
+                # A filled shape: its box counts as covered, not only its outline (the diagonals cross it).
+                paths.append((np.array([[xy[:, 0].min(), xy[:, 1].min()], [xy[:, 0].max(), xy[:, 1].max()],
+                                        [xy[:, 0].min(), xy[:, 1].max()], [xy[:, 0].max(), xy[:, 1].min()]]), True))
         offsets = coll.get_offsets() if hasattr(coll, "get_offsets") else []
-        if len(offsets) and not len(coll.get_paths()) > 1:
-            paths.append(coll.get_offset_transform().transform(np.asarray(offsets, dtype=float)))
+        if len(offsets) and len(coll.get_paths()) <= 1:  # a scatter: its points
+            paths.append((coll.get_offset_transform().transform(np.asarray(offsets, dtype=float)), False))
     for patch in ax.patches:
         if patch.get_visible():
             bb = patch.get_window_extent()
-            paths.append(np.array([[bb.x0, bb.y0], [bb.x1, bb.y1], [bb.x0, bb.y1], [bb.x1, bb.y0]]))
+            paths.append((np.array([[bb.x0, bb.y0], [bb.x1, bb.y1], [bb.x0, bb.y1], [bb.x1, bb.y0]]), True))
     return paths
 
 
@@ -249,11 +255,11 @@ def legend_overlaps_data(ax, renderer=None):
     bb = leg.get_window_extent(renderer)
     box = (bb.x0 - LEGEND_PAD_PX, bb.y0 - LEGEND_PAD_PX, bb.x1 + LEGEND_PAD_PX, bb.y1 + LEGEND_PAD_PX)
     clip = ax.get_window_extent(renderer)
-    for xy in _data_paths(ax):
-        # Only what is drawn counts: points outside the axes are clipped away.
+    for xy, connected in _data_paths(ax):
+        # Only what is drawn counts: points outside the axes are clipped away (NaN stays NaN).
         xy = np.column_stack([np.clip(xy[:, 0], clip.x0, clip.x1), np.clip(xy[:, 1], clip.y0, clip.y1)]) \
             if len(xy) else xy
-        if _segments_hit_box(xy, box):
+        if _segments_hit_box(xy, box, connected):
             return True
     return False
 
