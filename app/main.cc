@@ -209,6 +209,15 @@ int run_command(CommandLine c, bool validate_only) {
     std::fprintf(stderr, "quadsim: error: cannot write the summary to stdout: %s\n", std::strerror(errno));
     return kExitOutputFailed;
   }
+  if (!c.quiet) {
+    // Where to look: the page first (it shows everything), then the files.
+    std::error_code ec;
+    int plots = 0;
+    for (const auto& e : std::filesystem::directory_iterator(out, ec)) plots += e.path().extension() == ".png";
+    std::fprintf(stderr, "quadsim: outputs in %s: report.html (open it in a browser), summary.json, log.csv, "
+                         "config.resolved.yaml, %d PNG plot(s)%s\n",
+                 out.c_str(), plots, config.video.enabled ? (", " + config.video.file).c_str() : "");
+  }
   if (const int signal = app::stop_signal()) {
     std::fprintf(stderr, "quadsim: interrupted by %s at t = %.4g s; outputs written\n",
                  app::signal_name(signal).c_str(), result.summary["sim_time_s"].get<double>());

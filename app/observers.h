@@ -20,12 +20,18 @@ template <class StepT>
 class LogObserver final : public Observer<StepT> {
  public:
   using Append = std::function<void(const StepT&, std::vector<double>&)>;
-  LogObserver(const std::filesystem::path& file, std::vector<std::string> channels, long every, Append append)
-      : log_(file, std::move(channels)), every_(every), append_(std::move(append)) {
+  using Latch = std::function<void(const StepT&)>;
+  // latch (optional) sees every step, logged or not, before append: events of
+  // one step (a contact, an MPC solve) that fall between logged rows reach the
+  // next row through it.
+  LogObserver(const std::filesystem::path& file, std::vector<std::string> channels, long every, Append append,
+              Latch latch = {})
+      : log_(file, std::move(channels)), every_(every), append_(std::move(append)), latch_(std::move(latch)) {
     row_.reserve(log_.channels().size());
   }
   // Throws OutputError when a row cannot be written: the run stops at once.
   std::optional<Stop> on_step(const StepT& step) override {
+    if (latch_) latch_(step);
     if (step.index % every_ == 0) {
       row_.clear();
       append_(step, row_);
@@ -40,6 +46,7 @@ class LogObserver final : public Observer<StepT> {
   CsvLog log_;
   long every_;
   Append append_;
+  Latch latch_;
   std::vector<double> row_;
 };
 

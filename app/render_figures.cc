@@ -3,7 +3,10 @@
 
 #include "app/render/image.h"
 #include "app/render_tools.h"
+#include "app/output_file.h"
 #include "core/input_error.h"
+
+#include <stdlib.h>
 
 namespace quadsim::app {
 namespace {
@@ -28,7 +31,22 @@ void render_strip(RunConfig config, const RunOptions& options, const std::vector
   config.video.enabled = false;
   config.video.frames_dir.clear();
   config.video.snapshot_times_s = times_s;
-  const RunResult result = run_scenario(config, options);
+  // The run goes into a temporary directory, removed afterwards: only the strip is asked for.
+  char scratch_template[] = "/tmp/quadsim_strip.XXXXXX";
+  if (::mkdtemp(scratch_template) == nullptr) throw OutputError("render-figures: cannot create a temporary directory");
+  const std::filesystem::path scratch = scratch_template;
+  struct Cleanup {
+    std::filesystem::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } cleanup{scratch};
+  RunOptions run_options = options;
+  run_options.out_dir = scratch / "run";
+  config.locomotion.plots = false;
+  config.swing_leg.plots = false;
+  const RunResult result = run_scenario(config, run_options);
   std::vector<render::Image> panels;
   for (const auto& path : result.summary["video"]["snapshots"]) panels.push_back(render::read_png(path.get<std::string>()));
   if (panels.size() != times_s.size())

@@ -202,6 +202,7 @@ void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions
   s["interrupted"] = signal != 0;
   s["signal"] = signal != 0 ? nlohmann::json(signal_name(signal)) : nlohmann::json(nullptr);
   s["interrupted_at_s"] = signal != 0 && s.contains("sim_time_s") ? s["sim_time_s"] : nlohmann::json(nullptr);
+  if (options.progress) std::fprintf(stderr, "  writing report.html ...\n");
   const auto report_start = std::chrono::steady_clock::now();
   write_report(options.out_dir, config, s);
   s["report_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - report_start).count();

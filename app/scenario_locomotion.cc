@@ -62,7 +62,10 @@ struct GaitChange {
 
 std::vector<std::string> locomotion_channels() {
   std::vector<std::string> c = state_channels();
-  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "pitch_ref_rad", "mpc_iterations_count"}) c.emplace_back(k);
+  // mpc_*_count and the legs' *_early_contact_bool / *_lost_contact_bool cover every step since the previous row.
+  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "pitch_ref_rad", "mpc_solves_count",
+                        "mpc_iterations_count"})
+    c.emplace_back(k);
   // What the controller was given: the truth unless `estimation` adds noise.
   for (const char* k : {"seen_base_z_m", "seen_base_roll_rad", "seen_base_pitch_rad", "seen_base_vx_mps",
                         "seen_base_vy_mps", "seen_base_vz_mps"})
@@ -88,21 +91,43 @@ void append_seen_state(const RobotState& seen, std::vector<double>& row) {
   for (int i = 0; i < 3; ++i) row.push_back(seen.base.v_W[i]);
 }
 
+// Events of single steps since the last logged row: at a 100 Hz log and 1 kHz
+// physics, a 1 ms contact event or a 40 Hz MPC solve would otherwise show in
+// a row only when it falls on a logged step.
+struct EventsSinceRow {
+  int mpc_solves = 0;
+  int mpc_iterations = 0;
+  PerLeg<bool> early{};
+  PerLeg<bool> lost{};
+  void add(const LocomotionDiagnostics& d) {
+    if (d.mpc_solved_this_step) {
+      ++mpc_solves;
+      mpc_iterations += d.mpc_iterations;
+    }
+    for (Leg leg : kAllLegs) {
+      early[index(leg)] = early[index(leg)] || d.legs[index(leg)].early_contact_event;
+      lost[index(leg)] = lost[index(leg)] || d.legs[index(leg)].lost_contact_event;
+    }
+  }
+};
+
 void append_diagnostics(const Command& cmd, const RobotState& seen, const LocomotionDiagnostics& d,
-                        std::vector<double>& row) {
+                        EventsSinceRow& events, std::vector<double>& row) {
   row.push_back(cmd.vx_mps);
   row.push_back(cmd.vy_mps);
   row.push_back(cmd.wz_rps);
   row.push_back(d.height_ref_m);
   row.push_back(d.pitch_ref_rad);
-  row.push_back(d.mpc_solved_this_step ? d.mpc_iterations : 0.0);
+  row.push_back(events.mpc_solves);
+  row.push_back(events.mpc_iterations);
   append_seen_state(seen, row);
-  for (const LegDiagnostics& l : d.legs) {
+  for (Leg leg : kAllLegs) {
+    const LegDiagnostics& l = d.legs[index(leg)];
     row.push_back(l.phase == LegPhase::kStance);
     row.push_back(l.scheduled == LegPhase::kStance);
     row.push_back(l.searching);
-    row.push_back(l.early_contact_event);
-    row.push_back(l.lost_contact_event);
+    row.push_back(events.early[index(leg)]);
+    row.push_back(events.lost[index(leg)]);
     for (int i = 0; i < 3; ++i) row.push_back(l.f_W[i]);
     for (int i = 0; i < 3; ++i) row.push_back(l.p_ref_W[i]);
     for (int i = 0; i < 3; ++i) row.push_back(l.foothold_W[i]);
@@ -272,12 +297,15 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
                                      config_.initial.base_height_m.value_or(robot.nominal.drop_height_m));
   quadruped_->reset(start, robot.standing_pose_rad);
 
-  LogObserver<LocomotionStep> log(options.out_dir / "log.csv", locomotion_channels(),
-                                  log_decimation(config_.log.rate_hz, config_.physics.dt_s),
-                                  [](const LocomotionStep& s, std::vector<double>& row) {
-                                    append_state(s.truth, row);
-                                    append_diagnostics(s.command, s.seen, s.output.diagnostics, row);
-                                  });
+  EventsSinceRow events;
+  LogObserver<LocomotionStep> log(
+      options.out_dir / "log.csv", locomotion_channels(), log_decimation(config_.log.rate_hz, config_.physics.dt_s),
+      [&events](const LocomotionStep& s, std::vector<double>& row) {
+        append_state(s.truth, row);
+        append_diagnostics(s.command, s.seen, s.output.diagnostics, events, row);
+        events = {};
+      },
+      [&events](const LocomotionStep& s) { events.add(s.output.diagnostics); });
   VideoObserver<LocomotionStep> video(recorder, *quadruped_, [](const LocomotionStep& s) {
     render::OverlayInfo info;
     info.gait = s.command.gait->name;
@@ -320,6 +348,7 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["state_source"] = plant_.state_source();
   if (lc.plots) {
     const std::string title = options.config_path.filename().string() + " @ " + git_revision();
+    if (options.progress) std::fprintf(stderr, "  plotting (scripts/plot_locomotion.py) ...\n");
     const std::string problem = run_plot_script("plot_locomotion.py", options.out_dir, title);
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
     s["plots_error"] = problem;

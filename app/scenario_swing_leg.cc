@@ -447,6 +447,7 @@ RunResult SwingLegScenario::run(const RunOptions& options) {
   s["state_source"] = c.plant == SwingPlantKind::kBullet ? "Bullet ground truth" : "analytic plant state";
   if (c.plots) {
     s["figure_error"] = render_leg_figure(c, setup_.plant->state().q, foot_path.path, options.out_dir / "leg_foot_path.png");
+    if (options.progress) std::fprintf(stderr, "  plotting (scripts/plot_swing_leg.py) ...\n");
     const std::string problem = run_plot_script("plot_swing_leg.py", options.out_dir, setup_.title,
                                                 {"--stats-from-s", std::to_string(eval.stats_from_s)});
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());

@@ -161,8 +161,10 @@ def main(argv=None):
         resid.tick_params(labelbottom=False)
         axes += [main, resid]
     it = fig.add_subplot(gs[2, :], sharex=share)
-    solved = d["mpc_iterations_count"] > 0
-    it.plot(t[solved], d["mpc_iterations_count"][solved], ".", ms=3, label="Ipopt iterations per solve")
+    # A row covers every step since the previous one: its solves and their iterations summed.
+    solves = d.get("mpc_solves_count", (d["mpc_iterations_count"] > 0).astype(float))
+    solved = solves > 0
+    it.plot(t[solved], d["mpc_iterations_count"][solved] / solves[solved], ".", ms=3, label="Ipopt iterations per solve")
     it.set_ylabel("Ipopt iterations [count]")
     it.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     # The legend on the right column's top panel: if it goes outside, it takes the right margin, not the gap.

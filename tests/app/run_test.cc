@@ -95,3 +95,39 @@ TEST_CASE("ERRATA 10: the MPC plans 10 steps of 0.025 s (0.25 s), not 10 x 0.25 
   const app::RunConfig trot = app::load_run_config(test::source_dir() / "configs/trot.yaml");
   CHECK(trot.locomotion.controller.mpc.horizon_steps * trot.locomotion.controller.mpc.dt_s == Approx(0.25));
 }
+
+// Issue 12: events of one physics step (a touchdown flagged early or late, an MPC solve) reach the
+// 100 Hz log: a row covers every step since the previous one, so the log counts what the summary counts.
+TEST_CASE("the log's event columns count every event, whatever the log rate", "[run][log]") {
+  const auto out = test::scratch_dir("run_log_events");
+  app::RunOptions o;
+  o.config_path = test::source_dir() / "configs/trot.yaml";
+  o.out_dir = out;
+  o.progress = false;
+  const app::RunResult r =
+      app::run_scenario(app::load_run_config(o.config_path, {"duration_s=3.001", "locomotion.plots=false"}), o);
+  std::istringstream log(read(out / "log.csv"));
+  std::string line;
+  std::getline(log, line);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(line);
+    for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  }
+  double solves = 0, early = 0, lost = 0;
+  while (std::getline(log, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i) {
+      const double v = std::stod(cell);
+      if (names[i] == "mpc_solves_count") solves += v;
+      if (names[i].ends_with("_early_contact_bool")) early += v;
+      if (names[i].ends_with("_lost_contact_bool")) lost += v;
+    }
+  }
+  // The summary counts over the whole run; 3001 steps make the last step a logged row, so the rows cover every step.
+  CHECK(solves == r.summary["mpc_solves"].get<double>());
+  CHECK(early + lost == r.summary["early_contacts"].get<double>() + r.summary["lost_contacts"].get<double>());
+  CHECK(early == r.summary["early_contacts"].get<double>());
+  CHECK(early > 0);  // a trot's touchdowns are flagged (issue 12 asks what they mean; here: that the log sees them)
+}

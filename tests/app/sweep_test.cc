@@ -390,3 +390,21 @@ TEST_CASE("sweep: no sbatch on PATH is one clear line, exit 7", "[sweep]") {
   CHECK(err.find("slurm.time_min") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "out"));
 }
+
+// Issue 15.7, through the same binary: a run ends by saying where its outputs are, --quiet says
+// nothing on stderr, and render-figures writes only the strip it is asked for.
+TEST_CASE("a run names its outputs on stderr, --quiet is silent, render-figures writes only the strip", "[cli][outputs]") {
+  const fs::path dir = test::scratch_dir("run_outputs");
+  std::string err;
+  REQUIRE(run_quadsim({"run", kStand, "--duration", "0.5", "--out", (dir / "loud").string()}, dir, &err) == kExitOk);
+  CHECK(err.find("quadsim: outputs in " + (dir / "loud").string() + ": report.html") != std::string::npos);
+  CHECK(err.find("writing report.html") != std::string::npos);
+  REQUIRE(run_quadsim({"run", kStand, "--duration", "0.5", "--out", (dir / "quiet").string(), "--quiet"}, dir, &err) == kExitOk);
+  CHECK(err.empty());
+  const fs::path strips = dir / "strips";
+  REQUIRE(run_quadsim({"render-figures", kStand, "--times", "0.1", "0.2", "--strip", (strips / "s.png").string()}, dir) ==
+          kExitOk);
+  std::vector<std::string> written;
+  for (const auto& e : fs::recursive_directory_iterator(strips)) written.push_back(e.path().filename().string());
+  CHECK(written == std::vector<std::string>{"s.png"});
+}
