@@ -44,6 +44,8 @@ if(QUADSIM_WITH_SIM)
   # Off-screen rendering: OSMesa alone, never libGL or GLU beside it (see ../shared/REFERENCE.md).
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   find_package(PNG REQUIRED)
+  # The video overlay's text: FreeType with a DejaVu font found at run time (app/render/font.h).
+  find_package(Freetype REQUIRED)
 endif()
 
 # Where the tests find the project's data and the shared reference models.

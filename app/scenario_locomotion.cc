@@ -278,10 +278,11 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
                                     append_state(s.truth, row);
                                     append_diagnostics(s.command, s.seen, s.output.diagnostics, row);
                                   });
-  VideoObserver<LocomotionStep> video(recorder, *quadruped_, [](const LocomotionStep& s) {
+  VideoObserver<LocomotionStep> video(recorder, *quadruped_, [this](const LocomotionStep& s) {
     render::OverlayInfo info;
     info.gait = s.command.gait->name;
     info.command = s.command;
+    info.push_force_W = plant_.push_force_W(s.truth.time_s);
     for (const LegDiagnostics& l : s.output.diagnostics.legs)
       if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
     return info;

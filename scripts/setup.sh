@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake pkg-config git
   libbullet-dev libeigen3-dev coinor-libipopt-dev liburdfdom-dev libassimp-dev
-  libosmesa6-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev catch2
+  libosmesa6-dev libfreetype-dev fonts-dejavu-core libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev catch2
   ffmpeg python3 python3-matplotlib python3-numpy
   libjs-three chromium   # the run report's 3D replay (three.js r111, copied beside report.html) and its browser tests
   clang libclang-rt-14-dev llvm   # the fuzzers (scripts/test.sh): Debian's clang, its libFuzzer, llvm-symbolizer

@@ -1,4 +1,4 @@
-# Off-screen rendering (OSMesa), video export (ffmpeg), PNG frames, the run recorder.
+# Off-screen rendering (OSMesa), overlay text (FreeType), video export (ffmpeg), PNG frames, the run recorder.
 # Links OSMesa only: libGL or GLU beside it sends the calls to GLVND and frames come back empty.
 add_library(quadsim_render
   camera.cc
@@ -18,4 +18,4 @@ add_library(quadsim_render
 target_include_directories(quadsim_render PUBLIC ${QUADSIM_SOURCE_DIR})
 target_link_libraries(quadsim_render
   PUBLIC quadsim_output quadsim_sim yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OSMESA PkgConfig::ASSIMP PNG::PNG)
+  PRIVATE PkgConfig::OSMESA PkgConfig::ASSIMP PNG::PNG Freetype::Freetype)

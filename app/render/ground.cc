@@ -33,6 +33,20 @@ constexpr double kMaxNormalSlope = 1.0;
 const Rgba kTileLight(0.80, 0.80, 0.78, 1.0);
 const Rgba kTileDark(0.62, 0.64, 0.66, 1.0);
 const Rgba kFace(0.55, 0.50, 0.45, 1.0);
+// Relief: ground above z = 0 turns towards sand, below it towards slate, fully
+// (kMaxReliefTint of the way) at kReliefFullTint_m; z = 0 keeps the plain
+// checker. The light alone barely tells a few centimetres of bumps apart.
+constexpr double kReliefFullTint_m = 0.05;
+constexpr double kMaxReliefTint = 0.6;
+const Rgba kReliefHigh(0.93, 0.80, 0.55, 1.0);
+const Rgba kReliefLow(0.30, 0.40, 0.55, 1.0);
+
+// The checker colour at height z_m, tinted by the relief.
+Rgba relief(const Rgba& rgba, double z_m) {
+  const double s = std::clamp(z_m / kReliefFullTint_m, -1.0, 1.0);
+  const Rgba& towards = s > 0.0 ? kReliefHigh : kReliefLow;
+  return rgba + kMaxReliefTint * std::abs(s) * (towards - rgba);
+}
 
 struct Vertex {
   Vec3 p;  // tile-patch frame: world shifted by (shift_x_m, shift_y_m, 0)
@@ -77,7 +91,7 @@ class MeshBuilder {
             // One quad, as the plain checker always was.
             Batch& batch = batches_[level_of(tile.h[0][0])];
             for (auto [dx, dy] : std::array<std::pair<double, double>, 4>{{{0, 0}, {kTile_m, 0}, {kTile_m, kTile_m}, {0, kTile_m}}})
-              batch.quads.push_back({Vec3(x0 + dx, y0 + dy, tile.h[0][0]), Vec3::UnitZ(), rgba});
+              batch.quads.push_back({Vec3(x0 + dx, y0 + dy, tile.h[0][0]), Vec3::UnitZ(), relief(rgba, tile.h[0][0])});
             break;
           }
           case Tile::Kind::kMesh:
@@ -158,7 +172,7 @@ class MeshBuilder {
     Batch& batch = batches_[stencil];
     for (std::size_t k = 1; k + 1 < ps.size(); ++k)
       for (std::size_t v : {std::size_t{0}, k, k + 1})
-        batch.triangles.push_back({ps[v], horizontal ? Vec3::UnitZ() : ns[v], rgba});
+        batch.triangles.push_back({ps[v], horizontal ? Vec3::UnitZ() : ns[v], relief(rgba, ps[v].z())});
   }
 
   using Samples = std::array<std::array<double, kCellsPerTile + 1>, kCellsPerTile + 1>;  // [x][y]

@@ -8,7 +8,9 @@
 // cell is split there and a vertical face joins the two sides. Farther uneven
 // tiles are a fan to their border samples unless a face crosses the border.
 // Features narrower than the samples, and faces that end inside a cell, are
-// not drawn exactly. The ground marks the stencil buffer:
+// not drawn exactly. The tiles are tinted by height (sand above z = 0, slate
+// below, ground.cc), so that relief shows apart from the lighting; the vertical
+// faces are not. The ground marks the stencil buffer:
 // each horizontal level its own value, sloped ground another, faces none; the
 // shadows are projected onto each level and the sloped ground (shadows.h).
 #pragma once

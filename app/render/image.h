@@ -33,10 +33,4 @@ Image hstack(const std::vector<Image>& images, int gap_px, const std::uint8_t ba
 // times out's size, top row first) becomes one pixel of out, rounded to nearest.
 void downsample(const std::vector<std::uint8_t>& source, int factor, Image& out);
 
-// Text in the built-in 5x7 bitmap font (printable ASCII; others draw as '?'),
-// each font pixel scale x scale, top-left at (x, y), over a translucent box.
-void draw_text(Image& image, int x, int y, const std::string& text, int scale, const std::uint8_t rgba[4]);
-int text_width_px(const std::string& text, int scale);
-int text_height_px(int scale);
-
 }  // namespace quadsim::render

@@ -15,8 +15,11 @@ constexpr double kArrowHeadRadius_m = 0.02;
 constexpr double kArrowHeadLength_m = 0.045;
 constexpr double kMinTube_m = 1e-9;      // shorter segments are not drawn
 constexpr double kMinArrow_m = 1e-6;
-constexpr int kReferenceHeightPx = 240;  // text scale 1 per this many image rows
-constexpr int kTextMarginFontPx = 4;     // from the image's top left corner
+constexpr int kImageRowsPerEm = 30;      // 16 px text (19 px lines) in a 480-row frame, 24 px in 720
+constexpr int kMinTextSize_px = 11;      // DejaVu Sans Mono stays legible down to about this
+constexpr double kTextMarginEm = 0.5;    // the box from the image's top left corner
+constexpr double kTextPadEm = 0.3;       // text from the box's edges
+constexpr double kTextBoxAlpha = 0.5;
 
 // Rotation taking +z onto the unit vector d.
 Eigen::Matrix3d z_onto(const Vec3& d) {
@@ -93,13 +96,22 @@ void draw_overlay_shapes(const Overlay& overlay, const Primitives& primitives) {
   for (const Polyline& p : overlay.polylines) draw_polyline(p, primitives);
 }
 
-void draw_overlay_text(Image& image, const Overlay& overlay, int text_scale) {
-  const int scale = text_scale > 0 ? text_scale : std::max(1, image.height / kReferenceHeightPx);
+int default_text_size_px(int image_height_px) { return std::max(kMinTextSize_px, image_height_px / kImageRowsPerEm); }
+
+void draw_overlay_text(Image& image, const Overlay& overlay, const Font& font) {
+  if (overlay.text.empty()) return;
   const std::uint8_t white[4] = {255, 255, 255, 255};
-  int y = kTextMarginFontPx * scale;
+  const int margin = static_cast<int>(kTextMarginEm * font.size_px() + 0.5);
+  const int pad = static_cast<int>(kTextPadEm * font.size_px() + 0.5);
+  // One box around all lines: no gaps between lines for the scene to flicker through.
+  int width = 0;
+  for (const std::string& line : overlay.text) width = std::max(width, font.width_px(line));
+  const int lines = static_cast<int>(overlay.text.size());
+  shade_box(image, margin, margin, width + 2 * pad, lines * font.line_height_px() + 2 * pad, kTextBoxAlpha);
+  int y = margin + pad;
   for (const std::string& line : overlay.text) {
-    draw_text(image, kTextMarginFontPx * scale, y, line, scale, white);
-    y += text_height_px(scale);
+    font.draw(image, margin + pad, y, line, white);
+    y += font.line_height_px();
   }
 }
 

@@ -2,6 +2,7 @@
 // are drawn into the GL frame; text is drawn into the finished image.
 #pragma once
 
+#include "app/render/font.h"
 #include "app/render/parts.h"
 
 namespace quadsim::render {
@@ -10,7 +11,10 @@ namespace quadsim::render {
 // z-fighting), then arrows and paths over everything. Clears the depth buffer.
 void draw_overlay_shapes(const Overlay& overlay, const Primitives& primitives);
 
-// The text lines top left; text_scale 0: from the image height.
-void draw_overlay_text(Image& image, const Overlay& overlay, int text_scale);
+// The text lines top left, over a translucent box.
+void draw_overlay_text(Image& image, const Overlay& overlay, const Font& font);
+
+// The overlay's em size for an image height when SceneOptions::text_size_px is 0.
+int default_text_size_px(int image_height_px);
 
 }  // namespace quadsim::render

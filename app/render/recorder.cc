@@ -9,6 +9,7 @@
 #include "app/output_file.h"
 #include "app/render/renderer.h"
 #include "app/render/video_writer.h"
+#include "core/rotation.h"
 
 namespace quadsim::render {
 namespace {
@@ -18,6 +19,9 @@ constexpr double kFootholdRadius_m = 0.035;
 const Rgba kForceColour(0.92, 0.2, 0.12, 1.0);
 const Rgba kContactColour(0.1, 0.75, 0.25, 1.0);
 const Rgba kFootholdColour(0.98, 0.8, 0.1, 1.0);
+// Magenta: apart from the ground forces' red, the contacts' green, the footholds' yellow, the paths' blue.
+const Rgba kPushColour(0.85, 0.1, 0.85, 1.0);
+constexpr double kMinPush_N = 1e-9;  // smaller is no push
 
 std::filesystem::path inside(const std::filesystem::path& out_dir, const std::string& p) {
   const std::filesystem::path path(p);
@@ -46,6 +50,20 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char buf[128];
   std::snprintf(buf, sizeof buf, fmt, a, b, c);
   return buf;
+}
+
+// The same columns for the command and the measurement (a mono font), so the two read as one table.
+std::string velocity_line(const char* label, double vx, double vy, double wz) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%s vx %+.2f  vy %+.2f m/s  wz %+.2f rad/s", label, vx, vy, wz);
+  return buf;
+}
+
+// The base's (vx, vy) in the heading (yaw-only) frame, as commands are given, and its yaw rate.
+Vec3 measured_velocity(const BaseState& base) {
+  const double yaw_rad = rpy_from_rotation(base.R_WB.toRotationMatrix()).z();
+  const Vec3 v_heading = Eigen::AngleAxisd(-yaw_rad, Vec3::UnitZ()) * base.v_W;
+  return Vec3(v_heading.x(), v_heading.y(), base.omega_W.z());
 }
 
 }  // namespace
@@ -85,18 +103,27 @@ struct Recorder::Impl {
                  message.c_str());
   }
 
-  void record(double t, const sim::PhysicsWorld& world, Overlay overlay, const OverlayInfo& info) {
+  // measured: the base's velocity in the heading frame (vx, vy) and its yaw rate, when known.
+  void record(double t, const sim::PhysicsWorld& world, Overlay overlay, const OverlayInfo& info,
+              const std::optional<Vec3>& measured = std::nullopt) {
     if (!(frame_due(t) || snapshot_due(t))) return;
     const auto t0 = std::chrono::steady_clock::now();
     for (const Vec3& p : info.footholds_W)
       if (config.overlay.footholds)
         overlay.markers.push_back({Marker::Kind::kDisc, p, kFootholdRadius_m, kFootholdColour});
+    if (config.overlay.pushes && config.overlay.push_scale_m_per_N > 0.0 && info.push_force_W.norm() > kMinPush_N) {
+      // The arrow ends at the base: the force as it pushes in.
+      const Vec3 p_base_W = world.base_pose().translation();
+      overlay.arrows.push_back(
+          {p_base_W - config.overlay.push_scale_m_per_N * info.push_force_W, p_base_W, kPushColour});
+    }
     if (config.overlay.text) {
       overlay.text.push_back(format("t %6.2f s", t));
       if (!info.gait.empty()) overlay.text.push_back("gait " + info.gait);
       if (info.command)
-        overlay.text.push_back(format("cmd vx %+.2f m/s  vy %+.2f m/s  wz %+.2f rad/s", info.command->vx_mps,
-                                      info.command->vy_mps, info.command->wz_rps));
+        overlay.text.push_back(velocity_line("cmd ", info.command->vx_mps, info.command->vy_mps,
+                                             info.command->wz_rps));
+      if (measured) overlay.text.push_back(velocity_line("meas", measured->x(), measured->y(), measured->z()));
       overlay.text.insert(overlay.text.end(), info.text.begin(), info.text.end());
     }
     const Camera camera = resolve_camera(config.camera, t, world.base_pose().translation());
@@ -179,7 +206,7 @@ void Recorder::on_step(double time_s, const sim::Quadruped& quadruped, const Ove
     if (oc.forces && oc.force_scale_m_per_N > 0.0)
       overlay.arrows.push_back({leg.p_contact_W, leg.p_contact_W + oc.force_scale_m_per_N * leg.f_contact_W, kForceColour});
   }
-  impl_->record(time_s, quadruped.physics(), std::move(overlay), info);
+  impl_->record(time_s, quadruped.physics(), std::move(overlay), info, measured_velocity(quadruped.state().base));
 }
 
 void Recorder::on_step(double time_s, const sim::PhysicsWorld& world, const OverlayInfo& info) {

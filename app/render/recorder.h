@@ -4,7 +4,8 @@
 // snapshots, as the `video` config asks.
 //
 //   render::Recorder recorder(config.video, options.out_dir, quadruped.physics(), config.duration_s);
-//   for each step: recorder.on_step(t, quadruped, {.gait = "trot", .command = cmd, .footholds_W = plan});
+//   for each step: recorder.on_step(t, quadruped, {.gait = "trot", .command = cmd, .footholds_W = plan,
+//                                                  .push_force_W = plant.push_force_W(t)});
 //   summary["video"] = recorder.finish();
 //
 // A missing or failing ffmpeg does not stop the run: the recorder says so on
@@ -31,6 +32,7 @@ struct OverlayInfo {
   std::string gait;                   // shown in the text overlay when not empty
   std::optional<Command> command;     // shown as vx, vy, wz
   std::vector<Vec3> footholds_W;      // planned footholds, drawn as discs on the ground
+  Vec3 push_force_W = Vec3::Zero();   // the push acting on the base now, N, world; drawn into the base when not zero
   std::vector<std::string> text;      // extra lines under the others
 };
 
@@ -49,7 +51,8 @@ class Recorder {
   // Whether on_step at this time renders anything (to skip building OverlayInfo).
   bool due(double time_s) const;
 
-  // Ground forces and contacts come from the quadruped's state.
+  // Ground forces, contacts and the measured velocity (heading frame, beside
+  // the command) come from the quadruped's state.
   void on_step(double time_s, const sim::Quadruped& quadruped, const OverlayInfo& info = {});
   // Any world (e.g. the fixed-base single leg): links and the given overlays only.
   void on_step(double time_s, const sim::PhysicsWorld& world, const OverlayInfo& info = {});

@@ -42,19 +42,25 @@ struct CameraConfig {
   }
 };
 
-// What the overlays show. Forces are drawn from the foot, force_scale_m_per_N long per newton.
+// What the overlays show. Ground forces are drawn from the foot,
+// force_scale_m_per_N long per newton; pushes into the base origin,
+// push_scale_m_per_N long per newton (longer: a push lasts a few frames and must be seen).
 struct OverlayConfig {
   bool forces = true;
   bool contacts = true;
   bool footholds = true;
+  bool pushes = true;
   bool text = true;
   double force_scale_m_per_N = 0.0015;
+  double push_scale_m_per_N = 0.003;
   template <class V> void visit(V& v) {
     v("forces", forces);
     v("contacts", contacts);
     v("footholds", footholds);
+    v("pushes", pushes);
     v("text", text);
     v("force_scale_m_per_N", force_scale_m_per_N, config::between(0.0, 1.0));
+    v("push_scale_m_per_N", push_scale_m_per_N, config::between(0.0, 1.0));
   }
 };
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/render/camera.h"
+#include "app/render/font.h"
 #include "app/render/gl.h"
 #include "app/render/ground.h"
 #include "app/render/lighting.h"
@@ -36,6 +37,7 @@ struct SceneRenderer::Impl {
   Primitives primitives;
   GroundMesh ground;  // built at the first frame, rebuilt as the camera moves on
   std::vector<Part> parts;
+  std::unique_ptr<Font> font;  // the overlay text's, loaded with the renderer so that a missing font fails early
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, render_width(), render_height()))
@@ -54,6 +56,8 @@ SceneRenderer::SceneRenderer(const RobotDescription& robot, const SceneOptions& 
   m.width = width_px;
   m.height = height_px;
   m.options = options;
+  m.font = std::make_unique<Font>(find_font_file(),
+                                  options.text_size_px > 0 ? options.text_size_px : default_text_size_px(height_px));
   m.buffer.assign(static_cast<std::size_t>(m.render_width()) * m.render_height() * 4, 0);
   m.context = OSMesaCreateContextExt(OSMESA_RGBA, kDepthBits, kStencilBits, 0, nullptr);
   if (m.context == nullptr) throw RenderError("OSMesaCreateContextExt failed (no software OpenGL available)");
@@ -111,7 +115,7 @@ Image SceneRenderer::render(const std::vector<Eigen::Isometry3d>& T_WL, const Ca
   } else {
     downsample(m.buffer, m.options.supersample, image);
   }
-  draw_overlay_text(image, overlay, m.options.text_scale);
+  draw_overlay_text(image, overlay, *m.font);
   return image;
 }
 

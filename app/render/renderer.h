@@ -12,10 +12,11 @@
 //   ground.*         the terrain, drawn from sim::terrain_height; stencil marks for shadows
 //   shadows.*        the robot projected along the sun onto the ground
 //   overlays.*       markers, arrows, paths (GL) and text lines (into the image)
+//   font.*           text through FreeType (only font.cc sees FreeType)
 //
 // A scene is a robot description (URDF primitives and meshes, colours from the
 // URDF materials times the mesh files' material colours), the ground (checker
-// tiles over any terrain) and overlays (arrows, markers, paths, text).
+// tiles over any terrain, tinted by height) and overlays (arrows, markers, paths, text).
 // World frame: z up, metres.
 #pragma once
 
@@ -89,7 +90,7 @@ struct SceneOptions {
   bool ground = true;
   sim::Terrain terrain;           // drawn from sim::terrain_height, whatever its type
   bool shadows = true;            // exact on level ground; on sloped ground onto the plane under the base
-  int text_scale = 0;             // font pixels; 0: from the image height
+  int text_size_px = 0;           // the overlay text's em size; 0: from the image height (overlays.cc)
   // Anti-aliasing: render at this multiple of the size and average each
   // block down (1: off; 2 costs about 4x the fill time). 1 to 4.
   int supersample = 1;
@@ -99,7 +100,8 @@ struct SceneOptions {
 // exist in one thread (each render makes its own context current).
 class SceneRenderer {
  public:
-  // Throws RenderError when OSMesa fails or a mesh cannot be read.
+  // Throws RenderError when OSMesa fails or a mesh cannot be read, InputError
+  // when the overlay font is missing (font.h: find_font_file).
   SceneRenderer(const RobotDescription& robot, const SceneOptions& options, int width_px, int height_px);
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;

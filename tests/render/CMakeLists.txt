@@ -1,4 +1,5 @@
 quadsim_add_test(render_tests
+  overlay_test.cc
   render_test.cc
   video_test.cc
 )

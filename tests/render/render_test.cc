@@ -1,13 +1,16 @@
 // The renderer: frames of a fixed scene are not empty, are reproducible, need
-// no display; the built-in font; the single-leg figure.
+// no display; the overlay font; terrain relief; the single-leg figure.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cstdlib>
 #include <set>
 
+#include "app/render/font.h"
 #include "app/render/image.h"
 #include "app/render/renderer.h"
 #include "app/run_config.h"
+#include "core/input_error.h"
 #include "sim/quadruped.h"
 #include "test_paths.h"
 
@@ -238,18 +241,176 @@ TEST_CASE("a step's vertical face is drawn, up or down, from terrain_height alon
   }
 }
 
-TEST_CASE("the built-in font draws every printable character", "[render][font]") {
-  render::Image image(400, 40);
+namespace {
+
+// The ground alone (no robot, no shadows) from above at 40 deg, as colours in the lower half of the frame.
+std::set<std::uint32_t> ground_colours(const Scene& scene, const sim::Terrain& terrain, const std::filesystem::path& png) {
+  RobotDescription empty = scene.description;
+  for (auto& link : empty.links) link.visuals.clear();
+  render::SceneOptions options;
+  options.terrain = terrain;
+  options.shadows = false;
+  render::SceneRenderer renderer(empty, options, kWidth, kHeight);
+  render::Camera camera;
+  camera.eye_W = Vec3(-1.5, -1.5, 1.8);
+  camera.target_W = Vec3(0.3, 0.3, 0.0);
+  const render::Image image = renderer.render(scene.poses, camera);
+  render::write_png(png, image);
+  std::set<std::uint32_t> colours;
+  for (int y = kHeight / 2; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      colours.insert(std::uint32_t(p[0]) << 16 | std::uint32_t(p[1]) << 8 | p[2]);
+    }
+  return colours;
+}
+
+sim::Terrain bumpy_field(double amplitude_m) {
+  sim::Terrain field;
+  field.type = sim::Terrain::Type::kHeightField;
+  field.rows = field.cols = 61;
+  field.spacing_m = 0.1;
+  for (int r = 0; r < field.rows; ++r)
+    for (int c = 0; c < field.cols; ++c) field.heights_m.push_back(amplitude_m * std::sin(0.5 * r) * std::cos(0.4 * c));
+  return field;
+}
+
+// Bumps of +-4 cm: the terrain tests' field, a typical rough-terrain amplitude.
+constexpr double kBumpAmplitude_m = 0.04;
+// The field's ground takes at least this many distinct colours: measured 6431 with the relief
+// tint, 349 with the lighting alone (flat ground: 2), so this fails without the tint.
+constexpr std::size_t kMinReliefColours = 1500;
+
+}  // namespace
+
+TEST_CASE("terrain relief shows as more shades on a height field than on flat ground", "[render][terrain]") {
+  Scene scene;
+  const auto dir = test::scratch_dir("render_relief");
+  const auto flat = ground_colours(scene, sim::Terrain{}, dir / "flat.png");
+  const auto field = ground_colours(scene, bumpy_field(kBumpAmplitude_m), dir / "field.png");
+  INFO("distinct ground colours: flat " << flat.size() << ", height field " << field.size());
+  CHECK(field.size() > flat.size());
+  CHECK(field.size() >= kMinReliefColours);
+}
+
+TEST_CASE("level ground above or below zero is tinted apart from ground at zero", "[render][terrain]") {
+  // Equal normals light a raised plateau exactly as the ground at z = 0: only the relief tint tells them apart.
+  Scene scene;
+  const auto dir = test::scratch_dir("render_relief");
+  RobotDescription empty = scene.description;
+  for (auto& link : empty.links) link.visuals.clear();
+  render::Camera camera;
+  camera.eye_W = Vec3(0.0, -0.01, 3.0);  // straight down (a hair off the view-up axis)
+  camera.target_W = Vec3(0.25, 0.25, 0.0);
+  auto centre = [&](double level_m, const char* name) {
+    sim::Terrain terrain;
+    if (level_m != 0.0) {
+      terrain.type = sim::Terrain::Type::kHeightField;
+      terrain.rows = terrain.cols = 201;
+      terrain.spacing_m = 0.1;
+      terrain.heights_m.assign(static_cast<std::size_t>(terrain.rows) * terrain.cols, level_m);
+    }
+    render::SceneOptions options;
+    options.terrain = terrain;
+    options.shadows = false;
+    render::SceneRenderer renderer(empty, options, kWidth, kHeight);
+    const render::Image image = renderer.render(scene.poses, camera);
+    render::write_png(dir / (std::string(name) + ".png"), image);
+    const std::uint8_t* p = image.pixel(kWidth / 2, kHeight / 2);
+    return std::array<std::uint8_t, 3>{p[0], p[1], p[2]};
+  };
+  const auto zero = centre(0.0, "level_0cm");
+  const auto high = centre(0.06, "level_+6cm");
+  const auto low = centre(-0.06, "level_-6cm");
+  INFO("centre rgb: z 0 " << int(zero[0]) << " " << int(zero[1]) << " " << int(zero[2]) << "; +6 cm " << int(high[0])
+                          << " " << int(high[1]) << " " << int(high[2]) << "; -6 cm " << int(low[0]) << " "
+                          << int(low[1]) << " " << int(low[2]));
+  CHECK(differs(high.data(), zero.data()));
+  CHECK(differs(low.data(), zero.data()));
+  CHECK(int(high[0]) > int(high[2]));  // warm above
+  CHECK(int(low[2]) > int(low[0]));    // cool below
+}
+
+namespace {
+
+// Em size of the font tests: 20 px gives DejaVu Sans Mono a 4-5 px descender.
+constexpr int kFontTestSize_px = 20;
+// 'g', 'j', 'p', 'q', 'y' have at least this many ink rows below the baseline (measured 4 at 20 px)...
+constexpr int kMinDescender_px = 3;
+// ...and 'a', 'c', 'e', 'n', 'o', 'x' at most this many: the overshoot of round letters (measured 0).
+constexpr int kMaxBaselineOvershoot_px = 1;
+constexpr int kInkLevel = 64;  // a pixel of 255 with more than a quarter coverage is ink
+
+// Rows with ink below the baseline (the first row under the pen position is
+// baseline_row) in a black image; -baseline_row - 1 when there is no ink at all.
+int rows_below_baseline(const render::Image& image, int baseline_row) {
+  for (int y = image.height - 1; y >= 0; --y)
+    for (int x = 0; x < image.width; ++x)
+      if (image.pixel(x, y)[0] > kInkLevel) return y - baseline_row + 1;
+  return -baseline_row - 1;
+}
+
+long ink_pixels(const render::Image& image) {
+  long n = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) n += image.pixel(x, y)[0] > kInkLevel;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("the overlay font has descenders below the baseline", "[render][font]") {
+  const render::Font font(render::find_font_file(), kFontTestSize_px);
+  const std::uint8_t white[4] = {255, 255, 255, 255};
+  const int baseline = font.ascent_px();  // text drawn at y = 0
+  auto below = [&](char c) {
+    render::Image image(2 * kFontTestSize_px, font.line_height_px());
+    font.draw(image, 0, 0, std::string(1, c), white);
+    return rows_below_baseline(image, baseline);
+  };
+  for (const char c : std::string("gjpqy")) {
+    INFO("'" << c << "': " << below(c) << " ink rows below the baseline");
+    CHECK(below(c) >= kMinDescender_px);
+  }
+  for (const char c : std::string("acenox")) {
+    INFO("'" << c << "': " << below(c) << " ink rows below the baseline");
+    CHECK(below(c) >= 0);  // ink above the baseline at all
+    CHECK(below(c) <= kMaxBaselineOvershoot_px);
+  }
+  CHECK(font.descent_px() >= kMinDescender_px);
+}
+
+TEST_CASE("the overlay font draws every printable character, the same each time", "[render][font][determinism]") {
+  const render::Font font(render::find_font_file(), kFontTestSize_px);
+  const std::uint8_t white[4] = {255, 255, 255, 255};
+  for (char c = '!'; c <= '~'; ++c) {
+    render::Image image(2 * kFontTestSize_px, font.line_height_px());
+    font.draw(image, 0, 0, std::string(1, c), white);
+    INFO("'" << c << "'");
+    CHECK(ink_pixels(image) > 0);
+  }
+  // Mono: every character advances the same, so columns of numbers line up.
+  CHECK(font.width_px("vx +0.50") == font.width_px("vy -1.25"));
   std::string all;
   for (char c = ' '; c <= '~'; ++c) all += c;
-  const std::uint8_t white[4] = {255, 255, 255, 255};
-  render::draw_text(image, 0, 0, all.substr(0, 48), 1, white);
-  render::draw_text(image, 0, 14, all.substr(48), 1, white);
-  long lit = 0;
-  for (std::size_t i = 0; i < image.rgba.size(); i += 4) lit += image.rgba[i] == 255;
-  CHECK(lit > 500);
-  CHECK(render::text_width_px("abc", 2) == (3 * 6 - 1 + 4) * 2);
-  render::write_png(test::scratch_dir("render_font") / "font.png", image);
+  auto sheet = [&](const render::Font& f) {
+    render::Image image(f.width_px(all.substr(0, 48)) + 8, 2 * f.line_height_px() + 8);
+    for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;  // opaque black, for the PNG
+    f.draw(image, 4, 4, all.substr(0, 48), white);
+    f.draw(image, 4, 4 + f.line_height_px(), all.substr(48) + " °", white);
+    return image;
+  };
+  const render::Image first = sheet(font);
+  render::write_png(test::scratch_dir("render_font") / "font.png", first);
+  // The same pixels from the same font object (its glyph cache warm) and from a fresh one.
+  CHECK(render::image_hash(sheet(font)) == render::image_hash(first));
+  const render::Font again(render::find_font_file(), kFontTestSize_px);
+  CHECK(render::image_hash(sheet(again)) == render::image_hash(first));
+  // A missing font file is an input error naming it.
+  setenv("QUADSIM_FONT", "/nonexistent/font.ttf", 1);
+  CHECK_THROWS_WITH(render::find_font_file(), Catch::Contains("/nonexistent/font.ttf"));
+  unsetenv("QUADSIM_FONT");
+  CHECK_THROWS_AS(render::Font(test::source_dir() / "CMakeLists.txt", kFontTestSize_px), InputError);
 }
 
 TEST_CASE("the single leg and its foot path render (Figs. 3.15, 3.27)", "[render][leg]") {
