@@ -306,10 +306,11 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
         events = {};
       },
       [&events](const LocomotionStep& s) { events.add(s.output.diagnostics); });
-  VideoObserver<LocomotionStep> video(recorder, *quadruped_, [](const LocomotionStep& s) {
+  VideoObserver<LocomotionStep> video(recorder, *quadruped_, [this](const LocomotionStep& s) {
     render::OverlayInfo info;
     info.gait = s.command.gait->name;
     info.command = s.command;
+    info.push_force_W = plant_.push_force_W(s.truth.time_s);
     for (const LegDiagnostics& l : s.output.diagnostics.legs)
       if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
     return info;
