@@ -376,8 +376,9 @@ YAML::Node load_yaml(const std::filesystem::path& file) {
     std::ifstream in(file);
     YAML::Parser parser(in);
     DuplicateKeyFinder finder(file.string());
-    while (parser.HandleNextDocument(finder)) {
-    }
+    // The first document only, as LoadFile reads: on some malformed input (a stray '}') yaml-cpp's
+    // HandleNextDocument keeps returning true without consuming anything (found by all three fuzzers).
+    parser.HandleNextDocument(finder);
     return root;
   } catch (const YAML::ParserException& e) {
     throw input_error(file.string(), "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
