@@ -16,6 +16,7 @@
 #include "app/sweep.h"
 #include "app/sweep_files.h"
 #include "app/sweep_run.h"
+#include "app/sweep_slurm.h"
 
 #ifndef QUADSIM_SOURCE_DIR
 #error "QUADSIM_SOURCE_DIR must be defined by the build"
@@ -35,23 +36,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// A program on PATH ("" if none).
-std::string on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/bin:/bin";
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const fs::path candidate = fs::path(dirs.substr(start, end - start)) / name;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-    start = end + 1;
-  }
-  return "";
-}
-
 // Submission to the first instant the task runs, for a one-task array; null with the reason when no cluster answers.
 Json slurm_latency(const fs::path& dir) {
-  const std::string sbatch = on_path("sbatch");
+  const std::string sbatch = find_on_path("sbatch");
   if (sbatch.empty()) return {{"submit_to_first_task_s", nullptr}, {"why_not", "sbatch not on PATH"}};
   const fs::path stamp = dir / "slurm_started";
   const fs::path script = dir / "latency.sbatch";

@@ -46,6 +46,12 @@ std::size_t below(std::mt19937_64& rng, std::size_t n) {
   }
 }
 
+// The range's value at s in [0, 1]: from + s (to - from), on its scale.
+double range_value(const AxisRange& r, double s) {
+  if (r.scale == AxisScale::kLog) return std::exp(std::log(r.from) + s * (std::log(r.to) - std::log(r.from)));
+  return r.from + s * (r.to - r.from);
+}
+
 // One axis ready to sample: its values (list axes, or a range expanded on a
 // grid) and, for a range, how to draw a continuous value at u in [0, 1).
 struct Axis {
@@ -54,9 +60,7 @@ struct Axis {
   std::optional<AxisRange> range;
   std::string at(double u) const {
     if (!range) return values[std::min(values.size() - 1, static_cast<std::size_t>(u * values.size()))];
-    if (range->scale == AxisScale::kLog)
-      return number_text(std::exp(std::log(range->from) + u * (std::log(range->to) - std::log(range->from))));
-    return number_text(range->from + u * (range->to - range->from));
+    return number_text(range_value(*range, u));
   }
 };
 
@@ -74,9 +78,7 @@ Axis expand_axis(const SweepAxis& a, const std::string& file, const std::string&
                                                     ": a log scale needs both > 0");
     for (int i = 0; i < r.count; ++i) {
       const double s = r.count == 1 ? 0.0 : static_cast<double>(i) / (r.count - 1);
-      axis.values.push_back(r.scale == AxisScale::kLog
-                                ? grid_text(std::exp(std::log(r.from) + s * (std::log(r.to) - std::log(r.from))))
-                                : grid_text(r.from + s * (r.to - r.from)));
+      axis.values.push_back(grid_text(range_value(r, s)));
     }
     // The end points exactly as written, not as the formula rounds them.
     axis.values.front() = number_text(r.from);

@@ -206,8 +206,15 @@ PointProcess start_point(const fs::path& out_dir, const Json& plan, int index, c
   return {index, pid, std::chrono::steady_clock::now()};
 }
 
+// How a point ended, as its point.json records it.
+struct PointEnd {
+  int index = -1;
+  int exit_code = -1;
+  double wall_s = 0.0;
+};
+
 // Writes the point's point.json from how its child ended (waitpid status).
-void finish_point(const fs::path& out_dir, const Json& plan, const PointProcess& p, int status) {
+PointEnd finish_point(const fs::path& out_dir, const Json& plan, const PointProcess& p, int status) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - p.started).count();
   const Json& point = plan["points"][p.index];
   const fs::path dir = point_dir(out_dir, plan, p.index);
@@ -282,6 +289,7 @@ void finish_point(const fs::path& out_dir, const Json& plan, const PointProcess&
   record["reason"] = reason;
   record["summary"] = summary.has_value();
   write_file_atomically(dir / kPointFile, record.dump(2) + "\n");
+  return {p.index, exit_code, wall_s};
 }
 
 // Supervises running points until all have ended: past timeout_s a point is
@@ -296,8 +304,8 @@ class PointSupervisor {
   }
   void add(PointProcess p) { running_.push_back(p); }
   std::size_t running() const { return running_.size(); }
-  // One look at every point; returns the indices that ended.
-  std::vector<int> poll() {
+  // One look at every point; returns those that ended (their point.json written).
+  std::vector<PointEnd> poll() {
     const auto now = std::chrono::steady_clock::now();
     if (stop_signal() != 0 && !stopping_) {
       stopping_ = true;
@@ -308,7 +316,7 @@ class PointSupervisor {
         ::kill(-p.pid, SIGTERM);
       }
     }
-    std::vector<int> ended;
+    std::vector<PointEnd> ended;
     for (std::size_t i = 0; i < running_.size();) {
       PointProcess& p = running_[i];
       if (!p.timed_out && !p.interrupted && now - p.started > timeout_) {
@@ -319,8 +327,7 @@ class PointSupervisor {
       int status = 0;
       const int r = ::waitpid(p.pid, &status, WNOHANG);
       if (r == p.pid) {
-        finish_point(out_dir_, plan_, p, status);
-        ended.push_back(p.index);
+        ended.push_back(finish_point(out_dir_, plan_, p, status));
         running_.erase(running_.begin() + static_cast<long>(i));
       } else {
         ++i;
@@ -368,12 +375,11 @@ void run_local(const fs::path& out_dir, const std::vector<int>& todo, const Swee
   while (next < todo.size() || supervisor.running() > 0) {
     while (stop_signal() == 0 && next < todo.size() && static_cast<int>(supervisor.running()) < jobs)
       supervisor.add(start_point(out_dir, plan, todo[next++], options.runner));
-    for (const int index : supervisor.poll()) {
+    for (const PointEnd& end : supervisor.poll()) {
       ++finished;
       ++outcome.ran;
-      const auto record = read_json(point_dir(out_dir, plan, index) / kPointFile);
-      if (record) busy_s += record->value("wall_s", 0.0);
-      if (!record || record->value("exit_code", -1) != 0) ++outcome.failed;
+      busy_s += end.wall_s;
+      if (end.exit_code != 0) ++outcome.failed;
     }
     if (stop_signal() != 0 && supervisor.running() == 0) break;
     print_progress(false);

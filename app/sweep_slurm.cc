@@ -32,7 +32,8 @@ constexpr int kMaxSqueueFailures = 30;
 // supervisor would have recorded.
 constexpr double kTimeMargin_s = 60.0;
 
-// A program on PATH, as a shell would find it; "" if none.
+}  // namespace
+
 std::string find_on_path(const std::string& name) {
   const char* path = std::getenv("PATH");
   std::stringstream ss(path ? path : "/usr/bin:/bin");
@@ -43,6 +44,8 @@ std::string find_on_path(const std::string& name) {
   }
   return "";
 }
+
+namespace {
 
 std::string first_line(const std::string& text) {
   const auto end = text.find('\n');

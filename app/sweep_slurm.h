@@ -25,6 +25,9 @@ class SlurmError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A program on PATH, as a shell would find it (sbatch, squeue); "" if none.
+std::string find_on_path(const std::string& name);
+
 // "0-3,7,9-12": indices (sorted, distinct) as a Slurm array list.
 std::string slurm_array_list(const std::vector<int>& indices);
 
