@@ -25,6 +25,7 @@ add_library(quadsim_app
   config_io.cc
   run_config.cc
   run_common.cc
+  segment_stats.cc
   quadruped_plant.cc
   ${scenario_sources}
   csv_log.cc

@@ -195,6 +195,7 @@ int run_command(CommandLine c, bool validate_only) {
   if (!c.frames_dir.empty()) check_writable_dir("--frames", c.frames_dir, c.frames_dir);
   if (validate_only) {
     std::printf("%s: ok (%s)\n", c.config_file.c_str(), scenario->describe().c_str());
+    for (const std::string& line : scenario->details()) std::printf("%s\n", line.c_str());
     return kExitOk;
   }
   app::RunOptions options;

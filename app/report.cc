@@ -38,7 +38,9 @@ std::string summary_table(const Summary& summary) {
   std::string out = "<table class=\"summary\" id=\"summary\">\n";
   for (const auto& [key, value] : summary.items()) {
     out += "<tr><th>" + html_escape(key) + "</th><td>";
-    if (value.is_object()) {
+    if (key == "segments" && value.is_array()) {
+      out += "<a href=\"#segments\">" + std::to_string(value.size()) + " command segments: see the per-segment table</a>";
+    } else if (value.is_object()) {
       out += "<table class=\"nested\">";
       for (const auto& [k, v] : value.items()) out += "<tr><th>" + html_escape(k) + "</th><td>" + json_cell(v) + "</td></tr>";
       out += "</table>";
@@ -59,6 +61,35 @@ std::string summary_table(const Summary& summary) {
     out += "</td></tr>\n";
   }
   return out + "</table>\n";
+}
+
+// summary.json's "segments" (app/segment_stats.h): one row per command segment,
+// the command first, then the means and errors after the settle time.
+std::string segment_table(const Summary& summary) {
+  if (!summary.contains("segments") || !summary["segments"].is_array() || summary["segments"].empty()) return "";
+  const auto cell = [](const nlohmann::json& v) { return "<td>" + json_cell(v) + "</td>"; };
+  std::string out = "<section id=\"segments-section\"><h2>Per-segment figures</h2>\n<p class=\"note\">One row per command "
+                    "segment (locomotion.commands), every key of the command resolved. The statistics start " +
+                    html_escape(number(summary.value("segment_settle_s", 0.0))) +
+                    " s (segment_settle_s) after the segment starts; a shorter segment has none. Velocities in the heading "
+                    "frame; height: base origin above the terrain under it; errors: mean minus command.</p>\n"
+                    "<div class=\"table-wrap\"><table class=\"segments\" id=\"segments\">\n<tr><th>t from, s</th><th>t to, s</th>"
+                    "<th>gait</th><th>vx cmd, m/s</th><th>vy cmd, m/s</th><th>wz cmd, rad/s</th><th>height cmd, m</th>"
+                    "<th>pitch cmd, rad</th><th>n</th><th>vx mean</th><th>vx error</th><th>vy mean</th><th>vy error</th>"
+                    "<th>yaw rate mean</th><th>yaw rate error</th><th>height mean</th><th>height error</th>"
+                    "<th>velocity RMS error, m/s</th></tr>\n";
+  for (const nlohmann::json& seg : summary["segments"]) {
+    const nlohmann::json command = seg.value("command", nlohmann::json::object());
+    out += "<tr class=\"segment\">";
+    for (const char* k : {"t_from_s", "t_to_s"}) out += cell(seg.value(k, nlohmann::json()));
+    for (const char* k : {"gait", "vx_mps", "vy_mps", "wz_rps", "body_height_m", "body_pitch_rad"})
+      out += cell(command.value(k, nlohmann::json()));
+    for (const char* k : {"n_samples", "vx_mean_mps", "vx_error_mps", "vy_mean_mps", "vy_error_mps", "yaw_rate_mean_rps",
+                          "yaw_rate_error_rps", "height_mean_m", "height_error_m", "velocity_rms_error_mps"})
+      out += cell(seg.value(k, nlohmann::json()));
+    out += "</tr>\n";
+  }
+  return out + "</table></div></section>\n";
 }
 
 std::vector<std::string> plot_files(const fs::path& out_dir) {
@@ -138,6 +169,7 @@ window.addEventListener('error', function (e) {
          "base pose (the single-leg experiment).</p></section>\n";
   }
   h += "<section><h2>Summary</h2>\n" + summary_table(summary) + "</section>\n";
+  h += segment_table(summary);
   h += "<section><h2>Events</h2>\n<table class=\"events\" id=\"timeline\"><tr><th>t, s</th><th>kind</th><th>event</th></tr>\n";
   for (const Event& e : tl.events)
     h += "<tr class=\"event-" + e.kind + "\" data-kind=\"" + e.kind + "\" data-t=\"" + number(e.t_s) + "\"><td>" +
@@ -150,9 +182,15 @@ window.addEventListener('error', function (e) {
   const std::vector<std::string> plots = plot_files(out_dir);
   if (!plots.empty()) {
     h += "<section><h2>Plots</h2>\n<div class=\"plots\">\n";
-    for (const std::string& p : plots)
+    for (const std::string& p : plots) {
+      // The vector version the plot scripts write beside each PNG, linked when it is there.
+      const std::string svg = fs::path(p).replace_extension(".svg").string();
+      const std::string svg_link = fs::is_regular_file(out_dir / svg)
+                                       ? " (<a class=\"svg\" href=\"" + html_escape(svg) + "\">SVG</a>)" : std::string();
       h += "<figure><a href=\"" + html_escape(p) + "\"><img src=\"" + html_escape(p) + "\" alt=\"" + html_escape(p) +
-           "\"></a><figcaption>" + html_escape(p) + "</figcaption></figure>\n";
+           "\"></a><figcaption><a class=\"png\" href=\"" + html_escape(p) + "\">" + html_escape(p) + "</a>" + svg_link +
+           "</figcaption></figure>\n";
+    }
     h += "</div></section>\n";
   }
   h += "<section><h2>Configuration</h2><details><summary>config.resolved.yaml (every value, defaults included)</summary><pre>" +

@@ -28,6 +28,8 @@ constexpr double kStepTerrainSpacing_m = 0.05;  // a step's edge is a ramp this 
 constexpr int kMaxTerrainSamplesPerSide = 400;
 // The timeline lists at most this many contact events of each kind; the rest are counted.
 constexpr int kMaxListedContactEvents = 200;
+// A gait switch within this of its request is "as requested" (a physics step is 1e-3 s or more).
+constexpr double kSameInstant_s = 1e-6;
 
 // The channels the replay uses; the others (velocities, torques, references of the
 // controller) stay in log.csv only, to keep log.js small.
@@ -234,7 +236,26 @@ Timeline timeline(const RunConfig& config, const Summary& summary, const Log& lo
   Timeline tl;
   if (config.scenario == ScenarioKind::kLocomotion) {
     const LocomotionConfig& lc = config.locomotion;
-    for (const GaitSegment& g : lc.gaits) tl.events.push_back({g.t_s, "gait", "gait " + g.gait.path.stem().string()});
+    // Gait changes as the controller made them (summary.json's gait_changes); a summary from before those were recorded: the config's schedule.
+    const bool seen = summary.contains("gait_changes") && summary["gait_changes"].is_array();
+    if (seen) {
+      for (const nlohmann::json& g : summary["gait_changes"]) {
+        const std::string gait = g.value("gait", std::string("?"));
+        const double requested_s = g.value("requested_at_s", 0.0);
+        const nlohmann::json& effect = g.value("in_effect_from_s", nlohmann::json());
+        if (!effect.is_number()) {
+          tl.events.push_back({requested_s, "gait", "gait " + gait + fmt(" requested at %.4g s; the run ended before the switch", requested_s)});
+        } else if (effect.get<double>() - requested_s > kSameInstant_s) {
+          tl.events.push_back({effect.get<double>(), "gait", "gait " + gait + fmt(" in effect (requested at %.4g s, switched at the next "
+                                                                                   "instant with all four feet in stance, %.3g s later)",
+                                                                                   requested_s, effect.get<double>() - requested_s)});
+        } else {
+          tl.events.push_back({effect.get<double>(), "gait", "gait " + gait + " in effect (as requested)"});
+        }
+      }
+    } else {
+      for (const GaitSegment& g : lc.gaits) tl.events.push_back({g.t_s, "gait", "gait " + g.gait.path.stem().string() + " (scheduled)"});
+    }
     for (const CommandSegment& c : lc.commands)
       tl.events.push_back({c.t_s, "command", fmt("command vx %.3g m/s, vy %.3g m/s, wz %.3g rad/s", c.vx_mps, c.vy_mps, c.wz_rps)});
     for (const PushConfig& p : lc.pushes)
@@ -254,8 +275,12 @@ Timeline timeline(const RunConfig& config, const Summary& summary, const Log& lo
     if (early > kMaxListedContactEvents || lost > kMaxListedContactEvents)
       tl.notes.push_back("Contact events: " + std::to_string(early) + " early, " + std::to_string(lost) + " lost; the first " +
                          std::to_string(kMaxListedContactEvents) + " of each kind are listed.");
-    tl.notes.push_back("Gait and command changes and pushes are the config's schedule (the log carries no gait name, and a "
-                       "gait change waits for the next instant with all four feet in stance); contact events are "
+    tl.notes.push_back(std::string(seen ? "Gait changes are when the controller switched gait, from its gait at every physics "
+                                          "step (summary.json gait_changes; the log has no gait column). "
+                                        : "Gait changes are the config's schedule (this summary has no gait_changes, and the "
+                                          "log no gait column): a change takes effect at the next instant with all four feet "
+                                          "in stance, not at the time shown. ") +
+                       "Command changes and pushes are the config's schedule, applied at their times; contact events are "
                        "rising edges of the log's early/lost-contact channels, at the log's rate.");
   } else {
     tl.notes.push_back("This scenario logs no gait, command, push or contact events.");

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "app/run.h"
 
@@ -20,6 +21,8 @@ class Scenario {
   virtual ~Scenario() = default;
   // One line for `validate`: what would run.
   virtual std::string describe() const = 0;
+  // More lines for `validate`, each printed as it is (e.g. a locomotion run's command segments).
+  virtual std::vector<std::string> details() const { return {}; }
   // Steps the loop, writes the out directory (config.resolved.yaml, log.csv,
   // plots, summary.json last) and returns the summary.
   virtual RunResult run(const RunOptions& options) = 0;

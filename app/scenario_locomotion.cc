@@ -14,6 +14,7 @@
 #include "app/observers.h"
 #include "app/quadruped_plant.h"
 #include "app/scenario.h"
+#include "app/segment_stats.h"
 #include "core/rotation.h"
 
 namespace quadsim::app {
@@ -163,8 +164,9 @@ class LocomotionSchedule {
 // Tracking statistics over the evaluation window, tilt after settling, falls, MPC timing.
 class LocomotionEvaluator final : public Observer<LocomotionStep> {
  public:
-  LocomotionEvaluator(const RunConfig& config, const sim::PhysicsWorld& world)
-      : e_(config.evaluation), world_(world), eval_from_s(std::max(0.0, config.duration_s - config.locomotion.evaluation_window_s)) {}
+  LocomotionEvaluator(const RunConfig& config, const sim::PhysicsWorld& world, std::vector<SegmentCommand> segments)
+      : e_(config.evaluation), world_(world), eval_from_s(std::max(0.0, config.duration_s - config.locomotion.evaluation_window_s)),
+        segments(std::move(segments), kSegmentSettle_s) {}
   std::optional<Stop> on_step(const LocomotionStep& step) override {
     const RobotState& s = step.truth;
     const double t = s.time_s;
@@ -189,9 +191,11 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
       if (e_.stop_on_fall) return Stop{Stop::Kind::kFell, "base height or tilt out of bounds"};
     }
     if (t >= e_.settle_s) max_tilt_rad = std::max(max_tilt_rad, tilt(R));
+    note_gait(step);
+    // Velocity in the heading frame, as commanded.
+    const Vec3 v_h = Eigen::AngleAxisd(-rpy.z(), Vec3::UnitZ()) * s.base.v_W;
+    segments.add({t, v_h.x(), v_h.y(), s.base.omega_W.z(), s.base.p_W.z() - world_.terrain_height(s.base.p_W.x(), s.base.p_W.y())});
     if (t >= eval_from_s) {
-      // Velocity in the heading frame, as commanded.
-      const Vec3 v_h = Eigen::AngleAxisd(-rpy.z(), Vec3::UnitZ()) * s.base.v_W;
       const Command& c = step.command;
       vx.add(v_h.x());
       vx_cmd.add(c.vx_mps);
@@ -204,13 +208,40 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     return std::nullopt;
   }
 
+  // A gait change as it happened: when the schedule asked for it (the command's
+  // gait) and when the controller's scheduler switched (at the next instant
+  // with all four feet in stance).
+  struct GaitChangeSeen {
+    std::string gait;
+    double requested_at_s = -1.0;
+    double in_effect_from_s = -1.0;
+  };
+  std::vector<GaitChangeSeen> gait_changes;
+
  private:
+  void note_gait(const LocomotionStep& step) {
+    const std::string& commanded = step.command.gait->name;
+    const std::string& active = step.output.diagnostics.gait;
+    const double t = step.truth.time_s;
+    if (gait_changes.empty()) {
+      gait_changes.push_back({active, t, t});  // the gait the run starts with
+    } else if (commanded != last_commanded_) {
+      gait_changes.push_back({commanded, t, -1.0});
+    }
+    last_commanded_ = commanded;
+    for (GaitChangeSeen& g : gait_changes)
+      if (g.in_effect_from_s < 0.0 && active == g.gait && active != last_active_) g.in_effect_from_s = t;
+    last_active_ = active;
+  }
+
   const EvaluationConfig& e_;
   const sim::PhysicsWorld& world_;
   double last_yaw_ = 0.0;
+  std::string last_commanded_, last_active_;
 
  public:
   const double eval_from_s;
+  SegmentStatistics segments;
   Stats vx, vx_cmd, yaw_rate, yaw_rate_cmd, height, height_ref;
   double vx_sq_err = 0.0, max_tilt_rad = 0.0, fell_at_s = -1.0, yaw_change_rad = 0.0, mpc_solve_total_s = 0.0;
   std::vector<double> mpc_solve_times_s;
@@ -253,12 +284,37 @@ class LocomotionScenario final : public Scenario {
 
   RunResult run(const RunOptions& options) override;
 
+  // validate: each command segment's full command, every key resolved.
+  std::vector<std::string> details() const override {
+    std::vector<std::string> lines;
+    const std::vector<SegmentCommand> segs = segments();
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const SegmentCommand& c = segs[i];
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "  segment %zu: t %g-%g s, vx_mps %g, vy_mps %g, wz_rps %g, body_height_m %g, body_pitch_rad %g, gait %s",
+                    i, c.t_from_s, c.t_to_s, c.vx_mps, c.vy_mps, c.wz_rps, c.body_height_m, c.body_pitch_rad,
+                    c.gait.empty() ? "-" : c.gait.c_str());
+      lines.emplace_back(line);
+    }
+    return lines;
+  }
+
  private:
   RunConfig config_;
   std::vector<GaitChange> gaits_;
   std::unique_ptr<sim::Quadruped> quadruped_;
   QuadrupedPlant plant_;
   LocomotionController controller_;
+
+  std::vector<SegmentCommand> segments() const {
+    std::vector<std::pair<double, std::string>> gaits;
+    for (const GaitChange& g : gaits_) gaits.emplace_back(g.t_s, g.gait.name);
+    return command_segments(config_.locomotion.commands, gaits, config_.duration_s, default_body_height_m());
+  }
+  double default_body_height_m() const {
+    return config_.locomotion.body_height_m.value_or(quadruped_->config().nominal.body_height_m);
+  }
 };
 
 // The evaluator's figures of the run, into the summary.
@@ -286,6 +342,15 @@ void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   s["mpc_budget_overruns"] = mpc_stats.budget_overruns;
   s["mpc_iterations_mean"] =
       mpc_stats.solves > 0 ? Summary(static_cast<double>(mpc_stats.total_iterations) / mpc_stats.solves) : Summary(nullptr);
+  s["segment_settle_s"] = eval.segments.settle_s();
+  s["segments"] = eval.segments.summary();
+  // null in_effect_from_s: requested, but the run ended (or fell) before the switch.
+  Summary changes = Summary::array();
+  for (const LocomotionEvaluator::GaitChangeSeen& g : eval.gait_changes)
+    changes.push_back({{"gait", g.gait},
+                       {"requested_at_s", g.requested_at_s},
+                       {"in_effect_from_s", g.in_effect_from_s >= 0.0 ? Summary(g.in_effect_from_s) : Summary(nullptr)}});
+  s["gait_changes"] = changes;
 }
 
 RunResult LocomotionScenario::run(const RunOptions& options) {
@@ -315,7 +380,7 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
       if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
     return info;
   });
-  LocomotionEvaluator eval(config_, quadruped_->physics());
+  LocomotionEvaluator eval(config_, quadruped_->physics(), segments());
   Progress progress(options.progress, config_.duration_s);
   ProgressObserver<LocomotionStep> progress_line(progress);
   Observer<LocomotionStep>* const observers[] = {&eval, &log, &video, &progress_line};
