@@ -11,3 +11,9 @@ quadsim_add_test(app_tests
 target_link_libraries(app_tests PRIVATE quadsim_app)
 target_compile_definitions(app_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
 add_dependencies(app_tests quadsim)
+
+# Per-segment figures of a locomotion run (app/segment_stats.h): its own binary, Bullet runs included.
+quadsim_add_test(segment_tests segment_stats_test.cc)
+target_link_libraries(segment_tests PRIVATE quadsim_app)
+target_compile_definitions(segment_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
+add_dependencies(segment_tests quadsim)
