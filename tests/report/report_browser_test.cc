@@ -178,6 +178,29 @@ TEST_CASE("report browser: a trot's page loads clean, poses the robot as the log
   const std::string html = read_text(out / "report.html");
   CHECK(html.find("http://") == std::string::npos);
   CHECK(html.find("https://") == std::string::npos);
+  // The per-segment table: one row per command segment of trot.yaml (stand, then 0.5 m/s).
+  const json summary = json::parse(read_text(out / "summary.json"));
+  REQUIRE(summary["segments"].size() == 2);
+  CHECK(html.find("<table class=\"segments\" id=\"segments\">") != std::string::npos);
+  std::size_t segment_rows = 0;
+  for (std::size_t p = html.find("<tr class=\"segment\">"); p != std::string::npos; p = html.find("<tr class=\"segment\">", p + 1))
+    ++segment_rows;
+  CHECK(segment_rows == summary["segments"].size());
+  // Every plot's SVG, which the plot scripts write beside its PNG, is linked beside it.
+  int pngs = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    if (e.path().extension() != ".png") continue;
+    ++pngs;
+    const std::string name = e.path().filename().string();
+    const std::string svg = e.path().stem().string() + ".svg";
+    INFO("plot " << name);
+    CHECK(html.find("href=\"" + name + "\"") != std::string::npos);
+    REQUIRE(fs::is_regular_file(out / svg));
+    CHECK(html.find("<a class=\"svg\" href=\"" + svg + "\">") != std::string::npos);
+  }
+  CHECK(pngs > 0);
+  // The gait change as the controller made it, not only as scheduled.
+  CHECK(html.find("gait trot in effect") != std::string::npos);
 
   // Two times with legs in swing (so every overlay has something to show), and one between rows.
   const LogColumns log = read_log(out / "log.csv");
@@ -187,13 +210,16 @@ TEST_CASE("report browser: a trot's page loads clean, poses the robot as the log
   const double t_mid = 0.5 * (t_a + log.c.at("time_s")[row_a + 1]);
   char hash[128];
   std::snprintf(hash, sizeof hash, "t=%.10g,%.10g,%.10g&test=1", t_a, t_b, t_mid);
-  const json check = self_check(dump_dom(out, hash, scratch));
+  const std::string dom = dump_dom(out, hash, scratch);
+  const json check = self_check(dom);
   INFO("self-check: " << check.dump());
 
   REQUIRE(check.value("ready", false));
   CHECK(check["errors"].empty());
   CHECK(check["canvas"]["covered_fraction"].get<double>() > kMinCoveredFraction);
   CHECK(check["rows"].get<std::size_t>() == log.rows());
+  CHECK(dom.find("id=\"segments\"") != std::string::npos);  // the table as Chromium parsed the page
+  CHECK(dom.find("class=\"svg\"") != std::string::npos);
   REQUIRE(check["poses"].size() == 3);
   check_pose(check["poses"][0], log, row_a);
   check_pose(check["poses"][1], log, row_b);
