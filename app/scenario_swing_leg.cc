@@ -13,6 +13,7 @@
 #include "app/render/image.h"
 #include "app/render/renderer.h"
 #include "app/run_common.h"
+#include "app/render_tools.h"
 #include "app/scenario.h"
 #include "controllers/leg/thesis_leg.h"
 #include "controllers/swing/analytic_leg_plant.h"
@@ -240,12 +241,16 @@ std::string render_leg_figure(const SwingLegConfig& c, const Vec3& q, const std:
       if (j >= 0) Q[j] = q[k];
     }
     world.reset(Eigen::Isometry3d::Identity(), Q);
+    // Straight from -y onto the foot path's plane, so that the axes' scale is exact there.
+    double y_path_m = 0.0;
+    for (const Vec3& p : path) y_path_m += p.y() / static_cast<double>(path.size());
     render::Camera camera;
-    camera.target_W = Vec3(0.0, 0.0, -0.25);
-    camera.eye_W = Vec3(0.25, -1.1, -0.15);
+    camera.target_W = Vec3(0.0, y_path_m, -0.25);
+    camera.eye_W = Vec3(0.0, y_path_m - 1.1, -0.25);
     camera.fov_deg = 35.0;
-    render::write_png(file, render::render_robot_with_path(world.description(), render::link_poses(world), path, camera,
-                                                           kWidth_px, kHeight_px));
+    const render::Image view = render::render_robot_with_path(world.description(), render::link_poses(world), path, camera,
+                                                              kWidth_px, kHeight_px);
+    render::write_png(file, with_xz_axes_cm(view, camera, y_path_m, "leg in its final pose and the foot path, frame 0, seen from -y"));
     return "";
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quadsim: leg figure skipped: %s\n", e.what());

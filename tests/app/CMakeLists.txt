@@ -17,3 +17,7 @@ quadsim_add_test(segment_tests segment_stats_test.cc)
 target_link_libraries(segment_tests PRIVATE quadsim_app)
 target_compile_definitions(segment_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
 add_dependencies(segment_tests quadsim)
+
+# The single-leg figure's axes (app/render_tools.h with_xz_axes_cm).
+quadsim_add_test(figure_axes_tests figure_axes_test.cc)
+target_link_libraries(figure_axes_tests PRIVATE quadsim_app)
