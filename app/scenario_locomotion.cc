@@ -288,6 +288,14 @@ class LocomotionScenario final : public Scenario {
   std::vector<std::string> details() const override {
     std::vector<std::string> lines;
     const std::vector<SegmentCommand> segs = segments();
+    // Before the first segment (or without any) the schedule commands standing still at the default height.
+    const double rest_until_s = segs.empty() ? config_.duration_s : segs.front().t_from_s;
+    if (rest_until_s > 0.0) {
+      char line[160];
+      std::snprintf(line, sizeof line, "  before any segment: t 0-%g s, at rest (vx_mps 0, vy_mps 0, wz_rps 0), body_height_m %g, body_pitch_rad 0",
+                    rest_until_s, default_body_height_m());
+      lines.emplace_back(line);
+    }
     for (std::size_t i = 0; i < segs.size(); ++i) {
       const SegmentCommand& c = segs[i];
       char line[320];

@@ -182,4 +182,22 @@ TEST_CASE("validate prints each command segment's full command, one line each", 
   CHECK(std::distance(std::sregex_iterator(out.begin(), out.end(), line), std::sregex_iterator()) == 6);
   CHECK(out.find("  segment 2: t 10-15 s, vx_mps 0.6, vy_mps 0, wz_rps 0,") != std::string::npos);
   CHECK(out.find("  segment 4: t 20-25 s, vx_mps 0, vy_mps -0.2, wz_rps 0,") != std::string::npos);
+  CHECK(out.find("before any segment") == std::string::npos);  // its first segment starts at 0
+
+  // Keys left out: 0, and body_height_m 0 is the default height; before the first segment, at rest.
+  test::QuadsimProcess q({"validate", (test::source_dir() / "configs/trot.yaml").string(), "--set",
+                          "locomotion.commands=[{t_s: 0.5, vy_mps: 0.3}, {t_s: 2, body_height_m: 0.38}]"},
+                         scratch);
+  REQUIRE(q.started());
+  const int q_status = q.wait();
+  REQUIRE(WIFEXITED(q_status));
+  CHECK(WEXITSTATUS(q_status) == 0);
+  const std::string q_out = q.out();
+  INFO(q_out);
+  CHECK(q_out.find("  before any segment: t 0-0.5 s, at rest (vx_mps 0, vy_mps 0, wz_rps 0), body_height_m 0.42, body_pitch_rad 0\n") !=
+        std::string::npos);
+  CHECK(q_out.find("  segment 0: t 0.5-2 s, vx_mps 0, vy_mps 0.3, wz_rps 0, body_height_m 0.42, body_pitch_rad 0, gait stand -> trot\n") !=
+        std::string::npos);
+  CHECK(q_out.find("  segment 1: t 2-10 s, vx_mps 0, vy_mps 0, wz_rps 0, body_height_m 0.38, body_pitch_rad 0, gait trot\n") !=
+        std::string::npos);
 }
