@@ -67,7 +67,13 @@ std::string summary_table(const Summary& summary) {
 // the command first, then the means and errors after the settle time.
 std::string segment_table(const Summary& summary) {
   if (!summary.contains("segments") || !summary["segments"].is_array() || summary["segments"].empty()) return "";
-  const auto cell = [](const nlohmann::json& v) { return "<td>" + json_cell(v) + "</td>"; };
+  // 4 significant digits: a table to read across segments (summary.json keeps every digit).
+  const auto cell = [](const nlohmann::json& v) {
+    if (!v.is_number_float() || !std::isfinite(v.get<double>())) return "<td>" + json_cell(v) + "</td>";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v.get<double>());
+    return "<td>" + std::string(buf) + "</td>";
+  };
   std::string out = "<section id=\"segments-section\"><h2>Per-segment figures</h2>\n<p class=\"note\">One row per command "
                     "segment (locomotion.commands), every key of the command resolved. The statistics start " +
                     html_escape(number(summary.value("segment_settle_s", 0.0))) +
@@ -75,9 +81,9 @@ std::string segment_table(const Summary& summary) {
                     "frame; height: base origin above the terrain under it; errors: mean minus command.</p>\n"
                     "<div class=\"table-wrap\"><table class=\"segments\" id=\"segments\">\n<tr><th>t from, s</th><th>t to, s</th>"
                     "<th>gait</th><th>vx cmd, m/s</th><th>vy cmd, m/s</th><th>wz cmd, rad/s</th><th>height cmd, m</th>"
-                    "<th>pitch cmd, rad</th><th>n</th><th>vx mean</th><th>vx error</th><th>vy mean</th><th>vy error</th>"
-                    "<th>yaw rate mean</th><th>yaw rate error</th><th>height mean</th><th>height error</th>"
-                    "<th>velocity RMS error, m/s</th></tr>\n";
+                    "<th>pitch cmd, rad</th><th>n</th><th>vx mean, m/s</th><th>vx error, m/s</th><th>vy mean, m/s</th>"
+                    "<th>vy error, m/s</th><th>yaw rate mean, rad/s</th><th>yaw rate error, rad/s</th><th>height mean, m</th>"
+                    "<th>height error, m</th><th>velocity RMS error, m/s</th></tr>\n";
   for (const nlohmann::json& seg : summary["segments"]) {
     const nlohmann::json command = seg.value("command", nlohmann::json::object());
     out += "<tr class=\"segment\">";
