@@ -23,9 +23,10 @@
 
 namespace quadsim::app {
 
-// The default settle time at the start of each segment: a trot's velocity
-// settles within about two gait cycles (0.3 s stance, 0.6 s cycle) of a
-// command step in the shipped configs.
+// The settle time at the start of each segment: two trot cycles (0.3 s stance
+// at duty 0.6: a 0.5 s cycle). Chosen, not measured as the transient's length;
+// after it the thesis schedule's segments agree with their commands to the
+// tolerances of tests/app/segment_stats_test.cc.
 inline constexpr double kSegmentSettle_s = 1.0;
 
 // One command segment as the controller receives it: every key resolved
