@@ -25,12 +25,14 @@ add_library(quadsim_app
   config_io.cc
   run_config.cc
   run_common.cc
+  log_histogram.cc
   quadruped_plant.cc
   ${scenario_sources}
   csv_log.cc
   run.cc
   bench.cc
   bench_render.cc
+  bench_soak.cc
   bench_sweep.cc
   render_figures.cc
   sweep_expr.cc

@@ -24,4 +24,9 @@ Summary bench_trot(double duration_s);
 // Slurm's submission-to-first-task latency.
 Summary bench_sweep(const PointRunner& runner);
 
+// A long trot (configs/trot.yaml, log at 1 Hz, no plots) without video for
+// duration_s, then (when video_duration_s > 0) with a 160x120 video: the
+// resident set at start and end, its peak, and its growth per simulated hour.
+Summary bench_soak(double duration_s, double video_duration_s);
+
 }  // namespace quadsim::app

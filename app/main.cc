@@ -59,6 +59,7 @@ Examples:
   quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
   quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
   quadsim bench render                           frame cost and real-time factor with video
+  quadsim bench soak [--duration 3600]           memory (RSS) over a long trot, and with video: growth per hour
   quadsim bench sweep                            sweep throughput with 1 and 2 workers, per-point overhead,
                                                  Slurm submit-to-start latency when a controller answers
   quadsim sweep configs/sweeps/speed_gaits.yaml --jobs 2      a study: every point its own run, then
@@ -167,6 +168,8 @@ struct CommandLine {
   int mem_mb = 0;
   int throttle = -1;
   int bench_steps = 5000;
+  double soak_duration_s = 3600.0;        // issue 13: a 1 h trot
+  double soak_video_duration_s = 600.0;   // the video case: 10 min (frames cost 3x the physics)
 };
 
 // run and validate: the same setup; validate stops before the loop.
@@ -179,6 +182,11 @@ int run_command(CommandLine c, bool validate_only) {
     app::step_count(*duration_s, config.physics.dt_s, kCommandLine, "--duration");
     config.duration_s = *duration_s;
   }
+  // An option the scenario cannot honour is an error, never silently dropped.
+  if (!app::records_video(config.scenario) && (!c.video_file.empty() || !c.frames_dir.empty()))
+    throw quadsim::input_error(kCommandLine, c.video_file.empty() ? "--frames" : "--video",
+                               "scenario " + std::string(app::kScenarioNames(config.scenario)) +
+                                   " records no video (it has no world to film)");
   // Paths from the command line are the user's, relative to the working directory.
   if (!c.video_file.empty()) {
     config.video.enabled = true;
@@ -258,6 +266,7 @@ int bench_command(const CommandLine& c) {
                                       : c.bench_what == "mpc"  ? app::bench_mpc(kMpcProblems)
                                       : c.bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
                                       : c.bench_what == "sweep" ? app::bench_sweep(run_point_in_process)
+                                      : c.bench_what == "soak"  ? app::bench_soak(c.soak_duration_s, c.soak_video_duration_s)
                                                              : app::bench_physics(c.bench_steps);
   std::printf("%s\n", figures_json.dump(2).c_str());
   return kExitOk;
@@ -389,8 +398,13 @@ int main(int argc, char** argv) {
   std::string& bench_what = c.bench_what;
   int& bench_steps = c.bench_steps;
   CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
-  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render", "sweep"}));
+  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render", "sweep", "soak"}));
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
+  bench->add_option("--duration", c.soak_duration_s, "soak: simulated seconds of the trot without video (default 3600)")
+      ->check(CLI::Range(10.0, 1e6));
+  bench->add_option("--video-duration", c.soak_video_duration_s,
+                    "soak: simulated seconds of the trot with a 160x120 video, 0 for none (default 600)")
+      ->check(CLI::Range(0.0, 1e6));
 
   CLI::App* sweep = cli.add_subcommand("sweep", "Run a study: a base scenario over a grid or sample of parameters and seeds,\n"
                                                 "every point its own process, locally or as a Slurm job array.");

@@ -9,11 +9,13 @@
 namespace quadsim::app {
 namespace {
 
-// Beyond these the simulation has exploded, whatever the controller.
+// Beyond these the simulation has exploded, whatever the controller. How far the
+// robot has walked is no sign of it: a healthy hour-long trot goes kilometres.
 constexpr double kMaxJointAngle_rad = 1e3;
 constexpr double kMaxJointRate_rps = 1e3;
-constexpr double kMaxBaseSpeed_mps = 1e2;
-constexpr double kMaxBaseDistance_m = 1e3;
+constexpr double kMaxBaseSpeed_mps = 1e2;         // per axis: ten times a cheetah
+constexpr double kMaxBaseAngularRate_rps = 1e2;   // per axis: 16 turns a second
+constexpr double kMaxDepthBelowTerrain_m = 1.0;   // the base has gone through the ground
 // A push is active on [t_s, t_s + duration_s), times compared with this slack.
 constexpr double kTimeEpsilon_s = 1e-12;
 
@@ -27,7 +29,7 @@ QuadrupedPlant::QuadrupedPlant(sim::Quadruped& quadruped, std::vector<PushConfig
 
 std::optional<std::string> QuadrupedPlant::divergence(const RobotState& s) const {
   auto bad = [](double x, double limit) { return !std::isfinite(x) || std::abs(x) > limit; };
-  char buf[160];
+  char buf[256];
   for (Leg leg : kAllLegs) {
     const LegState& ls = s.legs[index(leg)];
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
@@ -38,12 +40,16 @@ std::optional<std::string> QuadrupedPlant::divergence(const RobotState& s) const
       }
     }
   }
-  for (int i = 0; i < 3; ++i) {
-    if (bad(s.base.p_W[i], kMaxBaseDistance_m) || bad(s.base.v_W[i], kMaxBaseSpeed_mps)) {
-      std::snprintf(buf, sizeof buf, "base: position (%g, %g, %g) m, velocity (%g, %g, %g) m/s", s.base.p_W.x(),
-                    s.base.p_W.y(), s.base.p_W.z(), s.base.v_W.x(), s.base.v_W.y(), s.base.v_W.z());
-      return std::string(buf);
-    }
+  const Vec3& p = s.base.p_W;
+  const Vec3& v = s.base.v_W;
+  const Vec3& w = s.base.omega_W;
+  bool exploded = !p.allFinite();
+  for (int i = 0; i < 3; ++i) exploded = exploded || bad(v[i], kMaxBaseSpeed_mps) || bad(w[i], kMaxBaseAngularRate_rps);
+  if (!exploded && p.z() < quadruped_.physics().terrain_height(p.x(), p.y()) - kMaxDepthBelowTerrain_m) exploded = true;
+  if (exploded) {
+    std::snprintf(buf, sizeof buf, "base: position (%g, %g, %g) m, velocity (%g, %g, %g) m/s, angular rate (%g, %g, %g) rad/s",
+                  p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
+    return std::string(buf);
   }
   if (!s.base.R_WB.coeffs().allFinite()) return std::string("base: orientation is not finite");
   return std::nullopt;

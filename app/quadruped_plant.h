@@ -22,7 +22,10 @@ class QuadrupedPlant {
                  unsigned seed);
 
   RobotState state() const { return quadruped_.state(); }
-  // Where the state is not finite or has exploded, naming the joint.
+  // Where the state is not finite or has exploded, naming the joint: a joint
+  // angle or rate, or the base's speed or angular rate, beyond a physical bound,
+  // or the base more than 1 m below the terrain under it. Distance travelled is
+  // not divergence.
   std::optional<std::string> divergence(const RobotState& state) const;
   // The truth plus Gaussian noise (the estimation section); the simulator's state is untouched.
   RobotState sense(const RobotState& truth);

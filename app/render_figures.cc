@@ -4,6 +4,7 @@
 #include "app/render/image.h"
 #include "app/render_tools.h"
 #include "app/output_file.h"
+#include "app/scenario.h"
 #include "core/input_error.h"
 
 #include <stdlib.h>
@@ -21,6 +22,8 @@ constexpr double kTailSteps = 2.0;
 void render_strip(RunConfig config, const RunOptions& options, const std::vector<double>& times_s,
                   const std::filesystem::path& strip_file) {
   const std::string file = options.config_path.string();
+  if (!records_video(config.scenario))
+    throw input_error(file, "scenario", std::string(kScenarioNames(config.scenario)) + " records no video: no frames to draw");
   if (times_s.empty()) throw input_error(file, "--times", "empty; expected at least one time in seconds");
   for (double t : times_s)
     if (!(t >= 0.0 && t <= config.duration_s))

@@ -34,6 +34,10 @@ using PrepareFn = std::unique_ptr<Scenario> (*)(const RunConfig&, const std::fil
 std::unique_ptr<Scenario> prepare_stand(const RunConfig& config, const std::filesystem::path& config_path);
 std::unique_ptr<Scenario> prepare_locomotion(const RunConfig& config, const std::filesystem::path& config_path);
 std::unique_ptr<Scenario> prepare_swing_leg(const RunConfig& config, const std::filesystem::path& config_path);
+// Whether a kind has a world to film: the swing-leg experiment (a leg on a
+// fixed base, possibly no Bullet at all) records no video, frames or
+// snapshots, and refuses them rather than ignoring them (issue 13).
+inline constexpr bool records_video(ScenarioKind kind) { return kind != ScenarioKind::kSwingLeg; }
 inline constexpr std::pair<ScenarioKind, PrepareFn> kScenarioKinds[] = {
     {ScenarioKind::kStand, prepare_stand},
     {ScenarioKind::kLocomotion, prepare_locomotion},

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "app/locomotion_config.h"
+#include "app/log_histogram.h"
 #include "app/config_io.h"
 #include "app/observers.h"
 #include "app/quadruped_plant.h"
@@ -177,7 +178,7 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     const LocomotionDiagnostics& d = step.output.diagnostics;
     if (d.mpc_solved_this_step) {
       mpc_solve_total_s += d.mpc_solve_time_s;
-      mpc_solve_times_s.push_back(d.mpc_solve_time_s);
+      mpc_solve_times_s.add(d.mpc_solve_time_s);
     }
     early_contacts = d.early_contacts;
     lost_contacts = d.lost_contacts;
@@ -213,7 +214,7 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
   const double eval_from_s;
   Stats vx, vx_cmd, yaw_rate, yaw_rate_cmd, height, height_ref;
   double vx_sq_err = 0.0, max_tilt_rad = 0.0, fell_at_s = -1.0, yaw_change_rad = 0.0, mpc_solve_total_s = 0.0;
-  std::vector<double> mpc_solve_times_s;
+  LogHistogram mpc_solve_times_s;  // constant memory over any run length (quantiles within 0.58 %)
   long early_contacts = 0, lost_contacts = 0, swing_ik_clamped = 0;  // running totals at the last step
   mpc::MpcStats mpc;
   Vec3 final_position_W = Vec3::Zero();
@@ -279,8 +280,8 @@ void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   s["lost_contacts"] = eval.lost_contacts;
   s["swing_targets_out_of_reach"] = eval.swing_ik_clamped;
   s["mpc_solves"] = mpc_stats.solves;
-  s["mpc_solve_ms_p50"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.5);
-  s["mpc_solve_ms_p99"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.99);
+  s["mpc_solve_ms_p50"] = 1e3 * eval.mpc_solve_times_s.quantile(0.5);
+  s["mpc_solve_ms_p99"] = 1e3 * eval.mpc_solve_times_s.quantile(0.99);
   s["mpc_fallbacks"] = mpc_stats.fallbacks;
   s["mpc_failures"] = mpc_stats.failures;
   s["mpc_budget_overruns"] = mpc_stats.budget_overruns;

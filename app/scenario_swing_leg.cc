@@ -460,6 +460,12 @@ RunResult SwingLegScenario::run(const RunOptions& options) {
 }  // namespace
 
 std::unique_ptr<Scenario> prepare_swing_leg(const RunConfig& config, const std::filesystem::path& config_path) {
+  // The config's own video keys (the command line's --video and --frames are refused in main).
+  const char* video_key = config.video.enabled                     ? "video.enabled"
+                          : !config.video.frames_dir.empty()       ? "video.frames_dir"
+                          : !config.video.snapshot_times_s.empty() ? "video.snapshot_times_s"
+                                                                   : nullptr;
+  if (video_key) throw input_error(config_path.string(), video_key, "scenario swing_leg records no video (it has no world to film); remove it");
   return std::make_unique<SwingLegScenario>(config, config_path);
 }
 

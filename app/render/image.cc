@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "app/output_file.h"
+
 namespace quadsim::render {
 
 std::uint64_t image_hash(const Image& image) {
@@ -23,14 +25,21 @@ std::uint64_t image_hash(const Image& image) {
 }
 
 void write_png(const std::filesystem::path& file, const Image& image) {
-  png_image png;
-  std::memset(&png, 0, sizeof png);
+  // Encoded in memory, then written without following a link (app/output_file.h):
+  // libpng's own fopen would write through a link planted at the name.
+  png_image png{};
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width);
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGBA;
-  if (!png_image_write_to_file(&png, file.c_str(), 0, image.rgba.data(), 0, nullptr))
-    throw std::runtime_error("cannot write PNG '" + file.string() + "': " + png.message);
+  png_alloc_size_t size = 0;
+  if (!png_image_write_to_memory(&png, nullptr, &size, 0, image.rgba.data(), 0, nullptr))
+    throw app::OutputError("cannot encode PNG '" + file.string() + "': " + png.message);
+  std::string bytes(size, '\0');
+  if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgba.data(), 0, nullptr))
+    throw app::OutputError("cannot encode PNG '" + file.string() + "': " + png.message);
+  bytes.resize(size);
+  app::write_file(file, bytes);
 }
 
 Image read_png(const std::filesystem::path& file) {

@@ -22,7 +22,8 @@ struct Image {
 // FNV-1a 64 of size and pixels, for determinism checks.
 std::uint64_t image_hash(const Image& image);
 
-// Throws std::runtime_error naming the file when it cannot be written or read.
+// Throws std::runtime_error naming the file when it cannot be written or read;
+// write_png never writes through a symbolic link (app::OutputError, exit 6).
 void write_png(const std::filesystem::path& file, const Image& image);
 Image read_png(const std::filesystem::path& file);
 

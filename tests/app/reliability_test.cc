@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/output_file.h"
+#include "app/render/image.h"
 #include "app/render/video_writer.h"
 #include "app/run_common.h"
 #include "core/input_error.h"
@@ -281,6 +282,60 @@ TEST_CASE("output files are never written through a link", "[reliability][symlin
   CHECK_THROWS_AS(app::write_file_atomically(root / "summary.json", "x"), app::OutputError);
   CHECK_THROWS_AS(app::write_file(root / "frame.png", "x"), app::OutputError);
   CHECK(test::read_text(target) == "precious\n");
+}
+
+TEST_CASE("a PNG is never written through a planted link: write_png and render-figures' strip", "[reliability][symlink]") {
+  const auto root = test::scratch_dir("reliability_png_link");
+  const auto target = root / "precious.txt";
+  test::write_text(target, "precious\n");
+  std::filesystem::create_symlink(target, root / "plot.png");
+  CHECK_THROWS_AS(render::write_png(root / "plot.png", render::Image(4, 4)), app::OutputError);
+  CHECK(test::read_text(target) == "precious\n");
+  // Through the CLI: the strip goes outside any locked out directory, so only the write itself can refuse the link.
+  std::filesystem::create_symlink(target, root / "strip.png");
+  QuadsimProcess run({"render-figures", kStand, "--times", "0", "--strip", (root / "strip.png").string()}, root);
+  const int status = run.wait();
+  INFO("stderr: " << run.err());
+  CHECK(exit_code(status) == kExitOutputFailed);
+  CHECK_THAT(run.err(), Catch::Contains("strip.png"));
+  CHECK(test::read_text(target) == "precious\n");
+  CHECK(std::filesystem::is_symlink(root / "strip.png"));
+}
+
+TEST_CASE("--video or --frames on a scenario with nothing to record is exit 2, one line, nothing written",
+          "[reliability][video]") {
+  const std::string swing = test::source_dir().string() + "/configs/swing_leg.yaml";
+  const auto root = test::scratch_dir("reliability_swing_video");
+  const auto out = root / "out";
+  for (const std::vector<std::string> option : {std::vector<std::string>{"--video", (root / "v.mp4").string()},
+                                                 std::vector<std::string>{"--frames", (root / "frames").string()}}) {
+    for (const std::string command : {"run", "validate"}) {
+      INFO(command << " " << option[0]);
+      std::vector<std::string> args = {command, swing, "--out", out.string(), "--duration", "0.1"};
+      args.insert(args.end(), option.begin(), option.end());
+      QuadsimProcess run(args, root);
+      const int status = run.wait();
+      INFO("stderr: " << run.err());
+      CHECK(exit_code(status) == kExitBadInput);
+      CHECK(test::line_count(run.err()) == 1);
+      CHECK_THAT(run.err(), Catch::Contains(option[0]) && Catch::Contains("swing_leg") && Catch::Contains("records no video"));
+      CHECK_FALSE(std::filesystem::exists(out));
+      CHECK_FALSE(std::filesystem::exists(root / "v.mp4"));
+      CHECK_FALSE(std::filesystem::exists(root / "frames"));
+    }
+  }
+  // The config's own video keys (here through --set) are refused the same way, naming the key.
+  QuadsimProcess run({"run", swing, "--out", out.string(), "--set", "video.enabled=true"}, root);
+  const int status = run.wait();
+  INFO("stderr: " << run.err());
+  CHECK(exit_code(status) == kExitBadInput);
+  CHECK_THAT(run.err(), Catch::Contains("video.enabled") && Catch::Contains("records no video"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  // render-figures has no frames to draw either.
+  QuadsimProcess figures({"render-figures", swing, "--times", "0", "--out", out.string()}, root);
+  CHECK(exit_code(figures.wait()) == kExitBadInput);
+  CHECK_THAT(figures.err(), Catch::Contains("records no video"));
+  CHECK_FALSE(std::filesystem::exists(out));
 }
 
 TEST_CASE("config.resolved.yaml stores output paths relative to the out directory", "[reliability][paths]") {
