@@ -307,9 +307,9 @@ TEST_CASE("--video or --frames on a scenario with nothing to record is exit 2, o
   const std::string swing = test::source_dir().string() + "/configs/swing_leg.yaml";
   const auto root = test::scratch_dir("reliability_swing_video");
   const auto out = root / "out";
-  for (const std::vector<std::string> option : {std::vector<std::string>{"--video", (root / "v.mp4").string()},
+  for (const std::vector<std::string>& option : {std::vector<std::string>{"--video", (root / "v.mp4").string()},
                                                  std::vector<std::string>{"--frames", (root / "frames").string()}}) {
-    for (const std::string command : {"run", "validate"}) {
+    for (const char* command : {"run", "validate"}) {
       INFO(command << " " << option[0]);
       std::vector<std::string> args = {command, swing, "--out", out.string(), "--duration", "0.1"};
       args.insert(args.end(), option.begin(), option.end());

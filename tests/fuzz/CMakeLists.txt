@@ -4,7 +4,7 @@
 add_library(quadsim_fuzz_harnesses STATIC harnesses.cc)
 target_link_libraries(quadsim_fuzz_harnesses PUBLIC quadsim_app)
 
-quadsim_add_test(fuzz_regressions regressions_test.cc)
+quadsim_add_test(fuzz_regressions regressions_test.cc dict_test.cc)
 target_link_libraries(fuzz_regressions PRIVATE quadsim_fuzz_harnesses)
 
 if(QUADSIM_FUZZ)
