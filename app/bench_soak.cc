@@ -104,6 +104,13 @@ nlohmann::json soak_case(const std::string& name, double duration_s, const std::
   const double rss_end = rss_bytes();
   double rss_peak = rss_start;
   for (const Sample& s : samples) rss_peak = std::max(rss_peak, s.rss_bytes);
+  // Two points past the set-up (robot, world, renderer, the first MPC patterns): the
+  // first sample after kFitFromFraction of the wall time and the last one in the run.
+  const Sample* warm = nullptr;
+  for (const Sample& s : samples)
+    if (warm == nullptr && s.wall_s >= kFitFromFraction * wall_s) warm = &s;
+  const double warm_rss = warm ? warm->rss_bytes : rss_start;
+  const double last_rss = samples.empty() ? rss_end : samples.back().rss_bytes;
   const double sim_s = r.summary["sim_time_s"].get<double>();
   // Wall time runs in step with simulated time in a steady trot, so a slope per wall
   // second is one per simulated second scaled by the real-time factor.
@@ -120,10 +127,13 @@ nlohmann::json soak_case(const std::string& name, double duration_s, const std::
       {"rss_end_MiB", rss_end / kBytesPerMiB},
       {"rss_peak_MiB", rss_peak / kBytesPerMiB},
       {"rss_samples", samples.size()},
+      {"rss_after_warmup_MiB", warm_rss / kBytesPerMiB},
       {"growth_end_minus_start_MiB_per_sim_hour", (rss_end - rss_start) / kBytesPerMiB * kSecondsPerHour / sim_s},
+      {"growth_after_warmup_MiB_per_sim_hour",
+       (last_rss - warm_rss) / kBytesPerMiB * kSecondsPerHour / ((1.0 - kFitFromFraction) * sim_s)},
       {"growth_fitted_MiB_per_sim_hour", fitted_per_sim_s * kSecondsPerHour / kBytesPerMiB},
   };
-  if (r.summary.contains("video")) out["video"] = r.summary["video"];
+  if (c.video.enabled) out["video"] = r.summary["video"];
   std::filesystem::remove_all(o.out_dir);
   return out;
 }
@@ -133,7 +143,8 @@ nlohmann::json soak_case(const std::string& name, double duration_s, const std::
 nlohmann::json bench_soak(double duration_s, double video_duration_s) {
   nlohmann::json out;
   out["benchmark"] = "soak: configs/trot.yaml at 0.5 m/s, log at 1 Hz, no plots; resident set (/proc/self/statm) "
-                     "before and after the run, peak of 4 samples a second; growth fitted after the first 20 % of the wall time";
+                     "before and after the run (set-up included), peak of 4 samples a second; growth past the set-up: after the first "
+                     "20 % of the wall time, from two samples and fitted (least squares), scaled to a simulated hour";
   out["no_video"] = soak_case("no_video", duration_s, {"video.enabled=false"});
   if (video_duration_s > 0.0)
     out["video_160x120"] = soak_case("video", video_duration_s,
