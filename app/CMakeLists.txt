@@ -26,12 +26,14 @@ add_library(quadsim_app
   run_config.cc
   run_common.cc
   segment_stats.cc
+  log_histogram.cc
   quadruped_plant.cc
   ${scenario_sources}
   csv_log.cc
   run.cc
   bench.cc
   bench_render.cc
+  bench_soak.cc
   bench_sweep.cc
   render_figures.cc
   sweep_expr.cc
