@@ -80,6 +80,9 @@ std::vector<std::string> locomotion_channels() {
     for (const char* axis : {"x", "y", "z"}) c.push_back(l + "_foothold_" + axis + "_m");
     for (const char* j : {"abduction", "hip", "knee"}) c.push_back(l + "_" + j + "_q_ref_rad");
   }
+  // The disturbances: the push on the base (world frame; the largest since the previous row)
+  // and the ground's height under the base origin.
+  for (const char* k : {"push_fx_N", "push_fy_N", "push_fz_N", "terrain_z_m"}) c.emplace_back(k);
   return c;
 }
 
@@ -99,6 +102,10 @@ struct EventsSinceRow {
   int mpc_iterations = 0;
   PerLeg<bool> early{};
   PerLeg<bool> lost{};
+  Vec3 push_W = Vec3::Zero();  // the push of largest norm
+  void add_push(const Vec3& f_W) {
+    if (f_W.norm() > push_W.norm()) push_W = f_W;
+  }
   void add(const LocomotionDiagnostics& d) {
     if (d.mpc_solved_this_step) {
       ++mpc_solves;
@@ -300,12 +307,18 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   EventsSinceRow events;
   LogObserver<LocomotionStep> log(
       options.out_dir / "log.csv", locomotion_channels(), log_decimation(config_.log.rate_hz, config_.physics.dt_s),
-      [&events](const LocomotionStep& s, std::vector<double>& row) {
+      [&events, this](const LocomotionStep& s, std::vector<double>& row) {
         append_state(s.truth, row);
         append_diagnostics(s.command, s.seen, s.output.diagnostics, events, row);
+        for (int i = 0; i < 3; ++i) row.push_back(events.push_W[i]);
+        row.push_back(quadruped_->physics().terrain_height(s.truth.base.p_W.x(), s.truth.base.p_W.y()));
         events = {};
       },
-      [&events](const LocomotionStep& s) { events.add(s.output.diagnostics); });
+      [&events, this](const LocomotionStep& s) {
+        events.add(s.output.diagnostics);
+        // The push this step applies (QuadrupedPlant::step acts at the state's time).
+        events.add_push(plant_.push_force_W(s.truth.time_s));
+      });
   VideoObserver<LocomotionStep> video(recorder, *quadruped_, [this](const LocomotionStep& s) {
     render::OverlayInfo info;
     info.gait = s.command.gait->name;

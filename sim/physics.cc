@@ -28,6 +28,10 @@ constexpr int kGroundGroup = 1;
 constexpr int kRobotGroup = 2;
 // Convex margins: Bullet's 4 cm default would inflate every hull and cylinder.
 constexpr double kConvexMargin = 0.001;
+// Terrain slabs reach this far (m) each way, beyond any run; a step's slab was always 50 m.
+constexpr double kFarHalfExtent_m = 50.0;
+// The incline's box below its top face (m): deep enough that its ends stay inside the ground.
+constexpr double kInclineThickness_m = 0.5;
 // Floors for bodies that need inertia but have none (see principal_frame).
 constexpr double kMinPrincipalInertia = 1e-9;
 constexpr double kMinLinkMass = 1e-6;
@@ -155,17 +159,56 @@ struct PhysicsWorld::Impl {
     };
     btTransform identity;
     identity.setIdentity();
+    auto add_plane = [&](double z_m) { add(own(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), z_m)), identity); };
+    // A level stretch of ground: x in [x_lo_m, x_hi_m], every y, from z_lo_m up to its top z_hi_m.
+    auto add_slab = [&](double x_lo_m, double x_hi_m, double z_lo_m, double z_hi_m) {
+      btTransform pose = identity;
+      pose.setOrigin(btVector3((x_lo_m + x_hi_m) / 2.0, 0.0, (z_lo_m + z_hi_m) / 2.0));
+      add(own(std::make_unique<btBoxShape>(btVector3((x_hi_m - x_lo_m) / 2.0, kFarHalfExtent_m, (z_hi_m - z_lo_m) / 2.0))), pose);
+    };
     const Terrain& t = options.terrain;
     switch (t.type) {
-      case Terrain::Type::kFlat:
-        add(own(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0)), identity);
+      case Terrain::Type::kFlat: add_plane(0.0); break;
+      case Terrain::Type::kStep:
+        // The lower level is the plane; the upper one a slab down to it, on its side of the edge.
+        if (t.step_height_m >= 0.0) {
+          add_plane(0.0);
+          add_slab(t.step_x_m, t.step_x_m + 2.0 * kFarHalfExtent_m, 0.0, t.step_height_m);
+        } else {
+          add_plane(t.step_height_m);
+          add_slab(t.step_x_m - 2.0 * kFarHalfExtent_m, t.step_x_m, t.step_height_m, 0.0);
+        }
         break;
-      case Terrain::Type::kStep: {
-        add(own(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0)), identity);
-        constexpr double kStepHalfExtent = 50.0;  // far beyond any run
-        btTransform pose = identity;
-        pose.setOrigin(btVector3(t.step_x_m + kStepHalfExtent, 0.0, t.step_height_m / 2.0));
-        add(own(std::make_unique<btBoxShape>(btVector3(kStepHalfExtent, kStepHalfExtent, t.step_height_m / 2.0))), pose);
+      case Terrain::Type::kStairs: {
+        // The lowest level is the plane; every higher level a slab down to it.
+        const double bottom_m = std::min(0.0, t.stairs_count * t.riser_m);
+        add_plane(bottom_m);
+        if (t.riser_m < 0.0) add_slab(t.stairs_x_m - 2.0 * kFarHalfExtent_m, t.stairs_x_m, bottom_m, 0.0);
+        for (int k = 1; k <= t.stairs_count; ++k) {
+          const double from_m = t.stairs_x_m + (k - 1) * t.tread_m;
+          const double to_m = k == t.stairs_count ? from_m + 2.0 * kFarHalfExtent_m : from_m + t.tread_m;
+          if (k * t.riser_m > bottom_m) add_slab(from_m, to_m, bottom_m, k * t.riser_m);
+        }
+        break;
+      }
+      case Terrain::Type::kSlope: {
+        const double rise_m = slope_rise_m(t);
+        const double bottom_m = std::min(0.0, rise_m);
+        const double end_x_m = t.slope_x_m + t.slope_length_m;
+        add_plane(bottom_m);
+        if (rise_m > 0.0) add_slab(end_x_m, end_x_m + 2.0 * kFarHalfExtent_m, 0.0, rise_m);
+        if (rise_m < 0.0) add_slab(t.slope_x_m - 2.0 * kFarHalfExtent_m, t.slope_x_m, rise_m, 0.0);
+        if (rise_m == 0.0) break;
+        // The incline: a box whose top face is the slope between its two levels. Its ends
+        // are square to the slope, so they reach into the upper level's slab or below the plane.
+        const double angle_rad = std::atan2(rise_m, t.slope_length_m);
+        const double along_m = std::hypot(t.slope_length_m, rise_m);
+        const btVector3 normal(-std::sin(angle_rad), 0.0, std::cos(angle_rad));
+        const btVector3 middle(t.slope_x_m + t.slope_length_m / 2.0, 0.0, rise_m / 2.0);
+        btTransform pose;
+        pose.setRotation(btQuaternion(btVector3(0, 1, 0), -angle_rad));
+        pose.setOrigin(middle - normal * (kInclineThickness_m / 2.0));
+        add(own(std::make_unique<btBoxShape>(btVector3(along_m / 2.0, kFarHalfExtent_m, kInclineThickness_m / 2.0))), pose);
         break;
       }
       case Terrain::Type::kHeightField: {

@@ -13,33 +13,66 @@
 
 namespace quadsim::sim {
 
-// A plane at z = 0 unless a height field or step is given.
+// The ground: a plane at z = 0, a height field, or a profile along x.
 struct Terrain {
-  enum class Type { kFlat, kHeightField, kStep };
+  enum class Type { kFlat, kHeightField, kStep, kSlope, kStairs };
   Type type = Type::kFlat;
   // kHeightField: heights_m on a square grid of rows x cols, spacing_m apart,
-  // centred on the origin. kStep: height step_height_m for x >= step_x_m.
+  // centred on the origin.
   std::vector<double> heights_m;
   int rows = 0;
   int cols = 0;
   double spacing_m = 0.0;
+  // kStep: 0 for x < step_x_m, step_height_m (up if > 0, down if < 0) from it on.
   double step_x_m = 0.0;
   double step_height_m = 0.0;
+  // kSlope: 0 for x < slope_x_m, then a plane rising (falling if the angle is
+  // negative) at slope_angle_deg along +x over slope_length_m of x, then flat.
+  double slope_x_m = 0.0;
+  double slope_angle_deg = 0.0;
+  double slope_length_m = 0.0;
+  // kStairs: 0 for x < stairs_x_m; stair k (k = 1..stairs_count) starts at
+  // stairs_x_m + (k - 1) tread_m at height k riser_m (down if riser_m < 0);
+  // the last one runs on.
+  double stairs_x_m = 0.0;
+  double riser_m = 0.0;
+  double tread_m = 0.0;
+  int stairs_count = 0;
   double friction = 1.0;
 };
 
-inline const config::Names<Terrain::Type> kTerrainNames{
-    {{Terrain::Type::kFlat, "flat"}, {Terrain::Type::kHeightField, "heightfield"}, {Terrain::Type::kStep, "step"}}};
+inline const config::Names<Terrain::Type> kTerrainNames{{{Terrain::Type::kFlat, "flat"},
+                                                         {Terrain::Type::kHeightField, "heightfield"},
+                                                         {Terrain::Type::kStep, "step"},
+                                                         {Terrain::Type::kSlope, "slope"},
+                                                         {Terrain::Type::kStairs, "stairs"}}};
 
 // What a config says about the ground; make_terrain() builds it.
+//
+// The height field: white noise (uniform, from the run's seed) on the grid,
+// convolved with a Gaussian of standard deviation wavelength_m / (2 pi), so
+// that wavelength_m is where its amplitude response falls to exp(-1/2) and
+// shorter waves are filtered out; multiplied by a weight 0 inside
+// flat_radius_m that rises smoothly (smoothstep, C1) to 1 over ramp_m beyond
+// it; then scaled so that max - min of the grid heights is exactly
+// amplitude_m. The start disc stays at z = 0, between the field's min and max.
 struct TerrainSpec {
   Terrain::Type type = Terrain::Type::kFlat;
-  double amplitude_m = 0.0;         // heightfield: bumps up to this height
+  double amplitude_m = 0.0;         // heightfield: peak-to-valley height
   double spacing_m = 0.1;           // heightfield grid
   double size_m = 12.0;             // heightfield side length, centred on the start
   double flat_radius_m = 0.6;       // heightfield: flat where the robot starts
+  double ramp_m = 0.5;              // heightfield: blend from the flat disc to the full field
+  double wavelength_m = 0.6;        // heightfield: shortest wavelength kept (see above)
   double step_x_m = 1.0;            // step: its edge
-  double step_height_m = 0.0;       // step: its height
+  double step_height_m = 0.0;       // step: its height, negative for a step down
+  double slope_x_m = 1.0;           // slope: where it starts (flat before)
+  double slope_angle_deg = 0.0;     // slope: up along +x if > 0, down if < 0
+  double slope_length_m = 3.0;      // slope: its run along x (flat after)
+  double stairs_x_m = 1.0;          // stairs: the first riser
+  double riser_m = 0.05;            // stairs: each stair's rise, negative for a flight down
+  double tread_m = 0.3;             // stairs: each stair's depth along x
+  int stairs_count = 5;             // stairs: how many
   double friction = 1.0;
   template <class V> void visit(V& v) {
     using namespace config;
@@ -48,8 +81,17 @@ struct TerrainSpec {
     v("spacing_m", spacing_m, between(0.02, 1.0));
     v("size_m", size_m, between(1.0, 100.0));
     v("flat_radius_m", flat_radius_m, between(0.0, 10.0));
+    v("ramp_m", ramp_m, between(0.0, 10.0));
+    v("wavelength_m", wavelength_m, between(0.05, 10.0));
     v("step_x_m", step_x_m, between(-50.0, 50.0));
     v("step_height_m", step_height_m, between(-0.3, 0.3));
+    v("slope_x_m", slope_x_m, between(-50.0, 50.0));
+    v("slope_angle_deg", slope_angle_deg, between(-30.0, 30.0));
+    v("slope_length_m", slope_length_m, between(0.1, 40.0));
+    v("stairs_x_m", stairs_x_m, between(-50.0, 50.0));
+    v("riser_m", riser_m, between(-0.3, 0.3));
+    v("tread_m", tread_m, between(0.05, 5.0));
+    v("stairs_count", stairs_count, between(1, 100));
     v("friction", friction, between(0.0, 5.0));
   }
 };
@@ -59,6 +101,11 @@ Terrain make_terrain(const TerrainSpec& spec, unsigned seed);
 
 // Ground height at (x_m, y_m). On a height field: bilinear between its grid
 // points, the edge values held outside the grid. Needs rows, cols >= 2 there.
+// Physics' collision shapes follow it exactly (the height field to within
+// Bullet's triangulation of a grid cell).
 double terrain_height(const Terrain& terrain, double x_m, double y_m);
+
+// A slope's total rise (negative for a slope down), m.
+double slope_rise_m(const Terrain& terrain);
 
 }  // namespace quadsim::sim

@@ -1,0 +1,178 @@
+// The terrain types: what make_terrain generates (the height field's range,
+// roughness, flat start and ramp) and that Bullet's ground is where
+// terrain_height says it is (a ball dropped on it touches at that height).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "sim/physics.h"
+#include "sim/terrain.h"
+#include "sim/urdf.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+// A free ball of radius kBallRadius_m, the only link.
+constexpr double kBallRadius_m = 0.02;
+RobotDescription ball() {
+  const std::filesystem::path file = test::scratch_dir("terrain_ball") / "ball.urdf";
+  std::ofstream(file) << R"(<robot name="ball"><link name="ball"><inertial><mass value="1"/>
+    <inertia ixx="1.6e-4" iyy="1.6e-4" izz="1.6e-4" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><sphere radius="0.02"/></geometry></collision></link></robot>)";
+  return sim::load_urdf(file);
+}
+
+// Where the ball, dropped from kDropGap_m above terrain_height at (x, y), touches the ground.
+constexpr double kDropGap_m = 0.01;
+constexpr int kSettleSteps = 100;  // 0.1 s at 1 kHz: it has landed and barely rolled
+Vec3 touch_point(const sim::Terrain& terrain, double x_m, double y_m) {
+  sim::PhysicsOptions o;
+  o.terrain = terrain;
+  sim::PhysicsWorld world(ball(), o);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Vec3(x_m, y_m, sim::terrain_height(terrain, x_m, y_m) + kBallRadius_m + kDropGap_m);
+  world.reset(T, Eigen::VectorXd());
+  for (int k = 0; k < kSettleSteps; ++k) world.step();
+  const sim::GroundContact c = world.ground_contact(0);
+  REQUIRE(c.touching);
+  return c.point_W;
+}
+
+// Bullet's contact point lies within this of the surface (penetration of a resting 1 kg ball).
+constexpr double kContactHeightTol_m = 1e-3;
+
+void check_agrees(const sim::Terrain& terrain, double x_m, double y_m) {
+  const Vec3 p = touch_point(terrain, x_m, y_m);
+  const double expected = sim::terrain_height(terrain, p.x(), p.y());
+  INFO("dropped at x " << x_m << ": touches at " << p.transpose() << ", terrain_height " << expected);
+  CHECK(std::abs(p.z() - expected) < kContactHeightTol_m);
+}
+
+sim::TerrainSpec field_spec(double amplitude_m) {
+  sim::TerrainSpec spec;
+  spec.type = sim::Terrain::Type::kHeightField;
+  spec.amplitude_m = amplitude_m;
+  return spec;
+}
+
+double at(const sim::Terrain& t, int r, int c) { return t.heights_m[static_cast<std::size_t>(r) * t.cols + c]; }
+
+}  // namespace
+
+TEST_CASE("a step down is a lower level after the edge, in terrain_height and in Bullet", "[terrain][step]") {
+  sim::Terrain step;
+  step.type = sim::Terrain::Type::kStep;
+  step.step_x_m = 1.0;
+  step.step_height_m = -0.06;
+  CHECK(sim::terrain_height(step, 0.9, 0.0) == 0.0);
+  CHECK(sim::terrain_height(step, 1.1, 0.0) == -0.06);
+  for (double x : {0.5, 0.9, 1.1, 2.0}) check_agrees(step, x, 0.3);
+  step.step_height_m = 0.06;
+  for (double x : {0.5, 1.1, 2.0}) check_agrees(step, x, -0.3);
+}
+
+TEST_CASE("slopes up and down: flat run-up, the incline, flat after; Bullet's ground the same", "[terrain][slope]") {
+  for (double angle_deg : {10.0, -10.0}) {
+    sim::TerrainSpec spec;
+    spec.type = sim::Terrain::Type::kSlope;
+    spec.slope_x_m = 1.0;
+    spec.slope_angle_deg = angle_deg;
+    spec.slope_length_m = 2.0;
+    const sim::Terrain slope = sim::make_terrain(spec, 1);
+    const double rise_m = 2.0 * std::tan(angle_deg * M_PI / 180.0);
+    constexpr double kExact_m = 1e-12;  // a plane's height, to rounding
+    CHECK(sim::terrain_height(slope, 0.99, 0.0) == 0.0);
+    CHECK(std::abs(sim::terrain_height(slope, 2.0, 0.0) - rise_m / 2.0) < kExact_m);
+    CHECK(std::abs(sim::terrain_height(slope, 3.5, 0.0) - rise_m) < kExact_m);
+    CHECK(std::abs(sim::slope_rise_m(slope) - rise_m) < kExact_m);
+    INFO("angle " << angle_deg << " deg");
+    for (double x : {0.5, 1.5, 2.0, 2.6, 3.5}) check_agrees(slope, x, 0.2);
+  }
+}
+
+TEST_CASE("stairs up and down: each tread at its level, in terrain_height and in Bullet", "[terrain][stairs]") {
+  for (double riser_m : {0.05, -0.05}) {
+    sim::TerrainSpec spec;
+    spec.type = sim::Terrain::Type::kStairs;
+    spec.stairs_x_m = 1.0;
+    spec.riser_m = riser_m;
+    spec.tread_m = 0.3;
+    spec.stairs_count = 4;
+    const sim::Terrain stairs = sim::make_terrain(spec, 1);
+    INFO("riser " << riser_m << " m");
+    CHECK(sim::terrain_height(stairs, 0.99, 0.0) == 0.0);
+    for (int k = 1; k <= 4; ++k) {
+      const double mid_tread_m = 1.0 + (k - 0.5) * 0.3;
+      CHECK(sim::terrain_height(stairs, mid_tread_m, 0.0) == k * riser_m);
+      check_agrees(stairs, mid_tread_m, 0.0);
+    }
+    CHECK(sim::terrain_height(stairs, 5.0, 0.0) == 4 * riser_m);  // the top landing runs on
+    check_agrees(stairs, 0.5, 0.0);
+    check_agrees(stairs, 5.0, 0.0);
+  }
+}
+
+TEST_CASE("height field: peak to valley is the amplitude, roughness in band, flat start, continuous ramp",
+          "[terrain][heightfield]") {
+  constexpr double kAmplitude_m = 0.03;
+  // max - min is scaled to the amplitude: exact to rounding.
+  constexpr double kRangeTol_m = 1e-12;
+  // RMS height outside the ramp over the amplitude, for Gaussian-smoothed noise of the
+  // default 0.6 m wavelength on a 12 m field: measured 0.13-0.16 over seeds 1-8; the band
+  // fails both a plateau (near 0.5) and unsmoothed noise (near 0.29 for uniform).
+  constexpr double kMinRmsFraction = 0.10, kMaxRmsFraction = 0.20;
+  const sim::TerrainSpec spec = field_spec(kAmplitude_m);
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
+    const sim::Terrain t = sim::make_terrain(spec, seed);
+    INFO("seed " << seed);
+    const auto [lo, hi] = std::minmax_element(t.heights_m.begin(), t.heights_m.end());
+    CHECK(std::abs((*hi - *lo) - kAmplitude_m) < kRangeTol_m);
+    CHECK(*lo < 0.0);
+    CHECK(*hi > 0.0);
+    double sum_sq = 0.0;
+    int n = 0;
+    const double centre = (t.cols - 1) / 2.0;
+    for (int r = 0; r < t.rows; ++r)
+      for (int c = 0; c < t.cols; ++c) {
+        const double radius_m = std::hypot((c - centre) * t.spacing_m, (r - centre) * t.spacing_m);
+        if (radius_m < spec.flat_radius_m) CHECK(at(t, r, c) == 0.0);  // the start disc is flat
+        if (radius_m >= spec.flat_radius_m + spec.ramp_m) {
+          sum_sq += at(t, r, c) * at(t, r, c);
+          ++n;
+        }
+      }
+    const double rms_fraction = std::sqrt(sum_sq / n) / kAmplitude_m;
+    INFO("RMS height / amplitude " << rms_fraction);
+    CHECK(rms_fraction > kMinRmsFraction);
+    CHECK(rms_fraction < kMaxRmsFraction);
+    // The ramp rises smoothly: along rays from the start, no jump between samples 1 cm apart
+    // steeper than kMaxSlope (the field's own slopes stay well under it), and small near the disc.
+    constexpr double kSample_m = 0.01;
+    constexpr double kMaxSlope = 0.5;  // 0.5 mm per cm; a plateau edge of 3 cm over one 10 cm cell is 0.3, over 1 cm far more
+    constexpr double kNearDisc_m = 0.05;  // 5 cm into the ramp the smoothstep weight is 0.028
+    constexpr double kNearDiscMax_m = 0.03 * kAmplitude_m;
+    for (int ray = 0; ray < 16; ++ray) {
+      const double ux = std::cos(ray * M_PI / 8.0), uy = std::sin(ray * M_PI / 8.0);
+      double last = 0.0;
+      for (double s = 0.0; s <= spec.flat_radius_m + spec.ramp_m + 0.5; s += kSample_m) {
+        const double h = sim::terrain_height(t, s * ux, s * uy);
+        CHECK(std::abs(h - last) <= kMaxSlope * kSample_m);
+        last = h;
+      }
+      CHECK(std::abs(sim::terrain_height(t, (spec.flat_radius_m + kNearDisc_m) * ux, (spec.flat_radius_m + kNearDisc_m) * uy)) <
+            kNearDiscMax_m);
+    }
+  }
+  // Seeded: the same seed gives the same field, another seed another.
+  CHECK(sim::make_terrain(spec, 3).heights_m == sim::make_terrain(spec, 3).heights_m);
+  CHECK(sim::make_terrain(spec, 3).heights_m != sim::make_terrain(spec, 4).heights_m);
+}
+
+TEST_CASE("height field: Bullet's ground follows the grid", "[terrain][heightfield]") {
+  const sim::Terrain t = sim::make_terrain(field_spec(0.05), 1);
+  for (double x : {-2.0, 1.3, 2.7}) check_agrees(t, x, 0.7);
+}
