@@ -32,7 +32,7 @@ constexpr int kBisections = 24;
 constexpr double kMaxNormalSlope = 1.0;
 const Rgba kTileLight(0.80, 0.80, 0.78, 1.0);
 const Rgba kTileDark(0.62, 0.64, 0.66, 1.0);
-const Rgba kFace(0.55, 0.50, 0.45, 1.0);
+const Rgba kFace(0.45, 0.38, 0.31, 1.0);  // darker than any tread, so a 5 cm riser shows
 // Relief: ground above z = 0 turns towards sand, below it towards slate, fully
 // (kMaxReliefTint of the way) at kReliefFullTint_m; z = 0 keeps the plain
 // checker. The light alone barely tells a few centimetres of bumps apart.
@@ -41,11 +41,30 @@ constexpr double kMaxReliefTint = 0.6;
 const Rgba kReliefHigh(0.93, 0.80, 0.55, 1.0);
 const Rgba kReliefLow(0.30, 0.40, 0.55, 1.0);
 
-// The checker colour at height z_m, tinted by the relief.
-Rgba relief(const Rgba& rgba, double z_m) {
+// Beyond the tint's range levels still differ: height bands kBand_m high, centred
+// on multiples of it (z = 0 in band 0), alternate between plain and kBandShade darker,
+// so that stairs alternate tread by tread and a slope shows stripes across it.
+constexpr double kBand_m = 0.05;
+constexpr double kBandShade = 0.12;
+// Sloped ground is hill-shaded: lighter where it faces kHillLight (a horizontal
+// direction, towards the light), darker where it faces away, by up to kHillShade at a
+// slope of kFullShadeSlope (tan 11 deg) and beyond. The scene's light alone barely
+// tells a 10 degree incline, or 3 cm bumps, from level ground.
+constexpr double kHillShade = 0.35;
+constexpr double kFullShadeSlope = 0.2;
+const Vec3 kHillLight = Vec3(-1.0, -0.5, 0.0).normalized();
+
+// The checker colour at height z_m, where the ground's normal is n, tinted by the relief.
+Rgba relief(const Rgba& rgba, double z_m, const Vec3& n = Vec3::UnitZ()) {
   const double s = std::clamp(z_m / kReliefFullTint_m, -1.0, 1.0);
   const Rgba& towards = s > 0.0 ? kReliefHigh : kReliefLow;
-  return rgba + kMaxReliefTint * std::abs(s) * (towards - rgba);
+  Rgba out = rgba + kMaxReliefTint * std::abs(s) * (towards - rgba);
+  const long band = std::lround(z_m / kBand_m);
+  // The slope along kHillLight: > 0 where the ground faces the light.
+  const double facing = n.z() > 0.0 ? n.head<2>().dot(kHillLight.head<2>()) / n.z() : 0.0;
+  const double shade = (band % 2 != 0 ? kBandShade : 0.0) - kHillShade * std::clamp(facing / kFullShadeSlope, -1.0, 1.0);
+  for (int i = 0; i < 3; ++i) out[i] = std::clamp(out[i] * (1.0 - shade), 0.0, 1.0);
+  return out;
 }
 
 struct Vertex {
@@ -172,7 +191,7 @@ class MeshBuilder {
     Batch& batch = batches_[stencil];
     for (std::size_t k = 1; k + 1 < ps.size(); ++k)
       for (std::size_t v : {std::size_t{0}, k, k + 1})
-        batch.triangles.push_back({ps[v], horizontal ? Vec3::UnitZ() : ns[v], relief(rgba, ps[v].z())});
+        batch.triangles.push_back({ps[v], horizontal ? Vec3::UnitZ() : ns[v], relief(rgba, ps[v].z(), horizontal ? Vec3::UnitZ() : ns[v])});
   }
 
   using Samples = std::array<std::array<double, kCellsPerTile + 1>, kCellsPerTile + 1>;  // [x][y]

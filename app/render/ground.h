@@ -9,8 +9,9 @@
 // tiles are a fan to their border samples unless a face crosses the border.
 // Features narrower than the samples, and faces that end inside a cell, are
 // not drawn exactly. The tiles are tinted by height (sand above z = 0, slate
-// below, ground.cc), so that relief shows apart from the lighting; the vertical
-// faces are not. The ground marks the stencil buffer:
+// below), darkened in alternate 5 cm height bands and hill-shaded by their slope
+// (ground.cc), so that bumps, steps, stairs and slopes show apart from the
+// lighting; the vertical faces are a darker brown than any tread. The ground marks the stencil buffer:
 // each horizontal level its own value, sloped ground another, faces none; the
 // shadows are projected onto each level and the sloped ground (shadows.h).
 #pragma once

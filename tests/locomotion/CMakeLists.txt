@@ -12,6 +12,7 @@ if(QUADSIM_WITH_SIM)
     closed_loop_test.cc
     golden_trot_test.cc
     robots_test.cc
+    terrain_walk_test.cc
   )
   target_link_libraries(locomotion_tests PRIVATE quadsim_app)
   target_include_directories(locomotion_tests PRIVATE ${QUADSIM_SOURCE_DIR}/tests/golden)

@@ -1,0 +1,122 @@
+// Closed loop over the shipped terrain configs: down a step, up a slope and a
+// flight of stairs, without a fall and ending as high as the ground rose.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/run.h"
+#include "app/run_config.h"
+#include "golden_log.h"
+#include "test_paths.h"
+
+using namespace quadsim;
+
+namespace {
+
+struct Run {
+  nlohmann::json summary;
+  test::CsvTable log;
+  std::vector<double> column(const std::string& name) const {
+    const auto it = std::find(log.channels.begin(), log.channels.end(), name);
+    REQUIRE(it != log.channels.end());
+    const auto i = static_cast<std::size_t>(it - log.channels.begin());
+    std::vector<double> out;
+    for (const auto& r : log.rows) out.push_back(r[i]);
+    return out;
+  }
+};
+
+Run run(const std::string& config, std::vector<std::string> overrides, const std::string& scratch) {
+  overrides.push_back("locomotion.plots=false");
+  app::RunOptions o;
+  o.config_path = test::source_dir() / "configs" / config;
+  o.out_dir = test::scratch_dir(scratch);
+  o.progress = false;
+  Run r;
+  r.summary = app::run_scenario(app::load_run_config(o.config_path, overrides), o).summary;
+  r.log = test::read_csv(o.out_dir / "log.csv");
+  return r;
+}
+
+// The base ends this close to its start height plus the ground's rise: the
+// walking height is held to about 1 cm over uneven ground (issue 5's band).
+constexpr double kRiseTol_m = 0.02;
+// The nominal walking height above the ground, as the run starts (robot YAML body_height_m).
+double start_clearance_m(const Run& r) {
+  const auto t = r.column("time_s"), z = r.column("base_z_m"), ground = r.column("terrain_z_m");
+  // At 1 s the stand has settled and the trot begins.
+  std::size_t i = 0;
+  while (t[i] < 1.0) ++i;
+  return z[i] - ground[i];
+}
+
+void check_rise(const Run& r, double rise_m) {
+  const auto z = r.column("base_z_m"), ground = r.column("terrain_z_m");
+  INFO("start clearance " << start_clearance_m(r) << " m, final base z " << z.back() << " m, ground under it "
+                          << ground.back() << " m, expected rise " << rise_m << " m");
+  CHECK(std::abs(ground.back() - rise_m) < 1e-9);  // it reached the top (or bottom) level
+  CHECK(std::abs(z.back() - (start_clearance_m(r) + rise_m)) < kRiseTol_m);
+}
+
+}  // namespace
+
+TEST_CASE("trot down a 6 cm step at 0.4 m/s: no fall, the feet go below the upper level", "[closed-loop][terrain]") {
+  const Run r = run("step_down.yaml", {}, "terrain_step_down");
+  INFO(r.summary.dump(2));
+  CHECK_FALSE(r.summary["fell"].get<bool>());
+  CHECK_FALSE(r.summary["diverged"].get<bool>());
+  check_rise(r, -0.06);
+  // Every foot stood on the lower level: its toe centre below the upper level by more than
+  // half the step (a toe of about 2 cm radius standing at -6 cm has its centre near -4 cm).
+  constexpr double kBelowUpper_m = -0.03;
+  for (const char* leg : {"FR", "FL", "RR", "RL"}) {
+    const auto x = r.column(std::string(leg) + "_foot_x_m"), z = r.column(std::string(leg) + "_foot_z_m");
+    double lowest = 1.0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i] > 1.05) lowest = std::min(lowest, z[i]);
+    INFO(leg << " lowest toe centre past the edge " << lowest << " m");
+    CHECK(lowest < kBelowUpper_m);
+  }
+}
+
+TEST_CASE("the step down at 0.3 and 0.5 m/s: no fall", "[closed-loop][terrain]") {
+  for (const char* speed : {"0.3", "0.5"}) {
+    const Run r = run("step_down.yaml", {std::string("locomotion.commands[1].vx_mps=") + speed},
+                      std::string("terrain_step_down_") + speed);
+    INFO("vx " << speed << "\n" << r.summary.dump(2));
+    CHECK_FALSE(r.summary["fell"].get<bool>());
+    check_rise(r, -0.06);
+  }
+}
+
+TEST_CASE("trot up the 10 degree slope at 0.3 m/s: no fall, ends 0.35 m higher", "[closed-loop][terrain]") {
+  const Run r = run("slope.yaml", {}, "terrain_slope");
+  INFO(r.summary.dump(2));
+  CHECK_FALSE(r.summary["fell"].get<bool>());
+  CHECK_FALSE(r.summary["diverged"].get<bool>());
+  check_rise(r, 2.0 * std::tan(10.0 * M_PI / 180.0));
+}
+
+TEST_CASE("trot up 5 stairs of 5 cm at 0.3 m/s: no fall, ends 0.25 m higher", "[closed-loop][terrain]") {
+  const Run r = run("stairs.yaml", {}, "terrain_stairs");
+  INFO(r.summary.dump(2));
+  CHECK_FALSE(r.summary["fell"].get<bool>());
+  CHECK_FALSE(r.summary["diverged"].get<bool>());
+  check_rise(r, 5 * 0.05);
+}
+
+TEST_CASE("the log has the push force and the ground height at every row", "[closed-loop][terrain][log]") {
+  const Run r = run("push.yaml", {"duration_s=6"}, "terrain_push_log");
+  const auto t = r.column("time_s"), fy = r.column("push_fy_N"), fx = r.column("push_fx_N"), tz = r.column("terrain_z_m");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    // push.yaml: 100 N along +y over [5.0, 5.1) s; flat ground. A row covers the steps since
+    // the previous one, so the row at 5.1 s holds the push of the step at 5.099 s.
+    constexpr double kRowTime_s = 1e-9;  // row times are multiples of 10 ms, to rounding
+    const bool pushing = t[i] >= 5.0 - kRowTime_s && t[i] <= 5.1 + kRowTime_s;
+    INFO("t " << t[i]);
+    CHECK(fy[i] == (pushing ? 100.0 : 0.0));
+    CHECK(fx[i] == 0.0);
+    CHECK(tz[i] == 0.0);
+  }
+}
