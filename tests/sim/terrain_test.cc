@@ -122,7 +122,7 @@ TEST_CASE("height field: peak to valley is the amplitude, roughness in band, fla
   // max - min is scaled to the amplitude: exact to rounding.
   constexpr double kRangeTol_m = 1e-12;
   // RMS height outside the ramp over the amplitude, for Gaussian-smoothed noise of the
-  // default 0.6 m wavelength on a 12 m field: measured 0.13-0.16 over seeds 1-8; the band
+  // default 0.6 m wavelength on a 12 m field: measured 0.136-0.147 over seeds 1-8; the band
   // fails both the old plateau (about 0.75) and unsmoothed uniform noise (about 0.29).
   constexpr double kMinRmsFraction = 0.10, kMaxRmsFraction = 0.20;
   const sim::TerrainSpec spec = field_spec(kAmplitude_m);
