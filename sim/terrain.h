@@ -77,7 +77,7 @@ struct TerrainSpec {
   template <class V> void visit(V& v) {
     using namespace config;
     v("type", type, kTerrainNames);
-    v("amplitude_m", amplitude_m, between(0.0, 0.2));
+    v("amplitude_m", amplitude_m, between(0.0, 0.5));
     v("spacing_m", spacing_m, between(0.02, 1.0));
     v("size_m", size_m, between(1.0, 100.0));
     v("flat_radius_m", flat_radius_m, between(0.0, 10.0));
