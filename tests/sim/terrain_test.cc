@@ -149,11 +149,13 @@ TEST_CASE("height field: peak to valley is the amplitude, roughness in band, fla
     INFO("RMS height / amplitude " << rms_fraction);
     CHECK(rms_fraction > kMinRmsFraction);
     CHECK(rms_fraction < kMaxRmsFraction);
-    // The ramp rises smoothly: along rays from the start, no jump between samples 1 cm apart
-    // steeper than kMaxSlope (the field's own slopes stay well under it), and small near the disc.
+    // The ramp rises smoothly: along rays from the start, no change between samples 1 cm apart
+    // steeper than kMaxSlope, and the ground just past the disc stays near 0.
     constexpr double kSample_m = 0.01;
-    constexpr double kMaxSlope = 0.5;  // 0.5 mm per cm; a plateau edge of 3 cm over one 10 cm cell is 0.3, over 1 cm far more
-    constexpr double kNearDisc_m = 0.05;  // 5 cm into the ramp the smoothstep weight is 0.028
+    constexpr double kMaxSlope = 0.5;  // 5 mm per cm: 3x a 3 cm peak-to-valley sinusoid of 0.6 m wavelength at its steepest (0.16)
+    // 5 cm into the ramp the weight is 0.028 (0.15 at the grid points 10 cm farther out that the
+    // bilinear height also reads); the old plateau stood at full height there.
+    constexpr double kNearDisc_m = 0.05;
     constexpr double kNearDiscMax_m = 0.03 * kAmplitude_m;
     for (int ray = 0; ray < 16; ++ray) {
       const double ux = std::cos(ray * M_PI / 8.0), uy = std::sin(ray * M_PI / 8.0);
