@@ -38,7 +38,10 @@ const LocomotionParams& checked(const LocomotionParams& p, const std::string& fi
 
 // What the controller takes from the robot model.
 LocomotionRobot locomotion_robot(const sim::RobotModel& model) {
-  return {model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
+  LocomotionRobot r{model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
+  r.trunk_mass_kg = model.trunk.mass;
+  r.trunk_com_B = model.trunk.com;
+  return r;
 }
 
 // A schedule entry counts from its t_s on, with this slack for rounding in t.
@@ -181,6 +184,10 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     }
     early_contacts = d.early_contacts;
     lost_contacts = d.lost_contacts;
+    touchdowns = d.touchdowns;
+    touchdown_error_sum_s = d.touchdown_error_sum_s;
+    touchdown_error_abs_sum_s = d.touchdown_error_abs_sum_s;
+    touchdown_error_abs_max_s = d.touchdown_error_abs_max_s;
     swing_ik_clamped = d.swing_ik_clamped;
     mpc = d.mpc;
     final_position_W = s.base.p_W;
@@ -198,7 +205,8 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
       vx_sq_err += (v_h.x() - c.vx_mps) * (v_h.x() - c.vx_mps);
       yaw_rate.add(s.base.omega_W.z());
       yaw_rate_cmd.add(c.wz_rps);
-      height.add(s.base.p_W.z());
+      // The commanded height's meaning: base origin above the terrain under it.
+      height.add(s.base.p_W.z() - world_.terrain_height(s.base.p_W.x(), s.base.p_W.y()));
       height_ref.add(d.height_ref_m);
     }
     return std::nullopt;
@@ -215,6 +223,8 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
   double vx_sq_err = 0.0, max_tilt_rad = 0.0, fell_at_s = -1.0, yaw_change_rad = 0.0, mpc_solve_total_s = 0.0;
   std::vector<double> mpc_solve_times_s;
   long early_contacts = 0, lost_contacts = 0, swing_ik_clamped = 0;  // running totals at the last step
+  long touchdowns = 0;
+  double touchdown_error_sum_s = 0.0, touchdown_error_abs_sum_s = 0.0, touchdown_error_abs_max_s = 0.0;
   mpc::MpcStats mpc;
   Vec3 final_position_W = Vec3::Zero();
 };
@@ -277,6 +287,11 @@ void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   s["max_tilt_rad"] = eval.max_tilt_rad;
   s["early_contacts"] = eval.early_contacts;
   s["lost_contacts"] = eval.lost_contacts;
+  s["touchdowns"] = eval.touchdowns;
+  const double n_td = static_cast<double>(eval.touchdowns);
+  s["touchdown_error_ms_mean"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_abs_sum_s / n_td) : Summary(nullptr);
+  s["touchdown_error_ms_max"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_abs_max_s) : Summary(nullptr);
+  s["touchdown_error_ms_bias"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_sum_s / n_td) : Summary(nullptr);
   s["swing_targets_out_of_reach"] = eval.swing_ik_clamped;
   s["mpc_solves"] = mpc_stats.solves;
   s["mpc_solve_ms_p50"] = 1e3 * percentile(eval.mpc_solve_times_s, 0.5);

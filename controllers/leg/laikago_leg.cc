@@ -186,6 +186,8 @@ Vec3 LaikagoLeg::gravity_torque(const Vec3& q, const Vec3& g_H) const {
   return chain_gravity_torque(chain_, chain_frames(chain_, q), g_H);
 }
 
+ChainCom LaikagoLeg::center_of_mass(const Vec3& q) const { return chain_com(chain_, chain_frames(chain_, q)); }
+
 double LaikagoLeg::potential_energy(const Vec3& q, const Vec3& g_H) const {
   return chain_potential_energy(chain_, chain_frames(chain_, q), g_H);
 }

@@ -124,6 +124,21 @@ Mat3 christoffel_coriolis(const std::array<Mat3, kChainJoints>& dM, const Vec3& 
   return C;
 }
 
+ChainCom chain_com(const ChainGeometry& geometry, const ChainFrames& f) {
+  ChainCom out;
+  for (std::size_t i = 0; i < kChainJoints; ++i) {
+    const double m = geometry.links[i].mass;
+    out.mass_kg += m;
+    out.c += m * f.c[i];
+    out.J += m * link_jacobians(f, i).Jv;
+  }
+  if (out.mass_kg > 0.0) {
+    out.c /= out.mass_kg;
+    out.J /= out.mass_kg;
+  }
+  return out;
+}
+
 Vec3 chain_gravity_torque(const ChainGeometry& geometry, const ChainFrames& f, const Vec3& g_0) {
   Vec3 G = Vec3::Zero();
   for (std::size_t i = 0; i < kChainJoints; ++i)

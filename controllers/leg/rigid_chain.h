@@ -54,6 +54,15 @@ std::array<Mat3, kChainJoints> chain_mass_matrix_derivatives(const ChainGeometry
 Mat3 christoffel_coriolis(const std::array<Mat3, kChainJoints>& dM_dq, const Vec3& qd);
 
 // Gravity g_0 (m/s^2, frame 0): G = dU/dq and U = -sum m_i g_0 . c_i (zero at the origin).
+// The chain's mass, its centre of mass in frame 0 and that point's Jacobian
+// (c' = J q'), exact: the mass-weighted sum of the links'.
+struct ChainCom {
+  double mass_kg = 0.0;
+  Vec3 c = Vec3::Zero();  // m, frame 0
+  Mat3 J = Mat3::Zero();  // m/rad
+};
+ChainCom chain_com(const ChainGeometry& geometry, const ChainFrames& frames);
+
 Vec3 chain_gravity_torque(const ChainGeometry& geometry, const ChainFrames& frames, const Vec3& g_0);
 double chain_potential_energy(const ChainGeometry& geometry, const ChainFrames& frames, const Vec3& g_0);
 

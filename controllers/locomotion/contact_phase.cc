@@ -3,13 +3,15 @@
 namespace quadsim {
 namespace {
 
-// A swing this close (as a fraction) to its scheduled end counts as ended.
-constexpr double kSwingEndTolerance = 1e-9;
+// A time this close to a swing's scheduled end (or the end of its tolerance) counts as reached, s.
+constexpr double kTimeEpsilon_s = 1e-9;
 
-void touch_down(ContactPhase& leg) {
+void touch_down(ContactPhase& leg, double t_s) {
   leg.phase = LegPhase::kStance;
   leg.searching = false;
   leg.no_contact_since_s.reset();
+  if (leg.scheduled_touchdown_s) leg.touchdown_error_s = t_s - *leg.scheduled_touchdown_s;
+  leg.scheduled_touchdown_s.reset();
 }
 
 void start_search(ContactPhase& leg, double t_s, const Vec3& from_W) {
@@ -25,6 +27,7 @@ ContactEvent advance_stance(ContactPhase& leg, const ContactStepInput& in, const
     leg.searching = false;
     leg.swing_start_s = in.t_s;
     leg.swing_duration_s = in.schedule.remaining_s;
+    leg.scheduled_touchdown_s = in.t_s + in.schedule.remaining_s;
     leg.liftoff_W = in.p_foot_W;
     return ContactEvent::kLiftOff;
   }
@@ -35,20 +38,19 @@ ContactEvent advance_stance(ContactPhase& leg, const ContactStepInput& in, const
   if (!leg.no_contact_since_s) leg.no_contact_since_s = in.t_s;
   if (in.t_s - *leg.no_contact_since_s < params.lost_contact_grace_s) return ContactEvent::kNone;
   start_search(leg, in.t_s, in.p_foot_W);
+  leg.scheduled_touchdown_s.reset();  // nothing scheduled to meet
   return ContactEvent::kLostContact;
 }
 
 ContactEvent advance_swing(ContactPhase& leg, const ContactStepInput& in, const ContactPhaseParams& params) {
   const double progress = (in.t_s - leg.swing_start_s) / leg.swing_duration_s;
-  if (in.contact && progress >= params.early_contact_progress && progress < 1.0) {
-    touch_down(leg);
-    return ContactEvent::kEarlyTouchDown;
+  const double late_s = in.t_s - (leg.swing_start_s + leg.swing_duration_s);  // > 0: past the scheduled end
+  const double tolerance_s = params.touchdown_tolerance_s;
+  if (in.contact && progress >= params.early_contact_progress) {
+    touch_down(leg, in.t_s);
+    return late_s < -tolerance_s - kTimeEpsilon_s ? ContactEvent::kEarlyTouchDown : ContactEvent::kTouchDown;
   }
-  if (progress < 1.0 - kSwingEndTolerance) return ContactEvent::kNone;
-  if (in.contact) {
-    touch_down(leg);
-    return ContactEvent::kTouchDown;
-  }
+  if (late_s < tolerance_s - kTimeEpsilon_s) return ContactEvent::kNone;
   start_search(leg, in.t_s, in.p_foothold_W);
   return ContactEvent::kMissedTouchDown;
 }
@@ -61,7 +63,7 @@ ContactEvent advance(ContactPhase& leg, const ContactStepInput& in, const Contac
     event = advance_stance(leg, in, params);
   } else if (leg.searching) {
     if (in.contact) {
-      touch_down(leg);
+      touch_down(leg, in.t_s);
       event = ContactEvent::kSearchTouchDown;
     }
   } else {

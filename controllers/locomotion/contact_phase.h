@@ -7,12 +7,17 @@
 //   stance    -> swing     on the schedule's stance -> swing edge (lift-off);
 //   stance    -> searching after lost_contact_grace_s without contact;
 //   swing     -> stance    on contact once early_contact_progress of the swing
-//                          has passed (early), or at the swing's end with contact;
-//   swing     -> searching at the swing's end without contact;
+//                          has passed: a nominal touch-down within
+//                          touchdown_tolerance_s of the swing's scheduled end,
+//                          an early one before that;
+//   swing     -> searching without contact touchdown_tolerance_s after the
+//                          scheduled end (a missed touch-down: lost contact);
 //   searching -> stance    on contact.
 //
 // A leg that touched down early stays in stance until the next stance -> swing
-// edge of the schedule. At most one event happens per step.
+// edge of the schedule. At most one event happens per step. Every touch-down
+// that ends a scheduled swing (directly or through a search after a missed
+// touch-down) records its timing error against the scheduled time.
 #pragma once
 
 #include <optional>
@@ -25,6 +30,9 @@ namespace quadsim {
 struct ContactPhaseParams {
   double early_contact_progress = 0.5;  // contact after this swing fraction counts as touch-down
   double lost_contact_grace_s = 0.02;   // stance without contact this long -> lost contact, s
+  // A touch-down this close to its scheduled time, either side, is nominal, s.
+  // 0: any contact before the scheduled end is early, none at it is missed.
+  double touchdown_tolerance_s = 0.0;
 };
 
 // One leg's state. Positions are foot (toe sphere centre) points in the world frame, m.
@@ -38,6 +46,12 @@ struct ContactPhase {
   std::optional<double> no_contact_since_s;  // first step of the current gap in stance
   double search_start_s = 0.0;
   Vec3 search_from_W = Vec3::Zero();   // where the search descends from
+  // The scheduled touch-down of the swing in progress (or searched for after a
+  // missed touch-down); unset in stance and in a search begun in stance.
+  std::optional<double> scheduled_touchdown_s;
+  // Contact time minus scheduled time of the last touch-down that had one, s
+  // (negative: early). Set together with the touch-down event.
+  double touchdown_error_s = 0.0;
 };
 
 // What one control step sees of the schedule and the foot.
@@ -53,10 +67,10 @@ struct ContactStepInput {
 enum class ContactEvent {
   kNone,
   kLiftOff,          // swing begins at the schedule's edge
-  kEarlyTouchDown,   // contact in the late part of a swing: stance at once
-  kTouchDown,        // the swing reached its scheduled end with contact
+  kEarlyTouchDown,   // contact in the late part of a swing, before the tolerance: stance at once
+  kTouchDown,        // contact within the tolerance of the scheduled end: stance
   kLostContact,      // no contact in stance for the grace time: search from the foot
-  kMissedTouchDown,  // the swing ended without contact: search from the foothold
+  kMissedTouchDown,  // no contact by the scheduled end plus the tolerance: search from the foothold
   kSearchTouchDown,  // a searching foot found the ground
 };
 

@@ -56,6 +56,35 @@ Vec3 LocomotionController::command_velocity_W(const Command& command, double yaw
   return yaw_rotation(yaw) * Vec3(command.vx_mps, command.vy_mps, 0.0);
 }
 
+BaseState LocomotionController::center_of_mass(const RobotState& state) const {
+  if (robot_.trunk_mass_kg <= 0.0) {
+    // No trunk given: the whole robot as one rigid body at its standing pose.
+    BaseState com = state.base;
+    const Vec3 r_com_W = state.base.R_WB * robot_.com_B;
+    com.p_W += r_com_W;
+    com.v_W += state.base.omega_W.cross(r_com_W);
+    return com;
+  }
+  // Mass-weighted sums in the base frame: positions, and velocities relative to the base.
+  double mass = robot_.trunk_mass_kg;
+  Vec3 moment_B = robot_.trunk_com_B * robot_.trunk_mass_kg;
+  Vec3 momentum_B = Vec3::Zero();
+  for (Leg leg : kAllLegs) {
+    const LaikagoLeg& model = legs_[index(leg)];
+    const LegState& ls = state.legs[index(leg)];
+    const ChainCom c = model.center_of_mass(ls.q);
+    mass += c.mass_kg;
+    moment_B += c.mass_kg * (model.params().p_BH + c.c);
+    momentum_B += c.mass_kg * (c.J * ls.qd);
+  }
+  const Mat3 R = state.base.R_WB.toRotationMatrix();
+  const Vec3 r_com_W = R * (moment_B / mass);
+  BaseState com = state.base;
+  com.p_W += r_com_W;
+  com.v_W += state.base.omega_W.cross(r_com_W) + R * (momentum_B / mass);
+  return com;
+}
+
 Vec3 LocomotionController::nominal_foot_W(Leg leg, const Vec3& p_com_W, double yaw) const {
   // Under the hip, out by the thigh's lateral offset.
   const LaikagoLegParams& p = legs_[index(leg)].params();
@@ -81,7 +110,8 @@ Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Comm
 }
 
 void LocomotionController::update_phases(const RobotState& state, const Command& command, double t) {
-  const ContactPhaseParams contact_params{params_.early_contact_progress, params_.lost_contact_grace_s};
+  const ContactPhaseParams contact_params{params_.early_contact_progress, params_.lost_contact_grace_s,
+                                          params_.touchdown_tolerance_s};
   for (Leg leg : kAllLegs) {
     LegControl& c = control_[index(leg)];
     LegDiagnostics& d = diag_.legs[index(leg)];
@@ -94,7 +124,15 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
     in.p_foot_W = ls.p_foot_W;
     in.p_foothold_W = c.foothold_W;
     c.last_scheduled = in.schedule.phase;
+    const bool had_schedule = c.scheduled_touchdown_s.has_value();
     const ContactEvent event = advance(c, in, contact_params);
+    if (had_schedule && c.phase == LegPhase::kStance) {
+      const double e = c.touchdown_error_s;
+      ++diag_.touchdowns;
+      diag_.touchdown_error_sum_s += e;
+      diag_.touchdown_error_abs_sum_s += std::abs(e);
+      diag_.touchdown_error_abs_max_s = std::max(diag_.touchdown_error_abs_max_s, std::abs(e));
+    }
 
     // Plan the foothold at lift-off, then re-plan it with the current velocity while the foot is in the air.
     const bool in_flight = event == ContactEvent::kLiftOff || event == ContactEvent::kNone;
@@ -109,12 +147,13 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
     d.searching = c.searching;
     d.foothold_W = c.foothold_W;
   }
-  // Ground height: mean of the supporting feet's contact heights.
+  // Ground height: mean of the supporting feet's ground points, each the toe's
+  // lowest point raised by the sinkage it has under load.
   double sum = 0.0;
   int n = 0;
   for (Leg leg : kAllLegs) {
     if (control_[index(leg)].phase == LegPhase::kStance && state.legs[index(leg)].contact) {
-      sum += state.legs[index(leg)].p_foot_W.z() - robot_.foot_radius_m;
+      sum += state.legs[index(leg)].p_foot_W.z() - robot_.foot_radius_m + params_.foot_sinkage_m;
       ++n;
     }
   }
@@ -125,16 +164,15 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   const int N = params_.mpc.horizon_steps;
   const double dt = params_.mpc.dt_s;
   mpc::MpcInput in;
-  // The MPC's body is the robot's centre of mass, not the base origin: the
-  // Laikago's sits 2.4 cm behind and 4.3 cm below it.
-  BaseState com = state.base;
-  const Vec3 r_com_W = state.base.R_WB * robot_.com_B;
-  com.p_W += r_com_W;
-  com.v_W += state.base.omega_W.cross(r_com_W);
+  // The MPC's body is the robot's centre of mass, not the base origin, and it
+  // moves with the legs (46 % of the Laikago's mass).
+  const BaseState com = center_of_mass(state);
   in.x0 = mpc::state_from_base(com);
   diag_.height_ref_m = ground_height_m_ + command.body_height_m;
   diag_.pitch_ref_rad = command.body_pitch_rad;
-  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + robot_.com_B.z(), N, dt, diag_.pitch_ref_rad);
+  // The commanded height is the base's: the COM's reference sits where the COM is relative to the base now.
+  const double com_above_base_m = com.p_W.z() - state.base.p_W.z();
+  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + com_above_base_m, N, dt, diag_.pitch_ref_rad);
 
   in.contact.resize(N);
   in.r_foot_W.resize(N);
@@ -272,7 +310,7 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
       c.foothold_W = c.stance_foot_W;
     }
     double sum = 0.0;
-    for (const LegState& ls : state.legs) sum += ls.p_foot_W.z() - robot_.foot_radius_m;
+    for (const LegState& ls : state.legs) sum += ls.p_foot_W.z() - robot_.foot_radius_m + params_.foot_sinkage_m;
     ground_height_m_ = sum / static_cast<double>(kNumLegs);
     next_mpc_s_ = t;
     started_ = true;
@@ -304,7 +342,8 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
       ref.p = c.search_from_W - Vec3::UnitZ() * depth;
       if (depth < params_.search_depth_m) ref.v = -Vec3::UnitZ() * params_.search_speed_mps;
     } else {
-      const SwingTrajectory traj{c.liftoff_W, c.foothold_W, params_.swing_apex_m, c.swing_duration_s};
+      const SwingTrajectory traj{c.liftoff_W, c.foothold_W, params_.swing_apex_m, c.swing_duration_s,
+                                 params_.touchdown_speed_mps};
       ref = traj.at(t - c.swing_start_s);
     }
     out[index(leg)].tau = swing_torque(leg, state, ref);

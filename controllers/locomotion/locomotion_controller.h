@@ -53,6 +53,11 @@ struct LocomotionRobot {
   Mat3 inertia_B = Mat3::Zero();       // the trunk's, about its COM, base axes, kg m^2
   Vec3 torque_limit_Nm = Vec3::Constant(100.0);
   double foot_radius_m = 0.0;          // toe sphere: foot points are its centre
+  // The trunk (base link and what is fixed to it): with the legs' chains it
+  // gives the whole robot's centre of mass at any pose.
+  // 0: the whole robot as one rigid body at its standing pose (com_B).
+  double trunk_mass_kg = 0.0;
+  Vec3 trunk_com_B = Vec3::Zero();     // m, base frame
 };
 
 // Tuning of the controller, read from a config by visit() (core/schema.h).
@@ -79,6 +84,18 @@ struct LocomotionParams {
   FootholdParams foothold;
   double early_contact_progress = 0.5; // contact after this swing fraction counts as touch-down
   double lost_contact_grace_s = 0.02;  // stance without contact this long -> lost contact
+  // A touch-down this close to its scheduled time is nominal, s: 2.5 mm of
+  // height at the landing speed (the loaded toe's sinkage is 3.1 +- 0.3 mm
+  // and the swing law tracks height to ~1 mm at touch-down), and 4 % of a
+  // 0.25 s swing. Earlier is early; no contact this long after it is lost.
+  double touchdown_tolerance_s = 0.01;
+  // A swing foot lands moving down at this speed, so that the moment of contact
+  // is sharp: at rest it would touch whenever a millimetre of height said so.
+  double touchdown_speed_mps = 0.25;
+  // How far a loaded toe sinks into the ground (Bullet's rigid contact lets
+  // it penetrate; measured 3.1 mm in a flat trot, docs/locomotion.md). The
+  // ground is estimated as the stance toes' lowest point plus this.
+  double foot_sinkage_m = 0.003;
   double search_speed_mps = 0.5;       // how fast a searching foot descends
   double search_depth_m = 0.15;        // how far below the expected ground it searches
   Vec3 stance_kd_Nms_per_rad = Vec3::Constant(0.0);  // optional joint damping in stance
@@ -93,6 +110,9 @@ struct LocomotionParams {
     v("foothold_max_step_m", foothold.max_step_m, between(0.0, 1.0));
     v("early_contact_progress", early_contact_progress, between(0.0, 1.0));
     v("lost_contact_grace_s", lost_contact_grace_s, between(0.0, 1.0));
+    v("touchdown_tolerance_s", touchdown_tolerance_s, between(0.0, 0.1));
+    v("touchdown_speed_mps", touchdown_speed_mps, between(0.0, 2.0));
+    v("foot_sinkage_m", foot_sinkage_m, between(0.0, 0.02));
     v("search_speed_mps", search_speed_mps, between(0.01, 5.0));
     v("search_depth_m", search_depth_m, between(0.0, 0.5));
     v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative());
@@ -140,6 +160,12 @@ struct LocomotionDiagnostics {
   double pitch_ref_rad = 0.0;
   long early_contacts = 0;
   long lost_contacts = 0;
+  // Touch-downs that ended a scheduled swing, and their timing error
+  // (contact minus schedule; a found ground after a missed one counts late), s.
+  long touchdowns = 0;
+  double touchdown_error_sum_s = 0.0;      // signed
+  double touchdown_error_abs_sum_s = 0.0;
+  double touchdown_error_abs_max_s = 0.0;
   long swing_ik_clamped = 0;       // swing targets out of reach, pulled in
   bool mpc_solved_this_step = false;  // a plan was applied at this step
   int mpc_iterations = 0;          // Ipopt iterations of that plan's solve
@@ -181,6 +207,9 @@ class LocomotionController {
   Vec3 stance_torque(Leg leg, const RobotState& state) const;
   Vec3 swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W);
   Vec3 command_velocity_W(const Command& command, double yaw) const;
+  // The whole robot's centre of mass and its velocity, world frame, from the
+  // base state and the legs' joint angles and rates (the MPC's body state).
+  BaseState center_of_mass(const RobotState& state) const;
 
   LocomotionParams params_;  // params_.mpc carries the rigid body in use
   LocomotionRobot robot_;

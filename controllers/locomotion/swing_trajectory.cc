@@ -6,6 +6,13 @@ namespace quadsim {
 
 FootSample SwingTrajectory::at(double t_s) const {
   const double T = duration_s;
+  const Vec3 up = Vec3::UnitZ();
+  if (t_s > T) {
+    FootSample out;
+    out.p = p1_W - up * touchdown_speed_mps * (t_s - T);
+    out.v = -up * touchdown_speed_mps;
+    return out;
+  }
   const double tau = std::clamp(t_s / T, 0.0, 1.0);
   const double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau;
   // Minimum-jerk blend and its tau-derivatives.
@@ -18,14 +25,19 @@ FootSample SwingTrajectory::at(double t_s) const {
   const double db = 192 * t2 * u * u * (1 - 2 * tau);
   const double ddb = 192 * (2 * tau * u * (1 - 2 * tau) * (1 - 2 * tau) - 2 * t2 * u * u);
   const double bump = std::max(p0_W.z(), p1_W.z()) + apex_height_m - 0.5 * (p0_W.z() + p1_W.z());
+  // Landing term l(tau) and its tau-derivatives, scaled by -v_td T.
+  const double l = -4 * t3 + 7 * t4 - 3 * t5;
+  const double dl = -12 * t2 + 28 * t3 - 15 * t4;
+  const double ddl = -24 * tau + 84 * t2 - 60 * t3;
+  const double land = -touchdown_speed_mps * T;
 
   const Vec3 d = p1_W - p0_W;
-  const Vec3 up = Vec3::UnitZ();
   FootSample out;
-  // At the clamped ends the foot rests: the derivatives vanish there anyway.
-  out.p = p0_W + d * s + up * bump * b;
-  out.v = (d * ds + up * bump * db) / T;
-  out.a = (d * dds + up * bump * ddb) / (T * T);
+  // Before lift-off (clamped tau = 0) the foot rests: every derivative vanishes there.
+  out.p = p0_W + d * s + up * (bump * b + land * l);
+  out.v = (d * ds + up * (bump * db + land * dl)) / T;
+  out.a = (d * dds + up * (bump * ddb + land * ddl)) / (T * T);
+  if (t_s < 0.0) out.v = out.a = Vec3::Zero();
   return out;
 }
 
