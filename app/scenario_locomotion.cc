@@ -36,11 +36,12 @@ const LocomotionParams& checked(const LocomotionParams& p, const std::string& fi
   return p;
 }
 
-// What the controller takes from the robot model.
-LocomotionRobot locomotion_robot(const sim::RobotModel& model) {
+// What the controller takes from the robot model, on ground of the given friction.
+LocomotionRobot locomotion_robot(const sim::RobotModel& model, double terrain_friction) {
   LocomotionRobot r{model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
   r.trunk_mass_kg = model.trunk.mass;
   r.trunk_com_B = model.trunk.com;
+  r.ground_friction = model.config.contact.friction * terrain_friction;  // Bullet multiplies the two
   return r;
 }
 
@@ -250,7 +251,7 @@ class LocomotionScenario final : public Scenario {
         gaits_(load_gaits(config.locomotion, config_path.string())),
         quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
         plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
-        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model()),
+        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model(), config.terrain.friction),
                     gaits_.front().gait) {}
 
   std::string describe() const override {

@@ -23,6 +23,7 @@ Mat3 yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toR
 static mpc::MpcParams with_body(mpc::MpcParams m, const LocomotionParams& params, const LocomotionRobot& robot) {
   m.mass_kg = params.mpc_mass_kg.value_or(robot.mass_kg);
   m.inertia_B = params.mpc_inertia_kgm2.value_or(robot.inertia_B);
+  m.mu = params.mpc_mu.value_or(mpc_mu_for_ground(robot.ground_friction));
   m.fz_min_N = params.mpc_fz_min_weights * m.mass_kg * kGravity;
   m.fz_max_N = params.mpc_fz_max_weights * m.mass_kg * kGravity;
   return m;
@@ -50,6 +51,21 @@ void LocomotionController::follow_gait(const Command& command, double t) {
   // The first command names the gait the schedule started with.
   if (gait_ != nullptr || command.gait->name != scheduler_.gait_at(t).name) scheduler_.request(*command.gait, t);
   gait_ = command.gait;
+}
+
+Command LocomotionController::follow_command(const Command& command, double t) {
+  const double dt = t - followed_at_s_;
+  followed_at_s_ = t;
+  const auto toward = [dt](double from, double to, double rate) {
+    if (rate <= 0.0) return to;
+    return from + std::clamp(to - from, -rate * dt, rate * dt);
+  };
+  const Command before = followed_;
+  followed_ = command;
+  followed_.vx_mps = toward(before.vx_mps, command.vx_mps, params_.command_accel_mps2);
+  followed_.vy_mps = toward(before.vy_mps, command.vy_mps, params_.command_accel_mps2);
+  followed_.wz_rps = toward(before.wz_rps, command.wz_rps, params_.command_yaw_accel_rps2);
+  return followed_;
 }
 
 Vec3 LocomotionController::command_velocity_W(const Command& command, double yaw) const {
@@ -298,10 +314,12 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
   return out.tau;
 }
 
-LocomotionOutput LocomotionController::compute(const RobotState& state, const Command& command) {
+LocomotionOutput LocomotionController::compute(const RobotState& state, const Command& user_command) {
   const double t = state.time_s;
-  follow_gait(command, t);
+  follow_gait(user_command, t);
   if (!started_) {
+    followed_ = user_command;
+    followed_at_s_ = t;
     for (Leg leg : kAllLegs) {
       LegControl& c = control_[index(leg)];
       c.phase = LegPhase::kStance;
@@ -315,6 +333,7 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
     next_mpc_s_ = t;
     started_ = true;
   }
+  const Command command = follow_command(user_command, t);
   diag_.mpc_solved_this_step = false;
   collect_async(t);
   update_phases(state, command, t);

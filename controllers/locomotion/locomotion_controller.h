@@ -13,6 +13,8 @@
 // after, with footholds predicted for feet that land inside the horizon.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -29,16 +31,36 @@
 namespace quadsim {
 
 // The MPC's defaults in the locomotion controller: the reference controller's
-// (mpc::MpcParams) except two, measured on the project's Laikago
-// (docs/locomotion.md): height weight 30 (reference 10: 1.1 cm standing
-// offset) and force weight 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7
-// made Ipopt fail at times).
+// (mpc::MpcParams) except these, measured on the project's Laikago
+// (docs/locomotion.md): height weight 50 and vertical velocity weight 1
+// (reference 10 and 0: 1.1 cm standing offset, 2.5 mm in trot), force weight
+// 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7 made Ipopt fail at times)
+// and horizontal velocity weights 10 (reference 1: the trot ran 1.2-2.5 %
+// fast, the MPC trading velocity error against pitch error).
 inline mpc::MpcParams locomotion_mpc_defaults() {
   mpc::MpcParams m;
-  m.state_weights[5] = 30.0;
+  m.state_weights[5] = 50.0;
+  m.state_weights[9] = 10.0;
+  m.state_weights[10] = 10.0;
+  m.state_weights[11] = 1.0;
   m.force_weight = 1e-6;
   return m;
 }
+
+// The swing law's gains in locomotion: Table 3.4's (the single-leg experiment's)
+// put a closed-loop pole at -3.7 rad/s (e'' + 190 e' + 700 e = 0 on the hip),
+// too slow to correct anything within a 0.2 s swing: feet landed 40 ms late at
+// 1.5 m/s. These make every joint's error critically damped at 60 rad/s.
+inline swing::ProposedGains locomotion_swing_gains() {
+  return {Vec3::Constant(3600.0), Vec3::Constant(120.0)};
+}
+
+// The MPC's friction coefficient on ground of Coulomb coefficient mu_ground:
+// mu_ground / sqrt(2), so that the four-sided pyramid |fx|, |fy| <= mu fz lies
+// inside the true cone (its corners reach sqrt(2) mu fz), capped at the
+// reference controller's 0.45 (the default ground has 1.0).
+constexpr double kReferenceMpcMu = 0.45;
+inline double mpc_mu_for_ground(double mu_ground) { return std::min(kReferenceMpcMu, mu_ground / std::sqrt(2.0)); }
 
 // What the controller takes from the robot model (sim::RobotModel): the legs'
 // chains, the MPC's rigid body, and the joint limits. The MPC's body has the
@@ -53,6 +75,9 @@ struct LocomotionRobot {
   Mat3 inertia_B = Mat3::Zero();       // the trunk's, about its COM, base axes, kg m^2
   Vec3 torque_limit_Nm = Vec3::Constant(100.0);
   double foot_radius_m = 0.0;          // toe sphere: foot points are its centre
+  // The foot-ground Coulomb coefficient the simulator applies (Bullet: the
+  // foot's times the terrain's).
+  double ground_friction = 1.0;
   // The trunk (base link and what is fixed to it): with the legs' chains it
   // gives the whole robot's centre of mass at any pose.
   // 0: the whole robot as one rigid body at its standing pose (com_B).
@@ -68,6 +93,8 @@ struct LocomotionParams {
   // on purpose, they override the robot model (and show in the resolved config).
   std::optional<double> mpc_mass_kg;
   std::optional<Mat3> mpc_inertia_kgm2;
+  // The MPC's friction coefficient; unset, mpc_mu_for_ground(robot.ground_friction).
+  std::optional<double> mpc_mu;
   // A stance foot's normal force bounds, in multiples of the MPC body's weight
   // m g (the reference controller's [0.1 m g, 10 m g]).
   double mpc_fz_min_weights = 0.1;
@@ -79,7 +106,7 @@ struct LocomotionParams {
   // 40 Hz period (25 ms) of latency made the standing robot pitch over.
   bool mpc_async = false;
   double mpc_async_latency_s = 0.01;
-  swing::ProposedGains swing_gains;    // Table 3.4
+  swing::ProposedGains swing_gains = locomotion_swing_gains();
   double swing_apex_m = 0.10;          // above the higher end of the swing
   FootholdParams foothold;
   double early_contact_progress = 0.5; // contact after this swing fraction counts as touch-down
@@ -96,6 +123,11 @@ struct LocomotionParams {
   // it penetrate; measured 3.1 mm in a flat trot, docs/locomotion.md). The
   // ground is estimated as the stance toes' lowest point plus this.
   double foot_sinkage_m = 0.003;
+  // The controller follows a command change at most this fast (the MPC's
+  // reference and the footholds): a step from 0 to 1.5 m/s taken at once
+  // tripped the trot (docs/locomotion.md). 0: at once.
+  double command_accel_mps2 = 2.0;
+  double command_yaw_accel_rps2 = 4.0;
   double search_speed_mps = 0.5;       // how fast a searching foot descends
   double search_depth_m = 0.15;        // how far below the expected ground it searches
   Vec3 stance_kd_Nms_per_rad = Vec3::Constant(0.0);  // optional joint damping in stance
@@ -113,6 +145,8 @@ struct LocomotionParams {
     v("touchdown_tolerance_s", touchdown_tolerance_s, between(0.0, 0.1));
     v("touchdown_speed_mps", touchdown_speed_mps, between(0.0, 2.0));
     v("foot_sinkage_m", foot_sinkage_m, between(0.0, 0.02));
+    v("command_accel_mps2", command_accel_mps2, between(0.0, 100.0));
+    v("command_yaw_accel_rps2", command_yaw_accel_rps2, between(0.0, 100.0));
     v("search_speed_mps", search_speed_mps, between(0.01, 5.0));
     v("search_depth_m", search_depth_m, between(0.0, 0.5));
     v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative());
@@ -130,6 +164,7 @@ struct LocomotionParams {
       using namespace config;
       v("mass_kg", p.mpc_mass_kg, positive());
       v("inertia_kgm2", p.mpc_inertia_kgm2);
+      v("mu", p.mpc_mu, between(0.01, 2.0));
       p.mpc.visit(v);
       v("fz_min_weights", p.mpc_fz_min_weights, non_negative());
       v("fz_max_weights", p.mpc_fz_max_weights, positive());
@@ -197,6 +232,8 @@ class LocomotionController {
     Vec3 foothold_W = Vec3::Zero();
   };
 
+  // The command as the controller follows it: velocities rate-limited towards `command`.
+  Command follow_command(const Command& command, double t);
   void update_phases(const RobotState& state, const Command& command, double t);
   void follow_gait(const Command& command, double t);
   void plan_mpc(const RobotState& state, const Command& command, double t);
@@ -222,6 +259,8 @@ class LocomotionController {
   PerLeg<Vec3> forces_W_{};
   double next_mpc_s_ = 0.0;
   double ground_height_m_ = 0.0;
+  Command followed_;           // follow_command's state
+  double followed_at_s_ = 0.0;
   bool started_ = false;
   bool started_async_ = false;
   LocomotionDiagnostics diag_;

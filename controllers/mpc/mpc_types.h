@@ -72,7 +72,7 @@ struct MpcParams {
     v("dt_s", dt_s, between(0.001, 0.5));
     v("state_weights", state_weights, non_negative());
     v("force_weight", force_weight, non_negative());
-    v("mu", mu, between(0.01, 2.0));
+    // mu is the locomotion config's (it follows the ground unless set: LocomotionParams).
     v("tol", solver.tol, between(1e-12, 1e-2));
     v("max_iter", solver.max_iter, between(1, 10000));
     v("wall_time_budget_s", solver.wall_time_budget_s, positive());
