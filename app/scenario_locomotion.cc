@@ -36,12 +36,17 @@ const LocomotionParams& checked(const LocomotionParams& p, const std::string& fi
   return p;
 }
 
+// The foot-ground Coulomb coefficient Bullet applies: the robot foot's times the terrain's.
+double ground_friction(const sim::Quadruped& quadruped, const RunConfig& config) {
+  return quadruped.config().contact.friction * config.terrain.friction;
+}
+
 // What the controller takes from the robot model, on ground of the given friction.
 LocomotionRobot locomotion_robot(const sim::RobotModel& model, double terrain_friction) {
   LocomotionRobot r{model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
   r.trunk_mass_kg = model.trunk.mass;
   r.trunk_com_B = model.trunk.com;
-  r.ground_friction = model.config.contact.friction * terrain_friction;  // Bullet multiplies the two
+  r.ground_friction = model.config.contact.friction * terrain_friction;  // as ground_friction()
   return r;
 }
 
@@ -308,6 +313,9 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   const LocomotionConfig& lc = config_.locomotion;
   const sim::RobotConfig& robot = quadruped_->config();
   const OutDirLock out_lock = prepare_out_dir(config_, options);
+  if (const auto& mu = lc.controller.mpc_mu; mu && *mu > ground_friction(*quadruped_, config_))
+    std::fprintf(stderr, "quadsim: warning: locomotion.mpc.mu %s is above the ground's friction %s (foot x terrain): planned forces can slip\n",
+                 config::number_text(*mu).c_str(), config::number_text(ground_friction(*quadruped_, config_)).c_str());
   render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
   const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) +
                                      config_.initial.base_height_m.value_or(robot.nominal.drop_height_m));
@@ -354,6 +362,11 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["mpc_mass_kg"] = cp.mpc_mass_kg.value_or(quadruped_->model().body.mass_kg);
   s["mpc_inertia_kgm2"] = {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 1), inertia(1, 2), inertia(2, 2)};
   s["mpc_body_source"] = cp.mpc_mass_kg || cp.mpc_inertia_kgm2 ? "config (locomotion.mpc overrides)" : "robot model (URDF)";
+  const double ground_mu = ground_friction(*quadruped_, config_);
+  s["ground_friction"] = ground_mu;
+  s["mpc_mu"] = cp.mpc_mu.value_or(mpc_mu_for_ground(ground_mu));
+  s["mpc_mu_source"] = cp.mpc_mu ? "config (locomotion.mpc.mu)" : "ground friction / sqrt(2), at most 0.45";
+  s["mpc_mu_above_ground"] = cp.mpc_mu && *cp.mpc_mu > ground_mu;
   const double per_sim_s = sim_s > 0.0 ? 1.0 / sim_s : 0.0;
   s["wall_s_per_sim_s"] = {{"physics", loop.timing.plant_s * per_sim_s},
                            {"controller", loop.timing.controller_s * per_sim_s},

@@ -333,3 +333,89 @@ TEST_CASE("walk, bound and the step: the shipped scenarios run without a fall", 
     CHECK(r.summary["final_position_m"][0].get<double>() > kMinDistance_m);
   }
 }
+
+// Issue 12 item 1: tracking without bias, over the last 5 s of 15 s runs.
+namespace {
+
+constexpr double kTrackingRunDuration = 15.0;
+// |mean vx - command| <= 2 % of the command or 0.01 m/s, whichever is larger (trot, pace, walk).
+constexpr double kTrackingFraction = 0.02;
+constexpr double kTrackingFloor_mps = 0.01;
+constexpr double kFlightGaitFraction = 0.05;  // pronk, gallop, bound at 0.5 m/s
+constexpr double kTurnFraction = 0.03;         // 0.8 rad/s in place
+constexpr double kHeightTolerance_m = 0.003;  // base origin above the terrain, vs the command
+// height_ref_m is the ground estimate plus the command: on flat ground the
+// estimate is the stance toes' sunk centres minus the radius plus the 3 mm
+// sinkage, right to the sinkage's spread (+-0.3 mm, docs/locomotion.md).
+constexpr double kHeightRefTolerance_m = 0.0005;
+constexpr double kLateralDrift_per_m = 0.001;  // straight trot: sideways metres per metre walked
+constexpr long kMaxNominalEvents = 2;          // early and lost contacts each, flat trot, 15 s
+
+Run run_at(const std::string& gait, double vx, const std::string& scratch) {
+  return run("trot.yaml",
+             {"duration_s=" + std::to_string(kTrackingRunDuration), "locomotion.gaits[1].gait=gaits/" + gait + ".yaml",
+              "locomotion.commands[1].vx_mps=" + std::to_string(vx)},
+             scratch);
+}
+
+void check_tracking(const std::string& gait, double vx, double fraction, double floor_mps) {
+  const Run r = run_at(gait, vx, "tracking_" + gait);
+  const auto& s = r.summary;
+  INFO(gait << " at " << vx << " m/s: " << s.dump(2));
+  REQUIRE_FALSE(s["fell"].get<bool>());
+  CHECK(std::abs(s["vx_mean_mps"].get<double>() - vx) <= std::max(fraction * vx, floor_mps));
+}
+
+}  // namespace
+
+TEST_CASE("tracking: trot, pace and walk at 0.3-1.5 m/s within 2 % (or 1 cm/s)", "[closed-loop][tracking]") {
+  const std::string gait = GENERATE(as<std::string>{}, "trot", "pace", "walk");
+  for (double vx : {0.3, 0.5, 1.0, 1.5}) check_tracking(gait, vx, kTrackingFraction, kTrackingFloor_mps);
+}
+
+TEST_CASE("tracking: pronk, gallop and bound at 0.5 m/s within 5 %", "[closed-loop][tracking]") {
+  const std::string gait = GENERATE(as<std::string>{}, "pronk", "gallop", "bound");
+  check_tracking(gait, 0.5, kFlightGaitFraction, 0.0);
+}
+
+TEST_CASE("tracking: turning in place at 0.8 rad/s within 3 %", "[closed-loop][tracking]") {
+  const Run r = run("turn.yaml", {"duration_s=15"}, "tracking_turn");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  CHECK(std::abs(r.summary["yaw_rate_mean_rps"].get<double>() - 0.8) <= kTurnFraction * 0.8);
+}
+
+TEST_CASE("flat trot at 0.5 and 1.5 m/s: height as commanded, straight, touch-downs on time",
+          "[closed-loop][tracking][contacts]") {
+  const double vx = GENERATE(0.5, 1.5);
+  const Run r = run_at("trot", vx, "tracking_flat");
+  const auto& s = r.summary;
+  INFO("trot at " << vx << " m/s: " << s.dump(2));
+  REQUIRE_FALSE(s["fell"].get<bool>());
+  constexpr double kCommandedHeight_m = 0.42;  // the Laikago's nominal body height (robots/laikago)
+  CHECK(std::abs(s["base_height_mean_m"].get<double>() - kCommandedHeight_m) <= kHeightTolerance_m);
+  CHECK(std::abs(s["height_ref_mean_m"].get<double>() - kCommandedHeight_m) <= kHeightRefTolerance_m);
+  const auto p = s["final_position_m"];
+  if (vx == 0.5) CHECK(std::abs(p[1].get<double>()) <= kLateralDrift_per_m * p[0].get<double>());
+  CHECK(s["early_contacts"].get<long>() <= kMaxNominalEvents);
+  CHECK(s["lost_contacts"].get<long>() <= kMaxNominalEvents);
+  // Every touch-down inside the 10 ms tolerance, and timed (about 2 swings per leg per second).
+  CHECK(s["touchdowns"].get<long>() > 100);
+  CHECK(s["touchdown_error_ms_max"].get<double>() <= 10.0);
+  CHECK(s["touchdown_error_ms_mean"].get<double>() <= s["touchdown_error_ms_max"].get<double>());
+}
+
+TEST_CASE("the MPC's friction follows the ground: trot on friction 0.2 and 0.1", "[closed-loop][friction]") {
+  const double mu = GENERATE(0.2, 0.1);
+  const Run r = run("trot.yaml", {"terrain.friction=" + std::to_string(mu)}, "friction");
+  const auto& s = r.summary;
+  INFO("ground friction " << mu << ": " << s.dump(2));
+  CHECK_FALSE(s["fell"].get<bool>());
+  CHECK(std::abs(s["vx_mean_mps"].get<double>() - 0.5) < kVelocityFraction * 0.5);
+  CHECK(s["mpc_mu"].get<double>() == Approx(mu / std::sqrt(2.0)));
+  CHECK_FALSE(s["mpc_mu_above_ground"].get<bool>());
+  // An explicit mu wins, and one above the ground's is flagged.
+  const Run high = run("trot.yaml", {"duration_s=2", "terrain.friction=0.2", "locomotion.mpc.mu=0.45"}, "friction_high");
+  CHECK(high.summary["mpc_mu"].get<double>() == 0.45);
+  CHECK(high.summary["mpc_mu_above_ground"].get<bool>());
+}

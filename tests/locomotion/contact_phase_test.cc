@@ -260,3 +260,43 @@ TEST_CASE("contact phase: after an in-phase gait change the legs follow the new 
     CHECK(fl.events() == std::vector<Event>{{300, E::kLiftOff}, {500, E::kTouchDown}});
   }
 }
+
+TEST_CASE("contact phase: a touch-down tolerance makes contact near the scheduled end nominal", "[contact-phase]") {
+  const GaitScheduler scheduler(trot(), kClockOrigin_s);
+  // FR swings from step 50 and is due down at t = 0.2495 s (between steps 249 and 250).
+  constexpr double kTolerance_s = 0.0100;  // nominal window (0.2395, 0.2595) s: steps 240..259
+  const ContactPhaseParams params{.early_contact_progress = 0.5, .lost_contact_grace_s = kGrace_s,
+                                  .touchdown_tolerance_s = kTolerance_s};
+  SECTION("contact at step 240, inside the window before the end: nominal, 9.5 ms early") {
+    LegRun fr(scheduler, Leg::FR, params);
+    fr.run(0, 300, [](int k) { return k < 50 || k >= 240; });
+    CHECK(fr.events() == std::vector<Event>{{50, E::kLiftOff}, {240, E::kTouchDown}});
+    CHECK(fr.state().touchdown_error_s == Approx(-0.0095));
+  }
+  SECTION("contact at step 239, just before the window: early") {
+    LegRun fr(scheduler, Leg::FR, params);
+    fr.run(0, 300, [](int k) { return k < 50 || k >= 239; });
+    CHECK(fr.events() == std::vector<Event>{{50, E::kLiftOff}, {239, E::kEarlyTouchDown}});
+    CHECK(fr.state().touchdown_error_s == Approx(-0.0105));
+  }
+  SECTION("contact at step 259, late inside the window: nominal, 9.5 ms late") {
+    LegRun fr(scheduler, Leg::FR, params);
+    fr.run(0, 300, [](int k) { return k < 50 || k >= 259; });
+    CHECK(fr.events() == std::vector<Event>{{50, E::kLiftOff}, {259, E::kTouchDown}});
+    CHECK(fr.state().touchdown_error_s == Approx(0.0095));
+  }
+  SECTION("no contact by step 260: missed (a search), and the ground found later counts its lateness") {
+    LegRun fr(scheduler, Leg::FR, params);
+    fr.run(0, 300, [](int k) { return k < 50 || k >= 280; });
+    CHECK(fr.events() ==
+          std::vector<Event>{{50, E::kLiftOff}, {260, E::kMissedTouchDown}, {280, E::kSearchTouchDown}});
+    CHECK(fr.state().touchdown_error_s == Approx(0.0305));
+  }
+  SECTION("a search begun in stance has no schedule to be late for") {
+    LegRun fl(scheduler, Leg::FL, params);
+    fl.run(0, 140, [](int k) { return k < 100 || k >= 130; });  // FL in stance over [0, 300)
+    CHECK(fl.events() == std::vector<Event>{{121, E::kLostContact}, {130, E::kSearchTouchDown}});
+    CHECK(fl.state().touchdown_error_s == 0.0);
+    CHECK_FALSE(fl.state().scheduled_touchdown_s.has_value());
+  }
+}
