@@ -101,6 +101,31 @@ BaseState LocomotionController::center_of_mass(const RobotState& state) const {
   return com;
 }
 
+BaseState LocomotionController::predict(const BaseState& com, const RobotState& state, double lead_s) const {
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  for (Leg leg : kAllLegs) {
+    if (control_[index(leg)].phase != LegPhase::kStance) continue;
+    const Vec3& f = forces_W_[index(leg)];
+    force += f;
+    torque += (state.legs[index(leg)].p_foot_W - com.p_W).cross(f);
+  }
+  const mpc::MpcParams& m = params_.mpc;
+  const Vec3 a = force / m.mass_kg + Vec3(0.0, 0.0, -kGravity);
+  const Mat3 R = com.R_WB.toRotationMatrix();
+  const Vec3 alpha = (R * m.inertia_B * R.transpose()).ldlt().solve(torque);  // no gyroscopic term, as the MPC
+  BaseState out = com;
+  out.p_W += com.v_W * lead_s + 0.5 * a * lead_s * lead_s;
+  out.v_W += a * lead_s;
+  const Vec3 turn = (com.omega_W + 0.5 * alpha * lead_s) * lead_s;
+  if (turn.norm() > 0.0) out.R_WB = Eigen::Quaterniond(Eigen::AngleAxisd(turn.norm(), turn.normalized())) * com.R_WB;
+  out.omega_W += alpha * lead_s;
+  return out;
+}
+
+double LocomotionController::plan_lead_s() const {
+  return async_mpc_ && params_.mpc_async_predict ? params_.mpc_async_latency_s : 0.0;
+}
+
 Vec3 LocomotionController::nominal_foot_W(Leg leg, const Vec3& p_com_W, double yaw) const {
   // Under the hip, out by the thigh's lateral offset.
   const LaikagoLegParams& p = legs_[index(leg)].params();
@@ -182,7 +207,10 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   mpc::MpcInput in;
   // The MPC's body is the robot's centre of mass, not the base origin, and it
   // moves with the legs (46 % of the Laikago's mass).
-  const BaseState com = center_of_mass(state);
+  // An asynchronous plan starts where the body will be when it is applied.
+  const double lead_s = plan_lead_s();
+  BaseState com = center_of_mass(state);
+  if (lead_s > 0.0) com = predict(com, state, lead_s);
   in.x0 = mpc::state_from_base(com);
   diag_.height_ref_m = ground_height_m_ + command.body_height_m;
   diag_.pitch_ref_rad = command.body_pitch_rad;
@@ -198,7 +226,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
     const bool early = c.phase == LegPhase::kStance && now.phase == LegPhase::kSwing;
     bool swung = false;  // the foot has left its current stance point inside the horizon
     for (int k = 0; k < N; ++k) {
-      const double tk = t + k * dt;
+      const double tk = t + lead_s + k * dt;
       bool stance;
       if (k == 0)
         stance = c.phase == LegPhase::kStance;
@@ -219,7 +247,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   if (async_mpc_) {
     // Solved on the worker while physics goes on; applied mpc_async_latency_s later
     // (collect_async). The very first plan is applied at once.
-    if (async_mpc_->pending()) apply(async_mpc_->collect(), params_.mpc_async_latency_s);
+    if (async_mpc_->pending()) apply(async_mpc_->collect(), params_.mpc_async_latency_s - lead_s);
     async_mpc_->submit(in, t + params_.mpc_async_latency_s);
     if (!started_async_) {
       apply(async_mpc_->collect(), 0.0);
@@ -232,7 +260,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
 
 void LocomotionController::collect_async(double t) {
   if (!async_mpc_ || !async_mpc_->pending() || t < async_mpc_->apply_time_s() - kTimeEpsilon_s) return;
-  apply(async_mpc_->collect(), params_.mpc_async_latency_s);
+  apply(async_mpc_->collect(), params_.mpc_async_latency_s - plan_lead_s());
 }
 
 void LocomotionController::apply(const mpc::MpcResult& result, double latency_s) {

@@ -106,6 +106,10 @@ struct LocomotionParams {
   // 40 Hz period (25 ms) of latency made the standing robot pitch over.
   bool mpc_async = false;
   double mpc_async_latency_s = 0.01;
+  // Plan from the state predicted at the time the plan will be applied (the
+  // single rigid body under the forces in use, over the latency) rather than
+  // from the state at submission, mpc_async_latency_s old by then.
+  bool mpc_async_predict = true;
   swing::ProposedGains swing_gains = locomotion_swing_gains();
   double swing_apex_m = 0.10;          // above the higher end of the swing
   FootholdParams foothold;
@@ -171,6 +175,7 @@ struct LocomotionParams {
       v("rate_hz", p.mpc_rate_hz, between(1.0, 1000.0));
       v("async", p.mpc_async);
       v("async_latency_s", p.mpc_async_latency_s, between(0.0, 1.0));
+      v("async_predict", p.mpc_async_predict);
     }
   };
 };
@@ -247,6 +252,11 @@ class LocomotionController {
   // The whole robot's centre of mass and its velocity, world frame, from the
   // base state and the legs' joint angles and rates (the MPC's body state).
   BaseState center_of_mass(const RobotState& state) const;
+  // The centre of mass `com` lead_s ahead under the stance forces in use: the
+  // MPC's own single-rigid-body dynamics, one step.
+  BaseState predict(const BaseState& com, const RobotState& state, double lead_s) const;
+  // How far ahead of the present the MPC's plan starts: the async latency when predicting.
+  double plan_lead_s() const;
 
   LocomotionParams params_;  // params_.mpc carries the rigid body in use
   LocomotionRobot robot_;
