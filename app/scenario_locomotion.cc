@@ -38,9 +38,18 @@ const LocomotionParams& checked(const LocomotionParams& p, const std::string& fi
   return p;
 }
 
-// What the controller takes from the robot model.
-LocomotionRobot locomotion_robot(const sim::RobotModel& model) {
-  return {model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
+// The foot-ground Coulomb coefficient Bullet applies: the robot foot's times the terrain's.
+double ground_friction(const sim::Quadruped& quadruped, const RunConfig& config) {
+  return quadruped.config().contact.friction * config.terrain.friction;
+}
+
+// What the controller takes from the robot model, on ground of the given friction.
+LocomotionRobot locomotion_robot(const sim::RobotModel& model, double terrain_friction) {
+  LocomotionRobot r{model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
+  r.trunk_mass_kg = model.trunk.mass;
+  r.trunk_com_B = model.trunk.com;
+  r.ground_friction = model.config.contact.friction * terrain_friction;  // as ground_friction()
+  return r;
 }
 
 // A schedule entry counts from its t_s on, with this slack for rounding in t.
@@ -191,6 +200,10 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     }
     early_contacts = d.early_contacts;
     lost_contacts = d.lost_contacts;
+    touchdowns = d.touchdowns;
+    touchdown_error_sum_s = d.touchdown_error_sum_s;
+    touchdown_error_abs_sum_s = d.touchdown_error_abs_sum_s;
+    touchdown_error_abs_max_s = d.touchdown_error_abs_max_s;
     swing_ik_clamped = d.swing_ik_clamped;
     mpc = d.mpc;
     final_position_W = s.base.p_W;
@@ -210,7 +223,8 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
       vx_sq_err += (v_h.x() - c.vx_mps) * (v_h.x() - c.vx_mps);
       yaw_rate.add(s.base.omega_W.z());
       yaw_rate_cmd.add(c.wz_rps);
-      height.add(s.base.p_W.z());
+      // The commanded height's meaning: base origin above the terrain under it.
+      height.add(s.base.p_W.z() - world_.terrain_height(s.base.p_W.x(), s.base.p_W.y()));
       height_ref.add(d.height_ref_m);
     }
     return std::nullopt;
@@ -254,6 +268,8 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
   double vx_sq_err = 0.0, max_tilt_rad = 0.0, fell_at_s = -1.0, yaw_change_rad = 0.0, mpc_solve_total_s = 0.0;
   LogHistogram mpc_solve_times_s;  // constant memory over any run length (quantiles within 0.58 %)
   long early_contacts = 0, lost_contacts = 0, swing_ik_clamped = 0;  // running totals at the last step
+  long touchdowns = 0;
+  double touchdown_error_sum_s = 0.0, touchdown_error_abs_sum_s = 0.0, touchdown_error_abs_max_s = 0.0;
   mpc::MpcStats mpc;
   Vec3 final_position_W = Vec3::Zero();
 };
@@ -279,7 +295,7 @@ class LocomotionScenario final : public Scenario {
         gaits_(load_gaits(config.locomotion, config_path.string())),
         quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
         plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
-        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model()),
+        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model(), config.terrain.friction),
                     gaits_.front().gait) {}
 
   std::string describe() const override {
@@ -349,6 +365,11 @@ void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   s["max_tilt_rad"] = eval.max_tilt_rad;
   s["early_contacts"] = eval.early_contacts;
   s["lost_contacts"] = eval.lost_contacts;
+  s["touchdowns"] = eval.touchdowns;
+  const double n_td = static_cast<double>(eval.touchdowns);
+  s["touchdown_error_ms_mean"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_abs_sum_s / n_td) : Summary(nullptr);
+  s["touchdown_error_ms_max"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_abs_max_s) : Summary(nullptr);
+  s["touchdown_error_ms_bias"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_sum_s / n_td) : Summary(nullptr);
   s["swing_targets_out_of_reach"] = eval.swing_ik_clamped;
   s["mpc_solves"] = mpc_stats.solves;
   s["mpc_solve_ms_p50"] = 1e3 * eval.mpc_solve_times_s.quantile(0.5);
@@ -373,6 +394,9 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   const LocomotionConfig& lc = config_.locomotion;
   const sim::RobotConfig& robot = quadruped_->config();
   const OutDirLock out_lock = prepare_out_dir(config_, options);
+  if (const auto& mu = lc.controller.mpc_mu; mu && *mu > ground_friction(*quadruped_, config_))
+    std::fprintf(stderr, "quadsim: warning: locomotion.mpc.mu %s is above the ground's friction %s (foot x terrain): planned forces can slip\n",
+                 config::number_text(*mu).c_str(), config::number_text(ground_friction(*quadruped_, config_)).c_str());
   render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
   const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) +
                                      config_.initial.base_height_m.value_or(robot.nominal.drop_height_m));
@@ -425,6 +449,11 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["mpc_mass_kg"] = cp.mpc_mass_kg.value_or(quadruped_->model().body.mass_kg);
   s["mpc_inertia_kgm2"] = {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 1), inertia(1, 2), inertia(2, 2)};
   s["mpc_body_source"] = cp.mpc_mass_kg || cp.mpc_inertia_kgm2 ? "config (locomotion.mpc overrides)" : "robot model (URDF)";
+  const double ground_mu = ground_friction(*quadruped_, config_);
+  s["ground_friction"] = ground_mu;
+  s["mpc_mu"] = cp.mpc_mu.value_or(mpc_mu_for_ground(ground_mu));
+  s["mpc_mu_source"] = cp.mpc_mu ? "config (locomotion.mpc.mu)" : "ground friction / sqrt(2), at most 0.45";
+  s["mpc_mu_above_ground"] = cp.mpc_mu && *cp.mpc_mu > ground_mu;
   const double per_sim_s = sim_s > 0.0 ? 1.0 / sim_s : 0.0;
   s["wall_s_per_sim_s"] = {{"physics", loop.timing.plant_s * per_sim_s},
                            {"controller", loop.timing.controller_s * per_sim_s},

@@ -23,6 +23,7 @@ Mat3 yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toR
 static mpc::MpcParams with_body(mpc::MpcParams m, const LocomotionParams& params, const LocomotionRobot& robot) {
   m.mass_kg = params.mpc_mass_kg.value_or(robot.mass_kg);
   m.inertia_B = params.mpc_inertia_kgm2.value_or(robot.inertia_B);
+  m.mu = params.mpc_mu.value_or(mpc_mu_for_ground(robot.ground_friction));
   m.fz_min_N = params.mpc_fz_min_weights * m.mass_kg * kGravity;
   m.fz_max_N = params.mpc_fz_max_weights * m.mass_kg * kGravity;
   return m;
@@ -52,8 +53,77 @@ void LocomotionController::follow_gait(const Command& command, double t) {
   gait_ = command.gait;
 }
 
+Command LocomotionController::follow_command(const Command& command, double t) {
+  const double dt = t - followed_at_s_;
+  followed_at_s_ = t;
+  const auto toward = [dt](double from, double to, double rate) {
+    if (rate <= 0.0) return to;
+    return from + std::clamp(to - from, -rate * dt, rate * dt);
+  };
+  const Command before = followed_;
+  followed_ = command;
+  followed_.vx_mps = toward(before.vx_mps, command.vx_mps, params_.command_accel_mps2);
+  followed_.vy_mps = toward(before.vy_mps, command.vy_mps, params_.command_accel_mps2);
+  followed_.wz_rps = toward(before.wz_rps, command.wz_rps, params_.command_yaw_accel_rps2);
+  return followed_;
+}
+
 Vec3 LocomotionController::command_velocity_W(const Command& command, double yaw) const {
   return yaw_rotation(yaw) * Vec3(command.vx_mps, command.vy_mps, 0.0);
+}
+
+BaseState LocomotionController::center_of_mass(const RobotState& state) const {
+  if (robot_.trunk_mass_kg <= 0.0) {
+    // No trunk given: the whole robot as one rigid body at its standing pose.
+    BaseState com = state.base;
+    const Vec3 r_com_W = state.base.R_WB * robot_.com_B;
+    com.p_W += r_com_W;
+    com.v_W += state.base.omega_W.cross(r_com_W);
+    return com;
+  }
+  // Mass-weighted sums in the base frame: positions, and velocities relative to the base.
+  double mass = robot_.trunk_mass_kg;
+  Vec3 moment_B = robot_.trunk_com_B * robot_.trunk_mass_kg;
+  Vec3 momentum_B = Vec3::Zero();
+  for (Leg leg : kAllLegs) {
+    const LaikagoLeg& model = legs_[index(leg)];
+    const LegState& ls = state.legs[index(leg)];
+    const ChainCom c = model.center_of_mass(ls.q);
+    mass += c.mass_kg;
+    moment_B += c.mass_kg * (model.params().p_BH + c.c);
+    momentum_B += c.mass_kg * (c.J * ls.qd);
+  }
+  const Mat3 R = state.base.R_WB.toRotationMatrix();
+  const Vec3 r_com_W = R * (moment_B / mass);
+  BaseState com = state.base;
+  com.p_W += r_com_W;
+  com.v_W += state.base.omega_W.cross(r_com_W) + R * (momentum_B / mass);
+  return com;
+}
+
+BaseState LocomotionController::predict(const BaseState& com, const RobotState& state, double lead_s) const {
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  for (Leg leg : kAllLegs) {
+    if (control_[index(leg)].phase != LegPhase::kStance) continue;
+    const Vec3& f = forces_W_[index(leg)];
+    force += f;
+    torque += (state.legs[index(leg)].p_foot_W - com.p_W).cross(f);
+  }
+  const mpc::MpcParams& m = params_.mpc;
+  const Vec3 a = force / m.mass_kg + Vec3(0.0, 0.0, -kGravity);
+  const Mat3 R = com.R_WB.toRotationMatrix();
+  const Vec3 alpha = (R * m.inertia_B * R.transpose()).ldlt().solve(torque);  // no gyroscopic term, as the MPC
+  BaseState out = com;
+  out.p_W += com.v_W * lead_s + 0.5 * a * lead_s * lead_s;
+  out.v_W += a * lead_s;
+  const Vec3 turn = (com.omega_W + 0.5 * alpha * lead_s) * lead_s;
+  if (turn.norm() > 0.0) out.R_WB = Eigen::Quaterniond(Eigen::AngleAxisd(turn.norm(), turn.normalized())) * com.R_WB;
+  out.omega_W += alpha * lead_s;
+  return out;
+}
+
+double LocomotionController::plan_lead_s() const {
+  return async_mpc_ && params_.mpc_async_predict ? params_.mpc_async_latency_s : 0.0;
 }
 
 Vec3 LocomotionController::nominal_foot_W(Leg leg, const Vec3& p_com_W, double yaw) const {
@@ -81,7 +151,8 @@ Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Comm
 }
 
 void LocomotionController::update_phases(const RobotState& state, const Command& command, double t) {
-  const ContactPhaseParams contact_params{params_.early_contact_progress, params_.lost_contact_grace_s};
+  const ContactPhaseParams contact_params{params_.early_contact_progress, params_.lost_contact_grace_s,
+                                          params_.touchdown_tolerance_s};
   for (Leg leg : kAllLegs) {
     LegControl& c = control_[index(leg)];
     LegDiagnostics& d = diag_.legs[index(leg)];
@@ -94,7 +165,15 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
     in.p_foot_W = ls.p_foot_W;
     in.p_foothold_W = c.foothold_W;
     c.last_scheduled = in.schedule.phase;
+    const bool had_schedule = c.scheduled_touchdown_s.has_value();
     const ContactEvent event = advance(c, in, contact_params);
+    if (had_schedule && c.phase == LegPhase::kStance) {
+      const double e = c.touchdown_error_s;
+      ++diag_.touchdowns;
+      diag_.touchdown_error_sum_s += e;
+      diag_.touchdown_error_abs_sum_s += std::abs(e);
+      diag_.touchdown_error_abs_max_s = std::max(diag_.touchdown_error_abs_max_s, std::abs(e));
+    }
 
     // Plan the foothold at lift-off, then re-plan it with the current velocity while the foot is in the air.
     const bool in_flight = event == ContactEvent::kLiftOff || event == ContactEvent::kNone;
@@ -109,12 +188,13 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
     d.searching = c.searching;
     d.foothold_W = c.foothold_W;
   }
-  // Ground height: mean of the supporting feet's contact heights.
+  // Ground height: mean of the supporting feet's ground points, each the toe's
+  // lowest point raised by the sinkage it has under load.
   double sum = 0.0;
   int n = 0;
   for (Leg leg : kAllLegs) {
     if (control_[index(leg)].phase == LegPhase::kStance && state.legs[index(leg)].contact) {
-      sum += state.legs[index(leg)].p_foot_W.z() - robot_.foot_radius_m;
+      sum += state.legs[index(leg)].p_foot_W.z() - robot_.foot_radius_m + params_.foot_sinkage_m;
       ++n;
     }
   }
@@ -125,16 +205,18 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   const int N = params_.mpc.horizon_steps;
   const double dt = params_.mpc.dt_s;
   mpc::MpcInput in;
-  // The MPC's body is the robot's centre of mass, not the base origin: the
-  // Laikago's sits 2.4 cm behind and 4.3 cm below it.
-  BaseState com = state.base;
-  const Vec3 r_com_W = state.base.R_WB * robot_.com_B;
-  com.p_W += r_com_W;
-  com.v_W += state.base.omega_W.cross(r_com_W);
+  // The MPC's body is the robot's centre of mass, not the base origin, and it
+  // moves with the legs (46 % of the Laikago's mass).
+  // An asynchronous plan starts where the body will be when it is applied.
+  const double lead_s = plan_lead_s();
+  BaseState com = center_of_mass(state);
+  if (lead_s > 0.0) com = predict(com, state, lead_s);
   in.x0 = mpc::state_from_base(com);
   diag_.height_ref_m = ground_height_m_ + command.body_height_m;
   diag_.pitch_ref_rad = command.body_pitch_rad;
-  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + robot_.com_B.z(), N, dt, diag_.pitch_ref_rad);
+  // The commanded height is the base's: the COM's reference sits where the COM is relative to the base now.
+  const double com_above_base_m = com.p_W.z() - state.base.p_W.z();
+  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + com_above_base_m, N, dt, diag_.pitch_ref_rad);
 
   in.contact.resize(N);
   in.r_foot_W.resize(N);
@@ -144,7 +226,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
     const bool early = c.phase == LegPhase::kStance && now.phase == LegPhase::kSwing;
     bool swung = false;  // the foot has left its current stance point inside the horizon
     for (int k = 0; k < N; ++k) {
-      const double tk = t + k * dt;
+      const double tk = t + lead_s + k * dt;
       bool stance;
       if (k == 0)
         stance = c.phase == LegPhase::kStance;
@@ -165,7 +247,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   if (async_mpc_) {
     // Solved on the worker while physics goes on; applied mpc_async_latency_s later
     // (collect_async). The very first plan is applied at once.
-    if (async_mpc_->pending()) apply(async_mpc_->collect(), params_.mpc_async_latency_s);
+    if (async_mpc_->pending()) apply(async_mpc_->collect(), params_.mpc_async_latency_s - lead_s);
     async_mpc_->submit(in, t + params_.mpc_async_latency_s);
     if (!started_async_) {
       apply(async_mpc_->collect(), 0.0);
@@ -178,7 +260,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
 
 void LocomotionController::collect_async(double t) {
   if (!async_mpc_ || !async_mpc_->pending() || t < async_mpc_->apply_time_s() - kTimeEpsilon_s) return;
-  apply(async_mpc_->collect(), params_.mpc_async_latency_s);
+  apply(async_mpc_->collect(), params_.mpc_async_latency_s - plan_lead_s());
 }
 
 void LocomotionController::apply(const mpc::MpcResult& result, double latency_s) {
@@ -260,10 +342,12 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
   return out.tau;
 }
 
-LocomotionOutput LocomotionController::compute(const RobotState& state, const Command& command) {
+LocomotionOutput LocomotionController::compute(const RobotState& state, const Command& user_command) {
   const double t = state.time_s;
-  follow_gait(command, t);
+  follow_gait(user_command, t);
   if (!started_) {
+    followed_ = user_command;
+    followed_at_s_ = t;
     for (Leg leg : kAllLegs) {
       LegControl& c = control_[index(leg)];
       c.phase = LegPhase::kStance;
@@ -272,11 +356,12 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
       c.foothold_W = c.stance_foot_W;
     }
     double sum = 0.0;
-    for (const LegState& ls : state.legs) sum += ls.p_foot_W.z() - robot_.foot_radius_m;
+    for (const LegState& ls : state.legs) sum += ls.p_foot_W.z() - robot_.foot_radius_m + params_.foot_sinkage_m;
     ground_height_m_ = sum / static_cast<double>(kNumLegs);
     next_mpc_s_ = t;
     started_ = true;
   }
+  const Command command = follow_command(user_command, t);
   diag_.mpc_solved_this_step = false;
   collect_async(t);
   update_phases(state, command, t);
@@ -304,7 +389,8 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
       ref.p = c.search_from_W - Vec3::UnitZ() * depth;
       if (depth < params_.search_depth_m) ref.v = -Vec3::UnitZ() * params_.search_speed_mps;
     } else {
-      const SwingTrajectory traj{c.liftoff_W, c.foothold_W, params_.swing_apex_m, c.swing_duration_s};
+      const SwingTrajectory traj{c.liftoff_W, c.foothold_W, params_.swing_apex_m, c.swing_duration_s,
+                                 params_.touchdown_speed_mps};
       ref = traj.at(t - c.swing_start_s);
     }
     out[index(leg)].tau = swing_torque(leg, state, ref);

@@ -13,6 +13,8 @@
 // after, with footholds predicted for feet that land inside the horizon.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -29,16 +31,36 @@
 namespace quadsim {
 
 // The MPC's defaults in the locomotion controller: the reference controller's
-// (mpc::MpcParams) except two, measured on the project's Laikago
-// (docs/locomotion.md): height weight 30 (reference 10: 1.1 cm standing
-// offset) and force weight 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7
-// made Ipopt fail at times).
+// (mpc::MpcParams) except these, measured on the project's Laikago
+// (docs/locomotion.md): height weight 50 and vertical velocity weight 1
+// (reference 10 and 0: 1.1 cm standing offset, 2.5 mm in trot), force weight
+// 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7 made Ipopt fail at times)
+// and horizontal velocity weights 10 (reference 1: the trot ran 1.2-2.5 %
+// fast, the MPC trading velocity error against pitch error).
 inline mpc::MpcParams locomotion_mpc_defaults() {
   mpc::MpcParams m;
-  m.state_weights[5] = 30.0;
+  m.state_weights[5] = 50.0;
+  m.state_weights[9] = 10.0;
+  m.state_weights[10] = 10.0;
+  m.state_weights[11] = 1.0;
   m.force_weight = 1e-6;
   return m;
 }
+
+// The swing law's gains in locomotion: Table 3.4's (the single-leg experiment's)
+// put a closed-loop pole at -3.7 rad/s (e'' + 190 e' + 700 e = 0 on the hip),
+// too slow to correct anything within a 0.2 s swing: feet landed 40 ms late at
+// 1.5 m/s. These make every joint's error critically damped at 60 rad/s.
+inline swing::ProposedGains locomotion_swing_gains() {
+  return {Vec3::Constant(3600.0), Vec3::Constant(120.0)};
+}
+
+// The MPC's friction coefficient on ground of Coulomb coefficient mu_ground:
+// mu_ground / sqrt(2), so that the four-sided pyramid |fx|, |fy| <= mu fz lies
+// inside the true cone (its corners reach sqrt(2) mu fz), capped at the
+// reference controller's 0.45 (the default ground has 1.0).
+constexpr double kReferenceMpcMu = 0.45;
+inline double mpc_mu_for_ground(double mu_ground) { return std::min(kReferenceMpcMu, mu_ground / std::sqrt(2.0)); }
 
 // What the controller takes from the robot model (sim::RobotModel): the legs'
 // chains, the MPC's rigid body, and the joint limits. The MPC's body has the
@@ -53,6 +75,14 @@ struct LocomotionRobot {
   Mat3 inertia_B = Mat3::Zero();       // the trunk's, about its COM, base axes, kg m^2
   Vec3 torque_limit_Nm = Vec3::Constant(100.0);
   double foot_radius_m = 0.0;          // toe sphere: foot points are its centre
+  // The foot-ground Coulomb coefficient the simulator applies (Bullet: the
+  // foot's times the terrain's).
+  double ground_friction = 1.0;
+  // The trunk (base link and what is fixed to it): with the legs' chains it
+  // gives the whole robot's centre of mass at any pose.
+  // 0: the whole robot as one rigid body at its standing pose (com_B).
+  double trunk_mass_kg = 0.0;
+  Vec3 trunk_com_B = Vec3::Zero();     // m, base frame
 };
 
 // Tuning of the controller, read from a config by visit() (core/schema.h).
@@ -63,6 +93,8 @@ struct LocomotionParams {
   // on purpose, they override the robot model (and show in the resolved config).
   std::optional<double> mpc_mass_kg;
   std::optional<Mat3> mpc_inertia_kgm2;
+  // The MPC's friction coefficient; unset, mpc_mu_for_ground(robot.ground_friction).
+  std::optional<double> mpc_mu;
   // A stance foot's normal force bounds, in multiples of the MPC body's weight
   // m g (the reference controller's [0.1 m g, 10 m g]).
   double mpc_fz_min_weights = 0.1;
@@ -74,11 +106,32 @@ struct LocomotionParams {
   // 40 Hz period (25 ms) of latency made the standing robot pitch over.
   bool mpc_async = false;
   double mpc_async_latency_s = 0.01;
-  swing::ProposedGains swing_gains;    // Table 3.4
+  // Plan from the state predicted at the time the plan will be applied (the
+  // single rigid body under the forces in use, over the latency) rather than
+  // from the state at submission, mpc_async_latency_s old by then.
+  bool mpc_async_predict = true;
+  swing::ProposedGains swing_gains = locomotion_swing_gains();
   double swing_apex_m = 0.10;          // above the higher end of the swing
   FootholdParams foothold;
   double early_contact_progress = 0.5; // contact after this swing fraction counts as touch-down
   double lost_contact_grace_s = 0.02;  // stance without contact this long -> lost contact
+  // A touch-down this close to its scheduled time is nominal, s: 2.5 mm of
+  // height at the landing speed (the loaded toe's sinkage is 3.1 +- 0.3 mm
+  // and the swing law tracks height to ~1 mm at touch-down), and 4 % of a
+  // 0.25 s swing. Earlier is early; no contact this long after it is lost.
+  double touchdown_tolerance_s = 0.01;
+  // A swing foot lands moving down at this speed, so that the moment of contact
+  // is sharp: at rest it would touch whenever a millimetre of height said so.
+  double touchdown_speed_mps = 0.25;
+  // How far a loaded toe sinks into the ground (Bullet's rigid contact lets
+  // it penetrate; measured 3.1 mm in a flat trot, docs/locomotion.md). The
+  // ground is estimated as the stance toes' lowest point plus this.
+  double foot_sinkage_m = 0.003;
+  // The controller follows a command change at most this fast (the MPC's
+  // reference and the footholds): a step from 0 to 1.5 m/s taken at once
+  // tripped the trot (docs/locomotion.md). 0: at once.
+  double command_accel_mps2 = 2.0;
+  double command_yaw_accel_rps2 = 4.0;
   double search_speed_mps = 0.5;       // how fast a searching foot descends
   double search_depth_m = 0.15;        // how far below the expected ground it searches
   Vec3 stance_kd_Nms_per_rad = Vec3::Constant(0.0);  // optional joint damping in stance
@@ -93,6 +146,11 @@ struct LocomotionParams {
     v("foothold_max_step_m", foothold.max_step_m, between(0.0, 1.0));
     v("early_contact_progress", early_contact_progress, between(0.0, 1.0));
     v("lost_contact_grace_s", lost_contact_grace_s, between(0.0, 1.0));
+    v("touchdown_tolerance_s", touchdown_tolerance_s, between(0.0, 0.1));
+    v("touchdown_speed_mps", touchdown_speed_mps, between(0.0, 2.0));
+    v("foot_sinkage_m", foot_sinkage_m, between(0.0, 0.02));
+    v("command_accel_mps2", command_accel_mps2, between(0.0, 100.0));
+    v("command_yaw_accel_rps2", command_yaw_accel_rps2, between(0.0, 100.0));
     v("search_speed_mps", search_speed_mps, between(0.01, 5.0));
     v("search_depth_m", search_depth_m, between(0.0, 0.5));
     v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative());
@@ -110,12 +168,14 @@ struct LocomotionParams {
       using namespace config;
       v("mass_kg", p.mpc_mass_kg, positive());
       v("inertia_kgm2", p.mpc_inertia_kgm2);
+      v("mu", p.mpc_mu, between(0.01, 2.0));
       p.mpc.visit(v);
       v("fz_min_weights", p.mpc_fz_min_weights, non_negative());
       v("fz_max_weights", p.mpc_fz_max_weights, positive());
       v("rate_hz", p.mpc_rate_hz, between(1.0, 1000.0));
       v("async", p.mpc_async);
       v("async_latency_s", p.mpc_async_latency_s, between(0.0, 1.0));
+      v("async_predict", p.mpc_async_predict);
     }
   };
 };
@@ -140,6 +200,12 @@ struct LocomotionDiagnostics {
   double pitch_ref_rad = 0.0;
   long early_contacts = 0;
   long lost_contacts = 0;
+  // Touch-downs that ended a scheduled swing, and their timing error
+  // (contact minus schedule; a found ground after a missed one counts late), s.
+  long touchdowns = 0;
+  double touchdown_error_sum_s = 0.0;      // signed
+  double touchdown_error_abs_sum_s = 0.0;
+  double touchdown_error_abs_max_s = 0.0;
   long swing_ik_clamped = 0;       // swing targets out of reach, pulled in
   bool mpc_solved_this_step = false;  // a plan was applied at this step
   int mpc_iterations = 0;          // Ipopt iterations of that plan's solve
@@ -171,6 +237,8 @@ class LocomotionController {
     Vec3 foothold_W = Vec3::Zero();
   };
 
+  // The command as the controller follows it: velocities rate-limited towards `command`.
+  Command follow_command(const Command& command, double t);
   void update_phases(const RobotState& state, const Command& command, double t);
   void follow_gait(const Command& command, double t);
   void plan_mpc(const RobotState& state, const Command& command, double t);
@@ -181,6 +249,14 @@ class LocomotionController {
   Vec3 stance_torque(Leg leg, const RobotState& state) const;
   Vec3 swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W);
   Vec3 command_velocity_W(const Command& command, double yaw) const;
+  // The whole robot's centre of mass and its velocity, world frame, from the
+  // base state and the legs' joint angles and rates (the MPC's body state).
+  BaseState center_of_mass(const RobotState& state) const;
+  // The centre of mass `com` lead_s ahead under the stance forces in use: the
+  // MPC's own single-rigid-body dynamics, one step.
+  BaseState predict(const BaseState& com, const RobotState& state, double lead_s) const;
+  // How far ahead of the present the MPC's plan starts: the async latency when predicting.
+  double plan_lead_s() const;
 
   LocomotionParams params_;  // params_.mpc carries the rigid body in use
   LocomotionRobot robot_;
@@ -193,6 +269,8 @@ class LocomotionController {
   PerLeg<Vec3> forces_W_{};
   double next_mpc_s_ = 0.0;
   double ground_height_m_ = 0.0;
+  Command followed_;           // follow_command's state
+  double followed_at_s_ = 0.0;
   bool started_ = false;
   bool started_async_ = false;
   LocomotionDiagnostics diag_;
