@@ -36,6 +36,7 @@ LocomotionController::LocomotionController(const LocomotionParams& params, const
       scheduler_(initial_gait),
       legs_{LaikagoLeg(robot.legs[0], "FR leg"), LaikagoLeg(robot.legs[1], "FL leg"), LaikagoLeg(robot.legs[2], "RR leg"),
             LaikagoLeg(robot.legs[3], "RL leg")} {
+  forces_W_.fill(Vec3::Zero());  // Eigen leaves vectors uninitialised; predict() reads these before the first plan
   params_.mpc = with_body(params.mpc, params, robot);
   mpc::validate(params_.mpc);
   if (params_.mpc_async)
@@ -208,7 +209,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   // The MPC's body is the robot's centre of mass, not the base origin, and it
   // moves with the legs (46 % of the Laikago's mass).
   // An asynchronous plan starts where the body will be when it is applied.
-  const double lead_s = plan_lead_s();
+  const double lead_s = started_async_ ? plan_lead_s() : 0.0;  // the first plan is applied at once
   BaseState com = center_of_mass(state);
   if (lead_s > 0.0) com = predict(com, state, lead_s);
   in.x0 = mpc::state_from_base(com);

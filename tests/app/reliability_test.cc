@@ -302,7 +302,7 @@ TEST_CASE("a PNG is never written through a planted link: write_png and render-f
   CHECK(std::filesystem::is_symlink(root / "strip.png"));
 }
 
-TEST_CASE("--video or --frames on a scenario with nothing to record is exit 2, one line, nothing written",
+TEST_CASE("a scenario with nothing to record: --video or --frames is exit 2, one line, nothing written",
           "[reliability][video]") {
   const std::string swing = test::source_dir().string() + "/configs/swing_leg.yaml";
   const auto root = test::scratch_dir("reliability_swing_video");

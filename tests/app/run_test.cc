@@ -105,7 +105,10 @@ TEST_CASE("the log's event columns count every event, whatever the log rate", "[
   o.out_dir = out;
   o.progress = false;
   const app::RunResult r =
-      app::run_scenario(app::load_run_config(o.config_path, {"duration_s=3.001", "locomotion.plots=false"}), o);
+      app::run_scenario(app::load_run_config(o.config_path, {"duration_s=3.001", "locomotion.plots=false",
+                                                             // believing the ground 3 mm low makes every foot land
+                                                             // ~12 ms early at 0.25 m/s: events to count
+                                                             "locomotion.foot_sinkage_m=0"}), o);
   std::istringstream log(read(out / "log.csv"));
   std::string line;
   std::getline(log, line);
@@ -129,5 +132,5 @@ TEST_CASE("the log's event columns count every event, whatever the log rate", "[
   CHECK(solves == r.summary["mpc_solves"].get<double>());
   CHECK(early + lost == r.summary["early_contacts"].get<double>() + r.summary["lost_contacts"].get<double>());
   CHECK(early == r.summary["early_contacts"].get<double>());
-  CHECK(early > 0);  // a trot's touchdowns are flagged (issue 12 asks what they mean; here: that the log sees them)
+  CHECK(early > 0);  // the early touch-downs are flagged in the rows, not lost between them
 }
