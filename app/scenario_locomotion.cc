@@ -43,12 +43,12 @@ double ground_friction(const sim::Quadruped& quadruped, const RunConfig& config)
   return quadruped.config().contact.friction * config.terrain.friction;
 }
 
-// What the controller takes from the robot model, on ground of the given friction.
-LocomotionRobot locomotion_robot(const sim::RobotModel& model, double terrain_friction) {
+// What the controller takes from the robot model, on ground of friction ground_mu (ground_friction()).
+LocomotionRobot locomotion_robot(const sim::RobotModel& model, double ground_mu) {
   LocomotionRobot r{model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
   r.trunk_mass_kg = model.trunk.mass;
   r.trunk_com_B = model.trunk.com;
-  r.ground_friction = model.config.contact.friction * terrain_friction;  // as ground_friction()
+  r.ground_friction = ground_mu;
   return r;
 }
 
@@ -295,7 +295,7 @@ class LocomotionScenario final : public Scenario {
         gaits_(load_gaits(config.locomotion, config_path.string())),
         quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
         plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
-        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model(), config.terrain.friction),
+        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model(), ground_friction(*quadruped_, config)),
                     gaits_.front().gait) {}
 
   std::string describe() const override {
@@ -394,9 +394,10 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   const LocomotionConfig& lc = config_.locomotion;
   const sim::RobotConfig& robot = quadruped_->config();
   const OutDirLock out_lock = prepare_out_dir(config_, options);
-  if (const auto& mu = lc.controller.mpc_mu; mu && *mu > ground_friction(*quadruped_, config_))
+  const double ground_mu = ground_friction(*quadruped_, config_);
+  if (const auto& mu = lc.controller.mpc_mu; mu && *mu > ground_mu)
     std::fprintf(stderr, "quadsim: warning: locomotion.mpc.mu %s is above the ground's friction %s (foot x terrain): planned forces can slip\n",
-                 config::number_text(*mu).c_str(), config::number_text(ground_friction(*quadruped_, config_)).c_str());
+                 config::number_text(*mu).c_str(), config::number_text(ground_mu).c_str());
   render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
   const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) +
                                      config_.initial.base_height_m.value_or(robot.nominal.drop_height_m));
@@ -449,7 +450,6 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["mpc_mass_kg"] = cp.mpc_mass_kg.value_or(quadruped_->model().body.mass_kg);
   s["mpc_inertia_kgm2"] = {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 1), inertia(1, 2), inertia(2, 2)};
   s["mpc_body_source"] = cp.mpc_mass_kg || cp.mpc_inertia_kgm2 ? "config (locomotion.mpc overrides)" : "robot model (URDF)";
-  const double ground_mu = ground_friction(*quadruped_, config_);
   s["ground_friction"] = ground_mu;
   s["mpc_mu"] = cp.mpc_mu.value_or(mpc_mu_for_ground(ground_mu));
   s["mpc_mu_source"] = cp.mpc_mu ? "config (locomotion.mpc.mu)" : "ground friction / sqrt(2), at most 0.45";

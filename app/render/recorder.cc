@@ -1,7 +1,5 @@
 #include "app/render/recorder.h"
 
-#include <png.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,24 +24,6 @@ constexpr double kMinPush_N = 1e-9;  // smaller is no push
 std::filesystem::path inside(const std::filesystem::path& out_dir, const std::string& p) {
   const std::filesystem::path path(p);
   return path.is_absolute() ? path : out_dir / path;
-}
-
-// A frame or snapshot as PNG, written with every write checked and no link
-// followed (app/output_file.h); throws app::OutputError.
-void write_png_checked(const std::filesystem::path& file, const Image& image) {
-  png_image png{};
-  png.version = PNG_IMAGE_VERSION;
-  png.width = static_cast<png_uint_32>(image.width);
-  png.height = static_cast<png_uint_32>(image.height);
-  png.format = PNG_FORMAT_RGBA;
-  png_alloc_size_t size = 0;
-  if (!png_image_write_to_memory(&png, nullptr, &size, 0, image.rgba.data(), 0, nullptr))
-    throw app::OutputError("cannot encode PNG '" + file.string() + "': " + png.message);
-  std::string bytes(size, '\0');
-  if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgba.data(), 0, nullptr))
-    throw app::OutputError("cannot encode PNG '" + file.string() + "': " + png.message);
-  bytes.resize(size);
-  app::write_file(file, bytes);
 }
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
@@ -139,7 +119,7 @@ struct Recorder::Impl {
       if (!frames_dir.empty()) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05ld.png", next_frame);
-        write_png_checked(frames_dir / name, image);
+        write_png(frames_dir / name, image);
       }
       ++next_frame;
       ++frames_rendered;
@@ -147,7 +127,7 @@ struct Recorder::Impl {
     while (snapshot_due(t)) {
       char name[48];
       std::snprintf(name, sizeof name, "snapshot_%.3fs.png", snapshot_times[next_snapshot]);
-      write_png_checked(out_dir / name, image);
+      write_png(out_dir / name, image);
       snapshots_written.push_back((out_dir / name).string());
       ++next_snapshot;
     }

@@ -5,39 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/run.h"
-#include "app/run_config.h"
-#include "golden_log.h"
-#include "test_paths.h"
+#include "closed_loop_run.h"
 
 using namespace quadsim;
 
 namespace {
 
-struct Run {
-  nlohmann::json summary;
-  test::CsvTable log;
-  std::vector<double> column(const std::string& name) const {
-    const auto it = std::find(log.channels.begin(), log.channels.end(), name);
-    REQUIRE(it != log.channels.end());
-    const auto i = static_cast<std::size_t>(it - log.channels.begin());
-    std::vector<double> out;
-    for (const auto& r : log.rows) out.push_back(r[i]);
-    return out;
-  }
-};
-
-Run run(const std::string& config, std::vector<std::string> overrides, const std::string& scratch) {
-  overrides.push_back("locomotion.plots=false");
-  app::RunOptions o;
-  o.config_path = test::source_dir() / "configs" / config;
-  o.out_dir = test::scratch_dir(scratch);
-  o.progress = false;
-  Run r;
-  r.summary = app::run_scenario(app::load_run_config(o.config_path, overrides), o).summary;
-  r.log = test::read_csv(o.out_dir / "log.csv");
-  return r;
-}
+using test::Run;
+using test::run;
 
 // The base ends this close to its start height plus the ground's rise: the
 // walking height is held to about 1 cm over uneven ground (issue 5's band).
