@@ -74,7 +74,7 @@ struct GaitChange {
 std::vector<std::string> locomotion_channels() {
   std::vector<std::string> c = state_channels();
   // mpc_*_count and the legs' *_early_contact_bool / *_lost_contact_bool cover every step since the previous row.
-  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "pitch_ref_rad", "mpc_solves_count",
+  for (const char* k : {"cmd_vx_mps", "cmd_vy_mps", "cmd_wz_rps", "height_ref_m", "pitch_ref_rad", "heading_ref_rad", "mpc_solves_count",
                         "mpc_iterations_count"})
     c.emplace_back(k);
   // What the controller was given: the truth unless `estimation` adds noise.
@@ -136,6 +136,7 @@ void append_diagnostics(const Command& cmd, const RobotState& seen, const Locomo
   row.push_back(cmd.wz_rps);
   row.push_back(d.height_ref_m);
   row.push_back(d.pitch_ref_rad);
+  row.push_back(d.heading_ref_rad);
   row.push_back(events.mpc_solves);
   row.push_back(events.mpc_iterations);
   append_seen_state(seen, row);

@@ -54,7 +54,7 @@ void LocomotionController::follow_gait(const Command& command, double t) {
   gait_ = command.gait;
 }
 
-Command LocomotionController::follow_command(const Command& command, double t) {
+Command LocomotionController::follow_command(const Command& command, double t, double yaw) {
   const double dt = t - followed_at_s_;
   followed_at_s_ = t;
   const auto toward = [dt](double from, double to, double rate) {
@@ -66,6 +66,10 @@ Command LocomotionController::follow_command(const Command& command, double t) {
   followed_.vx_mps = toward(before.vx_mps, command.vx_mps, params_.command_accel_mps2);
   followed_.vy_mps = toward(before.vy_mps, command.vy_mps, params_.command_accel_mps2);
   followed_.wz_rps = toward(before.wz_rps, command.wz_rps, params_.command_yaw_accel_rps2);
+  const double limit = params_.max_heading_error_rad;
+  const double ahead = wrap_angle(heading_rad_ + 0.5 * (before.wz_rps + followed_.wz_rps) * dt - yaw);
+  heading_rad_ = wrap_angle(yaw + std::clamp(ahead, -limit, limit));
+  diag_.heading_ref_rad = heading_rad_;
   return followed_;
 }
 
@@ -102,18 +106,34 @@ BaseState LocomotionController::center_of_mass(const RobotState& state) const {
   return com;
 }
 
-BaseState LocomotionController::predict(const BaseState& com, const RobotState& state, double lead_s) const {
-  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-  for (Leg leg : kAllLegs) {
-    if (control_[index(leg)].phase != LegPhase::kStance) continue;
-    const Vec3& f = forces_W_[index(leg)];
-    force += f;
-    torque += (state.legs[index(leg)].p_foot_W - com.p_W).cross(f);
+void LocomotionController::remember(const RobotState& state, double t) {
+  // Only a predicting asynchronous MPC reads this: the COM's and the trunk's
+  // velocities over the last lead.
+  const double lead_s = plan_lead_s();
+  if (lead_s <= 0.0) return;
+  const BaseState com = center_of_mass(state);
+  history_.push_back({t, com.v_W, com.omega_W});
+  // From the last lead or the start of the plan in force, whichever is later.
+  const double from_s = std::max(t - lead_s, plan_started_s_);
+  while (history_.size() > 2 && history_[1].t_s <= from_s + kTimeEpsilon_s) history_.pop_front();
+}
+
+BaseState LocomotionController::predict(const BaseState& com, double lead_s) const {
+  // The plan in force now stays in force until the planning instant (plans
+  // change only on the grid), so the mean accelerations measured under it, over
+  // the last lead at most, carry over. The single rigid body's model would not
+  // do: the swinging legs' reactions on the trunk are missing from it, and its
+  // pitch-rate prediction over 10 ms erred by 0.15 rad/s RMS (measured: 0.04).
+  Vec3 a = Vec3::Zero(), alpha = Vec3::Zero();
+  if (history_.size() > 1) {
+    const VelocitySample& from = history_.front();
+    const VelocitySample& to = history_.back();
+    const double dt = to.t_s - from.t_s;
+    if (dt > 0.0) {
+      a = (to.v_W - from.v_W) / dt;
+      alpha = (to.omega_W - from.omega_W) / dt;
+    }
   }
-  const mpc::MpcParams& m = params_.mpc;
-  const Vec3 a = force / m.mass_kg + Vec3(0.0, 0.0, -kGravity);
-  const Mat3 R = com.R_WB.toRotationMatrix();
-  const Vec3 alpha = (R * m.inertia_B * R.transpose()).ldlt().solve(torque);  // no gyroscopic term, as the MPC
   BaseState out = com;
   out.p_W += com.v_W * lead_s + 0.5 * a * lead_s * lead_s;
   out.v_W += a * lead_s;
@@ -139,7 +159,7 @@ Vec3 LocomotionController::nominal_foot_W(Leg leg, const Vec3& p_com_W, double y
 Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Command& command, double t_td) const {
   const double yaw = rpy_from_rotation(state.base.R_WB.toRotationMatrix()).z();
   const double ahead_s = std::max(0.0, t_td - state.time_s);
-  const Vec3 v_des = command_velocity_W(command, yaw);
+  const Vec3 v_des = command_velocity_W(command, heading_rad_);  // the MPC's reference velocity
   const Vec3 p_com_td = state.base.p_W + v_des * ahead_s;
   const Vec3 nominal = nominal_foot_W(leg, p_com_td, yaw + command.wz_rps * ahead_s);
   // Raibert on the hip's velocity, so that turning places the feet along the hip's arc.
@@ -210,14 +230,18 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   // moves with the legs (46 % of the Laikago's mass).
   // An asynchronous plan starts where the body will be when it is applied.
   const double lead_s = started_async_ ? plan_lead_s() : 0.0;  // the first plan is applied at once
-  BaseState com = center_of_mass(state);
-  if (lead_s > 0.0) com = predict(com, state, lead_s);
+  const BaseState com_now = center_of_mass(state);
+  const BaseState com = lead_s > 0.0 ? predict(com_now, lead_s) : com_now;
   in.x0 = mpc::state_from_base(com);
   diag_.height_ref_m = ground_height_m_ + command.body_height_m;
   diag_.pitch_ref_rad = command.body_pitch_rad;
   // The commanded height is the base's: the COM's reference sits where the COM is relative to the base now.
-  const double com_above_base_m = com.p_W.z() - state.base.p_W.z();
-  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + com_above_base_m, N, dt, diag_.pitch_ref_rad);
+  const double com_above_base_m = com_now.p_W.z() - state.base.p_W.z();
+  // The heading held, when the plan starts, taken the short way round from the plan's yaw.
+  const double yaw0 = in.x0[mpc::kYaw];
+  const double heading = yaw0 + wrap_angle(heading_rad_ + command.wz_rps * lead_s - yaw0);
+  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + com_above_base_m, N, dt, diag_.pitch_ref_rad,
+                                 heading);
 
   in.contact.resize(N);
   in.r_foot_W.resize(N);
@@ -229,15 +253,13 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
     for (int k = 0; k < N; ++k) {
       const double tk = t + lead_s + k * dt;
       bool stance;
-      if (k == 0)
-        stance = c.phase == LegPhase::kStance;
-      else if (c.searching)
+      if (c.searching)
         stance = false;
       else if (early && tk < t + now.remaining_s)
         stance = true;  // landed early: keep the actual contact until the scheduled swing would end
       else
         stance = scheduler_.at(leg, tk + kTimeEpsilon_s).phase == LegPhase::kStance;
-      if (!stance && k > 0) swung = true;
+      if (!stance) swung = true;
       in.contact[k][index(leg)] = stance;
       const Vec3 p_com = k == 0 ? com.p_W : Vec3(in.x_ref[k - 1].segment<3>(mpc::kPx));
       const Vec3 foot = (c.phase == LegPhase::kStance && !swung) ? c.stance_foot_W : c.foothold_W;
@@ -248,10 +270,14 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   if (async_mpc_) {
     // Solved on the worker while physics goes on; applied mpc_async_latency_s later
     // (collect_async). The very first plan is applied at once.
-    if (async_mpc_->pending()) apply(async_mpc_->collect(), params_.mpc_async_latency_s - lead_s);
+    if (async_mpc_->pending()) {
+      apply(async_mpc_->collect(), params_.mpc_async_latency_s - lead_s);
+      plan_started_s_ = t;
+    }
     async_mpc_->submit(in, t + params_.mpc_async_latency_s);
     if (!started_async_) {
       apply(async_mpc_->collect(), 0.0);
+      plan_started_s_ = t;
       started_async_ = true;
     }
   } else {
@@ -262,6 +288,7 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
 void LocomotionController::collect_async(double t) {
   if (!async_mpc_ || !async_mpc_->pending() || t < async_mpc_->apply_time_s() - kTimeEpsilon_s) return;
   apply(async_mpc_->collect(), params_.mpc_async_latency_s - plan_lead_s());
+  plan_started_s_ = t;
 }
 
 void LocomotionController::apply(const mpc::MpcResult& result, double latency_s) {
@@ -346,9 +373,11 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
 LocomotionOutput LocomotionController::compute(const RobotState& state, const Command& user_command) {
   const double t = state.time_s;
   follow_gait(user_command, t);
+  const double yaw = rpy_from_rotation(state.base.R_WB.toRotationMatrix()).z();
   if (!started_) {
     followed_ = user_command;
     followed_at_s_ = t;
+    heading_rad_ = yaw;
     for (Leg leg : kAllLegs) {
       LegControl& c = control_[index(leg)];
       c.phase = LegPhase::kStance;
@@ -362,11 +391,17 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
     next_mpc_s_ = t;
     started_ = true;
   }
-  const Command command = follow_command(user_command, t);
+  const Command command = follow_command(user_command, t, yaw);
   diag_.mpc_solved_this_step = false;
+  remember(state, t);
   collect_async(t);
   update_phases(state, command, t);
-  if (t >= next_mpc_s_ - kTimeEpsilon_s) {
+  // next_mpc_s_ is the next planning instant, when a plan starts to act. A
+  // predicting asynchronous plan is solved its latency ahead of it, so that
+  // its steps fall on the same grid as the synchronous plans and the gait's
+  // phase changes (the first plan is solved and applied at once).
+  const double solve_ahead_s = started_async_ ? plan_lead_s() : 0.0;
+  if (t >= next_mpc_s_ - solve_ahead_s - kTimeEpsilon_s) {
     plan_mpc(state, command, t);
     next_mpc_s_ += 1.0 / params_.mpc_rate_hz;
   }

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -34,14 +35,17 @@ namespace quadsim {
 // (mpc::MpcParams) except these, measured on the project's Laikago
 // (docs/locomotion.md): height weight 50 and vertical velocity weight 1
 // (reference 10 and 0: 1.1 cm standing offset, 2.5 mm in trot), force weight
-// 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7 made Ipopt fail at times)
-// and horizontal velocity weights 10 (reference 1: the trot ran 1.2-2.5 %
-// fast, the MPC trading velocity error against pitch error).
+// 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7 made Ipopt fail at times),
+// horizontal velocity weights 50 (reference 1: the MPC trades velocity error
+// against roll and pitch error; at 10 the trot ran 1 % fast and sideways 5.9 %)
+// and yaw weight 5 (reference 0.2: with the heading held, 0.2 let it drift
+// 0.042 rad per 10 s sideways).
 inline mpc::MpcParams locomotion_mpc_defaults() {
   mpc::MpcParams m;
+  m.state_weights[2] = 5.0;
   m.state_weights[5] = 50.0;
-  m.state_weights[9] = 10.0;
-  m.state_weights[10] = 10.0;
+  m.state_weights[9] = 50.0;
+  m.state_weights[10] = 50.0;
   m.state_weights[11] = 1.0;
   m.force_weight = 1e-6;
   return m;
@@ -106,9 +110,10 @@ struct LocomotionParams {
   // 40 Hz period (25 ms) of latency made the standing robot pitch over.
   bool mpc_async = false;
   double mpc_async_latency_s = 0.01;
-  // Plan from the state predicted at the time the plan will be applied (the
-  // single rigid body under the forces in use, over the latency) rather than
-  // from the state at submission, mpc_async_latency_s old by then.
+  // Solve each plan its latency ahead of its planning instant, from the state
+  // extrapolated to that instant at the accelerations of the last latency, so
+  // that plans act on the synchronous grid; otherwise solve on the grid from
+  // the state then, mpc_async_latency_s old when the plan acts.
   bool mpc_async_predict = true;
   swing::ProposedGains swing_gains = locomotion_swing_gains();
   double swing_apex_m = 0.10;          // above the higher end of the swing
@@ -129,9 +134,16 @@ struct LocomotionParams {
   double foot_sinkage_m = 0.003;
   // The controller follows a command change at most this fast (the MPC's
   // reference and the footholds): a step from 0 to 1.5 m/s taken at once
-  // tripped the trot (docs/locomotion.md). 0: at once.
-  double command_accel_mps2 = 2.0;
+  // tripped the trot, and at 2 m/s^2 with velocity weights 50 a foot landed
+  // 11 ms early at the end of the ramp (docs/locomotion.md). 0: at once.
+  double command_accel_mps2 = 1.5;
   double command_yaw_accel_rps2 = 4.0;
+  // The controller holds a heading, the yaw-rate command integrated, and the
+  // MPC's yaw reference starts from it rather than from the current yaw, which
+  // left a persistent yaw moment uncorrected (sideways: 0.055 rad per 10 s).
+  // The heading stays within this of the yaw (anti-windup: a robot held or
+  // pushed round turns back by at most this much). 0: the current yaw.
+  double max_heading_error_rad = 0.2;
   double search_speed_mps = 0.5;       // how fast a searching foot descends
   double search_depth_m = 0.15;        // how far below the expected ground it searches
   Vec3 stance_kd_Nms_per_rad = Vec3::Constant(0.0);  // optional joint damping in stance
@@ -151,6 +163,7 @@ struct LocomotionParams {
     v("foot_sinkage_m", foot_sinkage_m, between(0.0, 0.02));
     v("command_accel_mps2", command_accel_mps2, between(0.0, 100.0));
     v("command_yaw_accel_rps2", command_yaw_accel_rps2, between(0.0, 100.0));
+    v("max_heading_error_rad", max_heading_error_rad, between(0.0, 1.0));
     v("search_speed_mps", search_speed_mps, between(0.01, 5.0));
     v("search_depth_m", search_depth_m, between(0.0, 0.5));
     v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative());
@@ -198,6 +211,7 @@ struct LocomotionDiagnostics {
   PerLeg<LegDiagnostics> legs;
   double height_ref_m = 0.0;
   double pitch_ref_rad = 0.0;
+  double heading_ref_rad = 0.0;  // the heading held (yaw reference at the present), in [-pi, pi]
   long early_contacts = 0;
   long lost_contacts = 0;
   // Touch-downs that ended a scheduled swing, and their timing error
@@ -237,8 +251,9 @@ class LocomotionController {
     Vec3 foothold_W = Vec3::Zero();
   };
 
-  // The command as the controller follows it: velocities rate-limited towards `command`.
-  Command follow_command(const Command& command, double t);
+  // The command as the controller follows it: velocities rate-limited towards
+  // `command`; and the heading it holds, advanced with it (heading_rad_).
+  Command follow_command(const Command& command, double t, double yaw);
   void update_phases(const RobotState& state, const Command& command, double t);
   void follow_gait(const Command& command, double t);
   void plan_mpc(const RobotState& state, const Command& command, double t);
@@ -252,9 +267,10 @@ class LocomotionController {
   // The whole robot's centre of mass and its velocity, world frame, from the
   // base state and the legs' joint angles and rates (the MPC's body state).
   BaseState center_of_mass(const RobotState& state) const;
-  // The centre of mass `com` lead_s ahead under the stance forces in use: the
-  // MPC's own single-rigid-body dynamics, one step.
-  BaseState predict(const BaseState& com, const RobotState& state, double lead_s) const;
+  // Keeps the velocities the last lead spans (history_), for predict().
+  void remember(const RobotState& state, double t);
+  // The centre of mass `com` lead_s ahead, at the accelerations of the last lead_s.
+  BaseState predict(const BaseState& com, double lead_s) const;
   // How far ahead of the present the MPC's plan starts: the async latency when predicting.
   double plan_lead_s() const;
 
@@ -271,8 +287,16 @@ class LocomotionController {
   double ground_height_m_ = 0.0;
   Command followed_;           // follow_command's state
   double followed_at_s_ = 0.0;
+  double heading_rad_ = 0.0;   // the heading held, within max_heading_error_rad of the yaw
   bool started_ = false;
   bool started_async_ = false;
+  struct VelocitySample {
+    double t_s;
+    Vec3 v_W;      // the centre of mass's
+    Vec3 omega_W;  // the trunk's
+  };
+  std::deque<VelocitySample> history_;  // since the later of plan_started_s_ and plan_lead_s() ago, oldest first
+  double plan_started_s_ = 0.0;         // when the plan in force began to act
   LocomotionDiagnostics diag_;
 };
 

@@ -5,10 +5,10 @@
 namespace quadsim::mpc {
 
 std::vector<Vector13> make_reference(const Vector13& x0, const Command& command, double height_m, int horizon_steps,
-                                     double dt_s, double pitch_rad) {
+                                     double dt_s, double pitch_rad, std::optional<double> heading_rad) {
   std::vector<Vector13> ref(horizon_steps);
   const Eigen::Vector2d v_H(command.vx_mps, command.vy_mps);
-  double yaw = x0[kYaw];
+  double yaw = heading_rad.value_or(x0[kYaw]);
   Eigen::Vector2d p_xy(x0[kPx], x0[kPy]);
   for (int k = 0; k < horizon_steps; ++k) {
     // Midpoint rule: the heading velocity rotates with the commanded yaw rate.

@@ -325,6 +325,39 @@ constexpr double kHeightTolerance_m = 0.003;  // base origin above the terrain, 
 constexpr double kHeightRefTolerance_m = 0.0005;
 constexpr double kLateralDrift_per_m = 0.001;  // straight trot: sideways metres per metre walked
 constexpr long kMaxNominalEvents = 2;          // early and lost contacts each, flat trot, 15 s
+constexpr double kTrackingWindow_s = 5.0;      // the means are over the run's last 5 s
+constexpr double kSidewaysFraction = 0.03;     // vy 0.3 m/s
+constexpr double kYawDriftSpan_s = 10.0;       // yaw and lateral drift over the run's last 10 s
+constexpr double kSidewaysYawDrift_rad = 0.02;
+constexpr double kAsyncFraction = 0.01;        // async vx against the synchronous run's
+// Async may drift sideways at most this much more than sync (measured: the
+// same to 0.001 mm/m; the gait's first steps sidestep a few mm once, which is
+// an offset, so drift is measured once walking).
+constexpr double kDriftAgreement_per_m = 0.0001;
+
+// The last logged row at or before t_s.
+std::size_t row_at(const Run& r, double t_s) {
+  const std::vector<double> t = r.column("time_s");
+  const auto it = std::upper_bound(t.begin(), t.end(), t_s + 1e-9);
+  REQUIRE(it != t.begin());
+  return static_cast<std::size_t>(it - t.begin()) - 1;
+}
+
+double value_at(const Run& r, const std::string& column, double t_s) { return r.column(column)[row_at(r, t_s)]; }
+
+double window_mean(const Run& r, const std::string& column, double from_s) {
+  const std::vector<double> v = r.column(column);
+  double sum = 0.0;
+  for (std::size_t i = row_at(r, from_s); i < v.size(); ++i) sum += v[i];
+  return sum / static_cast<double>(v.size() - row_at(r, from_s));
+}
+
+// Sideways (world y) metres per metre walked along x, from from_s to the end.
+double lateral_drift_per_m(const Run& r, double from_s) {
+  const std::vector<double> x = r.column("base_x_m"), y = r.column("base_y_m");
+  const std::size_t i = row_at(r, from_s);
+  return (y.back() - y[i]) / (x.back() - x[i]);
+}
 
 Run run_at(const std::string& gait, double vx, const std::string& scratch) {
   return run("trot.yaml",
@@ -358,6 +391,39 @@ TEST_CASE("tracking: turning in place at 0.8 rad/s within 3 %", "[closed-loop][t
   INFO(r.summary.dump(2));
   REQUIRE_FALSE(r.summary["fell"].get<bool>());
   CHECK(std::abs(r.summary["yaw_rate_mean_rps"].get<double>() - 0.8) <= kTurnFraction * 0.8);
+}
+
+TEST_CASE("tracking: sideways at 0.3 m/s within 3 %, yaw drift under 0.02 rad per 10 s", "[closed-loop][tracking]") {
+  const Run r = run("trot.yaml",
+                    {"duration_s=" + std::to_string(kTrackingRunDuration), "locomotion.commands[1].vx_mps=0",
+                     "locomotion.commands[1].vy_mps=0.3"},
+                    "tracking_sideways");
+  INFO(r.summary.dump(2));
+  REQUIRE_FALSE(r.summary["fell"].get<bool>());
+  const double t_end = kTrackingRunDuration;
+  CHECK(std::abs(window_mean(r, "base_vy_mps", t_end - kTrackingWindow_s) - 0.3) <= kSidewaysFraction * 0.3);
+  const double yaw_drift = value_at(r, "base_yaw_rad", t_end) - value_at(r, "base_yaw_rad", t_end - kYawDriftSpan_s);
+  CHECK(std::abs(yaw_drift) < kSidewaysYawDrift_rad);
+}
+
+TEST_CASE("tracking: the async MPC (40 Hz, 10 ms latency) within 1 % of the synchronous run's vx, drifting no more",
+          "[closed-loop][tracking][async]") {
+  const std::vector<std::string> args{"duration_s=" + std::to_string(kTrackingRunDuration)};
+  std::vector<std::string> async_args = args;
+  async_args.push_back("locomotion.mpc.async=true");
+  const Run sync = run("trot.yaml", args, "tracking_sync");
+  const Run async = run("trot.yaml", async_args, "tracking_async");
+  INFO("sync: " << sync.summary.dump(2) << "\nasync: " << async.summary.dump(2));
+  REQUIRE_FALSE(sync.summary["fell"].get<bool>());
+  REQUIRE_FALSE(async.summary["fell"].get<bool>());
+  CHECK(async.summary["mpc_async"].get<bool>());
+  const double vx_sync = sync.summary["vx_mean_mps"].get<double>();
+  CHECK(std::abs(async.summary["vx_mean_mps"].get<double>() - vx_sync) <= kAsyncFraction * vx_sync);
+  const double from_s = kTrackingRunDuration - kYawDriftSpan_s;
+  const double drift_sync = std::abs(lateral_drift_per_m(sync, from_s));
+  const double drift_async = std::abs(lateral_drift_per_m(async, from_s));
+  CHECK(drift_async <= drift_sync + kDriftAgreement_per_m);
+  CHECK(drift_async <= kLateralDrift_per_m);
 }
 
 TEST_CASE("flat trot at 0.5 and 1.5 m/s: height as commanded, straight, touch-downs on time",

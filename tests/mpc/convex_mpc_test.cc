@@ -260,6 +260,17 @@ TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
     CHECK(ref[9][kWz] == 0.8);
     CHECK(ref[9][kPx] == 1.0);
   }
+  SECTION("from a held heading: yaw and the velocity's direction start there, not at x0's yaw") {
+    const double heading = 0.3;
+    const auto ref = make_reference(x0, Command{0.5, 0.2, 0.8}, 0.42, 10, 0.025, 0.0, heading);
+    for (int k = 0; k < 10; ++k) {
+      const double yaw = heading + 0.8 * 0.025 * (k + 1);
+      CHECK(std::abs(ref[k][kYaw] - yaw) < kReferenceTol);
+      const Vec3 v_W = rot_z(yaw) * Vec3(0.5, 0.2, 0);
+      CHECK((ref[k].segment<3>(kVx) - v_W).cwiseAbs().maxCoeff() < kReferenceTol);
+    }
+    CHECK(std::abs(ref[0][kPx] - 1.0) < 0.025);  // the position still starts from x0's
+  }
   SECTION("a commanded body pitch holds over the horizon, roll stays level") {
     const auto ref = make_reference(x0, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, 0.1);
     for (const Vector13& r : ref) {
