@@ -65,7 +65,7 @@ Summary bench_sweep(const PointRunner& runner) {
   const fs::path file = dir / "bench.yaml";
   // Plots off: a point's plots are post-processing, not the per-point overhead measured here.
   write_file_atomically(file, "base: " + (fs::path(QUADSIM_SOURCE_DIR) / "configs/trot.yaml").string() +
-                                  "\nset: [duration_s=5" +
+                                  "\nset: [duration_s=" + std::to_string(static_cast<int>(kPointDuration_s)) +
                                   ", locomotion.plots=false, estimation.velocity_noise_mps=0.01]\n"
                                   "axes: [{key: 'locomotion.commands[1].vx_mps', values: [0.3, 0.5, 0.7, 0.9]}]\n"
                                   "seeds: 2\nmetrics: [vx_mean_mps]\n");

@@ -30,7 +30,7 @@ PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& co
 }
 
 Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options)
-    : model_{config}, physics_(description, with_feet(std::move(options), description, config)) {
+    : model_{config, {}, {}, {}}, physics_(description, with_feet(std::move(options), description, config)) {
   foot_links_ = find_feet(description, config);
   // A foot that is the base would make the whole robot one "leg" (and its contact the chassis').
   for (Leg leg : kAllLegs)

@@ -240,8 +240,11 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   // The heading held, when the plan starts, taken the short way round from the plan's yaw.
   const double yaw0 = in.x0[mpc::kYaw];
   const double heading = yaw0 + wrap_angle(heading_rad_ + command.wz_rps * lead_s - yaw0);
-  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + com_above_base_m, N, dt, diag_.pitch_ref_rad,
-                                 heading);
+  mpc::ReferenceOptions shape;
+  shape.pitch_rad = diag_.pitch_ref_rad;
+  shape.heading_rad = heading;
+  shape.max_velocity_error_mps = params_.max_velocity_error_mps;
+  in.x_ref = mpc::make_reference(in.x0, command, diag_.height_ref_m + com_above_base_m, N, dt, shape);
 
   in.contact.resize(N);
   in.r_foot_W.resize(N);

@@ -144,6 +144,11 @@ struct LocomotionParams {
   // The heading stays within this of the yaw (anti-windup: a robot held or
   // pushed round turns back by at most this much). 0: the current yaw.
   double max_heading_error_rad = 0.2;
+  // The MPC's horizontal velocity reference stays within this of the present
+  // velocity: with velocity weights 50, a 375 N push (0.1 s, 1.5 m/s sideways)
+  // asked back at once tipped the trot; 0.2 m/s survives 450 N both ways, and
+  // it never binds in steady walking (the step's sway is +-0.03 m/s).
+  double max_velocity_error_mps = 0.2;
   double search_speed_mps = 0.5;       // how fast a searching foot descends
   double search_depth_m = 0.15;        // how far below the expected ground it searches
   Vec3 stance_kd_Nms_per_rad = Vec3::Constant(0.0);  // optional joint damping in stance
@@ -164,6 +169,7 @@ struct LocomotionParams {
     v("command_accel_mps2", command_accel_mps2, between(0.0, 100.0));
     v("command_yaw_accel_rps2", command_yaw_accel_rps2, between(0.0, 100.0));
     v("max_heading_error_rad", max_heading_error_rad, between(0.0, 1.0));
+    v("max_velocity_error_mps", max_velocity_error_mps, between(0.01, 10.0));
     v("search_speed_mps", search_speed_mps, between(0.01, 5.0));
     v("search_depth_m", search_depth_m, between(0.0, 0.5));
     v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative());

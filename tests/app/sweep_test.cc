@@ -32,8 +32,6 @@ constexpr int kExitSlurmFailed = 7;
 constexpr int kExitSigint = 130;
 // Standing at stand.kp 0 the base drops below evaluation.min_base_height_m in 0.5 s.
 constexpr const char* kFallingKp = "[0, 0, 0]";
-// A whole 8-point stand sweep takes a few seconds here; generous for a loaded CI machine under ASan.
-constexpr double kSweepTimeout_s = 600.0;
 
 int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
 
