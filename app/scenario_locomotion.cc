@@ -190,9 +190,7 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     const double t = s.time_s;
     const Mat3 R = s.base.R_WB.toRotationMatrix();
     const Vec3 rpy = rpy_from_rotation(R);
-    double dyaw = rpy.z() - last_yaw_;
-    dyaw -= 2.0 * M_PI * std::round(dyaw / (2.0 * M_PI));
-    yaw_change_rad += dyaw;
+    yaw_change_rad += wrap_angle(rpy.z() - last_yaw_);
     last_yaw_ = rpy.z();
     const LocomotionDiagnostics& d = step.output.diagnostics;
     if (d.mpc_solved_this_step) {

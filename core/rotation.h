@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/types.h"
 
@@ -20,8 +21,11 @@ inline Mat3 rotation_from_rpy(const Vec3& rpy) {
       .toRotationMatrix();
 }
 
-// The angle a, wrapped into [-pi, pi].
-inline double wrap_angle(double a) { return a - 2.0 * M_PI * std::round(a / (2.0 * M_PI)); }
+// The angle a, wrapped into (-pi, pi].
+inline double wrap_angle(double a) {
+  a = std::remainder(a, 2.0 * std::numbers::pi);
+  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
 
 // Angle between the body's z axis and the world's, rad.
 inline double tilt(const Mat3& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }

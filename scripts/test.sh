@@ -17,16 +17,13 @@ step() { echo "test: $1 ($(date +%T), ${SECONDS} s in)" >&2; }
 step "Release suite"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
 
-# configure_build DIR CMAKE_ARGS... [-- TARGETS...]: configures and builds DIR, quiet unless it fails.
+# configure_build DIR CMAKE_ARGS...: configures and builds DIR, quiet unless it fails.
 configure_build() {
   local dir="$1"; shift
-  local args=() target_args=()
-  while [ $# -gt 0 ] && [ "$1" != "--" ]; do args+=("$1"); shift; done
-  if [ $# -gt 0 ]; then shift; target_args=(--target "$@"); fi
   mkdir -p "$dir"
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${args[@]}" > "$dir/configure.log" 2>&1 \
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@" > "$dir/configure.log" 2>&1 \
     || { cat "$dir/configure.log" >&2; exit 1; }
-  if ! cmake --build "$dir" -j "$jobs" "${target_args[@]}" > "$dir/build.log" 2>&1; then
+  if ! cmake --build "$dir" -j "$jobs" > "$dir/build.log" 2>&1; then
     grep -E "error|Error" -A3 "$dir/build.log" >&2 || tail -40 "$dir/build.log" >&2
     exit 1
   fi

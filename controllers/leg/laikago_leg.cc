@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/rotation.h"
+
 namespace quadsim {
 
 namespace {
@@ -24,11 +26,6 @@ constexpr double kHipToPitchLeft = 0.055855;
 constexpr double kHipToPitchRight = 0.053565;
 const Vec3 kPitchToKneeLeft{-0.1422, -0.02069, -0.20833};  // y flips sign for the right legs
 const Vec3 kKneeToToe{-0.022, 0.0, -0.25};
-
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
-}
 
 std::string format(const Vec3& v) {
   std::ostringstream s;

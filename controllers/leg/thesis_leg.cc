@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/rotation.h"
+
 namespace quadsim {
 
 namespace {
@@ -57,11 +59,6 @@ Mat3 point_jacobian_dot(const ChainPoint& p, const Trig& t, const Vec3& qd) {
         c1d * h + t.c1 * hd, -(s1d * e + t.s1 * ed), -p.l3 * (s1d * t.s23 + t.s1 * t.c23 * q23d),
         s1d * h + t.s1 * hd, c1d * e + t.c1 * ed, p.l3 * (c1d * t.s23 + t.c1 * t.c23 * q23d);
   return Jd;
-}
-
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
 void require_positive(double value, const char* name) {

@@ -273,28 +273,24 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
   if (async_mpc_) {
     // Solved on the worker while physics goes on; applied mpc_async_latency_s later
     // (collect_async). The very first plan is applied at once.
-    if (async_mpc_->pending()) {
-      apply(async_mpc_->collect(), params_.mpc_async_latency_s - lead_s);
-      plan_started_s_ = t;
-    }
+    if (async_mpc_->pending()) apply(async_mpc_->collect(), params_.mpc_async_latency_s - lead_s, t);
     async_mpc_->submit(in, t + params_.mpc_async_latency_s);
     if (!started_async_) {
-      apply(async_mpc_->collect(), 0.0);
-      plan_started_s_ = t;
+      apply(async_mpc_->collect(), 0.0, t);
       started_async_ = true;
     }
   } else {
-    apply(mpc_->solve(in), 0.0);
+    apply(mpc_->solve(in), 0.0, t);
   }
 }
 
 void LocomotionController::collect_async(double t) {
   if (!async_mpc_ || !async_mpc_->pending() || t < async_mpc_->apply_time_s() - kTimeEpsilon_s) return;
-  apply(async_mpc_->collect(), params_.mpc_async_latency_s - plan_lead_s());
-  plan_started_s_ = t;
+  apply(async_mpc_->collect(), params_.mpc_async_latency_s - plan_lead_s(), t);
 }
 
-void LocomotionController::apply(const mpc::MpcResult& result, double latency_s) {
+void LocomotionController::apply(const mpc::MpcResult& result, double latency_s, double t) {
+  plan_started_s_ = t;
   // A plan applied late uses the force it planned for the moment it is applied.
   const auto k = static_cast<std::size_t>(std::floor(latency_s / params_.mpc.dt_s + kTimeEpsilon_s));
   forces_W_ = (k == 0 || result.plan.empty()) ? result.f_W : result.plan[std::min(k, result.plan.size() - 1)];

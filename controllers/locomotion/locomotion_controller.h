@@ -264,7 +264,8 @@ class LocomotionController {
   void follow_gait(const Command& command, double t);
   void plan_mpc(const RobotState& state, const Command& command, double t);
   void collect_async(double t);
-  void apply(const mpc::MpcResult& result, double latency_s);
+  // Puts `result` in force at time t.
+  void apply(const mpc::MpcResult& result, double latency_s, double t);
   Vec3 nominal_foot_W(Leg leg, const Vec3& p_com_W, double yaw) const;
   Vec3 foothold(Leg leg, const RobotState& state, const Command& command, double t_touchdown) const;
   Vec3 stance_torque(Leg leg, const RobotState& state) const;

@@ -347,9 +347,10 @@ double value_at(const Run& r, const std::string& column, double t_s) { return r.
 
 double window_mean(const Run& r, const std::string& column, double from_s) {
   const std::vector<double> v = r.column(column);
+  const std::size_t from = row_at(r, from_s);
   double sum = 0.0;
-  for (std::size_t i = row_at(r, from_s); i < v.size(); ++i) sum += v[i];
-  return sum / static_cast<double>(v.size() - row_at(r, from_s));
+  for (std::size_t i = from; i < v.size(); ++i) sum += v[i];
+  return sum / static_cast<double>(v.size() - from);
 }
 
 // Sideways (world y) metres per metre walked along x, from from_s to the end.

@@ -262,7 +262,9 @@ TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
   }
   SECTION("from a held heading: yaw and the velocity's direction start there, not at x0's yaw") {
     const double heading = 0.3;
-    const auto ref = make_reference(x0, Command{0.5, 0.2, 0.8}, 0.42, 10, 0.025, {.heading_rad = heading});
+    ReferenceOptions held;
+    held.heading_rad = heading;
+    const auto ref = make_reference(x0, Command{0.5, 0.2, 0.8}, 0.42, 10, 0.025, held);
     for (int k = 0; k < 10; ++k) {
       const double yaw = heading + 0.8 * 0.025 * (k + 1);
       CHECK(std::abs(ref[k][kYaw] - yaw) < kReferenceTol);
@@ -276,8 +278,10 @@ TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
     fast[kVx] = 0.0;
     fast[kVy] = 1.5;  // pushed sideways
     const double bound = 0.2;
-    const auto ref = make_reference(fast, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, {.heading_rad = 0.0,
-                                                                                     .max_velocity_error_mps = bound});
+    ReferenceOptions bounded;
+    bounded.heading_rad = 0.0;
+    bounded.max_velocity_error_mps = bound;
+    const auto ref = make_reference(fast, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, bounded);
     const Eigen::Vector2d v0(0.0, 1.5), want(0.5, 0.0);
     const Eigen::Vector2d v_expected = v0 + (want - v0).normalized() * bound;
     Eigen::Vector2d p(1.0, 2.0);
@@ -289,12 +293,16 @@ TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
       CHECK(std::abs(ref[k][kPy] - p.y()) < kReferenceTol);
     }
     // Within the bound the command is the reference.
-    const auto near = make_reference(x0, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, {.max_velocity_error_mps = 10.0});
+    ReferenceOptions loose;
+    loose.max_velocity_error_mps = 10.0;
+    const auto near = make_reference(x0, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, loose);
     const auto free = make_reference(x0, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025);
     for (int k = 0; k < 10; ++k) CHECK(near[k] == free[k]);
   }
   SECTION("a commanded body pitch holds over the horizon, roll stays level") {
-    const auto ref = make_reference(x0, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, {.pitch_rad = 0.1});
+    ReferenceOptions pitched;
+    pitched.pitch_rad = 0.1;
+    const auto ref = make_reference(x0, Command{0.5, 0.0, 0.0}, 0.42, 10, 0.025, pitched);
     for (const Vector13& r : ref) {
       CHECK(r[kPitch] == 0.1);
       CHECK(r[kRoll] == 0.0);
