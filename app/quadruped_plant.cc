@@ -1,8 +1,10 @@
 #include "app/quadruped_plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "app/config_io.h"
 #include "core/input_error.h"
 #include "core/rotation.h"
 
@@ -116,6 +118,31 @@ std::unique_ptr<sim::Quadruped> load_quadruped(const RunConfig& config, const si
   sim::PhysicsOptions options = physics_options(config.physics);
   options.terrain = terrain;
   return std::make_unique<sim::Quadruped>(description, robot, options);
+}
+
+Vec3 reset_to_start(sim::Quadruped& quadruped, const RunConfig& config, const std::string& config_file) {
+  // Bullet pushes a foot that starts inside the ground out at once, a jolt the
+  // controller did not ask for (the Laikago's 0.48 m put its toes 5.8 mm in).
+  constexpr double kStartPenetrationTolerance_m = 1e-6;
+  const sim::RobotConfig& robot = quadruped.config();
+  const double height_m = config.initial.base_height_m.value_or(robot.nominal.drop_height_m);
+  const Vec3 start_W(0.0, 0.0, quadruped.physics().terrain_height(0.0, 0.0) + height_m);
+  quadruped.reset(start_W, robot.standing_pose_rad);
+  double clearance_m = INFINITY;  // lowest toe point above the ground under it
+  for (const LegState& leg : quadruped.state().legs) {
+    const Vec3& p = leg.p_foot_W;
+    clearance_m = std::min(clearance_m, p.z() - robot.foot_radius_m - quadruped.physics().terrain_height(p.x(), p.y()));
+  }
+  if (clearance_m < -kStartPenetrationTolerance_m) {
+    const bool from_config = config.initial.base_height_m.has_value();
+    char problem[256];
+    std::snprintf(problem, sizeof problem,
+                  "value %s puts the feet %.1f mm inside the ground at the standing pose; expected at least %.4f",
+                  config::number_text(height_m).c_str(), -1e3 * clearance_m, height_m - clearance_m);
+    throw input_error(from_config ? config_file : robot.source.string(),
+                      from_config ? "initial.base_height_m" : "nominal.drop_height_m", problem);
+  }
+  return start_W;
 }
 
 bool fallen(const RobotState& s, const sim::PhysicsWorld& world, const EvaluationConfig& e) {

@@ -46,10 +46,31 @@ double ground_friction(const sim::Quadruped& quadruped, const RunConfig& config)
 // What the controller takes from the robot model, on ground of friction ground_mu (ground_friction()).
 LocomotionRobot locomotion_robot(const sim::RobotModel& model, double ground_mu) {
   LocomotionRobot r{model.legs, model.body.mass_kg, model.body.com_B, model.trunk.inertia, model.config.torque_limit_Nm, model.config.foot_radius_m};
+  r.composite_inertia_B = model.body.inertia_B;
   r.trunk_mass_kg = model.trunk.mass;
   r.trunk_com_B = model.trunk.com;
   r.ground_friction = ground_mu;
   return r;
+}
+
+// Refuses a command schedule that could walk the robot off the modelled ground
+// (sim::kGroundReach_m): each segment's planar speed over its time, summed.
+void check_reach(const RunConfig& config, const std::string& file) {
+  // The commands alone; a push or a tracking error adds metres, not a hundred.
+  constexpr double kReachMargin_m = 100.0;
+  const std::vector<CommandSegment>& commands = config.locomotion.commands;
+  double reach_m = 0.0;
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const double until_s = i + 1 < commands.size() ? commands[i + 1].t_s : config.duration_s;
+    reach_m += std::hypot(commands[i].vx_mps, commands[i].vy_mps) * std::max(0.0, std::min(until_s, config.duration_s) - commands[i].t_s);
+  }
+  if (reach_m > sim::kGroundReach_m - kReachMargin_m) {
+    char problem[256];
+    std::snprintf(problem, sizeof problem,
+                  "value %s: the commands can take the robot %.0f m from the start, beyond the %.0f m of modelled ground; expected a shorter run",
+                  config::number_text(config.duration_s).c_str(), reach_m, sim::kGroundReach_m - kReachMargin_m);
+    throw input_error(file, "duration_s", problem);
+  }
 }
 
 // A schedule entry counts from its t_s on, with this slack for rounding in t.
@@ -200,6 +221,7 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     early_contacts = d.early_contacts;
     lost_contacts = d.lost_contacts;
     touchdowns = d.touchdowns;
+    late_touchdowns = d.late_touchdowns;
     touchdown_error_sum_s = d.touchdown_error_sum_s;
     touchdown_error_abs_sum_s = d.touchdown_error_abs_sum_s;
     touchdown_error_abs_max_s = d.touchdown_error_abs_max_s;
@@ -267,7 +289,7 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
   double vx_sq_err = 0.0, max_tilt_rad = 0.0, fell_at_s = -1.0, yaw_change_rad = 0.0, mpc_solve_total_s = 0.0;
   LogHistogram mpc_solve_times_s;  // constant memory over any run length (quantiles within 0.58 %)
   long early_contacts = 0, lost_contacts = 0, swing_ik_clamped = 0;  // running totals at the last step
-  long touchdowns = 0;
+  long touchdowns = 0, late_touchdowns = 0;
   double touchdown_error_sum_s = 0.0, touchdown_error_abs_sum_s = 0.0, touchdown_error_abs_max_s = 0.0;
   mpc::MpcStats mpc;
   Vec3 final_position_W = Vec3::Zero();
@@ -295,7 +317,10 @@ class LocomotionScenario final : public Scenario {
         quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
         plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
         controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model(), ground_friction(*quadruped_, config)),
-                    gaits_.front().gait) {}
+                    gaits_.front().gait) {
+    check_reach(config_, config_path.string());
+    reset_to_start(*quadruped_, config_, config_path.string());
+  }
 
   std::string describe() const override {
     std::string gaits;
@@ -365,6 +390,7 @@ void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   s["early_contacts"] = eval.early_contacts;
   s["lost_contacts"] = eval.lost_contacts;
   s["touchdowns"] = eval.touchdowns;
+  s["late_touchdowns"] = eval.late_touchdowns;
   const double n_td = static_cast<double>(eval.touchdowns);
   s["touchdown_error_ms_mean"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_abs_sum_s / n_td) : Summary(nullptr);
   s["touchdown_error_ms_max"] = eval.touchdowns > 0 ? Summary(1e3 * eval.touchdown_error_abs_max_s) : Summary(nullptr);
@@ -398,9 +424,7 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
     std::fprintf(stderr, "quadsim: warning: locomotion.mpc.mu %s is above the ground's friction %s (foot x terrain): planned forces can slip\n",
                  config::number_text(*mu).c_str(), config::number_text(ground_mu).c_str());
   render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
-  const Vec3 start(0.0, 0.0, quadruped_->physics().terrain_height(0.0, 0.0) +
-                                     config_.initial.base_height_m.value_or(robot.nominal.drop_height_m));
-  quadruped_->reset(start, robot.standing_pose_rad);
+  reset_to_start(*quadruped_, config_, options.config_path.string());
 
   EventsSinceRow events;
   LogObserver<LocomotionStep> log(
@@ -445,10 +469,12 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["mpc_rate_hz"] = cp.mpc_rate_hz;
   s["mpc_async"] = cp.mpc_async;
   // The MPC's rigid body and where it came from (the robot model unless the config overrides it).
-  const Mat3 inertia = cp.mpc_inertia_kgm2.value_or(quadruped_->model().trunk.inertia);
+  const Mat3 inertia = cp.mpc_inertia_kgm2.value_or(mpc_body_inertia(cp, locomotion_robot(quadruped_->model(), ground_mu)));
   s["mpc_mass_kg"] = cp.mpc_mass_kg.value_or(quadruped_->model().body.mass_kg);
   s["mpc_inertia_kgm2"] = {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 1), inertia(1, 2), inertia(2, 2)};
-  s["mpc_body_source"] = cp.mpc_mass_kg || cp.mpc_inertia_kgm2 ? "config (locomotion.mpc overrides)" : "robot model (URDF)";
+  s["mpc_body_source"] = cp.mpc_mass_kg || cp.mpc_inertia_kgm2
+                             ? "config (locomotion.mpc overrides)"
+                             : std::string("robot model (URDF): whole mass, ") + kMpcBodyInertiaNames(cp.mpc_body_inertia) + " inertia";
   s["ground_friction"] = ground_mu;
   s["mpc_mu"] = cp.mpc_mu.value_or(mpc_mu_for_ground(ground_mu));
   s["mpc_mu_source"] = cp.mpc_mu ? "config (locomotion.mpc.mu)" : "ground friction / sqrt(2), at most 0.45";

@@ -62,7 +62,9 @@ class StandScenario final : public Scenario {
         plant_(*quadruped_, {}, config.estimation, config.seed),
         controller_(quadruped_->config().standing_pose_rad,
                     StandGains{config.stand.kp_Nm_per_rad.value_or(quadruped_->config().nominal.stand_kp_Nm_per_rad),
-                               config.stand.kd_Nms_per_rad.value_or(quadruped_->config().nominal.stand_kd_Nms_per_rad)}) {}
+                               config.stand.kd_Nms_per_rad.value_or(quadruped_->config().nominal.stand_kd_Nms_per_rad)}) {
+    reset_to_start(*quadruped_, config_, config_path.string());
+  }
 
   std::string describe() const override {
     const RobotDescription& d = quadruped_->physics().description();
@@ -76,7 +78,7 @@ class StandScenario final : public Scenario {
     const sim::RobotConfig& robot = quadruped_->config();
     const OutDirLock out_lock = prepare_out_dir(config_, options);
     render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
-    quadruped_->reset(Vec3(0.0, 0.0, config_.initial.base_height_m.value_or(robot.nominal.drop_height_m)), robot.standing_pose_rad);
+    reset_to_start(*quadruped_, config_, options.config_path.string());
 
     LogObserver<StandStep> log(options.out_dir / "log.csv", state_channels(),
                                log_decimation(config_.log.rate_hz, config_.physics.dt_s),

@@ -28,8 +28,10 @@ constexpr int kGroundGroup = 1;
 constexpr int kRobotGroup = 2;
 // Convex margins: Bullet's 4 cm default would inflate every hull and cylinder.
 constexpr double kConvexMargin = 0.001;
-// Terrain slabs reach this far (m) each way, beyond any run; a step's slab was always 50 m.
-constexpr double kFarHalfExtent_m = 50.0;
+// Terrain slabs reach this far (m) each way from the origin (physics.h).
+constexpr double kFarHalfExtent_m = kGroundReach_m;
+// Depth of the flat slabs around a height field, below the field's lowest point (m).
+constexpr double kSurroundDepth_m = 1.0;
 // The incline's box below its top face (m): deep enough that its ends stay inside the ground.
 constexpr double kInclineThickness_m = 0.5;
 // Floors for bodies that need inertia but have none (see principal_frame).
@@ -220,6 +222,21 @@ struct PhysicsWorld::Impl {
         btTransform pose = identity;
         pose.setOrigin(btVector3(0.0, 0.0, (*lo + *hi) / 2.0));
         add(own(std::move(shape)), pose);
+        // Beyond the patch the ground is flat at its border's height, z = 0 (sim/terrain.h):
+        // two slabs along +-x over every y, two along +-y between them.
+        const double half_x_m = (t.cols - 1) * t.spacing_m / 2.0;
+        const double half_y_m = (t.rows - 1) * t.spacing_m / 2.0;
+        const double bottom_m = std::min(*lo, 0.0) - kSurroundDepth_m;
+        auto add_box = [&](double x_lo_m, double x_hi_m, double y_lo_m, double y_hi_m) {
+          btTransform box_pose = identity;
+          box_pose.setOrigin(btVector3((x_lo_m + x_hi_m) / 2.0, (y_lo_m + y_hi_m) / 2.0, bottom_m / 2.0));
+          add(own(std::make_unique<btBoxShape>(btVector3((x_hi_m - x_lo_m) / 2.0, (y_hi_m - y_lo_m) / 2.0, -bottom_m / 2.0))),
+              box_pose);
+        };
+        add_box(half_x_m, kFarHalfExtent_m, -kFarHalfExtent_m, kFarHalfExtent_m);
+        add_box(-kFarHalfExtent_m, -half_x_m, -kFarHalfExtent_m, kFarHalfExtent_m);
+        add_box(-half_x_m, half_x_m, half_y_m, kFarHalfExtent_m);
+        add_box(-half_x_m, half_x_m, -kFarHalfExtent_m, -half_y_m);
         break;
       }
     }

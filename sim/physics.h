@@ -25,6 +25,14 @@ struct ContactParams {
   double spinning_friction = 0.0;
 };
 
+// How far from the origin, in x and in y, every terrain's ground is modelled,
+// m: beyond, there is none. It was 50 m, which a 12 s run at 1.5 m/s outwalks
+// on a height field. 2 km is 11 min at the largest commanded speed (3 m/s);
+// scenarios refuse a command schedule that could reach further. Bullet's
+// contacts against far larger boxes lose precision (a 20 km slab made the
+// stairs trot fall; 50 m to 5 km walk the stairs alike).
+inline constexpr double kGroundReach_m = 2000.0;
+
 struct PhysicsOptions {
   double dt_s = 0.001;
   Vec3 gravity_W = Vec3(0.0, 0.0, -kGravity);

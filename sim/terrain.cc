@@ -55,10 +55,12 @@ void make_height_field(const TerrainSpec& tc, unsigned seed, Terrain& t) {
     for (int c = 0; c < n; ++c) {
       double sum = 0.0;
       for (int k = 0; k < static_cast<int>(kernel.size()); ++k) sum += kernel[k] * along_x[static_cast<std::size_t>(r + k) * n + c];
-      // Blend into the flat start disc over the ramp.
+      // Blend into the flat start disc over the ramp, and into the flat ground beyond the
+      // patch over the same ramp inside its border, so that the border is at z = 0 all round.
       const double radius_m = std::hypot((c - centre) * t.spacing_m, (r - centre) * t.spacing_m);
-      const double weight = tc.ramp_m > 0.0 ? smoothstep((radius_m - tc.flat_radius_m) / tc.ramp_m)
-                                            : (radius_m < tc.flat_radius_m ? 0.0 : 1.0);
+      const double edge_m = std::min({c, r, n - 1 - c, n - 1 - r}) * t.spacing_m;
+      const double weight = tc.ramp_m > 0.0 ? smoothstep((radius_m - tc.flat_radius_m) / tc.ramp_m) * smoothstep(edge_m / tc.ramp_m)
+                                            : (radius_m < tc.flat_radius_m || edge_m <= 0.0 ? 0.0 : 1.0);
       t.heights_m[static_cast<std::size_t>(r) * n + c] = weight * sum;
     }
   // Peak to valley is the amplitude, exactly; z = 0 (the disc) lies between.
@@ -113,7 +115,9 @@ double terrain_height(const Terrain& terrain, double x_m, double y_m) {
       return k * t.riser_m;
     }
     case Terrain::Type::kHeightField: {
-      // Bilinear in the grid, as Bullet triangulates it closely enough for logging.
+      // Bilinear in the grid, as Bullet triangulates it closely enough for logging. Outside
+      // the grid the border's height is held, which is z = 0 all round (make_height_field),
+      // the height of physics' flat ground beyond the patch.
       const double gx = x_m / t.spacing_m + (t.cols - 1) / 2.0;
       const double gy = y_m / t.spacing_m + (t.rows - 1) / 2.0;
       const int ix = std::clamp(static_cast<int>(std::floor(gx)), 0, t.cols - 2);

@@ -54,8 +54,11 @@ inline const config::Names<Terrain::Type> kTerrainNames{{{Terrain::Type::kFlat, 
 // that wavelength_m is where its amplitude response falls to exp(-1/2) and
 // shorter waves are filtered out; multiplied by a weight 0 inside
 // flat_radius_m that rises smoothly (smoothstep, C1) to 1 over ramp_m beyond
-// it; then scaled so that max - min of the grid heights is exactly
-// amplitude_m. The start disc stays at z = 0, between the field's min and max.
+// it, and by one that falls the same way to 0 over ramp_m inside the patch's
+// border; then scaled so that max - min of the grid heights is exactly
+// amplitude_m. The start disc and the border stay at z = 0, between the
+// field's min and max. Beyond the patch (size_m square) the ground is flat at
+// z = 0, as far as any other terrain's (sim/physics.h: kGroundReach_m).
 struct TerrainSpec {
   Terrain::Type type = Terrain::Type::kFlat;
   double amplitude_m = 0.0;         // heightfield: peak-to-valley height
@@ -100,7 +103,8 @@ struct TerrainSpec {
 Terrain make_terrain(const TerrainSpec& spec, unsigned seed);
 
 // Ground height at (x_m, y_m). On a height field: bilinear between its grid
-// points, the edge values held outside the grid. Needs rows, cols >= 2 there.
+// points, the border's values (0) held outside the grid, as physics has it.
+// Needs rows, cols >= 2 there.
 // Physics' collision shapes follow it exactly (the height field to within
 // Bullet's triangulation of a grid cell).
 double terrain_height(const Terrain& terrain, double x_m, double y_m);

@@ -8,7 +8,9 @@ constexpr double kTimeEpsilon_s = 1e-9;
 
 void touch_down(ContactPhase& leg, double t_s) {
   leg.phase = LegPhase::kStance;
+  leg.landed = true;
   leg.searching = false;
+  leg.ground_lost = false;
   leg.no_contact_since_s.reset();
   if (leg.scheduled_touchdown_s) leg.touchdown_error_s = t_s - *leg.scheduled_touchdown_s;
   leg.scheduled_touchdown_s.reset();
@@ -17,6 +19,7 @@ void touch_down(ContactPhase& leg, double t_s) {
 void start_search(ContactPhase& leg, double t_s, const Vec3& from_W) {
   leg.phase = LegPhase::kSwing;
   leg.searching = true;
+  leg.ground_lost = false;
   leg.search_start_s = t_s;
   leg.search_from_W = from_W;
 }
@@ -32,12 +35,15 @@ ContactEvent advance_stance(ContactPhase& leg, const ContactStepInput& in, const
     return ContactEvent::kLiftOff;
   }
   if (in.contact) {
+    leg.landed = true;
     leg.no_contact_since_s.reset();
     return ContactEvent::kNone;
   }
+  if (!leg.landed) return ContactEvent::kNone;  // still landing from the start's drop
   if (!leg.no_contact_since_s) leg.no_contact_since_s = in.t_s;
   if (in.t_s - *leg.no_contact_since_s < params.lost_contact_grace_s) return ContactEvent::kNone;
   start_search(leg, in.t_s, in.p_foot_W);
+  leg.ground_lost = true;
   leg.scheduled_touchdown_s.reset();  // nothing scheduled to meet
   return ContactEvent::kLostContact;
 }
@@ -65,6 +71,9 @@ ContactEvent advance(ContactPhase& leg, const ContactStepInput& in, const Contac
     if (in.contact) {
       touch_down(leg, in.t_s);
       event = ContactEvent::kSearchTouchDown;
+    } else if (!leg.ground_lost && in.t_s - leg.search_start_s >= params.lost_after_search_s - kTimeEpsilon_s) {
+      leg.ground_lost = true;
+      event = ContactEvent::kGroundNotFound;
     }
   } else {
     event = advance_swing(leg, in, params);

@@ -5,14 +5,22 @@
 // one in and re-plans it on the returned events).
 //
 //   stance    -> swing     on the schedule's stance -> swing edge (lift-off);
-//   stance    -> searching after lost_contact_grace_s without contact;
+//   stance    -> searching after lost_contact_grace_s without contact, once the
+//                          leg has touched the ground since the start;
 //   swing     -> stance    on contact once early_contact_progress of the swing
 //                          has passed: a nominal touch-down within
 //                          touchdown_tolerance_s of the swing's scheduled end,
 //                          an early one before that;
 //   swing     -> searching without contact touchdown_tolerance_s after the
-//                          scheduled end (a missed touch-down: lost contact);
-//   searching -> stance    on contact.
+//                          scheduled end (a missed touch-down: the foot is late);
+//   searching -> stance    on contact (after a missed touch-down: a late one);
+//   searching             a search begun at a missed touch-down that finds no
+//                          ground within lost_after_search_s has lost contact.
+//
+// Lost contact means the foot did not find the ground: in stance for the grace
+// time, or below the planned foothold by as far as the search descends in
+// lost_after_search_s. A foot that lands after the tolerance but before that is
+// late, not lost, whatever the gait's timing: its lateness is its touch-down error.
 //
 // A leg that touched down early stays in stance until the next stance -> swing
 // edge of the schedule. At most one event happens per step. Every touch-down
@@ -33,12 +41,18 @@ struct ContactPhaseParams {
   // A touch-down this close to its scheduled time, either side, is nominal, s.
   // 0: any contact before the scheduled end is early, none at it is missed.
   double touchdown_tolerance_s = 0.0;
+  // A search begun at a missed touch-down that finds no ground this long has lost it, s.
+  double lost_after_search_s = 0.04;
 };
 
 // One leg's state. Positions are foot (toe sphere centre) points in the world frame, m.
 struct ContactPhase {
   LegPhase phase = LegPhase::kStance;  // actual; a searching leg is in kSwing
-  bool searching = false;              // lost contact, driven down until it touches
+  bool searching = false;              // late or lost, driven down until it touches
+  bool ground_lost = false;            // this search has been counted as lost contact
+  // The leg has had contact since the start: before it, a stance leg is landing
+  // (a robot dropped from above), not losing the ground.
+  bool landed = false;
   double swing_start_s = 0.0;          // lift-off time of the current swing
   double swing_duration_s = 0.0;       // the schedule's remaining swing time at lift-off
   Vec3 liftoff_W = Vec3::Zero();       // foot at lift-off
@@ -70,13 +84,14 @@ enum class ContactEvent {
   kEarlyTouchDown,   // contact in the late part of a swing, before the tolerance: stance at once
   kTouchDown,        // contact within the tolerance of the scheduled end: stance
   kLostContact,      // no contact in stance for the grace time: search from the foot
-  kMissedTouchDown,  // no contact by the scheduled end plus the tolerance: search from the foothold
+  kMissedTouchDown,  // no contact by the scheduled end plus the tolerance: late, search from the foothold
+  kGroundNotFound,   // that search found no ground within lost_after_search_s: lost contact
   kSearchTouchDown,  // a searching foot found the ground
 };
 
-// Both ways a leg starts searching (the controller's "lost contact" count).
-inline bool starts_search(ContactEvent e) {
-  return e == ContactEvent::kLostContact || e == ContactEvent::kMissedTouchDown;
+// Both ways a foot loses the ground (the controller's "lost contact" count).
+inline bool is_lost_contact(ContactEvent e) {
+  return e == ContactEvent::kLostContact || e == ContactEvent::kGroundNotFound;
 }
 
 // Advances `leg` by one control step and returns what happened in it.

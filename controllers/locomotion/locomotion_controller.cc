@@ -20,9 +20,14 @@ Mat3 yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toR
 
 }  // namespace
 
+Mat3 mpc_body_inertia(const LocomotionParams& params, const LocomotionRobot& robot) {
+  const bool composite = params.mpc_body_inertia == MpcBodyInertia::kComposite && !robot.composite_inertia_B.isZero(0.0);
+  return composite ? robot.composite_inertia_B : robot.inertia_B;
+}
+
 static mpc::MpcParams with_body(mpc::MpcParams m, const LocomotionParams& params, const LocomotionRobot& robot) {
   m.mass_kg = params.mpc_mass_kg.value_or(robot.mass_kg);
-  m.inertia_B = params.mpc_inertia_kgm2.value_or(robot.inertia_B);
+  m.inertia_B = params.mpc_inertia_kgm2.value_or(mpc_body_inertia(params, robot));
   m.mu = params.mpc_mu.value_or(mpc_mu_for_ground(robot.ground_friction));
   m.fz_min_N = params.mpc_fz_min_weights * m.mass_kg * kGravity;
   m.fz_max_N = params.mpc_fz_max_weights * m.mass_kg * kGravity;
@@ -173,7 +178,8 @@ Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Comm
 
 void LocomotionController::update_phases(const RobotState& state, const Command& command, double t) {
   const ContactPhaseParams contact_params{params_.early_contact_progress, params_.lost_contact_grace_s,
-                                          params_.touchdown_tolerance_s};
+                                          params_.touchdown_tolerance_s,
+                                          params_.lost_contact_depth_m / params_.search_speed_mps};
   for (Leg leg : kAllLegs) {
     LegControl& c = control_[index(leg)];
     LegDiagnostics& d = diag_.legs[index(leg)];
@@ -191,6 +197,7 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
     if (had_schedule && c.phase == LegPhase::kStance) {
       const double e = c.touchdown_error_s;
       ++diag_.touchdowns;
+      if (event == ContactEvent::kSearchTouchDown) ++diag_.late_touchdowns;  // found after a missed touch-down
       diag_.touchdown_error_sum_s += e;
       diag_.touchdown_error_abs_sum_s += std::abs(e);
       diag_.touchdown_error_abs_max_s = std::max(diag_.touchdown_error_abs_max_s, std::abs(e));
@@ -201,9 +208,9 @@ void LocomotionController::update_phases(const RobotState& state, const Command&
     if (c.phase == LegPhase::kSwing && !c.searching && in_flight)
       c.foothold_W = foothold(leg, state, command, c.swing_start_s + c.swing_duration_s);
     if (event == ContactEvent::kEarlyTouchDown) ++diag_.early_contacts;
-    if (starts_search(event)) ++diag_.lost_contacts;
+    if (is_lost_contact(event)) ++diag_.lost_contacts;
     d.early_contact_event = event == ContactEvent::kEarlyTouchDown;
-    d.lost_contact_event = starts_search(event);
+    d.lost_contact_event = is_lost_contact(event);
     d.scheduled = in.schedule.phase;
     d.phase = c.phase;
     d.searching = c.searching;

@@ -87,14 +87,27 @@ struct LocomotionRobot {
   // 0: the whole robot as one rigid body at its standing pose (com_B).
   double trunk_mass_kg = 0.0;
   Vec3 trunk_com_B = Vec3::Zero();     // m, base frame
+  // The whole robot's inertia as one rigid body at the standing pose, about
+  // com_B, base axes, kg m^2; zero when not given (then the trunk's serves).
+  Mat3 composite_inertia_B = Mat3::Zero();
 };
 
 // Tuning of the controller, read from a config by visit() (core/schema.h).
 // The body height and pitch and the gait come with each step's Command.
+// Which of the robot model's inertias the MPC's rigid body takes.
+enum class MpcBodyInertia {
+  kTrunk,      // the base link and what is fixed to it
+  kComposite,  // the whole robot, rigid at its standing pose
+};
+inline const config::Names<MpcBodyInertia> kMpcBodyInertiaNames{
+    {{MpcBodyInertia::kTrunk, "trunk"}, {MpcBodyInertia::kComposite, "composite"}}};
+
 struct LocomotionParams {
   mpc::MpcParams mpc = locomotion_mpc_defaults();  // its mass and inertia: see mpc_mass_kg
-  // The MPC's rigid body; unset, the robot's mass and composite inertia. Set
-  // on purpose, they override the robot model (and show in the resolved config).
+  // The MPC's rigid body; unset, the robot's whole mass and the inertia that
+  // mpc_body_inertia names. Set on purpose, they override the robot model (and
+  // show in the resolved config).
+  MpcBodyInertia mpc_body_inertia = MpcBodyInertia::kTrunk;
   std::optional<double> mpc_mass_kg;
   std::optional<Mat3> mpc_inertia_kgm2;
   // The MPC's friction coefficient; unset, mpc_mu_for_ground(robot.ground_friction).
@@ -123,8 +136,12 @@ struct LocomotionParams {
   // A touch-down this close to its scheduled time is nominal, s: 2.5 mm of
   // height at the landing speed (the loaded toe's sinkage is 3.1 +- 0.3 mm
   // and the swing law tracks height to ~1 mm at touch-down), and 4 % of a
-  // 0.25 s swing. Earlier is early; no contact this long after it is lost.
+  // 0.25 s swing. Earlier is early; later is late (a search from the foothold).
   double touchdown_tolerance_s = 0.01;
+  // A late foot whose search goes this far below the planned foothold without
+  // contact has lost the ground (at the search speed: 40 ms of search). Gaits
+  // whose feet land 10-20 ms late (pronk, pace at 1.5 m/s) are late, not lost.
+  double lost_contact_depth_m = 0.02;
   // A swing foot lands moving down at this speed, so that the moment of contact
   // is sharp: at rest it would touch whenever a millimetre of height said so.
   double touchdown_speed_mps = 0.25;
@@ -164,6 +181,7 @@ struct LocomotionParams {
     v("early_contact_progress", early_contact_progress, between(0.0, 1.0));
     v("lost_contact_grace_s", lost_contact_grace_s, between(0.0, 1.0));
     v("touchdown_tolerance_s", touchdown_tolerance_s, between(0.0, 0.1));
+    v("lost_contact_depth_m", lost_contact_depth_m, between(0.001, 0.5));
     v("touchdown_speed_mps", touchdown_speed_mps, between(0.0, 2.0));
     v("foot_sinkage_m", foot_sinkage_m, between(0.0, 0.02));
     v("command_accel_mps2", command_accel_mps2, between(0.0, 100.0));
@@ -185,6 +203,7 @@ struct LocomotionParams {
     LocomotionParams& p;
     template <class V> void visit(V& v) {
       using namespace config;
+      v("body_inertia", p.mpc_body_inertia, kMpcBodyInertiaNames);
       v("mass_kg", p.mpc_mass_kg, positive());
       v("inertia_kgm2", p.mpc_inertia_kgm2);
       v("mu", p.mpc_mu, between(0.01, 2.0));
@@ -199,13 +218,17 @@ struct LocomotionParams {
   };
 };
 
+// The inertia of the MPC's rigid body before any mpc_inertia_kgm2 override:
+// the robot's trunk or composite inertia, as params.mpc_body_inertia says.
+Mat3 mpc_body_inertia(const LocomotionParams& params, const LocomotionRobot& robot);
+
 // Per-leg and whole-robot diagnostics of one compute(), for the observers.
 struct LegDiagnostics {
   LegPhase phase = LegPhase::kStance;           // actual
   LegPhase scheduled = LegPhase::kStance;
   bool searching = false;                       // lost contact, searching for ground
   bool early_contact_event = false;             // happened in this step
-  bool lost_contact_event = false;              // happened in this step
+  bool lost_contact_event = false;              // happened in this step: the foot did not find the ground
   Vec3 f_W = Vec3::Zero();                      // MPC force in use (stance), N
   Vec3 p_ref_W = Vec3::Zero();                  // foot reference (swing), m
   Vec3 foothold_W = Vec3::Zero();               // planned touch-down point, m
@@ -219,10 +242,11 @@ struct LocomotionDiagnostics {
   double pitch_ref_rad = 0.0;
   double heading_ref_rad = 0.0;  // the heading held (yaw reference at the present), in [-pi, pi]
   long early_contacts = 0;
-  long lost_contacts = 0;
+  long lost_contacts = 0;   // stance without contact for the grace time, or a late foot's search in vain
   // Touch-downs that ended a scheduled swing, and their timing error
   // (contact minus schedule; a found ground after a missed one counts late), s.
   long touchdowns = 0;
+  long late_touchdowns = 0;  // of those, found by a search after the tolerance (lost ones too, if found later)
   double touchdown_error_sum_s = 0.0;      // signed
   double touchdown_error_abs_sum_s = 0.0;
   double touchdown_error_abs_max_s = 0.0;

@@ -28,6 +28,6 @@ contact:
 # Operating figures the robot model hands to the scenarios.
 nominal:
   body_height_m: 0.29       # base origin above the ground while walking (the MPC's height command)
-  drop_height_m: 0.32       # base origin above the ground at the start of a run
+  drop_height_m: 0.290      # base origin above the ground at the start of a run: the toes 0.05 mm above it at the standing pose (0.32 dropped it 30 mm)
   stand_kp_Nm_per_rad: [150.0, 150.0, 150.0]   # joint PD of the stand scenario (stands at 0.284 m, std 5e-5 m)
   stand_kd_Nms_per_rad: [1.5, 1.5, 1.5]

@@ -22,6 +22,6 @@ contact:
 # Operating figures the robot model hands to the scenarios.
 nominal:
   body_height_m: 0.42       # base origin above the ground while walking (the MPC's height command)
-  drop_height_m: 0.48       # base origin above the ground at the start of a run
+  drop_height_m: 0.486      # base origin above the ground at the start of a run: the toes 0.2 mm above it at the standing pose (0.48 put them 5.8 mm in)
   stand_kp_Nm_per_rad: [220.0, 220.0, 220.0]   # joint PD of the stand scenario, thesis Table 3.1
   stand_kd_Nms_per_rad: [1.0, 2.0, 2.0]

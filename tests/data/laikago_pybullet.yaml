@@ -20,6 +20,6 @@ contact:
   spinning_friction: 0.0   # PyBullet's 0.1 kept the trot from turning (0.014 rad/s for 0.8 commanded; docs/locomotion.md)
 nominal:
   body_height_m: 0.42       # base origin above the ground while walking (the MPC's height command)
-  drop_height_m: 0.48       # base origin above the ground at the start of a run
+  drop_height_m: 0.486      # base origin above the ground at the start of a run (0.48 put the toes 5.8 mm in)
   stand_kp_Nm_per_rad: [220.0, 220.0, 220.0]   # joint PD of the stand scenario
   stand_kd_Nms_per_rad: [1.0, 2.0, 2.0]

@@ -168,13 +168,16 @@ TEST_CASE("a 100 N lateral push during trot: no fall, velocity back within 1 s",
   CHECK(std::abs(sy / n) < kVelocityFraction * 0.5);
 }
 
-TEST_CASE("trot over 3 cm random bumps: no fall, early and lost contacts handled", "[closed-loop][rough]") {
+TEST_CASE("trot over 3 cm random bumps: no fall, early and late touch-downs handled", "[closed-loop][rough]") {
   const Run r = run("rough.yaml", {}, "rough");
   INFO(r.summary.dump(2));
   CHECK_FALSE(r.summary["fell"].get<bool>());
   CHECK(r.summary["early_contacts"].get<long>() > 0);
-  CHECK(r.summary["lost_contacts"].get<long>() > 0);
-  // Every lost contact ends in a touch-down: no foot is still searching at the end.
+  // The feet that land in a valley land late (a search from the foothold), within
+  // lost_contact_depth_m of it: on bumps of 3 cm peak to valley the ground is not lost.
+  CHECK(r.summary["late_touchdowns"].get<long>() > 0);
+  CHECK(r.summary["lost_contacts"].get<long>() == 0);
+  // Every search ends in a touch-down: no foot is still searching at the end.
   for (const char* leg : {"FR", "FL", "RR", "RL"}) {
     const auto searching = r.column(std::string(leg) + "_searching_bool");
     CHECK(searching.back() < 0.5);

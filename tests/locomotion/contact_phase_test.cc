@@ -176,7 +176,7 @@ TEST_CASE("contact phase: lost contact in stance after the grace time; shorter g
     LegRun fl(scheduler, Leg::FL, params);
     fl.run(0, 121, [](int k) { return k < 100; });
     CHECK(fl.events() == std::vector<Event>{{121, E::kLostContact}});
-    CHECK(starts_search(fl.events().back().kind));
+    CHECK(is_lost_contact(fl.events().back().kind));
     CHECK(fl.state().phase == SW);
     CHECK(fl.state().searching);
     CHECK(fl.state().search_start_s == time_at(121));
@@ -215,7 +215,7 @@ TEST_CASE("contact phase: a swing that ends without contact searches below the f
   // The ground is lower than planned: no contact from lift-off until step 270.
   fr.run(0, 250, [](int k) { return k < 50; });
   CHECK(fr.events() == std::vector<Event>{{50, E::kLiftOff}, {250, E::kMissedTouchDown}});
-  CHECK(starts_search(E::kMissedTouchDown));
+  CHECK_FALSE(is_lost_contact(E::kMissedTouchDown));  // late: it may yet find the ground
   CHECK(fr.state().searching);
   CHECK(fr.state().search_start_s == time_at(250));
   CHECK(fr.state().search_from_W == kFoothold_W);
@@ -299,4 +299,48 @@ TEST_CASE("contact phase: a touch-down tolerance makes contact near the schedule
     CHECK(fl.state().touchdown_error_s == 0.0);
     CHECK_FALSE(fl.state().scheduled_touchdown_s.has_value());
   }
+}
+
+TEST_CASE("contact phase: a late foot is lost only if its search finds no ground in lost_after_search_s",
+          "[contact-phase]") {
+  const GaitScheduler scheduler(trot(), kClockOrigin_s);
+  // FR is due down at t = 0.2495 s; with 10 ms of tolerance it is missed at step 260, and
+  // its search has lasted 0.040 s (lost_after_search_s) at step 300.
+  const ContactPhaseParams params{.early_contact_progress = 0.5, .lost_contact_grace_s = kGrace_s,
+                                  .touchdown_tolerance_s = 0.0100, .lost_after_search_s = 0.040};
+  SECTION("ground at step 299: late by 49.5 ms, never lost") {
+    LegRun fr(scheduler, Leg::FR, params);
+    fr.run(0, 320, [](int k) { return k < 50 || k >= 299; });
+    CHECK(fr.events() ==
+          std::vector<Event>{{50, E::kLiftOff}, {260, E::kMissedTouchDown}, {299, E::kSearchTouchDown}});
+    CHECK(fr.state().touchdown_error_s == Approx(0.0495));
+  }
+  SECTION("no ground by step 300: lost once, then found at step 320") {
+    LegRun fr(scheduler, Leg::FR, params);
+    fr.run(0, 340, [](int k) { return k < 50 || k >= 320; });
+    CHECK(fr.events() == std::vector<Event>{{50, E::kLiftOff}, {260, E::kMissedTouchDown},
+                                            {300, E::kGroundNotFound}, {320, E::kSearchTouchDown}});
+    CHECK(is_lost_contact(E::kGroundNotFound));
+    CHECK(fr.state().touchdown_error_s == Approx(0.0705));
+  }
+  SECTION("a search begun in stance was counted when it began, and is not counted again") {
+    LegRun fl(scheduler, Leg::FL, params);
+    fl.run(0, 200, [](int k) { return k < 100; });  // FL in stance over [0, 300)
+    CHECK(fl.events() == std::vector<Event>{{121, E::kLostContact}});
+  }
+}
+
+TEST_CASE("contact phase: a stance leg that has not touched the ground since the start is landing, not lost",
+          "[contact-phase]") {
+  const GaitScheduler scheduler(trot(), kClockOrigin_s);
+  const ContactPhaseParams params{.early_contact_progress = 0.5, .lost_contact_grace_s = kGrace_s};
+  // FL is scheduled in stance over steps [0, 300): dropped from above, it first touches at step 60.
+  LegRun fl(scheduler, Leg::FL, params);
+  fl.run(0, 99, [](int k) { return k >= 60; });
+  CHECK(fl.events().empty());
+  CHECK_FALSE(fl.state().searching);
+  CHECK(fl.state().landed);
+  // Landed, the same gap as in stance later is a loss after the grace time.
+  fl.run(100, 121, [](int) { return false; });
+  CHECK(fl.events() == std::vector<Event>{{121, E::kLostContact}});
 }

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "app/scenario.h"
 #include "closed_loop_run.h"
+#include "core/input_error.h"
 
 using namespace quadsim;
 
@@ -42,6 +44,9 @@ TEST_CASE("trot down a 6 cm step at 0.4 m/s: no fall, the feet go below the uppe
   CHECK_FALSE(r.summary["fell"].get<bool>());
   CHECK_FALSE(r.summary["diverged"].get<bool>());
   check_rise(r, -0.06);
+  // Past the edge the ground is 6 cm below the planned footholds: more than
+  // lost_contact_depth_m (2 cm), so those feet lost the ground, not merely landed late.
+  CHECK(r.summary["lost_contacts"].get<long>() > 0);
   // Every foot stood on the lower level: its toe centre below the upper level by more than
   // half the step (a toe of about 2 cm radius standing at -6 cm has its centre near -4 cm).
   constexpr double kBelowUpper_m = -0.03;
@@ -94,4 +99,33 @@ TEST_CASE("the log has the push force and the ground height at every row", "[clo
     CHECK(fx[i] == 0.0);
     CHECK(tz[i] == 0.0);
   }
+}
+
+TEST_CASE("rough.yaml at 1.5 m/s for 12 s walks off the height field's patch and on, without a fall",
+          "[closed-loop][terrain]") {
+  // The patch ends at x = 6 m, which this run passes at about t = 5.5 s. Before issue 22
+  // there was no ground beyond it: every run of a speed sweep at 1.2 m/s and above fell.
+  const Run r = run("rough.yaml", {"duration_s=12", "locomotion.commands[1].vx_mps=1.5"}, "terrain_rough_off_patch");
+  INFO(r.summary.dump(2));
+  const auto x = r.column("base_x_m"), z = r.column("base_z_m"), ground = r.column("terrain_z_m");
+  CHECK(x.back() > 12.0);
+  CHECK_FALSE(r.summary["fell"].get<bool>());
+  CHECK_FALSE(r.summary["diverged"].get<bool>());
+  // Beyond the patch the logged ground is the flat ground the feet stand on.
+  CHECK(ground.back() == 0.0);
+  CHECK(std::abs(z.back() - start_clearance_m(r)) < kRiseTol_m);
+}
+
+TEST_CASE("a command schedule that could leave the modelled ground is refused before the first step", "[terrain]") {
+  // 3 m/s for 1000 s is 3 km; the ground is modelled to sim::kGroundReach_m (2 km) each way.
+  const std::filesystem::path config = test::source_dir() / "configs/trot.yaml";
+  try {
+    app::prepare(app::load_run_config(config, {"duration_s=1000", "locomotion.commands[1].vx_mps=3"}), config);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).find("duration_s") != std::string::npos);
+    CHECK(std::string(e.what()).find("modelled ground") != std::string::npos);
+  }
+  CHECK_NOTHROW(app::prepare(app::load_run_config(config, {"duration_s=300", "locomotion.commands[1].vx_mps=3"}), config));
 }

@@ -178,3 +178,39 @@ TEST_CASE("height field: Bullet's ground follows the grid", "[terrain][heightfie
   const sim::Terrain t = sim::make_terrain(field_spec(0.05), 1);
   for (double x : {-2.0, 1.3, 2.7}) check_agrees(t, x, 0.7);
 }
+
+TEST_CASE("height field: the ground goes on beyond the patch, flat at its border's height, in Bullet as logged",
+          "[terrain][heightfield]") {
+  const sim::TerrainSpec spec = field_spec(0.05);
+  const sim::Terrain t = sim::make_terrain(spec, 1);
+  const double half_m = (t.cols - 1) * t.spacing_m / 2.0;  // 6 m: the patch is [-6, 6]^2
+  // The border is at z = 0 all round, and the field fades to it over the ramp inside it.
+  for (int k = 0; k < t.cols; ++k) {
+    CHECK(at(t, 0, k) == 0.0);
+    CHECK(at(t, t.rows - 1, k) == 0.0);
+    CHECK(at(t, k, 0) == 0.0);
+    CHECK(at(t, k, t.cols - 1) == 0.0);
+  }
+  // Before issue 22 the patch simply ended: a ball dropped beyond it fell through, while
+  // terrain_height (and so the log and the replay) held the edge's heights.
+  for (const auto& [x, y] : {std::pair{half_m + 0.5, 0.3}, {-half_m - 3.0, -2.0}, {1.0, half_m + 20.0},
+                             {0.5, -half_m - 0.05}, {half_m + 100.0, half_m + 100.0}, {1900.0, -1900.0}}) {
+    INFO("at (" << x << ", " << y << ")");
+    CHECK(sim::terrain_height(t, x, y) == 0.0);
+    check_agrees(t, x, y);
+  }
+  // Across the border, the field's last cell and the flat ground beside it.
+  check_agrees(t, half_m - 0.05, 0.7);
+}
+
+TEST_CASE("a step's levels reach sim::kGroundReach_m (2 km) each way, not 50 m", "[terrain][step]") {
+  sim::TerrainSpec spec;
+  spec.type = sim::Terrain::Type::kStep;
+  spec.step_height_m = 0.05;
+  const sim::Terrain t = sim::make_terrain(spec, 1);
+  // 200 m is 133 s at 1.5 m/s; the upper level's slab used to end at x = 101 m and y = +-50 m.
+  for (const auto& [x, y] : {std::pair{200.0, 0.0}, {20.0, 120.0}, {-150.0, -80.0}, {1900.0, 1900.0}}) {
+    INFO("at (" << x << ", " << y << ")");
+    check_agrees(t, x, y);
+  }
+}
