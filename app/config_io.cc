@@ -75,6 +75,52 @@ std::string printable(std::string_view text) {
   return out;
 }
 
+namespace {
+
+// Levenshtein distance: insertions, deletions and substitutions.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// A suggestion this many edits away or fewer still reads as a slip, not another word.
+constexpr std::size_t kMaxSuggestionEdits = 2;
+// A prefix this long or longer names a key by its beginning ("dt" for "dt_s").
+constexpr std::size_t kMinSuggestionPrefix = 2;
+
+}  // namespace
+
+std::string closest_name(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const std::string& c : candidates) {
+    if (c == word) continue;
+    const std::size_t d = edit_distance(word, c);
+    const bool close = (d <= kMaxSuggestionEdits && d < word.size()) ||
+                       (word.size() >= kMinSuggestionPrefix && c.starts_with(word));
+    if (close && d < best_distance) {
+      best = c;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string best = closest_name(word, candidates);
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
 bool overridden_by(const std::string& key_path, const std::vector<std::string>& overridden) {
   for (const auto& o : overridden)
     if (key_path.starts_with(o) && (key_path.size() == o.size() || key_path[o.size()] == '.' || key_path[o.size()] == '['))
@@ -169,7 +215,8 @@ void ConfigReader::operator()(const char* key, std::string& x, const Choice& cho
   std::string allowed;
   for (const auto& a : choice.allowed) allowed += (allowed.empty() ? "" : ", ") + a;
   if (!n.IsScalar() || std::find(choice.allowed.begin(), choice.allowed.end(), n.Scalar()) == choice.allowed.end())
-    throw error(key, n, "expected one of: " + allowed);
+    throw error(key, n, std::string("expected one of: ") + allowed +
+                            (n.IsScalar() ? did_you_mean(n.Scalar(), choice.allowed) : std::string()));
   x = n.Scalar();
 }
 
@@ -281,7 +328,7 @@ void ConfigReader::finish() const {
     if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
     std::string allowed;
     for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
-    throw error_at(join(key.c_str()), "unknown key; expected one of: " + allowed);
+    throw error_at(join(key.c_str()), "unknown key" + did_you_mean(key, known_) + "; expected one of: " + allowed);
   }
 }
 
@@ -295,17 +342,18 @@ class DuplicateKeyFinder : public YAML::EventHandler {
 
   void OnDocumentStart(const YAML::Mark&) override {}
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { leaf(mark, nullptr); }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { leaf(mark, nullptr); }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& value) override {
-    leaf(mark, &value);
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, nullptr, anchor, 1); }
+  // An alias stands for its anchor's whole node, as every reader of the tree sees it.
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, nullptr, 0, anchor_nodes_[anchor]); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string& value) override {
+    leaf(mark, &value, anchor, 1);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    open(mark, false);
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(mark, false, anchor);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-    open(mark, true);
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(mark, true, anchor);
   }
   void OnMapEnd() override { close(); }
 
@@ -317,7 +365,26 @@ class DuplicateKeyFinder : public YAML::EventHandler {
     std::string path;        // key path, as ConfigReader names it
     std::string key;         // a map's last key
     std::map<std::string, int> key_lines;
+    YAML::anchor_t anchor = 0;
+    YAML::Mark mark;
+    std::size_t nodes = 1;   // nodes of the subtree so far, aliases expanded (this one included)
   };
+
+  // Adds n expanded nodes where the parser is; refuses the file once the whole exceeds the limit.
+  void count(std::size_t n, const YAML::Mark& mark) {
+    std::size_t& into = stack_.empty() ? top_nodes_ : stack_.back().nodes;
+    into = std::min(into + n, kMaxYamlNodes + 1);  // saturating: ten levels of ten aliases overflow nothing
+    check(mark);
+  }
+  void check(const YAML::Mark& mark) const {
+    std::size_t total = top_nodes_;
+    for (const Frame& f : stack_) total = std::min(total + f.nodes, kMaxYamlNodes + 1);
+    if (total > kMaxYamlNodes)
+      throw input_error(file_, "line " + std::to_string(mark.line + 1),
+                        "its aliases (*name) expand to more than " + std::to_string(kMaxYamlNodes) +
+                            " nodes (the limit, a guard against a \"billion laughs\" file); expected a config "
+                            "of at most that many values and keys once every alias is expanded");
+  }
 
   std::string join(const std::string& path, const std::string& key) const { return path.empty() ? key : path + "." + key; }
   // A node starts: a scalar key of a map is checked against the map's other keys.
@@ -340,11 +407,13 @@ class DuplicateKeyFinder : public YAML::EventHandler {
     if (f.is_map) f.expect_key = !f.expect_key;
     else ++f.items;
   }
-  void leaf(const YAML::Mark& mark, const std::string* scalar) {
+  void leaf(const YAML::Mark& mark, const std::string* scalar, YAML::anchor_t anchor, std::size_t nodes) {
     begin(mark, scalar);
+    if (anchor != 0) anchor_nodes_[anchor] = nodes;
+    count(nodes, mark);
     end();
   }
-  void open(const YAML::Mark& mark, bool is_map) {
+  void open(const YAML::Mark& mark, bool is_map, YAML::anchor_t anchor) {
     std::string path;
     if (!stack_.empty()) {
       const Frame& p = stack_.back();
@@ -354,15 +423,23 @@ class DuplicateKeyFinder : public YAML::EventHandler {
     Frame f;
     f.is_map = is_map;
     f.path = std::move(path);
+    f.anchor = anchor;
+    f.mark = mark;
     stack_.push_back(std::move(f));
+    check(mark);
   }
   void close() {
+    const Frame f = std::move(stack_.back());
     stack_.pop_back();
+    if (f.anchor != 0) anchor_nodes_[f.anchor] = f.nodes;
+    count(f.nodes, f.mark);
     end();
   }
 
   std::string file_;
   std::vector<Frame> stack_;
+  std::map<YAML::anchor_t, std::size_t> anchor_nodes_;  // expanded size of each anchored node
+  std::size_t top_nodes_ = 0;                           // nodes of the closed top-level subtrees
 };
 
 }  // namespace
@@ -418,6 +495,11 @@ Override parse_override(const std::string& assignment) {
   }
   try {
     o.value = YAML::Load(assignment.substr(eq + 1));
+    // The value's own keys and aliases, checked as a file's are (a bomb fits on a command line).
+    std::istringstream in(assignment.substr(eq + 1));
+    YAML::Parser parser(in);
+    DuplicateKeyFinder finder(std::string(kCommandLine) + ": --set " + o.key);
+    parser.HandleNextDocument(finder);
   } catch (const YAML::Exception& e) {
     throw bad("value is not valid YAML: " + e.msg);
   }
@@ -435,7 +517,8 @@ void SchemaWalker::finish() const {
   if (found_) return;
   std::string allowed;
   for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
-  throw fail("unknown key '" + o_.steps[step_].name + "'" + (at_.empty() ? "" : " in " + at_) + "; expected one of: " + allowed);
+  throw fail("unknown key '" + o_.steps[step_].name + "'" + (at_.empty() ? "" : " in " + at_) +
+             did_you_mean(o_.steps[step_].name, known_) + "; expected one of: " + allowed);
 }
 
 InputError SchemaWalker::fail(const std::string& problem) const {
@@ -444,14 +527,12 @@ InputError SchemaWalker::fail(const std::string& problem) const {
 
 namespace {
 
-// Expanding aliases may multiply a small file ("billion laughs"); no real config comes near this.
-constexpr std::size_t kMaxExpandedNodes = 1000000;
 
 // A deep copy in which every use of an alias is a node of its own (keys keep their marks).
 YAML::Node unshared(const YAML::Node& n, std::size_t& budget, const std::filesystem::path& file) {
   if (budget-- == 0)
-    throw input_error(file.string(), "(file)", "its aliases expand to more than " + std::to_string(kMaxExpandedNodes) +
-                                                   " nodes (the limit for --set)");
+    throw input_error(file.string(), "(file)", "its aliases (*name) expand to more than " + std::to_string(kMaxYamlNodes) +
+                                                   " nodes (the limit)");
   switch (n.Type()) {
     case YAML::NodeType::Map: {
       YAML::Node out(YAML::NodeType::Map);
@@ -477,7 +558,7 @@ YAML::Node unshared(const YAML::Node& n, std::size_t& budget, const std::filesys
 
 void write_override(YAML::Node& root, const std::filesystem::path& file, const Override& o) {
   // Aliases share one node: assigning through one would change every use.
-  std::size_t budget = kMaxExpandedNodes;
+  std::size_t budget = kMaxYamlNodes;
   root = unshared(root, budget, file);
   // yaml-cpp nodes are handles: walk with reset() so assignment edits the tree, not a copy.
   YAML::Node node;

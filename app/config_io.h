@@ -39,6 +39,12 @@ std::string utf8_problem(std::string_view text);
 // text with every byte that is not valid UTF-8 written as \xNN, for messages.
 std::string printable(std::string_view text);
 
+// The candidate closest to word when one is close (at most 2 edits and fewer
+// than word has letters, or word begins it); else "".
+std::string closest_name(const std::string& word, const std::vector<std::string>& candidates);
+// " (did you mean 'x'?)" for closest_name's x; "" when there is none.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
+
 // Where a message blames a key that a --set override wrote.
 inline constexpr const char* kCommandLine = "command line";
 
@@ -237,8 +243,16 @@ class ConfigWriter {
 // A node as one line of flow-style YAML ("[0, 150, 0]", "trot", "0.5").
 std::string flow_text(const YAML::Node& node);
 
-// Loads a YAML file; a missing file, malformed YAML or a key given twice in
-// one mapping (yaml-cpp would keep the first silently) is an InputError.
+// The most nodes (keys and values, aliases expanded) a YAML file may hold:
+// aliases may multiply a small file ("billion laughs"), and --set, which
+// expands them, and every reader would pay for it. The largest shipped file has
+// under 1000; a sweep's value lists stay far below this.
+inline constexpr std::size_t kMaxYamlNodes = 100000;
+
+// Loads a YAML file; a missing file, malformed YAML, a key given twice in one
+// mapping (yaml-cpp would keep the first silently) or more than kMaxYamlNodes
+// nodes once its aliases are expanded (counted from the parser's events, so a
+// bomb is refused at once, as it is read) is an InputError.
 YAML::Node load_yaml(const std::filesystem::path& file);
 
 // One step of a --set key: a field name, or a list index ("a.b[1][2].c" is a, b, [1], [2], c).

@@ -1,4 +1,5 @@
 // quadsim: the command line.
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/bench.h"
+#include "app/config_io.h"
 #include "app/render_tools.h"
 #include "app/output_file.h"
 #include "app/report.h"
@@ -106,6 +108,12 @@ std::string one_line(std::string text) {
   for (char& c : text)
     if (c == '\n') c = ' ';
   return text;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
 }
 
 // --duration: a number, finite and > 0 here; its step count is checked against
@@ -375,7 +383,8 @@ int main(int argc, char** argv) {
     sub->add_option("config", config_file, "Scenario YAML (e.g. configs/stand.yaml)");
     sub->add_option("--out", out_dir, "Output directory (default out/<config name>)");
     sub->add_option("--duration", c.duration_text, "Simulated seconds; overrides duration_s");
-    sub->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
+    // One value per --set: `--set a=1 cfg.yaml` leaves cfg.yaml the config, not a second override.
+    sub->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable")->allow_extra_args(false);
     sub->add_flag("--quiet", c.quiet, "No progress on stderr");
     sub->add_option("--video", c.video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
     sub->add_option("--frames", c.frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
@@ -390,7 +399,7 @@ int main(int argc, char** argv) {
   figures->add_option("--times", figure_times, "Simulated times of the frames, s")->required()->expected(1, -1);
   figures->add_option("--out", out_dir, "Output directory (default out/figures/<config name>)");
   figures->add_option("--strip", strip_file, "Strip PNG (default <out>/strip.png)");
-  figures->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable");
+  figures->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable")->allow_extra_args(false);
 
   CLI::App* validate = cli.add_subcommand(
       "validate", "Check a scenario (and its robot and URDF) and run's options without running it; writes nothing.");
@@ -436,6 +445,17 @@ int main(int argc, char** argv) {
 
   // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
   try {
+    // A first word that is no command: named, with the nearest command (CLI11 says only "not expected").
+    std::vector<std::string> commands;
+    for (const CLI::App* sub : {run, validate, figures, bench, sweep, report}) commands.push_back(sub->get_name());
+    if (argc > 1 && argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end())
+      throw CLI::ParseError("unknown command '" + std::string(argv[1]) + "'" + config::did_you_mean(argv[1], commands) +
+                                "; expected one of: " + joined(commands), 0);
+    // `sweep agregate DIR` would read "agregate" as the sweep file: a near miss of a sweep command is named.
+    if (argc > 2 && std::string(argv[1]) == sweep->get_name() && argv[2][0] != '-' && !std::filesystem::exists(argv[2]))
+      if (const std::string near = config::did_you_mean(argv[2], {"aggregate", "point"}); !near.empty())
+        throw CLI::ParseError("sweep: unknown command '" + std::string(argv[2]) + "'" + near +
+                                  "; expected a sweep file, or one of: aggregate, point", 0);
     cli.parse(argc, argv);
     // Checked here rather than by CLI11, which reports a missing argument before an unknown one.
     if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench, sweep or report", 0);
@@ -443,6 +463,7 @@ int main(int argc, char** argv) {
       if (*sub && config_file.empty()) throw CLI::ParseError(sub->get_name() + ": expected a config file (scenario YAML)", 0);
     if (*sweep && !*sweep_aggregate && !*sweep_point && config_file.empty())
       throw CLI::ParseError("sweep: expected a sweep file (or: sweep aggregate DIR)", 0);
+
   } catch (const CLI::CallForHelp& e) {
     return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -6,17 +6,39 @@
 #include "app/config_io.h"
 
 namespace quadsim::app {
+namespace {
+
+// The accepted form of a robot's nominal section, for messages (robots/laikago/laikago.yaml's values).
+constexpr const char* kNominalForm =
+    "nominal: {body_height_m: 0.42, drop_height_m: 0.48, stand_kp_Nm_per_rad: [220, 220, 220], "
+    "stand_kd_Nms_per_rad: [1, 2, 2]} (the base origin's height above the ground walking and at the drop, m; "
+    "the stand scenario's joint PD gains)";
+// The accepted form of position_limits_rad, for messages.
+constexpr const char* kLimitsForm =
+    "[] (the URDF's limits) or one flat list of 6 numbers, lower and upper for abduction, hip, knee, rad: "
+    "position_limits_rad: [-0.87, 1.05, -1.3, 3.4, -2.16, 0.0]";
+
+}  // namespace
 
 sim::RobotConfig load_robot(const std::filesystem::path& file) {
   RobotFile rf;
-  config::ConfigReader::read_file(file, rf, config::load_yaml(file));
   const std::string f = file.string();
+  const YAML::Node root = config::load_yaml(file);
+  // The nested form a reader might guess, refused with the accepted one (the generic message names a number).
+  if (root.IsMap())
+    if (const YAML::Node lim = root["position_limits_rad"]; lim && lim.IsSequence())
+      for (const YAML::Node& item : lim)
+        if (!item.IsScalar())
+          throw input_error(f, "position_limits_rad", "value " + config::flow_text(lim) + ", expected " + kLimitsForm);
+  config::ConfigReader::read_file(file, rf, root);
   if (rf.urdf.path.empty()) throw input_error(f, "urdf", "missing; expected the path of the robot's URDF");
   std::error_code ec;  // a name too long for the file system is not found, not an exception
   if (!std::filesystem::is_regular_file(rf.urdf.path, ec))
     throw input_error(f, "urdf", "file '" + rf.urdf.path.string() + "' not found");
   if (rf.position_limits_rad.size() != 0 && rf.position_limits_rad.size() != 2 * kJointsPerLeg)
-    throw input_error(f, "position_limits_rad", "expected [] or 6 numbers: lower, upper for abduction, hip, knee");
+    throw input_error(f, "position_limits_rad", "value " + config::flow_text(root["position_limits_rad"]) + " (" +
+                                                    std::to_string(rf.position_limits_rad.size()) + " numbers), expected " +
+                                                    kLimitsForm);
 
   sim::RobotConfig rc;
   rc.source = std::filesystem::absolute(file);
@@ -52,13 +74,25 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       lim[k] = {rf.position_limits_rad[2 * k], rf.position_limits_rad[2 * k + 1]};
       if (!(lim[k][0] < lim[k][1]))
-        throw input_error(f, "position_limits_rad[" + std::to_string(2 * k) + "]", "expected lower < upper");
+        throw input_error(f, "position_limits_rad[" + std::to_string(2 * k) + "]",
+                          "lower " + config::number_text(lim[k][0]) + ", upper " + config::number_text(lim[k][1]) +
+                              "; expected lower < upper (" + kLimitsForm + ")");
     }
     rc.position_limits_rad = lim;
   }
   rc.foot_radius_m = rf.foot_radius_m;
   rc.leg_axis_tolerance = rf.leg_axis_tolerance;
-  rc.nominal = rf.nominal;
+  // Every figure of nominal: another robot's would walk this one at the wrong height (issue 22).
+  const NominalFile& n = rf.nominal;
+  std::string missing;
+  for (const auto& [key, given] : {std::pair{"body_height_m", n.body_height_m.has_value()},
+                                   std::pair{"drop_height_m", n.drop_height_m.has_value()},
+                                   std::pair{"stand_kp_Nm_per_rad", n.stand_kp_Nm_per_rad.has_value()},
+                                   std::pair{"stand_kd_Nms_per_rad", n.stand_kd_Nms_per_rad.has_value()}})
+    if (!given) missing += std::string(missing.empty() ? "" : ", ") + key;
+  if (!missing.empty())
+    throw input_error(f, "nominal", "missing " + missing + "; expected " + kNominalForm);
+  rc.nominal = {*n.body_height_m, *n.drop_height_m, *n.stand_kp_Nm_per_rad, *n.stand_kd_Nms_per_rad};
   rc.contact = {rf.contact.friction, rf.contact.stiffness_N_per_m, rf.contact.damping_Ns_per_m,
                 rf.contact.spinning_friction};
   return rc;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,21 @@ struct ContactConfig {
   }
 };
 
+// The robot's operating figures (sim::RobotConfig::Nominal), all required:
+// load_robot names any that is missing rather than lend another robot's.
+struct NominalFile {
+  std::optional<double> body_height_m;
+  std::optional<double> drop_height_m;
+  std::optional<Vec3> stand_kp_Nm_per_rad;
+  std::optional<Vec3> stand_kd_Nms_per_rad;
+  template <class V> void visit(V& v) {
+    v("body_height_m", body_height_m, between(0.05, 2.0));
+    v("drop_height_m", drop_height_m, between(0.05, 5.0));
+    v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative());
+    v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative());
+  }
+};
+
 struct RobotFile {
   FilePath urdf;
   std::string base_link;
@@ -65,7 +81,7 @@ struct RobotFile {
   double foot_radius_m = 0.0;
   ContactConfig contact;
   double leg_axis_tolerance = kLegAxisTolerance;
-  sim::RobotConfig::Nominal nominal;
+  NominalFile nominal;
   template <class V> void visit(V& v) {
     v("urdf", urdf);
     v("base_link", base_link);

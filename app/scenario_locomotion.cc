@@ -22,8 +22,15 @@ namespace quadsim::app {
 namespace {
 
 
-// The checks across fields of the controller's parameters, as input errors of the config file.
-const LocomotionParams& checked(const LocomotionParams& p, const std::string& file) {
+// The checks across fields of the controller's parameters, as input errors of the config file
+// (ground_mu: the foot-ground friction, from which the MPC's mu follows unless set).
+const LocomotionParams& checked(const LocomotionParams& p, const std::string& file, double ground_mu) {
+  if (!p.mpc_mu && !(mpc_mu_for_ground(ground_mu) > 0.0))
+    throw input_error(file, "locomotion.mpc.mu",
+                      "unset, and the ground's friction (the robot's contact.friction x terrain.friction) is " +
+                          config::number_text(ground_mu) +
+                          "; the MPC needs a friction coefficient > 0: expected locomotion.mpc.mu in [0.01, 2] or a "
+                          "friction > 0");
   if (!(p.mpc_fz_min_weights < p.mpc_fz_max_weights))
     throw input_error(file, "locomotion.mpc.fz_min_weights", "expected fz_min_weights < fz_max_weights");
   if (p.mpc_async_latency_s > 1.0 / p.mpc_rate_hz + 1e-12)
@@ -273,11 +280,51 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
   Vec3 final_position_W = Vec3::Zero();
 };
 
+// A gait file that is not there: the key, the path and the gait files beside it and in the
+// scenario's gaits/ folder (paths relative to the scenario, as it would name them).
+InputError missing_gait(const std::filesystem::path& gait, const std::string& file, const std::string& key) {
+  namespace fs = std::filesystem;
+  const fs::path config_dir = fs::absolute(file).parent_path();
+  std::vector<std::string> names, stems;
+  std::string suggestion;
+  for (const fs::path& dir : {gait.parent_path(), config_dir / "gaits"}) {
+    if (dir == config_dir) continue;  // the scenarios' own folder: its files are scenarios, not gaits
+    std::error_code ec;
+    std::vector<fs::path> found;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().extension() == ".yaml") found.push_back(e.path());
+    std::sort(found.begin(), found.end());
+    for (const fs::path& p : found) {
+      const std::string shown = p.lexically_relative(config_dir).string();
+      if (std::find(names.begin(), names.end(), shown) != names.end()) continue;
+      names.push_back(shown);
+      stems.push_back(p.stem().string());
+      if (suggestion.empty() && p.stem() == gait.stem()) suggestion = " (did you mean '" + shown + "'?)";
+    }
+  }
+  if (suggestion.empty()) {
+    const std::string close = config::closest_name(gait.stem().string(), stems);
+    for (std::size_t i = 0; i < stems.size() && !close.empty(); ++i)
+      if (close == stems[i]) suggestion = " (did you mean '" + names[i] + "'?)";
+  }
+  std::string listed;
+  for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
+  return input_error(file, key, "file '" + gait.lexically_relative(config_dir).string() + "' not found" + suggestion +
+                                    "; expected a gait YAML, relative to " + file +
+                                    (listed.empty() ? std::string() : ": one of " + listed));
+}
+
 std::vector<GaitChange> load_gaits(const LocomotionConfig& lc, const std::string& file) {
   if (lc.gaits.empty() || lc.gaits.front().t_s != 0.0)
     throw input_error(file, "locomotion.gaits", "expected a list whose first entry has t_s 0");
   std::vector<GaitChange> changes;
-  for (const GaitSegment& g : lc.gaits) changes.push_back({g.t_s, load_gait(g.gait.path)});
+  for (std::size_t i = 0; i < lc.gaits.size(); ++i) {
+    const GaitSegment& g = lc.gaits[i];
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(g.gait.path, ec))
+      throw missing_gait(g.gait.path, file, "locomotion.gaits[" + std::to_string(i) + "].gait");
+    changes.push_back({g.t_s, load_gait(g.gait.path)});
+  }
   for (std::size_t i = 1; i < changes.size(); ++i)
     if (!(changes[i].t_s > changes[i - 1].t_s))
       throw input_error(file, "locomotion.gaits[" + std::to_string(i) + "].t_s", "expected increasing times");
@@ -294,8 +341,8 @@ class LocomotionScenario final : public Scenario {
         gaits_(load_gaits(config.locomotion, config_path.string())),
         quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
         plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
-        controller_(checked(config.locomotion.controller, config_path.string()), locomotion_robot(quadruped_->model(), ground_friction(*quadruped_, config)),
-                    gaits_.front().gait) {}
+        controller_(checked(config.locomotion.controller, config_path.string(), ground_friction(*quadruped_, config)),
+                    locomotion_robot(quadruped_->model(), ground_friction(*quadruped_, config)), gaits_.front().gait) {}
 
   std::string describe() const override {
     std::string gaits;

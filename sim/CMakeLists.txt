@@ -1,6 +1,7 @@
 # The simulator: URDF loading (urdfdom), meshes (assimp) and Bullet multibody physics.
 add_library(quadsim_sim
   urdf.cc
+  mesh.cc
   physics.cc
   terrain.cc
   quadruped.cc

@@ -52,7 +52,10 @@ Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& con
         physics_.set_position_limits(j, lim[0], lim[1]);
       } else if (!jd.has_position_limits) {
         throw input_error(config.source.string(), "position_limits_rad",
-                          "joint '" + joint + "' has no limits in the URDF; expected [[lower, upper] x 3] here");
+                          "missing, and joint '" + joint + "' (" + key + ") has no limits in " +
+                              description.source.string() +
+                              "; expected one flat list of 6 numbers, lower and upper for abduction, hip, knee, rad: "
+                              "position_limits_rad: [-0.87, 1.05, -1.3, 3.4, -2.16, 0.0]");
       }
     }
   }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -36,18 +37,13 @@ struct RobotConfig {
   ContactParams contact;
   double leg_axis_tolerance = kLegAxisTolerance;  // how far a leg's axis may be off +-x / +-y
   // The robot's operating figures: what scenarios use unless they set their own.
+  // No defaults: a robot YAML must give them (app::load_robot requires its
+  // `nominal:` section), since another robot's figures would silently be wrong.
   struct Nominal {
-    double body_height_m = 0.42;  // base origin above the ground while walking
-    double drop_height_m = 0.48;  // base origin above the ground at the start of a run
-    Vec3 stand_kp_Nm_per_rad = Vec3::Constant(220.0);  // joint PD of the stand scenario
-    Vec3 stand_kd_Nms_per_rad = Vec3(1.0, 2.0, 2.0);
-    template <class V> void visit(V& v) {
-      using namespace config;
-      v("body_height_m", body_height_m, between(0.05, 2.0));
-      v("drop_height_m", drop_height_m, between(0.05, 5.0));
-      v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative());
-      v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative());
-    }
+    double body_height_m = std::numeric_limits<double>::quiet_NaN();  // base origin above the ground while walking
+    double drop_height_m = std::numeric_limits<double>::quiet_NaN();  // base origin above the ground at the start of a run
+    Vec3 stand_kp_Nm_per_rad = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // joint PD of the stand scenario
+    Vec3 stand_kd_Nms_per_rad = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   } nominal;
 };
 

@@ -14,6 +14,7 @@
 #include <map>
 #include <set>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include <console_bridge/console.h>
@@ -21,6 +22,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "core/input_error.h"
+#include "sim/mesh.h"
 
 namespace quadsim::sim {
 namespace {
@@ -47,10 +49,19 @@ class CapturedLog : public console_bridge::OutputHandler {
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages_.push_back(text);
   }
-  // All messages in order, "; "-separated; empty when urdfdom reported nothing.
+  // All messages in order, each once (urdfdom logs an undefined material twice), "; "-separated;
+  // empty when urdfdom reported nothing.
   std::string joined() const {
     std::string out;
-    for (const auto& m : messages_) out += (out.empty() ? "" : "; ") + m;
+    std::set<std::string> seen;
+    for (const auto& m : messages_) {
+      if (!seen.insert(m).second) continue;
+      out += (out.empty() ? "" : "; ") + m;
+      // urdfdom's words say what is wrong, not what it would accept.
+      if (m.find("material '") != std::string::npos && m.find("' undefined") != std::string::npos)
+        out += " (expected <material name=\"...\"><color rgba=\"r g b a\"/></material> under <robot>, "
+               "or a <color> inside the visual's <material>)";
+    }
     return out;
   }
 
@@ -346,12 +357,17 @@ bool is_collada(const std::filesystem::path& p) {
   return ext == ".dae";
 }
 
+// What an inertia tensor can fail.
+enum class InertiaProblem { kNone, kNotPositiveDefinite, kTriangle };
+
 // Everything that reads the URDF's files shares this: the file for messages
 // and the meshes already checked (a mesh is often named by many shapes).
 struct Context {
   std::filesystem::path path;
   std::string file;
   std::set<std::filesystem::path> checked_meshes;
+  // Links whose inertia fails a check (reported together once all are read), their principal moments.
+  std::vector<std::tuple<std::string, InertiaProblem, Vec3>> bad_inertias;
 };
 
 // The mesh must be a regular file within the size limit (physics and renderer
@@ -371,6 +387,12 @@ void check_mesh(Context& c, const std::filesystem::path& mesh, const std::string
   if (is_collada(mesh)) {
     const std::string text = read_regular_file(mesh, kMaxMeshBytes, mesh.string(), "mesh");
     XmlScan(mesh.string(), text, false).run();
+  }
+  // Read as physics, renderer and report will: a file that is no mesh is refused now, not after the run.
+  try {
+    read_mesh(mesh);
+  } catch (const InputError& e) {
+    throw input_error(c.file, where + " mesh '" + named + "'", e.what());
   }
   c.checked_meshes.insert(mesh);
 }
@@ -420,18 +442,37 @@ Shape to_shape(Context& c, const urdf::Geometry& geometry, const urdf::Pose& ori
   return s;
 }
 
+// What each inertia problem expects.
+constexpr const char* kInertiaExpected[] = {
+    "", "expected a positive-definite tensor",
+    "expected each at most the sum of the other two (triangle inequality)"};
+
 // Positive-definite (or an ideal thin rod: one zero moment, two equal ones) and
 // each principal moment at most the sum of the other two.
-void check_inertia(const Context& c, const Mat3& I, const std::string& where) {
-  const Vec3 m = Eigen::SelfAdjointEigenSolver<Mat3>(I).eigenvalues();  // ascending
+InertiaProblem check_inertia(const Vec3& m) {
   const double tolerance = kInertiaRelativeTolerance * m.cwiseAbs().maxCoeff();
-  const std::string moments = "principal moments " + format(m) + " kg m^2";
   const bool thin_rod = std::abs(m(0)) <= tolerance && m(1) > tolerance && m(2) - m(1) <= tolerance;
-  if (!(m(0) > tolerance) && !thin_rod)
-    throw input_error(c.file, where, moments + "; expected a positive-definite tensor");
-  if (!(m(0) + m(1) >= m(2) - tolerance))
-    throw input_error(c.file, where,
-                      moments + "; expected each at most the sum of the other two (triangle inequality)");
+  if (!(m(0) > tolerance) && !thin_rod) return InertiaProblem::kNotPositiveDefinite;
+  if (!(m(0) + m(1) >= m(2) - tolerance)) return InertiaProblem::kTriangle;
+  return InertiaProblem::kNone;
+}
+
+// Every link whose inertia fails, in one line: a generator's slip is seldom in one link only.
+void report_inertia(const Context& c) {
+  for (const InertiaProblem kind : {InertiaProblem::kNotPositiveDefinite, InertiaProblem::kTriangle}) {
+    std::vector<std::pair<std::string, Vec3>> bad;
+    for (const auto& [link, problem, moments] : c.bad_inertias)
+      if (problem == kind) bad.emplace_back(link, moments);
+    if (bad.empty()) continue;
+    const std::string expected = kInertiaExpected[static_cast<int>(kind)];
+    if (bad.size() == 1)
+      throw input_error(c.file, quoted("link", bad[0].first) + " inertial/inertia",
+                        "principal moments " + format(bad[0].second) + " kg m^2; " + expected);
+    std::string links;
+    for (const auto& [link, moments] : bad) links += (links.empty() ? "'" : ", '") + link + "' " + format(moments);
+    throw input_error(c.file, "inertial/inertia of " + std::to_string(bad.size()) + " links",
+                      "principal moments (kg m^2) " + links + "; " + expected + ", in each");
+  }
 }
 
 LinkDescription to_link(Context& c, const urdf::Link& link) {
@@ -447,7 +488,9 @@ LinkDescription to_link(Context& c, const urdf::Link& link) {
       throw input_error(c.file, where + " inertial/mass value",
                         "value " + shortest(in.mass) + "; expected a finite mass > 0 kg");
     if (!out.inertia_I.allFinite()) throw input_error(c.file, where + " inertial/inertia", "expected finite entries");
-    check_inertia(c, out.inertia_I, where + " inertial/inertia");
+    const Vec3 moments = Eigen::SelfAdjointEigenSolver<Mat3>(out.inertia_I).eigenvalues();  // ascending
+    if (const InertiaProblem problem = check_inertia(moments); problem != InertiaProblem::kNone)
+      c.bad_inertias.emplace_back(link.name, problem, moments);
   }
   for (const auto& collision : link.collision_array)
     if (collision && collision->geometry)
@@ -596,7 +639,7 @@ Tree check_tree(const Context& c, const urdf::ModelInterface& model) {
 }  // namespace
 
 RobotDescription load_urdf(const std::filesystem::path& path) {
-  Context c{path, path.string(), {}};
+  Context c{path, path.string(), {}, {}};
   const std::string xml = read_regular_file(path, kMaxUrdfBytes, c.file, "urdf");
   XmlScan(c.file, xml, true).run();
 
@@ -641,6 +684,7 @@ RobotDescription load_urdf(const std::filesystem::path& path) {
     out.joints.push_back(std::move(jd));
     add_link(p.joint->child_link_name, joint_index);
   }
+  report_inertia(c);
   return out;
 }
 

@@ -33,8 +33,9 @@ inline constexpr std::size_t kMaxUrdfLinks = 1024;            // a quadruped has
 // cylinder of non-positive size; a sphere of negative radius; a mesh (visual
 // or collision) that is missing, not a regular file, larger than
 // kMaxMeshBytes, has a zero scale factor, or (COLLADA) nests XML deeper than
-// kMaxXmlDepth; an unsupported joint type. Meshes are only checked here;
-// physics and renderer open them later.
+// kMaxXmlDepth, or that assimp cannot read as triangles (sim::read_mesh, the
+// reader renderer and report use); an unsupported joint type; links whose
+// inertia fails a check are named together, in one message.
 RobotDescription load_urdf(const std::filesystem::path& path);
 
 }  // namespace quadsim::sim

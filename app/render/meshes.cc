@@ -1,15 +1,10 @@
-// Mesh files through assimp: triangles grouped by material, one display list each.
+// Mesh files (sim::read_mesh): triangles grouped by material, one display list each.
 #include "app/render/meshes.h"
 
-#include <assimp/Importer.hpp>
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
-#include <map>
 #include <string>
 
 #include "app/render/gl.h"
+#include "core/input_error.h"
 
 namespace quadsim::render {
 namespace {
@@ -28,39 +23,11 @@ ListId compile_submesh(const MeshTriangles& sub) {
 }  // namespace
 
 std::vector<MeshTriangles> load_mesh(const std::filesystem::path& file) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices |
-                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-  if (scene == nullptr || scene->mNumMeshes == 0)
-    throw RenderError("cannot read mesh '" + file.string() + "': " + importer.GetErrorString());
-  std::map<unsigned, MeshTriangles> by_material;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    if (!(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || !mesh->HasNormals()) continue;
-    MeshTriangles& sub = by_material[mesh->mMaterialIndex];
-    const aiMaterial* material = scene->mMaterials[mesh->mMaterialIndex];
-    aiColor4D diffuse(1, 1, 1, 1);
-    // A file without materials gets assimp's default one: then the URDF colour alone counts.
-    if (material->GetName() != aiString(AI_DEFAULT_MATERIAL_NAME) &&
-        material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS)
-      sub.rgba = Rgba(diffuse.r, diffuse.g, diffuse.b, 1.0);
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      for (unsigned k = 0; k < 3; ++k) {
-        const aiVector3D& p = mesh->mVertices[face.mIndices[k]];
-        const aiVector3D& n = mesh->mNormals[face.mIndices[k]];
-        sub.positions.insert(sub.positions.end(), {p.x, p.y, p.z});
-        sub.normals.insert(sub.normals.end(), {n.x, n.y, n.z});
-      }
-    }
+  try {
+    return sim::read_mesh(file);
+  } catch (const InputError& e) {
+    throw RenderError(e.what());
   }
-  std::vector<MeshTriangles> out;
-  for (auto& [index, sub] : by_material)
-    if (!sub.positions.empty()) out.push_back(std::move(sub));
-  if (out.empty()) throw RenderError("mesh '" + file.string() + "' has no triangles");
-  return out;
 }
 
 std::vector<MeshList> compile_mesh(const std::filesystem::path& file) {

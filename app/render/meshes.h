@@ -5,18 +5,16 @@
 #include <vector>
 
 #include "app/render/parts.h"
+#include "sim/mesh.h"
 
 namespace quadsim::render {
 
 // One material's triangles of a mesh file, in the file's frame (no GL needed):
 // what compile_mesh draws, also exported by the HTML report (app/report.cc).
-struct MeshTriangles {
-  std::vector<float> positions;  // xyz per vertex, 3 vertices per triangle
-  std::vector<float> normals;
-  Rgba rgba = Rgba::Ones();      // the file's diffuse colour; white without a material
-};
+using MeshTriangles = sim::MeshTriangles;
 
-// Reads a mesh file through assimp. Throws RenderError when it cannot be read or has no triangles.
+// Reads a mesh file through sim::read_mesh (the reader load_urdf checks every
+// mesh with). Throws RenderError when it cannot be read or has no triangles.
 std::vector<MeshTriangles> load_mesh(const std::filesystem::path& file);
 
 // One material of a mesh file: its triangles in the file's frame, compiled.

@@ -51,7 +51,8 @@ struct MpcSolverOptions {
 };
 
 // Defaults are the reference controller's (motion_imitation convex MPC, Laikago).
-// visit() lists the fields a config sets (core/schema.h); the rigid body's
+// visit() lists the fields a config sets (core/schema.h), each range within what
+// validate() accepts (tests/mpc checks every field at its bounds); the rigid body's
 // mass and inertia and the normal-force bounds follow from the robot, and are
 // set by whoever builds the MPC.
 struct MpcParams {
@@ -71,7 +72,7 @@ struct MpcParams {
     v("horizon_steps", horizon_steps, between(1, 50));
     v("dt_s", dt_s, between(0.001, 0.5));
     v("state_weights", state_weights, non_negative());
-    v("force_weight", force_weight, non_negative());
+    v("force_weight", force_weight, positive());  // 0 would leave the forces unbounded in the cost (validate)
     // mu is the locomotion config's (it follows the ground unless set: LocomotionParams).
     v("tol", solver.tol, between(1e-12, 1e-2));
     v("max_iter", solver.max_iter, between(1, 10000));

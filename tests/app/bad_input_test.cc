@@ -199,3 +199,143 @@ TEST_CASE("locomotion: bad gait files and schedules", "[bad-input][locomotion]")
   });
   CHECK_THAT(msg, Catch::Contains("terrain.type") && Catch::Contains("'lava'") && Catch::Contains("flat, heightfield, step"));
 }
+
+namespace {
+
+// The shipped Laikago's robot YAML, its URDF named absolutely, with each `from` (which must occur) replaced by `to`.
+std::string laikago_robot_with(const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::ifstream in(robot_yaml_path());
+  std::string robot((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  robot.replace(robot.find("urdf: laikago.urdf"), 18, "urdf: " + kLaikagoUrdf);
+  for (const auto& [from, to] : edits) {
+    const auto at = robot.find(from);
+    REQUIRE(at != std::string::npos);
+    robot.replace(at, from.size(), to);
+  }
+  return robot;
+}
+
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs the quadsim binary with args (each single-quoted); returns the exit code and stderr.
+std::pair<int, std::string> run_quadsim(const std::filesystem::path& dir, const std::string& args) {
+  const auto err = dir / "stderr.txt";
+  const std::string cmd = std::string(QUADSIM_EXE) + " " + args + " > /dev/null 2> '" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_all(err)};
+}
+
+}  // namespace
+
+// Issue 22.3: another robot's figures walked a small robot at the Laikago's height.
+TEST_CASE("robot YAML without nominal figures is refused, naming each missing one", "[bad-input][robot]") {
+  const auto dir = test::scratch_dir("robot_no_nominal");
+  const std::string full = laikago_robot_with({});
+  const std::string without = full.substr(0, full.find("# Operating figures"));
+  REQUIRE(without.find("nominal") == std::string::npos);
+  auto msg = input_error_of([&] { app::load_robot(write(dir, "no_nominal.yaml", without)); });
+  CHECK_THAT(msg, Catch::StartsWith((dir / "no_nominal.yaml").string() + ": nominal: missing ") &&
+                      Catch::Contains("body_height_m") && Catch::Contains("drop_height_m") &&
+                      Catch::Contains("stand_kp_Nm_per_rad") && Catch::Contains("stand_kd_Nms_per_rad") &&
+                      Catch::Contains("nominal: {body_height_m: "));  // the accepted form
+  // A section with some figures names only those it lacks.
+  msg = input_error_of([&] { app::load_robot(write(dir, "partial.yaml", without + "nominal: {body_height_m: 0.25}\n")); });
+  CHECK_THAT(msg, Catch::Contains("nominal: missing drop_height_m, stand_kp_Nm_per_rad, stand_kd_Nms_per_rad;"));
+  // validate says so too, before anything runs.
+  write(dir, "run.yaml", "robot: no_nominal.yaml\n");
+  const auto [code, err] = run_quadsim(dir, "validate '" + (dir / "run.yaml").string() + "'");
+  CHECK(code == 2);
+  CHECK_THAT(err, Catch::Contains("nominal: missing body_height_m"));
+  // The shipped robots give every figure.
+  for (const char* robot : {"robots/laikago/laikago.yaml", "robots/a1/a1.yaml"})
+    CHECK_NOTHROW(app::load_robot(test::source_dir() / robot));
+}
+
+// Issue 22.4: the message for a joint without limits taught a nested form the loader refused.
+TEST_CASE("joint without limits: the message shows the flat position_limits_rad form, which loads", "[bad-input][robot]") {
+  const auto dir = test::scratch_dir("robot_limits_form");
+  // FR_abduction continuous: no position limits in the URDF.
+  std::string urdf = read_all(kLaikagoUrdf);
+  const std::string revolute = "<joint name=\"FR_abduction\" type=\"revolute\">";
+  REQUIRE(urdf.find(revolute) != std::string::npos);
+  urdf.replace(urdf.find(revolute), revolute.size(), "<joint name=\"FR_abduction\" type=\"continuous\">");
+  const auto urdf_file = write(dir, "no_limits.urdf", urdf);
+  const auto build = [&](const std::string& limits) {
+    const auto robot = app::load_robot(write(dir, "robot.yaml", laikago_robot_with({{"urdf: " + kLaikagoUrdf, "urdf: " + urdf_file.string()},
+                                                                                     {"position_limits_rad: []", limits}})));
+    sim::Quadruped(sim::load_urdf(robot.urdf), robot, sim::PhysicsOptions{});
+  };
+  auto msg = input_error_of([&] { build("position_limits_rad: []"); });
+  CHECK_THAT(msg, Catch::Contains("position_limits_rad") && Catch::Contains("FR_abduction") &&
+                      Catch::Contains("legs.FR.joints[0]") && Catch::Contains("position_limits_rad: [-0.87, 1.05, -1.3, 3.4, -2.16, 0.0]"));
+  CHECK_THAT(msg, !Catch::Contains("[["));
+  // The form the message shows is accepted.
+  CHECK_NOTHROW(build("position_limits_rad: [-0.87, 1.05, -1.3, 3.4, -2.16, 0.0]"));
+  // The nested form is refused with the flat one, not as "expected a finite number".
+  msg = input_error_of([&] { build("position_limits_rad: [[-0.87, 1.05], [-1.3, 3.4], [-2.16, 0.0]]"); });
+  CHECK_THAT(msg, Catch::Contains("position_limits_rad: value [[-0.87, 1.05], [-1.3, 3.4], [-2.16, 0.0]]") &&
+                      Catch::Contains("one flat list of 6 numbers"));
+  CHECK_THAT(msg, !Catch::Contains("finite number"));
+  msg = input_error_of([&] { build("position_limits_rad: [-0.87, 1.05]"); });
+  CHECK_THAT(msg, Catch::Contains("value [-0.87, 1.05] (2 numbers)") && Catch::Contains("one flat list of 6 numbers"));
+}
+
+TEST_CASE("a gait that is not found: the key, the path and the gait files, with the nearest", "[bad-input][locomotion]") {
+  const auto dir = test::scratch_dir("gait_not_found");
+  std::filesystem::create_directories(dir / "gaits");
+  std::filesystem::copy_file(test::source_dir() / "configs/gaits/trot.yaml", dir / "gaits/trot.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(test::source_dir() / "configs/gaits/pace.yaml", dir / "gaits/pace.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto validate = [&](const std::string& gait) {
+    const auto file = write(dir, "run.yaml", scenario("scenario: locomotion\nlocomotion:\n  gaits: [{t_s: 0, gait: " + gait + "}]\n"));
+    app::prepare(app::load_run_config(file), file)->describe();
+  };
+  auto msg = input_error_of([&] { validate("trot"); });
+  CHECK_THAT(msg, Catch::Contains("run.yaml: locomotion.gaits[0].gait: file 'trot' not found (did you mean 'gaits/trot.yaml'?)") &&
+                      Catch::Contains("one of gaits/pace.yaml, gaits/trot.yaml"));
+  msg = input_error_of([&] { validate("gaits/trott.yaml"); });
+  CHECK_THAT(msg, Catch::Contains("file 'gaits/trott.yaml' not found (did you mean 'gaits/trot.yaml'?)"));
+}
+
+TEST_CASE("unknown keys, choices and commands get a did-you-mean", "[bad-input][cli]") {
+  const auto dir = test::scratch_dir("did_you_mean");
+  auto msg = input_error_of([&] { app::load_run_config(write(dir, "a.yaml", scenario("duraton_s: 3\n"))); });
+  CHECK_THAT(msg, Catch::Contains("duraton_s: unknown key (did you mean 'duration_s'?); expected one of: "));
+  msg = input_error_of([&] { app::load_run_config(write(dir, "b.yaml", scenario("physics: {dt: 0.001}\n"))); });
+  CHECK_THAT(msg, Catch::Contains("(did you mean 'dt_s'?)"));
+  msg = input_error_of([&] { app::load_run_config(write(dir, "c.yaml", scenario("")), {"locomotion.mpc.rate=40"}); });
+  CHECK_THAT(msg, Catch::StartsWith("command line: --set locomotion.mpc.rate: unknown key 'rate' in locomotion.mpc (did you mean 'rate_hz'?)"));
+  msg = input_error_of([&] { app::load_run_config(write(dir, "d.yaml", scenario("scenario: locomtion\n"))); });
+  CHECK_THAT(msg, Catch::Contains("scenario: value 'locomtion'") && Catch::Contains("(did you mean 'locomotion'?)"));
+  // Nothing is suggested for a word near no key.
+  msg = input_error_of([&] { app::load_run_config(write(dir, "e.yaml", scenario("zzzzzz: 3\n"))); });
+  CHECK_THAT(msg, !Catch::Contains("did you mean"));
+  // Commands.
+  auto [code, err] = run_quadsim(dir, "rn '" + (dir / "a.yaml").string() + "'");
+  CHECK(code == 2);
+  CHECK_THAT(err, Catch::StartsWith("quadsim: error: command line: unknown command 'rn' (did you mean 'run'?); expected one of: run, validate"));
+  std::tie(code, err) = run_quadsim(dir, "valdate '" + (dir / "a.yaml").string() + "'");
+  CHECK(code == 2);
+  CHECK_THAT(err, Catch::Contains("(did you mean 'validate'?)"));
+  std::tie(code, err) = run_quadsim(dir, "sweep agregate '" + dir.string() + "'");
+  CHECK(code == 2);
+  CHECK_THAT(err, Catch::Contains("unknown command 'agregate' (did you mean 'aggregate'?)"));
+}
+
+TEST_CASE("validate --set key=value CONFIG: the config is the config, not a second --set", "[bad-input][cli]") {
+  const auto dir = test::scratch_dir("set_before_config");
+  const std::string stand = (test::source_dir() / "configs/stand.yaml").string();
+  auto [code, err] = run_quadsim(dir, "validate --set seed=1 '" + stand + "'");
+  INFO(err);
+  CHECK(code == 0);
+  std::tie(code, err) = run_quadsim(dir, "validate --set seed=1 --set duration_s=2 '" + stand + "' --out '" + (dir / "o").string() + "'");
+  CHECK(code == 0);
+  // A bad value still blames --set.
+  std::tie(code, err) = run_quadsim(dir, "validate --set seed=-1 '" + stand + "'");
+  CHECK(code == 2);
+  CHECK_THAT(err, Catch::Contains("command line: --set seed"));
+}

@@ -4,10 +4,15 @@
 // same classes are in cli_parity_test.cc, through the real binary.
 #include <catch2/catch.hpp>
 
+#include <chrono>
+#include <cmath>
 #include <fstream>
+#include <stdexcept>
 
 #include "app/config_io.h"
 #include "app/run_config.h"
+#include "app/scenario.h"
+#include "controllers/mpc/mpc_types.h"
 #include "core/input_error.h"
 #include "test_paths.h"
 
@@ -101,7 +106,7 @@ TEST_CASE("set: aliases that expand without bound are refused", "[config][set]")
   }
   const auto file = write(dir, "laughs.yaml", kRobot + laughs);
   const std::string msg = input_error_of([&] { app::load_run_config(file, {"seed=1"}); });
-  CHECK_THAT(msg, Catch::Contains("laughs.yaml") && Catch::Contains("aliases expand to more than"));
+  CHECK_THAT(msg, Catch::Contains("laughs.yaml") && Catch::Contains("aliases (*name) expand to more than"));
 }
 
 TEST_CASE("integers: the whole range of their type, nothing past it", "[config][integers]") {
@@ -143,4 +148,104 @@ TEST_CASE("UTF-8 checks", "[config][utf8]") {
   CHECK(config::utf8_problem("\xc0\xaf") == "byte 0xc0 at offset 0");       // overlong '/'
   CHECK(config::utf8_problem("\xed\xa0\x80") == "byte 0xed at offset 0");   // a surrogate
   CHECK(config::printable("o\xfeut") == "o\\xfeut");
+}
+
+namespace {
+
+// Sets each field MpcParams::visit lists to every bound its range accepts (an
+// open bound: the nearest number inside) and records what mpc::validate refuses.
+class BoundaryProbe {
+ public:
+  explicit BoundaryProbe(mpc::MpcParams& p) : p_(p) {}
+
+  void operator()(const char* key, double& x, config::Range r) { probe(key, x, r, [](double b) { return b; }); }
+  void operator()(const char* key, int& x, config::Range r) {
+    probe(key, x, r, [](double b) { return static_cast<int>(b); });
+  }
+  template <int R, int C>
+  void operator()(const char* key, Eigen::Matrix<double, R, C>& x, config::Range r) {
+    probe(key, x, r, [](double b) { return Eigen::Matrix<double, R, C>::Constant(b).eval(); });
+  }
+  // Fields without a numeric range (names): nothing to probe.
+  template <typename T, typename... Constraint>
+  void operator()(const char*, T&, const Constraint&...) {}
+
+  std::vector<std::string> refused;
+  int probed = 0;
+
+ private:
+  template <typename T, typename Make>
+  void probe(const char* key, T& field, config::Range r, Make make) {
+    // An unbounded side is probed far out: a range of "> 0" must hold for large values too.
+    constexpr double kFar = 1e6;
+    const double lo = std::isfinite(r.lo) ? (r.lo_open ? std::nextafter(r.lo, r.hi) : r.lo) : -kFar;
+    const double hi = std::isfinite(r.hi) ? (r.hi_open ? std::nextafter(r.hi, r.lo) : r.hi) : kFar;
+    for (double b : {lo, hi}) {
+      if constexpr (std::is_same_v<T, int>) b = b == lo ? std::ceil(b) : std::floor(b);
+      if (!r.contains(b)) continue;
+      const T saved = field;
+      field = make(b);
+      ++probed;
+      try {
+        mpc::validate(p_);
+      } catch (const std::invalid_argument& e) {
+        refused.push_back(std::string(key) + " = " + config::number_text(b) + ": " + e.what());
+      }
+      field = saved;
+    }
+  }
+
+  mpc::MpcParams& p_;
+};
+
+}  // namespace
+
+// Issue 22.15: force_weight 0 passed the config and then mpc::validate, as an internal error.
+TEST_CASE("every MpcParams field at the bounds of its config range passes mpc::validate", "[config][mpc]") {
+  mpc::MpcParams p;
+  REQUIRE_NOTHROW(mpc::validate(p));
+  BoundaryProbe probe(p);
+  p.visit(probe);
+  CHECK(probe.probed >= 12);  // horizon_steps, dt_s, state_weights, force_weight, tol, max_iter, wall_time_budget_s
+  INFO("accepted by the config, refused by mpc::validate:");
+  for (const std::string& r : probe.refused) INFO(r);
+  CHECK(probe.refused == std::vector<std::string>{});
+  // And so a config with force_weight 0 is refused at load, naming the key.
+  const std::string msg = input_error_of(
+      [&] { app::load_run_config(kConfigs / "trot.yaml", {"locomotion.mpc.force_weight=0"}); });
+  CHECK_THAT(msg, Catch::StartsWith("command line: --set locomotion.mpc.force_weight: value '0', expected a number > 0"));
+}
+
+// Issue 22.15: the MPC's friction follows the ground's; a frictionless ground left it 0 for mpc::validate.
+TEST_CASE("a frictionless ground without locomotion.mpc.mu is refused before the first step", "[config][mpc]") {
+  const std::filesystem::path trot = kConfigs / "trot.yaml";
+  const std::string msg = input_error_of([&] { app::prepare(app::load_run_config(trot, {"terrain.friction=0"}), trot); });
+  CHECK_THAT(msg, Catch::Contains("locomotion.mpc.mu") && Catch::Contains("is 0") && Catch::Contains("expected locomotion.mpc.mu in [0.01, 2]"));
+  // With the MPC's mu set it is a valid (if slippery) run.
+  CHECK_NOTHROW(app::prepare(app::load_run_config(trot, {"terrain.friction=0", "locomotion.mpc.mu=0.3"}), trot));
+}
+
+// Issue 22.16: the bomb was expanded to 10^6 nodes before --set refused it (20 s, 0.5 GB).
+TEST_CASE("aliases that expand past the node limit are refused at once, with or without --set", "[config][set]") {
+  const auto dir = test::scratch_dir("laughs_at_once");
+  std::string laughs = "l0: &l0 [0]\n";
+  for (int level = 1; level <= 10; ++level) {
+    laughs += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) laughs += std::string(k ? ", " : "") + "*l" + std::to_string(level - 1);
+    laughs += "]\n";
+  }
+  const auto file = write(dir, "laughs.yaml", kRobot + laughs);
+  // Quick against the 20 s the expansion took: a parse of a 1 kB file.
+  constexpr double kMaxRefusal_s = 1.0;
+  for (const std::vector<std::string>& overrides : {std::vector<std::string>{"seed=1"}, std::vector<std::string>{}}) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string msg = input_error_of([&] { app::load_run_config(file, overrides); });
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    CHECK_THAT(msg, Catch::StartsWith(file.string() + ": line ") &&
+                        Catch::Contains("aliases (*name) expand to more than " + std::to_string(config::kMaxYamlNodes) + " nodes"));
+    CHECK(elapsed_s < kMaxRefusal_s);
+  }
+  // Aliases within the limit still read (and --set through them: "set: through a YAML alias" above).
+  const auto small = write(dir, "small.yaml", kRobot + "stand:\n  kp_Nm_per_rad: &g [1, 2, 3]\n  kd_Nms_per_rad: *g\n");
+  CHECK(*app::load_run_config(small, {"seed=1"}).stand.kd_Nms_per_rad == Vec3(1.0, 2.0, 3.0));
 }

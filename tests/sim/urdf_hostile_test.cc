@@ -300,11 +300,13 @@ TEST_CASE("shipped URDFs still load with their published masses", "[urdf][hostil
   const auto pybullet = test::require_shared("robots/laikago-pybullet/laikago_toes_zup.urdf");
   CHECK(sim::load_urdf(pybullet).total_mass_kg() == Approx(kLaikagoMass_kg).margin(kMassTolerance_kg));
   CHECK_NOTHROW(sim::load_urdf(pybullet.parent_path() / "laikago_toes_zup_lores.urdf"));
-  // These three give the 13.715 kg chassis a zero inertia tensor (the old loader took it).
+  // These three give the 13.715 kg chassis a zero inertia tensor (the old loader took it), and
+  // every leg link too: all 13 are named, in one message.
   for (const char* variant : {"laikago.urdf", "laikago_toes.urdf", "laikago_toes_limits.urdf"}) {
     INFO(variant);
     CHECK_THAT(refusal(pybullet.parent_path() / variant),
-               Catch::Contains("link 'chassis' inertial/inertia") && Catch::Contains("positive-definite"));
+               Catch::Contains("inertial/inertia of 13 links") && Catch::Contains("'chassis' (0, 0, 0)") &&
+                   Catch::Contains("'RR_lower_leg' (0, 0, 0)") && Catch::Contains("positive-definite"));
   }
 }
 
@@ -343,4 +345,49 @@ TEST_CASE("URDF mutations load or throw InputError and nothing else", "[urdf][ho
   }
   INFO("loaded " << loaded << ", refused " << refused);
   CHECK(refused > 0);
+}
+
+// Issue 22.4: urdfdom logs an undefined material twice; the message named the link twice.
+TEST_CASE("URDF: an undefined material is named once, with the accepted form", "[urdf][hostile]") {
+  const auto dir = test::scratch_dir("urdf_hostile_material");
+  const std::string msg = refusal(write(dir, "material.urdf", laikago_with("<material name=\"body\"/>", "<material name=\"nope\"/>")));
+  CHECK_THAT(msg, Catch::Contains("material.urdf") && Catch::Contains("material 'nope'") && Catch::Contains("<color rgba="));
+  std::size_t named = 0;
+  for (std::size_t at = msg.find("material 'nope'"); at != std::string::npos; at = msg.find("material 'nope'", at + 1)) ++named;
+  CHECK(named == 1);
+}
+
+// Issue 22.4: a generator's slip shows in every link; one message names them all.
+TEST_CASE("URDF: every link whose inertia fails the triangle inequality is named, in one line", "[urdf][hostile]") {
+  const auto dir = test::scratch_dir("urdf_hostile_triangle");
+  std::string urdf = read(test::source_dir() / "robots/laikago/laikago.urdf");
+  const std::string hip = "ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.002\" iyz=\"0\" izz=\"0.002\"";
+  const std::string bad = "ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.002\" iyz=\"0\" izz=\"0.004\"";
+  int replaced = 0;
+  for (auto at = urdf.find(hip); at != std::string::npos; at = urdf.find(hip, at + bad.size()), ++replaced)
+    urdf.replace(at, hip.size(), bad);
+  REQUIRE(replaced == 4);  // the four hip motors
+  const std::string msg = refusal(write(dir, "triangle.urdf", urdf));
+  CHECK_THAT(msg, Catch::Contains("triangle.urdf: inertial/inertia of 4 links: ") && Catch::Contains("triangle inequality"));
+  for (const char* link : {"'FL_hip_motor'", "'FR_hip_motor'", "'RL_hip_motor'", "'RR_hip_motor'"}) CHECK_THAT(msg, Catch::Contains(link));
+  CHECK(msg.find('\n') == std::string::npos);
+}
+
+// Issue 22.15: a visual mesh that is a file but no mesh passed the load and failed after the run.
+TEST_CASE("URDF: a mesh file that assimp cannot read as triangles is refused at load", "[urdf][hostile]") {
+  const auto dir = test::scratch_dir("urdf_hostile_not_a_mesh");
+  write(dir, "notes.stl", "these are my notes, not a mesh\n");
+  const std::string box = "<box size=\"0.56 0.17 0.12\"/>";  // the chassis visual
+  const std::string msg = refusal(write(dir, "not_a_mesh.urdf", laikago_with(box, "<mesh filename=\"notes.stl\"/>")));
+  CHECK_THAT(msg, Catch::StartsWith((dir / "not_a_mesh.urdf").string() + ": link 'chassis' visual mesh 'notes.stl': ") &&
+                      Catch::Contains("expected a mesh file with triangles"));
+  // A real mesh of the same shape loads (an ASCII STL tetrahedron).
+  write(dir, "tetra.stl",
+        "solid t\n"
+        "facet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 0.1 0\nvertex 0.1 0 0\nendloop\nendfacet\n"
+        "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 0.1 0 0\nvertex 0 0 0.1\nendloop\nendfacet\n"
+        "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 0.1\nvertex 0 0.1 0\nendloop\nendfacet\n"
+        "facet normal 1 1 1\nouter loop\nvertex 0.1 0 0\nvertex 0 0.1 0\nvertex 0 0 0.1\nendloop\nendfacet\n"
+        "endsolid t\n");
+  CHECK_NOTHROW(sim::load_urdf(write(dir, "mesh.urdf", laikago_with(box, "<mesh filename=\"tetra.stl\"/>"))));
 }
