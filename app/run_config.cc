@@ -31,7 +31,8 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
         if (!item.IsScalar())
           throw input_error(f, "position_limits_rad", "value " + config::flow_text(lim) + ", expected " + kLimitsForm);
   config::ConfigReader::read_file(file, rf, root);
-  if (rf.urdf.path.empty()) throw input_error(f, "urdf", "missing; expected the path of the robot's URDF");
+  if (rf.urdf.path.empty())
+    throw input_error(f, "urdf", "missing; expected the path of the robot's URDF, relative to this file: urdf: robot.urdf");
   std::error_code ec;  // a name too long for the file system is not found, not an exception
   if (!std::filesystem::is_regular_file(rf.urdf.path, ec))
     throw input_error(f, "urdf", "file '" + rf.urdf.path.string() + "' not found");
@@ -55,10 +56,17 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
   for (Leg leg : kAllLegs) {
     const LegNamesConfig& ln = *legs[index(leg)];
     const std::string key = "legs." + std::string(name(leg));
-    if (ln.joints.size() != kJointsPerLeg)
-      throw input_error(f, key + ".joints", "has " + std::to_string(ln.joints.size()) +
-                                                " names; expected 3 (abduction, hip, knee)");
-    if (ln.foot.empty()) throw input_error(f, key + ".foot", "missing; expected the foot link's name");
+    // The accepted form of this leg's entry, for messages.
+    const std::string l(name(leg));
+    const std::string form = l + ": {joints: [" + l + "_abduction, " + l + "_hip, " + l + "_knee], foot: " + l +
+                             "_toe} (the URDF's names)";
+    if (ln.joints.size() != kJointsPerLeg) {
+      std::string given;
+      for (const std::string& j : ln.joints) given += (given.empty() ? "" : ", ") + j;
+      throw input_error(f, key + ".joints", "value [" + given + "] has " + std::to_string(ln.joints.size()) +
+                                                " names; expected 3, abduction, hip, knee: " + form);
+    }
+    if (ln.foot.empty()) throw input_error(f, key + ".foot", "missing; expected the foot link's name: " + form);
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       claim("joint", ln.joints[k], key + ".joints[" + std::to_string(k) + "]");
       rc.legs[index(leg)].joints[k] = ln.joints[k];

@@ -339,3 +339,14 @@ TEST_CASE("validate --set key=value CONFIG: the config is the config, not a seco
   CHECK(code == 2);
   CHECK_THAT(err, Catch::Contains("command line: --set seed"));
 }
+
+TEST_CASE("robot YAML leg entries: a wrong one is quoted with the accepted form", "[bad-input][robot]") {
+  const auto dir = test::scratch_dir("robot_leg_form");
+  auto msg = input_error_of([&] {
+    app::load_robot(write(dir, "two.yaml", laikago_robot_with({{"[FL_abduction, FL_hip, FL_knee]", "[FL_abduction, FL_hip]"}})));
+  });
+  CHECK_THAT(msg, Catch::Contains("legs.FL.joints: value [FL_abduction, FL_hip] has 2 names; expected 3") &&
+                      Catch::Contains("FL: {joints: [FL_abduction, FL_hip, FL_knee], foot: FL_toe}"));
+  msg = input_error_of([&] { app::load_robot(write(dir, "nofoot.yaml", laikago_robot_with({{", foot: RR_toe}", "}"}}))); });
+  CHECK_THAT(msg, Catch::Contains("legs.RR.foot: missing") && Catch::Contains("RR: {joints: [RR_abduction, RR_hip, RR_knee], foot: RR_toe}"));
+}
