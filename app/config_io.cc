@@ -334,8 +334,9 @@ void ConfigReader::finish() const {
 
 namespace {
 
-// Finds a key given twice in one mapping, from the parser's events (a walk of
-// the loaded tree would revisit aliased nodes, and yaml-cpp keeps only the first).
+// Finds a key given twice in one mapping, and counts the nodes with every alias
+// expanded, from the parser's events (a walk of the loaded tree would revisit
+// aliased nodes, and yaml-cpp keeps only the first of two keys).
 class DuplicateKeyFinder : public YAML::EventHandler {
  public:
   explicit DuplicateKeyFinder(std::string file) : file_(std::move(file)) {}
