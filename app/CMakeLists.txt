@@ -15,9 +15,10 @@ set(report_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
 add_custom_command(OUTPUT ${report_assets_cc}
   COMMAND ${CMAKE_COMMAND} -DOUT=${report_assets_cc} -DJS=${CMAKE_CURRENT_SOURCE_DIR}/report/replay.js
           -DCSS=${CMAKE_CURRENT_SOURCE_DIR}/report/report.css -DSWEEP_JS=${CMAKE_CURRENT_SOURCE_DIR}/report/sweep.js
+          -DERRORS_JS=${CMAKE_CURRENT_SOURCE_DIR}/report/errors.js
           -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
-  DEPENDS report/replay.js report/report.css report/sweep.js report/embed.cmake
-  COMMENT "Embedding the report's replay.js and report.css")
+  DEPENDS report/replay.js report/report.css report/sweep.js report/errors.js report/embed.cmake
+  COMMENT "Embedding the report pages' replay.js, sweep.js, errors.js and report.css")
 
 # Every scenario kind is one file, scenario_<kind>.cc (app/scenario.h lists them).
 file(GLOB scenario_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario_*.cc)

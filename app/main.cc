@@ -227,7 +227,9 @@ int run_command(CommandLine c, bool validate_only) {
                          "config.resolved.yaml, %d PNG plot(s)%s\n",
                  out.c_str(), plots, config.video.enabled ? (", " + config.video.file).c_str() : "");
   }
-  if (const int signal = app::stop_signal()) {
+  // The summary decides: a signal after summary.json was composed is not the run's outcome (docs/reliability.md).
+  if (result.summary.value("interrupted", false)) {
+    const int signal = app::stop_signal();
     std::fprintf(stderr, "quadsim: interrupted by %s at t = %.4g s; outputs written\n",
                  app::signal_name(signal).c_str(), result.summary["sim_time_s"].get<double>());
     return kExitSignalBase + signal;

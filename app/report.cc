@@ -17,6 +17,7 @@ namespace quadsim::app {
 // The page's own source files (app/report/), embedded by app/report/embed.cmake.
 extern const std::string_view kEmbeddedReplayJs;
 extern const std::string_view kEmbeddedReportCss;
+extern const std::string_view kEmbeddedErrorsJs;
 
 namespace {
 
@@ -26,6 +27,84 @@ using report::Log;
 using report::number;
 using report::read_file;
 using report::Timeline;
+
+// What a key of summary.json must hold for the page to read it.
+enum class Expect { kBool, kNumber, kNumberOrNull, kInteger, kString, kStringOrNull, kObject, kObjectOrNull, kArray };
+
+bool holds(const nlohmann::json& v, Expect e) {
+  switch (e) {
+    case Expect::kBool: return v.is_boolean();
+    case Expect::kNumber: return v.is_number();
+    case Expect::kNumberOrNull: return v.is_number() || v.is_null();
+    case Expect::kInteger: return v.is_number_integer();
+    case Expect::kString: return v.is_string();
+    case Expect::kStringOrNull: return v.is_string() || v.is_null();
+    case Expect::kObject: return v.is_object();
+    case Expect::kObjectOrNull: return v.is_object() || v.is_null();
+    case Expect::kArray: return v.is_array();
+  }
+  return false;
+}
+
+const char* expected_text(Expect e) {
+  switch (e) {
+    case Expect::kBool: return "true or false";
+    case Expect::kNumber: return "a number";
+    case Expect::kNumberOrNull: return "a number or null";
+    case Expect::kInteger: return "an integer";
+    case Expect::kString: return "a string";
+    case Expect::kStringOrNull: return "a string or null";
+    case Expect::kObject: return "an object";
+    case Expect::kObjectOrNull: return "an object or null";
+    case Expect::kArray: return "an array";
+  }
+  return "";
+}
+
+// A bad value as the message quotes it: its JSON, cut short when long.
+std::string quoted(const nlohmann::json& v) {
+  constexpr std::size_t kMaxQuoted = 60;
+  const std::string text = v.dump();
+  return text.size() <= kMaxQuoted ? text : text.substr(0, kMaxQuoted) + "...";
+}
+
+// key, when obj has it, holds what e says; where names obj in the message ("" at the top).
+void expect_key(const std::string& file, const nlohmann::json& obj, const std::string& where, const char* key, Expect e) {
+  const auto it = obj.find(key);
+  if (it == obj.end() || holds(*it, e)) return;
+  throw input_error(file, where + key, "value " + quoted(*it) + ": expected " + expected_text(e));
+}
+
+// Every key of summary.json the page and its timeline read, checked before anything is written:
+// a summary edited by hand or by another tool is bad input named here, never an exception deep in the page.
+void check_summary(const fs::path& path, const Summary& s) {
+  const std::string file = path.string();
+  if (!s.is_object()) throw input_error(file, "top level", "value " + quoted(s) + ": expected an object (a run's summary)");
+  for (const char* k : {"fell", "diverged", "interrupted"}) expect_key(file, s, "", k, Expect::kBool);
+  for (const char* k : {"fell_at_s", "diverged_at_s", "interrupted_at_s"}) expect_key(file, s, "", k, Expect::kNumberOrNull);
+  for (const char* k : {"config_path", "git_revision", "diverged_where"}) expect_key(file, s, "", k, Expect::kString);
+  expect_key(file, s, "", "signal", Expect::kStringOrNull);
+  expect_key(file, s, "", "segment_settle_s", Expect::kNumber);
+  for (const char* k : {"early_contacts", "lost_contacts"}) expect_key(file, s, "", k, Expect::kInteger);
+  expect_key(file, s, "", "video", Expect::kObjectOrNull);
+  if (s.contains("video") && s["video"].is_object()) expect_key(file, s["video"], "video.", "file", Expect::kStringOrNull);
+  for (const char* list : {"segments", "gait_changes"}) {
+    expect_key(file, s, "", list, Expect::kArray);
+    if (!s.contains(list)) continue;
+    for (std::size_t i = 0; i < s[list].size(); ++i) {
+      const std::string where = std::string(list) + "[" + std::to_string(i) + "]";
+      const nlohmann::json& item = s[list][i];
+      if (!item.is_object()) throw input_error(file, where, "value " + quoted(item) + ": expected an object");
+      if (std::string(list) == "segments") {
+        expect_key(file, item, where + ".", "command", Expect::kObject);
+      } else {
+        expect_key(file, item, where + ".", "gait", Expect::kString);
+        expect_key(file, item, where + ".", "requested_at_s", Expect::kNumber);
+        expect_key(file, item, where + ".", "in_effect_from_s", Expect::kNumberOrNull);
+      }
+    }
+  }
+}
 
 std::string json_cell(const nlohmann::json& v) {
   if (v.is_string()) return html_escape(v.get<std::string>());
@@ -44,7 +123,8 @@ std::string summary_table(const Summary& summary) {
       out += "<table class=\"nested\">";
       for (const auto& [k, v] : value.items()) out += "<tr><th>" + html_escape(k) + "</th><td>" + json_cell(v) + "</td></tr>";
       out += "</table>";
-    } else if (value.is_array() && !value.empty() && value.front().is_object()) {
+    } else if (value.is_array() && !value.empty() &&
+               std::all_of(value.begin(), value.end(), [](const nlohmann::json& v) { return v.is_object(); })) {
       // Per-segment figures: one row per segment, one column per key of the first.
       out += "<table class=\"nested\"><tr>";
       for (const auto& [k, v] : value.front().items()) out += "<th>" + html_escape(k) + "</th>";
@@ -121,33 +201,10 @@ std::string page(const fs::path& out_dir, const Summary& summary, const Timeline
                  const std::string& config_text, bool replay) {
   const std::string title = fs::path(summary.value("config_path", std::string("run"))).filename().string() + " @ " +
                             summary.value("git_revision", std::string("?"));
-  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>quadsim report: " +
-                  html_escape(title) + "</title>\n<link rel=\"stylesheet\" href=\"report/report.css\">\n";
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n" + csp_meta() +
+                  "<title>quadsim report: " + html_escape(title) + "</title>\n<link rel=\"stylesheet\" href=\"report/report.css\">\n";
   // First of all scripts: catches errors of every later one for the page's self-check.
-  h += R"(<script>
-window.QUADSIM_ERRORS = [];
-// Errors after the self-check was written go into it too.
-function quadsimError(text) {
-  QUADSIM_ERRORS.push(text);
-  var pre = document.getElementById('quadsim-test');
-  if (!pre) return;
-  var check = pre.textContent ? JSON.parse(pre.textContent) : { ready: false };
-  check.errors = QUADSIM_ERRORS;
-  pre.textContent = JSON.stringify(check);
-}
-// Capture phase: a script or image that fails to load reports here too.
-window.addEventListener('error', function (e) {
-  quadsimError(e.message ? e.message + ' (' + (e.filename || '') + ':' + (e.lineno || 0) + ')'
-                         : 'cannot load ' + (e.target && (e.target.src || e.target.href)));
-}, true);
-(function () {
-  var original = console.error;
-  console.error = function () { quadsimError(Array.prototype.join.call(arguments, ' ')); original.apply(console, arguments); };
-})();
-</script>
-</head>
-<body>
-)";
+  h += "<script src=\"report/errors.js\"></script>\n</head>\n<body>\n";
   h += "<header><h1>quadsim report</h1><p>" + html_escape(title) + "</p></header>\n<main>\n";
   const bool fell = summary.value("fell", false), diverged = summary.value("diverged", false);
   h += std::string("<p class=\"outcome ") + (fell || diverged ? "bad" : "ok") + "\" id=\"outcome\">" +
@@ -178,13 +235,14 @@ window.addEventListener('error', function (e) {
   h += segment_table(summary);
   h += "<section><h2>Events</h2>\n<table class=\"events\" id=\"timeline\"><tr><th>t, s</th><th>kind</th><th>event</th></tr>\n";
   for (const Event& e : tl.events)
-    h += "<tr class=\"event-" + e.kind + "\" data-kind=\"" + e.kind + "\" data-t=\"" + number(e.t_s) + "\"><td>" +
-         number(e.t_s) + "</td><td>" + e.kind + "</td><td>" + html_escape(e.text) + "</td></tr>\n";
+    h += "<tr class=\"event-" + html_escape(e.kind) + "\" data-kind=\"" + html_escape(e.kind) + "\" data-t=\"" +
+         number(e.t_s) + "\"><td>" + number(e.t_s) + "</td><td>" + html_escape(e.kind) + "</td><td>" + html_escape(e.text) +
+         "</td></tr>\n";
   h += "</table>\n";
   for (const std::string& n : tl.notes) h += "<p class=\"note\">" + html_escape(n) + "</p>\n";
   h += "</section>\n";
   const std::string video = video_file(out_dir, summary);
-  if (!video.empty()) h += "<section><h2>Video</h2><video controls src=\"" + html_escape(video) + "\"></video></section>\n";
+  if (!video.empty()) h += "<section><h2>Video</h2><video controls src=\"" + file_url(video) + "\"></video></section>\n";
   const std::vector<std::string> plots = plot_files(out_dir);
   if (!plots.empty()) {
     h += "<section><h2>Plots</h2>\n<div class=\"plots\">\n";
@@ -192,9 +250,9 @@ window.addEventListener('error', function (e) {
       // The vector version the plot scripts write beside each PNG, linked when it is there.
       const std::string svg = fs::path(p).replace_extension(".svg").string();
       const std::string svg_link = fs::is_regular_file(out_dir / svg)
-                                       ? " (<a class=\"svg\" href=\"" + html_escape(svg) + "\">SVG</a>)" : std::string();
-      h += "<figure><a href=\"" + html_escape(p) + "\"><img src=\"" + html_escape(p) + "\" alt=\"" + html_escape(p) +
-           "\"></a><figcaption><a class=\"png\" href=\"" + html_escape(p) + "\">" + html_escape(p) + "</a>" + svg_link +
+                                       ? " (<a class=\"svg\" href=\"" + file_url(svg) + "\">SVG</a>)" : std::string();
+      h += "<figure><a href=\"" + file_url(p) + "\"><img src=\"" + file_url(p) + "\" alt=\"" + html_escape(p) +
+           "\"></a><figcaption><a class=\"png\" href=\"" + file_url(p) + "\">" + html_escape(p) + "</a>" + svg_link +
            "</figcaption></figure>\n";
     }
     h += "</div></section>\n";
@@ -210,18 +268,22 @@ window.addEventListener('error', function (e) {
 }
 
 void write_report_impl(const fs::path& out_dir, const RunConfig& config, const Summary& summary) {
-  const fs::path assets = out_dir / kReportAssetsDir;
-  write_report_assets(assets);
+  // Everything read and made first: a bad input leaves nothing written.
   const Log log = report::read_log(out_dir / "log.csv");
   const bool replay = log.find("base_x_m") >= 0 && log.find("base_yaw_rad") >= 0;
   const Timeline tl = report::timeline(config, summary, log);
-  if (replay) {
-    write_file_atomically(assets / "scene.js", scene_js(config, log, tl));
-    write_file_atomically(assets / "log.js", report::log_js(log, config.log.rate_hz));
-  }
+  const std::string scene = replay ? scene_js(config, log, tl) : std::string();
+  const std::string log_data = replay ? report::log_js(log, config.log.rate_hz) : std::string();
   const fs::path resolved = out_dir / "config.resolved.yaml";
   const std::string config_text = fs::exists(resolved) ? read_file(resolved) : std::string();
-  write_file_atomically(out_dir / kReportFileName, page(out_dir, summary, tl, config_text, replay));
+  const std::string html = page(out_dir, summary, tl, config_text, replay);
+  const fs::path assets = out_dir / kReportAssetsDir;
+  write_report_assets(assets);
+  if (replay) {
+    write_file_atomically(assets / "scene.js", scene);
+    write_file_atomically(assets / "log.js", log_data);
+  }
+  write_file_atomically(out_dir / kReportFileName, html);
 }
 
 }  // namespace
@@ -235,10 +297,32 @@ std::string html_escape(std::string_view text) {
       case '<': out += "&lt;"; break;
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
       default: out += c;
     }
   }
   return out;
+}
+
+std::string file_url(std::string_view relative_path) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string out = "./";
+  for (const char c : relative_path) {
+    const auto u = static_cast<unsigned char>(c);
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (alnum || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      out += c;
+    } else {
+      out += '%';
+      out += kHex[u >> 4];
+      out += kHex[u & 0xF];
+    }
+  }
+  return out;
+}
+
+std::string csp_meta() {
+  return std::string("<meta http-equiv=\"Content-Security-Policy\" content=\"") + kReportContentSecurityPolicy + "\">\n";
 }
 
 void write_report_assets(const fs::path& dir) {
@@ -256,6 +340,7 @@ void write_report_assets(const fs::path& dir) {
     s << in.rdbuf();
     write_file_atomically(dir / from.filename(), s.str());
   }
+  write_file_atomically(dir / "errors.js", kEmbeddedErrorsJs);
   write_file_atomically(dir / "replay.js", kEmbeddedReplayJs);
   write_file_atomically(dir / "report.css", kEmbeddedReportCss);
 }
@@ -279,6 +364,7 @@ void write_report_from_dir(const fs::path& out_dir) {
   } catch (const nlohmann::json::exception& e) {
     throw input_error((out_dir / "summary.json").string(), "json", e.what());
   }
+  check_summary(out_dir / "summary.json", summary);
   const RunConfig config = load_run_config(out_dir / "config.resolved.yaml");
   const OutDirLock lock(out_dir);  // not while a run writes there
   write_report_impl(out_dir, config, summary);

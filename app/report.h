@@ -3,7 +3,7 @@
 // an interactive 3D replay (three.js), and works offline from file://.
 //
 // Beside the page, in <out>/report/: three.min.js and OrbitControls.js copied
-// from Debian's libjs-three (kThreeDir), the page's own replay.js and
+// from Debian's libjs-three (kThreeDir), the page's own errors.js, replay.js and
 // report.css (app/report/, embedded at build time), scene.js (the robot's URDF
 // geometry, the terrain, the events; window.QUADSIM_SCENE) and log.js (the log
 // channels the replay needs, as columns; window.QUADSIM_LOG). Scripts assign
@@ -17,7 +17,9 @@
 //
 // What throws: OutputError when a file cannot be written (as every output of a
 // run) or libjs-three is missing; InputError (write_report_from_dir) when the
-// directory is not a finished run's or its inputs (robot, URDF) cannot be read.
+// directory is not a finished run's, its inputs (robot, URDF) cannot be read,
+// a key of summary.json the page reads has the wrong type, or a row of log.csv
+// is not one number per column; nothing is written then.
 #pragma once
 
 #include <filesystem>
@@ -49,9 +51,21 @@ void write_report_from_dir(const std::filesystem::path& out_dir);
 // filterable (app/report/sweep.js), each id linking to the point's report.html.
 void write_sweep_report(const std::filesystem::path& out_dir, const Summary& sweep);
 
+// What both pages may load: their own files beside them, nothing inline (a string
+// from a config, summary or sweep file that escaped its escaping could not run),
+// nothing from elsewhere. 'self' on file:// is the page's own directory tree.
+inline constexpr const char* kReportContentSecurityPolicy =
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; media-src 'self'; "
+    "base-uri 'none'; form-action 'none'";
+
 // For other pages (a sweep's report): the shared assets (three.js,
-// OrbitControls, report.css, replay.js) into dir, and HTML escaping.
+// OrbitControls, report.css, errors.js, replay.js) into dir; HTML escaping
+// (& < > " '); a file in the page's directory as a relative URL ("./", every
+// byte but letters, digits and -._~/ percent-encoded, so a name is never a
+// scheme such as javascript:); the policy's <meta> element.
 void write_report_assets(const std::filesystem::path& dir);
 std::string html_escape(std::string_view text);
+std::string file_url(std::string_view relative_path);
+std::string csp_meta();
 
 }  // namespace quadsim::app

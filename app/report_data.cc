@@ -184,25 +184,45 @@ std::string read_file(const fs::path& file) {
 }
 
 Log read_log(const fs::path& file) {
-  std::istringstream in(read_file(file));
+  const std::string text = read_file(file);
   Log log;
-  std::string line;
-  if (!std::getline(in, line) || line.empty()) throw input_error(file.string(), "header", "missing");
-  std::istringstream header(line);
+  std::size_t at = text.find('\n');
+  if (text.empty() || at == 0) throw input_error(file.string(), "header", "missing");
+  std::istringstream header(text.substr(0, at));
   for (std::string name; std::getline(header, name, ',');) log.channels.push_back(name);
   log.columns.resize(log.channels.size());
-  // A row cut short (an interrupted run) ends the log.
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    const char* p = line.c_str();
-    while (*p != '\0') {
-      char* end = nullptr;
-      row.push_back(std::strtod(p, &end));
-      if (end == p) break;
-      p = *end == ',' ? end + 1 : end;
+  // Every whole line (ending in a newline) is a row of numbers, one a channel; the writer ends each
+  // row with its newline, so only a last line without one is a row cut short (a killed run): dropped, and said.
+  std::vector<double> row;
+  for (std::size_t line_no = 2, begin = at + 1; begin < text.size(); ++line_no) {
+    at = text.find('\n', begin);
+    if (at == std::string::npos) {
+      log.cut_short_row = true;
+      break;
     }
-    if (row.size() != log.channels.size()) break;
+    const std::string line = text.substr(begin, at - begin);
+    const std::string where = "row " + std::to_string(line_no - 1) + " (line " + std::to_string(line_no) + ")";
+    row.clear();
+    for (std::size_t cell_begin = 0;;) {
+      const std::size_t comma = std::min(line.find(',', cell_begin), line.size());
+      const std::string cell = line.substr(cell_begin, comma - cell_begin);
+      if (row.size() == log.channels.size())
+        throw input_error(file.string(), where, "more cells than the header's " + std::to_string(log.channels.size()) +
+                                                    " columns");
+      const std::string column = "column " + std::to_string(row.size() + 1) + " (" + log.channels[row.size()] + ")";
+      char* end = nullptr;
+      const double x = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || end != cell.c_str() + cell.size())
+        throw input_error(file.string(), where + ", " + column, "value '" + cell + "': expected a number");
+      row.push_back(x);
+      if (comma == line.size()) break;
+      cell_begin = comma + 1;
+    }
+    if (row.size() != log.channels.size())
+      throw input_error(file.string(), where, std::to_string(row.size()) + " cells: expected " +
+                                                  std::to_string(log.channels.size()) + ", one for each header column");
     for (std::size_t c = 0; c < row.size(); ++c) log.columns[c].push_back(row[c]);
+    begin = at + 1;
   }
   return log;
 }
@@ -285,12 +305,17 @@ Timeline timeline(const RunConfig& config, const Summary& summary, const Log& lo
   } else {
     tl.notes.push_back("This scenario logs no gait, command, push or contact events.");
   }
+  if (log.cut_short_row)
+    tl.notes.push_back("log.csv ends in a row without its newline (the run was killed while writing it): that row is "
+                       "left out; the replay ends at the last whole row.");
   auto at = [&](const char* key) { return summary.contains(key) && summary[key].is_number() ? summary[key].get<double>() : -1.0; };
   if (summary.value("fell", false)) tl.events.push_back({at("fell_at_s"), "fall", "fell (base too low or tilted)"});
   if (summary.value("diverged", false))
     tl.events.push_back({at("diverged_at_s"), "diverged", "diverged: " + summary.value("diverged_where", std::string())});
   if (summary.value("interrupted", false))
-    tl.events.push_back({at("interrupted_at_s"), "interrupted", "interrupted by " + summary.value("signal", std::string("a signal"))});
+    tl.events.push_back({at("interrupted_at_s"), "interrupted",
+                         "interrupted by " + (summary.contains("signal") && summary["signal"].is_string()
+                                                  ? summary["signal"].get<std::string>() : std::string("a signal"))});
   std::stable_sort(tl.events.begin(), tl.events.end(), [](const Event& a, const Event& b) { return a.t_s < b.t_s; });
   return tl;
 }

@@ -12,14 +12,16 @@
 
 namespace quadsim::app::report {
 
-// log.csv as columns; a last row cut short (an interrupted run) is dropped.
+// log.csv as columns; a last row cut short (no newline: a killed run) is dropped.
 struct Log {
   std::vector<std::string> channels;
   std::vector<std::vector<double>> columns;
+  bool cut_short_row = false;  // the file ended in a row without its newline
   int find(const std::string& name) const;  // -1 if absent
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
 };
-// Throws InputError when the file cannot be read or has no header.
+// Throws InputError when the file cannot be read, has no header, or a whole
+// row is not one number per header column (naming the row and column).
 Log read_log(const std::filesystem::path& file);
 std::string read_file(const std::filesystem::path& file);
 

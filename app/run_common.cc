@@ -67,6 +67,34 @@ void check_inside(const std::string& path, const RunOptions& options, const std:
     throw input_error(options.config_path.string(), key,
                       "value '" + path + "' leaves the out directory; outputs stay inside it (name another on the command line)");
 }
+// For tests of a signal that comes once summary.json is written (tests/app/reliability_test.cc): with
+// QUADSIM_TEST_AFTER_SUMMARY_FIFO naming a FIFO, the run writes one line to it there and then waits until
+// the test, having sent its signal, opens the FIFO for writing and closes it. Unset: nothing.
+void after_summary_test_hook() {
+  const char* fifo = std::getenv("QUADSIM_TEST_AFTER_SUMMARY_FIFO");
+  if (fifo == nullptr) return;
+  const auto open_fifo = [&](int flags) {
+    int fd = -1;
+    while ((fd = ::open(fifo, flags | O_CLOEXEC)) < 0 && errno == EINTR) {
+    }
+    if (fd < 0)
+      throw std::runtime_error(std::string("QUADSIM_TEST_AFTER_SUMMARY_FIFO: cannot open ") + fifo + ": " +
+                               std::strerror(errno));
+    return fd;
+  };
+  static constexpr char kWritten[] = "summary.json written\n";
+  int fd = open_fifo(O_WRONLY);
+  while (::write(fd, kWritten, sizeof kWritten - 1) < 0 && errno == EINTR) {
+  }
+  ::close(fd);
+  fd = open_fifo(O_RDONLY);
+  char buf[64];
+  for (ssize_t n = 1; n != 0;) {
+    n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno != EINTR) break;
+  }
+  ::close(fd);
+}
 }  // namespace
 
 void install_stop_signals() {
@@ -207,6 +235,7 @@ void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions
   write_report(options.out_dir, config, s);
   s["report_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - report_start).count();
   write_atomically(options.out_dir / "summary.json", s.dump(2) + "\n");
+  after_summary_test_hook();
 }
 
 void record_outcome(const RunOutcome& o, RunResult& result) {

@@ -1,16 +1,17 @@
 // sweep_report.html: the sweep table, sortable (click a heading) and filterable
 // (text over the whole row, and status), with a link to each point's own
-// report.html. The data is window.QUADSIM_SWEEP (sweep.json, embedded in the
-// page). The URL hash sets the start state: #filter=fell&status=failed&sort=wall_s&desc=1.
+// report.html. The data is sweep.json, embedded in the page as a JSON block
+// (<script type="application/json" id="quadsim-sweep-data">, never run). Every
+// string from it reaches the page escaped (escapeHtml) or as text. The URL hash
+// sets the start state: #filter=fell&status=failed&sort=wall_s&desc=1.
 //
 // The page writes its self-check into <pre id="quadsim-test"> as JSON (errors,
-// rows total and shown, the sort column and the first row's id) for the
-// browser tests.
+// rows total and shown, the sort column, the first row's id and the headings'
+// text) for the browser tests.
 (function () {
   'use strict';
-  var check = { errors: [], ready: false };
-  window.addEventListener('error', function (e) { check.errors.push(String(e.message)); });
-  var SWEEP = window.QUADSIM_SWEEP;
+  var check = { errors: window.QUADSIM_ERRORS || [], ready: false };
+  var SWEEP = JSON.parse(document.getElementById('quadsim-sweep-data').textContent);
   var axes = SWEEP.axes, metrics = SWEEP.metrics;
 
   function label(v) {
@@ -78,12 +79,12 @@
     var rows = SWEEP.points.filter(keep).sort(compare);
     var html = '<thead><tr>' + columns.map(function (c) {
       var mark = c.name === state.sort ? (state.desc ? ' \u25bc' : ' \u25b2') : '';
-      return '<th data-col="' + c.name + '">' + escapeHtml(c.name) + mark + '</th>';
+      return '<th data-col="' + escapeHtml(c.name) + '">' + escapeHtml(c.name) + mark + '</th>';
     }).join('') + '</tr></thead><tbody>';
     rows.forEach(function (p) {
       html += '<tr class="' + (p.success ? 'pass' : 'fail') + '">' + columns.map(function (c) {
         var text = escapeHtml(label(c.get(p)));
-        if (c.link && p.has_report) text = '<a href="points/' + encodeURIComponent(p.id) + '/report.html">' + text + '</a>';
+        if (c.link && p.has_report) text = '<a href="points/' + escapeHtml(encodeURIComponent(p.id)) + '/report.html">' + text + '</a>';
         return '<td>' + text + '</td>';
       }).join('') + '</tr>';
     });
@@ -95,10 +96,12 @@
     check.desc = state.desc;
     check.first_id = rows.length ? rows[0].id : null;
     check.links = table.querySelectorAll('a').length;
+    check.headings = Array.prototype.map.call(table.querySelectorAll('th'), function (th) { return th.textContent; });
   }
 
   function escapeHtml(s) {
-    return String(s).replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;').replace(/"/g, '&quot;');
+    return String(s).replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;').replace(/"/g, '&quot;')
+      .replace(/'/g, '&#39;');
   }
 
   table.addEventListener('click', function (e) {

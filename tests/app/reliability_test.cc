@@ -195,6 +195,57 @@ TEST_CASE("SIGINT, SIGTERM and SIGHUP stop the run at the next step with a summa
   }
 }
 
+namespace {
+// True once the process has exited (a zombie not yet reaped), without reaping it.
+bool exited(pid_t pid) {
+  const std::string stat = test::read_text("/proc/" + std::to_string(pid) + "/stat");
+  const auto close = stat.rfind(')');
+  return close == std::string::npos || close + 2 >= stat.size() || stat[close + 2] == 'Z';
+}
+}  // namespace
+
+TEST_CASE("a signal that arrives after summary.json is written leaves the run's own exit code, as the summary says",
+          "[reliability][signals]") {
+  // The run's test hook (app/run_common.cc): once summary.json is written it says so on the FIFO and
+  // waits until the test, having sent SIGINT, opens the FIFO for writing. No sleep decides the moment.
+  const auto root = test::scratch_dir("reliability_signal_after_summary");
+  const auto out = root / "out";
+  const auto fifo = root / "after_summary.fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  QuadsimProcess run({"run", kStand, "--out", out.string(), "--quiet", "--duration", "0.5"}, root, {},
+                     {"QUADSIM_TEST_AFTER_SUMMARY_FIFO=" + fifo.string()});
+  REQUIRE(run.started());
+  // Non-blocking opens and polls: a quadsim that exits without the hook fails the test, never hangs it.
+  const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  REQUIRE(reader >= 0);
+  std::string said;
+  const bool heard = test::wait_until([&] {
+    char buf[64];
+    const ssize_t n = ::read(reader, buf, sizeof buf);
+    if (n > 0) said.append(buf, static_cast<std::size_t>(n));
+    return said.find('\n') != std::string::npos || exited(run.pid());
+  }, kStartTimeout_s);
+  ::close(reader);
+  INFO("stderr: " << run.err());
+  REQUIRE(heard);
+  REQUIRE(said == "summary.json written\n");
+  const auto summary = nlohmann::json::parse(test::read_text(out / "summary.json"));
+  REQUIRE(summary["interrupted"] == false);  // written before the signal
+  REQUIRE(::kill(run.pid(), SIGINT) == 0);
+  int writer = -1;
+  REQUIRE(test::wait_until([&] {
+    writer = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);  // ENXIO until quadsim opens it to read
+    return writer >= 0 || exited(run.pid());
+  }, kStartTimeout_s));
+  if (writer >= 0) ::close(writer);
+  const int status = run.wait();
+  INFO("stderr: " << run.err());
+  // The record and the exit code agree: the run finished (exit 0) and its summary says it was not interrupted.
+  CHECK(exit_code(status) == 0);
+  CHECK(nlohmann::json::parse(test::read_text(out / "summary.json")) == summary);
+  CHECK(run.err().find("interrupted") == std::string::npos);
+}
+
 TEST_CASE("a run interrupted while recording finalises its video", "[reliability][signals][video]") {
   if (::access("/usr/bin/ffmpeg", X_OK) != 0 || ::access("/usr/bin/ffprobe", X_OK) != 0) {
     WARN("skipped: no /usr/bin/ffmpeg and ffprobe");

@@ -1,7 +1,8 @@
 # The run report in a real browser: headless Chromium (Debian's chromium) loads
 # report.html from file:// and reads back the page's self-check (app/report/replay.js).
 # Labelled "report" (ctest -L report); never skipped: no chromium is a failure.
-add_executable(report_tests report_browser_test.cc)
+# report_input_test.cc: `quadsim report` on a run's files edited into bad input (no browser).
+add_executable(report_tests report_browser_test.cc report_input_test.cc)
 target_link_libraries(report_tests PRIVATE Catch2::Catch2WithMain quadsim_app nlohmann_json::nlohmann_json)
 target_compile_definitions(report_tests PRIVATE
   QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}"

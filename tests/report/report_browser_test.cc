@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/report.h"
 #include "chromium.h"
 #include "quadsim_process.h"
 #include "test_paths.h"
@@ -372,4 +374,178 @@ TEST_CASE("report browser: a sweep's page lists its points, sorts, filters and l
   REQUIRE(r.exit_code == 0);
   CHECK(fs::file_size(png) > kMinScreenshotBytes);
   std::printf("sweep report screenshot: %s\n", png.c_str());
+}
+
+namespace {
+
+// Markup that would show if a string reached a page unescaped: an element of class pwn, a handler and a
+// script that mark the body, and the ends of every element a string is put in. No comma, slash-free
+// variant for file names and log columns.
+const std::string kHostile =
+    "\"'><b class=pwn>b</b><img src=x onerror=\"document.body.dataset.pwned=1\"><script>document.body.dataset.pwned=1"
+    "</script></pre></td></title><!--<script>";
+const std::string kHostileName = "\"'><b class=pwn>&amp;";
+std::string hostile(const std::string& field) { return field + ":" + kHostile; }
+
+// Text as Chromium's --dump-dom writes a text node: & < > escaped, quotes as they are.
+std::string html_escaped_text(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += c == '&' ? "&amp;" : c == '<' ? "&lt;" : c == '>' ? "&gt;" : std::string(1, c);
+  return out;
+}
+
+// The page's inline scripts: script elements without src (a JSON data block is not run and not counted).
+int inline_scripts(const std::string& html) {
+  const std::regex script(R"re(<script(\s[^>]*)?>)re", std::regex::icase);
+  int n = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), script); it != std::sregex_iterator(); ++it) {
+    const std::string attrs = (*it)[1].str();
+    if (attrs.find("src=") == std::string::npos && attrs.find("type=\"application/json\"") == std::string::npos) ++n;
+  }
+  return n;
+}
+
+// Nothing hostile ran or became markup: no pwn element, no mark on the body, no planted image.
+void check_inert(const std::string& dom) {
+  CHECK(dom.find("class=\"pwn\"") == std::string::npos);
+  CHECK(dom.find("data-pwned") == std::string::npos);
+  CHECK(dom.find("<img src=\"x\"") == std::string::npos);
+  CHECK(dom.find("href=\"javascript:") == std::string::npos);
+}
+
+fs::path first_png(const fs::path& dir) {
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".png") return e.path();
+  FAIL("no PNG in " << dir);
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("report browser: hostile strings from the summary, config, log header and file names show as text and never run",
+          "[report][browser][security]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_hostile");
+  const fs::path out = scratch / "out";
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/trot.yaml").string(), "--out", out.string(),
+                       "--duration", "0.6", "--quiet"},
+                      scratch) == 0);
+  // Every string of the summary the page shows: the title's, the outcome's events, gait changes, a segment's
+  // command, a key and value of the table, a nested table and an array of objects.
+  json s = json::parse(read_text(out / "summary.json"));
+  s["config_path"] = "/runs/" + hostile("config_path");
+  s["git_revision"] = hostile("git_revision");
+  s["diverged"] = true;
+  s["diverged_at_s"] = 0.2;
+  s["diverged_where"] = hostile("diverged_where");
+  s["interrupted"] = true;
+  s["interrupted_at_s"] = 0.3;
+  s["signal"] = hostile("signal");
+  s["gait_changes"] = json::array({{{"gait", hostile("gait")}, {"requested_at_s", 0.1}, {"in_effect_from_s", 0.15}},
+                                   {{"gait", hostile("gait_pending")}, {"requested_at_s", 0.5}, {"in_effect_from_s", nullptr}}});
+  REQUIRE(!s["segments"].empty());
+  s["segments"][0]["command"]["gait"] = hostile("segment_gait");
+  s[hostile("key")] = hostile("value");
+  s["nested"] = {{hostile("nested_key"), hostile("nested_value")}};
+  s["rows"] = json::array({{{hostile("row_key"), hostile("row_value")}}});
+  quadsim::test::write_text(out / "summary.json", s.dump(2));
+  // The config as shown (a comment line survives in the page's <pre>).
+  quadsim::test::write_text(out / "config.resolved.yaml", "# " + hostile("config") + "\n" + read_text(out / "config.resolved.yaml"));
+  // Two log columns: one the page lists nowhere, one the replay loads (a leg's "_m" channel, into log.js).
+  {
+    std::istringstream in(read_text(out / "log.csv"));
+    std::string line, log;
+    std::getline(in, line);
+    log = line + "," + kHostileName + ",FR_" + kHostileName + "_m\n";
+    while (std::getline(in, line)) log += line + ",0,0\n";
+    quadsim::test::write_text(out / "log.csv", log);
+  }
+  // A plot whose name is markup, and one named like a javascript: URL.
+  const fs::path png = first_png(out);
+  fs::copy_file(png, out / (kHostileName + ".png"));
+  fs::copy_file(png, out / "javascript:document.body.dataset.pwned=1;x.png");
+  fs::remove(out / "report.html");
+  REQUIRE(run_quadsim({"report", out.string()}, scratch) == 0);
+
+  const std::string html = read_text(out / "report.html");
+  CHECK(inline_scripts(html) == 0);
+  CHECK_THAT(html, Catch::Contains("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'self';"));
+  CHECK_THAT(html, Catch::Contains("href=\"./javascript%3Adocument.body.dataset.pwned%3D1%3Bx.png\""));
+  const std::string dom = dump_dom(out, "test=1", scratch);
+  const json check = self_check(dom);
+  INFO("self-check: " << check.dump());
+  REQUIRE(check.value("ready", false));
+  CHECK(check["errors"].empty());
+  check_inert(dom);
+  // Shown as text: each field's payload, escaped once, in the page the browser built.
+  for (const char* field : {"config_path", "git_revision", "diverged_where", "signal", "gait", "gait_pending", "segment_gait",
+                            "key", "value", "nested_key", "nested_value", "row_key", "row_value", "config"}) {
+    INFO("field " << field);
+    CHECK(dom.find(html_escaped_text(hostile(field))) != std::string::npos);
+  }
+}
+
+TEST_CASE("report browser: the page's Content-Security-Policy stops an inline script planted in report.html",
+          "[report][browser][security]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_csp");
+  const fs::path out = scratch / "out";
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/stand.yaml").string(), "--out", out.string(),
+                       "--duration", "0.3", "--quiet"},
+                      scratch) == 0);
+  // What an escaping bug would let through: an inline script and an inline handler.
+  std::string html = read_text(out / "report.html");
+  const std::size_t body_end = html.rfind("</body>");
+  REQUIRE(body_end != std::string::npos);
+  html.insert(body_end, "<script>document.body.dataset.pwned=1</script><img src=x onerror=\"document.body.dataset.pwned=1\">\n");
+  quadsim::test::write_text(out / "report.html", html);
+  const std::string dom = dump_dom(out, "", scratch);
+  const json check = self_check(dom);
+  INFO("self-check: " << check.dump());
+  CHECK(dom.find("data-pwned") == std::string::npos);
+  // The page itself saw the policy at work, and says so in its self-check.
+  bool blocked = false;
+  for (const json& e : check["errors"]) blocked = blocked || e.get<std::string>().find("Content-Security-Policy blocked") == 0;
+  CHECK(blocked);
+}
+
+TEST_CASE("report browser: hostile names in every field of a sweep show as text in sweep_report.html and never run",
+          "[report][sweep][browser][security]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_sweep_hostile");
+  const fs::path out = scratch / "out";
+  const std::string axis = hostile("axis"), metric = hostile("metric"), id = "0000-" + kHostileName;
+  json point = {{"index", 0}, {"id", id}, {"values", {{axis, hostile("axis_value")}}}, {"seed", 1},
+                {"status", hostile("status")}, {"exit_code", 0}, {"success", true}, {"wall_s", 1.5},
+                {"slurm_job_id", hostile("slurm_job_id")}, {"slurm_array_task_id", hostile("slurm_task")},
+                {"metrics", {{metric, hostile("metric_value")}, {"fell", false}}}, {"reason", hostile("reason")}};
+  const json sweep = {{"sweep_file", "/sweeps/" + kHostileName + ".yaml"}, {"base", hostile("base")},
+                      {"planned_by", hostile("planned_by")}, {"aggregated_by", hostile("aggregated_by")},
+                      {"axes", json::array({axis})}, {"metrics", json::array({metric, "fell"})},
+                      {"success_criterion", hostile("success")}, {"plot_metric", metric},
+                      {"counts", {{"points", 1}, {"done", 1}, {"exit_ok", 1}, {"failed", 0}, {"succeeded", 1}, {"not_done", 0}}},
+                      {"points", json::array({point})}};
+  // The point's own page, so its id is a link; a plot whose name is markup.
+  fs::create_directories(out / "points" / id);
+  quadsim::test::write_text(out / "points" / id / "report.html", "<!DOCTYPE html><title>point</title>\n");
+  fs::copy_file(first_png(quadsim::test::source_dir() / "docs/figures/sweeps"), out / ("sweep_" + kHostileName + ".png"));
+  quadsim::app::write_sweep_report(out, sweep);
+
+  const std::string html = read_text(out / "sweep_report.html");
+  CHECK(inline_scripts(html) == 0);
+  CHECK_THAT(html, Catch::Contains("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'self';"));
+  const std::string dom = dump_dom_of("file://" + fs::absolute(out / "sweep_report.html").string(), scratch);
+  const json check = self_check(dom);
+  INFO("self-check: " << check.dump());
+  REQUIRE(check.value("ready", false));
+  CHECK(check["errors"].empty());
+  CHECK(check["rows_total"] == 1);
+  CHECK(check["links"] == 1);
+  CHECK(check["first_id"] == id);
+  check_inert(dom);
+  // The headings are the names themselves, as text.
+  const std::vector<std::string> headings = check["headings"].get<std::vector<std::string>>();
+  CHECK(std::find(headings.begin(), headings.end(), axis) != headings.end());
+  CHECK(std::find(headings.begin(), headings.end(), metric) != headings.end());
+  for (const char* field : {"base", "planned_by", "success", "axis_value", "status", "metric_value", "reason"}) {
+    INFO("field " << field);
+    CHECK(dom.find(html_escaped_text(hostile(field))) != std::string::npos);
+  }
 }
