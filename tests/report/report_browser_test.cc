@@ -188,7 +188,7 @@ TEST_CASE("report browser: a trot's page loads clean, poses the robot as the log
   for (std::size_t p = html.find("<tr class=\"segment\">"); p != std::string::npos; p = html.find("<tr class=\"segment\">", p + 1))
     ++segment_rows;
   CHECK(segment_rows == summary["segments"].size());
-  // Every plot's SVG, which the plot scripts write beside its PNG, is linked beside it.
+  // Every plot's SVG, which the plot scripts write beside its PNG, is linked beside it (as ./name, app::file_url).
   int pngs = 0;
   for (const fs::directory_entry& e : fs::directory_iterator(out)) {
     if (e.path().extension() != ".png") continue;
@@ -196,9 +196,9 @@ TEST_CASE("report browser: a trot's page loads clean, poses the robot as the log
     const std::string name = e.path().filename().string();
     const std::string svg = e.path().stem().string() + ".svg";
     INFO("plot " << name);
-    CHECK(html.find("href=\"" + name + "\"") != std::string::npos);
+    CHECK(html.find("href=\"./" + name + "\"") != std::string::npos);
     REQUIRE(fs::is_regular_file(out / svg));
-    CHECK(html.find("<a class=\"svg\" href=\"" + svg + "\">") != std::string::npos);
+    CHECK(html.find("<a class=\"svg\" href=\"./" + svg + "\">") != std::string::npos);
   }
   CHECK(pngs > 0);
   // The gait change as the controller made it, not only as scheduled.
