@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -47,24 +48,24 @@ Outcome quadsim_cli(const std::vector<std::string>& args, const fs::path& captur
   return {WEXITSTATUS(status), p.err()};
 }
 
-// One real stand run, made once; each case edits its own copy without its report.
-const fs::path& finished_run() {
-  static const fs::path out = [] {
-    const fs::path scratch = quadsim::test::scratch_dir("report_input_run");
-    const fs::path dir = scratch / "out";
-    const Outcome r = quadsim_cli({"run", (quadsim::test::source_dir() / "configs/stand.yaml").string(), "--out", dir.string(),
-                               "--duration", kStandDuration_s, "--quiet"},
-                              scratch);
-    INFO("stderr: " << r.err);
-    REQUIRE(r.exit_code == kExitOk);
-    return dir;
-  }();
-  return out;
+// One real stand run per test case (ctest runs the cases side by side, each its own process), made once
+// for its sections; each section edits its own copy without the report.
+const fs::path& finished_run(const std::string& test_case) {
+  static std::map<std::string, fs::path> runs;
+  if (const auto it = runs.find(test_case); it != runs.end()) return it->second;
+  const fs::path scratch = quadsim::test::scratch_dir("report_input_run_" + test_case);
+  const fs::path dir = scratch / "out";
+  const Outcome r = quadsim_cli({"run", (quadsim::test::source_dir() / "configs/stand.yaml").string(), "--out", dir.string(),
+                                 "--duration", kStandDuration_s, "--quiet"},
+                                scratch);
+  INFO("stderr: " << r.err);
+  REQUIRE(r.exit_code == kExitOk);
+  return runs.emplace(test_case, dir).first->second;
 }
 
-fs::path copy_without_report(const std::string& name) {
-  const fs::path dir = quadsim::test::scratch_dir("report_input_" + name) / "out";
-  fs::copy(finished_run(), dir, fs::copy_options::recursive);
+fs::path copy_without_report(const std::string& test_case, const std::string& name) {
+  const fs::path dir = quadsim::test::scratch_dir("report_input_" + test_case + "_" + name) / "out";
+  fs::copy(finished_run(test_case), dir, fs::copy_options::recursive);
   fs::remove(dir / "report.html");
   fs::remove_all(dir / "report");
   fs::remove(dir / ".quadsim.lock");
@@ -135,7 +136,7 @@ TEST_CASE("quadsim report: a summary.json key of the wrong type is exit 2 naming
   };
   for (const Case& c : cases) {
     DYNAMIC_SECTION(c.name) {
-      const fs::path dir = copy_without_report(c.name);
+      const fs::path dir = copy_without_report("summary_types", c.name);
       json s = summary_of(dir);
       c.edit(s);
       write_summary(dir, s);
@@ -146,7 +147,7 @@ TEST_CASE("quadsim report: a summary.json key of the wrong type is exit 2 naming
 
 TEST_CASE("quadsim report: a non-numeric cell in log.csv is exit 2 naming the row and column, never rows dropped",
           "[report][input]") {
-  const fs::path dir = copy_without_report("log_cell");
+  const fs::path dir = copy_without_report("log_cell", "row5");
   std::vector<std::string> lines = lines_of(read_text(dir / "log.csv"));
   REQUIRE(lines.size() == kStandRows + 1);
   // Row 5 (line 6), column 3 (base_y_m): the issue's log, where the replay kept 4 of 200 rows.
@@ -159,7 +160,7 @@ TEST_CASE("quadsim report: a log.csv row with a cell missing or one too many is 
           "[report][input]") {
   for (const bool missing : {true, false}) {
     DYNAMIC_SECTION((missing ? "missing" : "extra")) {
-      const fs::path dir = copy_without_report(missing ? "log_short_row" : "log_long_row");
+      const fs::path dir = copy_without_report("log_cells", missing ? "short_row" : "long_row");
       std::vector<std::string> lines = lines_of(read_text(dir / "log.csv"));
       const std::size_t header_columns = std::count(lines[0].begin(), lines[0].end(), ',') + 1;
       lines[100] = missing ? lines[100].substr(0, lines[100].rfind(',')) : lines[100] + ",1";
@@ -173,9 +174,9 @@ TEST_CASE("quadsim report: a log.csv row with a cell missing or one too many is 
   }
 }
 
-TEST_CASE("quadsim report: a last log.csv row cut short (no newline) is left out and said; every whole row is replayed",
+TEST_CASE("quadsim report: a last log.csv row cut short (no newline) is left out and said, and every whole row is replayed",
           "[report][input]") {
-  const fs::path dir = copy_without_report("log_cut_short");
+  const fs::path dir = copy_without_report("log_cut_short", "last_row");
   std::string log = read_text(dir / "log.csv");
   // A run killed mid-row: half of a last row, no newline.
   const std::vector<std::string> lines = lines_of(log);
@@ -189,7 +190,7 @@ TEST_CASE("quadsim report: a last log.csv row cut short (no newline) is left out
 }
 
 TEST_CASE("quadsim report: a wrong value in config.resolved.yaml is exit 2 naming the file and key", "[report][input]") {
-  const fs::path dir = copy_without_report("config_type");
+  const fs::path dir = copy_without_report("config_type", "seed");
   std::string yaml = read_text(dir / "config.resolved.yaml");
   const std::size_t at = yaml.find("\nseed: ");
   REQUIRE(at != std::string::npos);
@@ -200,7 +201,7 @@ TEST_CASE("quadsim report: a wrong value in config.resolved.yaml is exit 2 namin
 }
 
 TEST_CASE("quadsim report: a summary key the page only lists may hold any JSON, shown as it is", "[report][input]") {
-  const fs::path dir = copy_without_report("any_json");
+  const fs::path dir = copy_without_report("any_json", "lists");
   json s = summary_of(dir);
   // An array of objects becomes a small table; one with a non-object in it is shown as its JSON.
   s["mixed_list"] = json::array({{{"a", 1}}, 5});
