@@ -38,6 +38,7 @@ add_library(quadsim_app
   render_figures.cc
   sweep_expr.cc
   sweep.cc
+  summary_schema.cc
   sweep_run.cc
   sweep_slurm.cc
   sweep_aggregate.cc

@@ -167,6 +167,7 @@ struct CommandLine {
   double time_min = 0.0;
   int mem_mb = 0;
   int throttle = -1;
+  int max_points = 0;  // 0: the sweep file's max_points
   int bench_steps = 5000;
   double soak_duration_s = 3600.0;        // issue 13: a 1 h trot
   double soak_video_duration_s = 600.0;   // the video case: 10 min (frames cost 3x the physics)
@@ -316,10 +317,17 @@ int sweep_command(const CommandLine& c, bool aggregate, bool point) {
   using namespace quadsim;
   if (point) return app::run_point(c.sweep_dir, c.sweep_index, run_point_in_process);
   if (aggregate) {
+    // Interrupted like every command: the plot script is stopped and the exit says so.
+    app::install_stop_signals();
     app::aggregate_sweep(c.sweep_dir, c.quiet);
+    if (app::stop_signal() != 0) {
+      std::fprintf(stderr, "quadsim: sweep aggregate interrupted by %s\n", app::signal_name(app::stop_signal()).c_str());
+      return kExitSignalBase + app::stop_signal();
+    }
     return kExitOk;
   }
-  const app::SweepPlan plan = app::load_sweep(c.config_file);
+  const app::SweepPlan plan =
+      app::load_sweep(c.config_file, c.max_points > 0 ? std::optional<int>(c.max_points) : std::nullopt);
   if (c.dry_run) {
     std::printf("%s", app::describe_points(plan).c_str());
     std::printf("%zu points\n", plan.points.size());
@@ -416,6 +424,9 @@ int main(int argc, char** argv) {
   sweep->add_flag("--resume", c.resume, "Run only the points not done yet (the default into an existing out dir; "
                                         "with this flag, an out dir with no earlier sweep is an error)");
   sweep->add_flag("--dry-run", c.dry_run, "Check the sweep file and print its points; run and write nothing");
+  sweep->add_option("--max-points", c.max_points,
+                    "Refuse a plan of more points than this (default: the sweep file's max_points, 100000)")
+      ->check(CLI::Range(1, app::kMaxMaxPoints));
   sweep->add_flag("--wait", c.wait, "slurm: wait for the job array to end, then aggregate");
   sweep->add_flag("--quiet", c.quiet, "No progress on stderr");
   sweep->add_option("--partition", c.partition, "slurm: partition (overrides slurm.partition)");

@@ -7,10 +7,12 @@
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include "app/config_io.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
+#include "app/summary_schema.h"
 #include "app/sweep_expr.h"
 #include "core/input_error.h"
 
@@ -184,6 +186,63 @@ std::string hex8(std::uint64_t h) {
   return buffer;
 }
 
+// A plan's size from its axes, before it is expanded: the product of the axis
+// lengths (grid), one axis's length (zip) or samples, times the seeds;
+// refused past the limit with the size and how to raise it.
+void check_plan_size(const std::vector<Axis>& axes, const SweepFile& spec, std::size_t seeds, int limit, bool from_command_line,
+                     const std::string& file) {
+  const auto max = static_cast<std::uint64_t>(limit);
+  // Saturates one past the limit: a product of many axes must not overflow.
+  auto times = [max](std::uint64_t a, std::uint64_t b) { return b != 0 && a > max / b ? max + 1 : a * b; };
+  std::uint64_t combinations = 1;
+  std::string factors;
+  if (spec.combine == Combine::kRandom || spec.combine == Combine::kLatinHypercube) {
+    combinations = static_cast<std::uint64_t>(std::max(spec.samples, 0));
+    factors = std::to_string(spec.samples) + " samples";
+  } else if (spec.combine == Combine::kZip) {
+    combinations = axes.empty() ? 1 : axes[0].values.size();
+    factors = std::to_string(combinations) + " zipped values";
+  } else {
+    for (const Axis& axis : axes) {
+      combinations = times(combinations, axis.values.size());
+      factors += (factors.empty() ? "" : " x ") + std::to_string(axis.values.size());
+    }
+    if (factors.empty()) factors = "1";
+  }
+  const std::uint64_t points = times(combinations, seeds);
+  if (points <= max) return;
+  // The exact size for the message, in floating point when it would overflow.
+  long double exact = spec.combine == Combine::kGrid ? 1.0L : static_cast<long double>(combinations);
+  if (spec.combine == Combine::kGrid)
+    for (const Axis& axis : axes) exact *= static_cast<long double>(axis.values.size());
+  exact *= static_cast<long double>(seeds);
+  char size[64];
+  if (exact < 1e18L) std::snprintf(size, sizeof size, "%.0Lf", exact);
+  else std::snprintf(size, sizeof size, "%.3Le", exact);
+  throw input_error(file, from_command_line ? "--max-points" : "max_points",
+                    std::string("the plan has ") + size + " points (" + factors + " x " + std::to_string(seeds) +
+                        (seeds == 1 ? " seed" : " seeds") + "), more than the limit of " + std::to_string(limit) +
+                        "; refused before expanding it (raise max_points: in the sweep file or --max-points, up to " +
+                        std::to_string(kMaxMaxPoints) + ")");
+}
+
+// A point writes only inside its own folder: an absolute video.file would be
+// the same file for every point, and ../ would leave the folder (and the sweep).
+void check_point_outputs(const RunConfig& config) {
+  const std::tuple<const char*, const std::string*, bool> outputs[] = {
+      {"video.file", &config.video.file, config.video.enabled},
+      {"video.frames_dir", &config.video.frames_dir, !config.video.frames_dir.empty()}};
+  for (const auto& [key, value, written] : outputs) {
+    if (!written) continue;
+    const std::filesystem::path p = std::filesystem::path(*value).lexically_normal();
+    if (p.is_absolute())
+      throw InputError(std::string(key) + ": value '" + *value +
+                       "' is an absolute path: every point would write the same file; expected a path inside the point's folder");
+    if (!p.empty() && *p.begin() == "..")
+      throw InputError(std::string(key) + ": value '" + *value + "' leaves the point's folder; expected a path inside it");
+  }
+}
+
 }  // namespace
 
 std::uint64_t fnv1a64(const std::string& text) {
@@ -201,7 +260,7 @@ std::string SweepPoint::id() const {
   return std::string(buffer) + "-" + hash;
 }
 
-SweepPlan load_sweep(const std::filesystem::path& path) {
+SweepPlan load_sweep(const std::filesystem::path& path, std::optional<int> max_points) {
   SweepPlan plan;
   plan.file = std::filesystem::absolute(path).lexically_normal();
   const std::string file = path.string();
@@ -209,13 +268,12 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
   config::ConfigReader::read_file(path, plan.spec, root);
   const SweepFile& spec = plan.spec;
   if (spec.base.path.empty()) throw input_error(file, "base", "missing; expected the base scenario's path");
-  const std::string base = spec.base.path.string();
 
-  // The fixed assignments and each axis value alone, against the base: a bad
-  // one is reported where the sweep file wrote it.
+  // The fixed assignments against the base: a bad one is reported where the sweep file wrote it.
   RunConfig base_config;
   try {
     base_config = load_run_config(spec.base.path, spec.set);
+    check_point_outputs(base_config);
   } catch (const InputError& e) {
     throw input_error(file, "base / set", e.what());
   }
@@ -226,30 +284,54 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
     Axis axis = expand_axis(spec.axes[a], file, where);
     if (!keys.insert(axis.key).second) throw input_error(file, where + ".key", "'" + axis.key + "' is swept twice");
     if (axis.key == "seed") throw input_error(file, where + ".key", "'seed' is not an axis; use seeds:");
-    for (std::size_t v = 0; v < axis.values.size(); ++v) {
-      std::vector<std::string> overrides = spec.set;
-      overrides.push_back(axis.key + "=" + axis.values[v]);
-      try {
-        load_run_config(spec.base.path, overrides);
-      } catch (const InputError& e) {
-        throw input_error(file, where + " (" + axis.key + ") value " + axis.values[v], e.what());
-      }
-    }
     plan.axis_keys.push_back(axis.key);
     axes.push_back(std::move(axis));
   }
   if (spec.axes.empty() && spec.seeds.text.empty())
     throw input_error(file, "axes", "missing; expected at least one axis (or seeds:)");
   const std::vector<unsigned> seeds = seeds_of(spec, base_config, file);
+  check_plan_size(axes, spec, seeds.size(), max_points.value_or(spec.max_points), max_points.has_value(), file);
+
+  // Each axis value alone, against the base.
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const Axis& axis = axes[a];
+    const std::string where = "axes[" + std::to_string(a) + "]";
+    for (const std::string& value : axis.values) {
+      std::vector<std::string> overrides = spec.set;
+      overrides.push_back(axis.key + "=" + value);
+      try {
+        check_point_outputs(load_run_config(spec.base.path, overrides));
+      } catch (const InputError& e) {
+        throw input_error(file, where + " (" + axis.key + ") value " + value, e.what());
+      }
+    }
+  }
   for (const auto& key : spec.metrics)
     if (key.empty()) throw input_error(file, "metrics", "an empty key");
+  std::vector<std::string> criterion_keys;
   if (!spec.success.empty()) {
     try {
-      Criterion::parse(spec.success);
+      criterion_keys = Criterion::parse(spec.success).identifiers();
     } catch (const CriterionError& e) {
       throw input_error(file, "success", "'" + spec.success + "': " + e.what());
     }
   }
+  // What the table reads from each point's summary, against the summary's schema.
+  std::set<ScenarioKind> kinds_checked;
+  auto check_summary_keys = [&](ScenarioKind kind) {
+    if (!kinds_checked.insert(kind).second) return;
+    auto check = [&](const std::string& key, const std::string& where, const std::string& prefix) {
+      if (summary_has(kind, key)) return;
+      const std::string near = nearest_summary_key(kind, key);
+      throw input_error(file, where, prefix + "'" + key + "' is not a key of a " + kScenarioNames(kind) +
+                                         " summary" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                                         " (docs/sweeps.md, Metrics)");
+    };
+    for (const auto& key : spec.metrics) check(key, "metrics", "");
+    if (!spec.plots.metric.empty()) check(spec.plots.metric, "plots.metric", "");
+    for (const auto& key : criterion_keys) check(key, "success", "'" + spec.success + "': key ");
+  };
+  check_summary_keys(base_config.scenario);
 
   // Every point whole: cross-field rules see the combination.
   std::set<std::filesystem::path> robots_checked;
@@ -265,19 +347,17 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
       RunConfig config;
       try {
         config = load_run_config(spec.base.path, p.overrides);
+        check_point_outputs(config);
         // The robot and URDF are loaded once per robot file (loading is the slow part).
         if (robots_checked.insert(config.robot.path).second) prepare(config, spec.base.path);
       } catch (const InputError& e) {
         throw input_error(file, "point " + std::to_string(p.index), e.what());
       }
+      check_summary_keys(config.scenario);
       p.hash = hex8(fnv1a64(config::to_yaml(config)));
       plan.points.push_back(std::move(p));
     }
   }
-  constexpr std::size_t kMaxPoints = 100000;  // the point id has room for 4 digits and more; a typo's grid does not
-  if (plan.points.size() > kMaxPoints)
-    throw input_error(file, "axes", std::to_string(plan.points.size()) + " points; expected at most " +
-                                        std::to_string(kMaxPoints));
   return plan;
 }
 

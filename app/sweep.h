@@ -82,6 +82,12 @@ struct SweepPlots {
   template <class V> void visit(V& v) { v("metric", metric); }
 };
 
+// A plan of more points than this is refused before it is expanded (a typo's
+// grid of 10^9 points would fill memory); max_points: or --max-points raise it.
+inline constexpr int kDefaultMaxPoints = 100000;
+// The most a sweep file or --max-points may allow (every point is checked as a scenario up front).
+inline constexpr int kMaxMaxPoints = 100000000;
+
 // The sweep file, as written.
 struct SweepFile {
   config::FilePath base;                // the scenario, relative to the sweep file
@@ -94,6 +100,7 @@ struct SweepFile {
   std::vector<std::string> metrics;     // summary keys for sweep.csv and the plots
   std::string success;                  // criterion (app/sweep_expr.h); "" = the run exited 0
   double timeout_s = 600.0;             // per point, wall clock
+  int max_points = kDefaultMaxPoints;   // a larger plan is refused before it is expanded
   SlurmOptions slurm;
   SweepPlots plots;
   template <class V> void visit(V& v) {
@@ -107,6 +114,7 @@ struct SweepFile {
     v("metrics", metrics);
     v("success", success);
     v("timeout_s", timeout_s, config::between(1.0, 1e6));
+    v("max_points", max_points, config::between(1, kMaxMaxPoints));
     v("slurm", slurm);
     v("plots", plots);
   }
@@ -129,10 +137,13 @@ struct SweepPlan {
 };
 
 // Reads and expands a sweep file; every point is loaded as a scenario (its
-// keys and ranges checked, its robot and URDF loaded once per robot) before
-// this returns. Throws InputError naming the sweep file and the axis, value
-// or key at fault.
-SweepPlan load_sweep(const std::filesystem::path& file);
+// keys and ranges checked, its robot and URDF loaded once per robot, its
+// outputs inside its own folder) and the metrics and success criterion are
+// checked against the scenario's summary keys (app/summary_schema.h) before
+// this returns. A plan larger than max_points (the file's, or the override)
+// is refused from the axes' sizes, before anything is expanded. Throws
+// InputError naming the sweep file and the axis, value or key at fault.
+SweepPlan load_sweep(const std::filesystem::path& file, std::optional<int> max_points = std::nullopt);
 
 // 64-bit FNV-1a: a stable hash for point identities (std::hash is not stable
 // across library versions).

@@ -18,6 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
+// Longer indices than this (into a summary's array) cannot be an element, and would overflow stoul.
+constexpr std::size_t kMaxIndexDigits = 10;
+
 // A summary key: the key itself, else a dotted path into nested objects and lists.
 const Json* lookup(const Json& summary, const std::string& key) {
   if (summary.contains(key)) return &summary[key];
@@ -26,8 +29,8 @@ const Json* lookup(const Json& summary, const std::string& key) {
   for (std::string part; std::getline(ss, part, '.');) {
     if (node->is_object() && node->contains(part)) {
       node = &(*node)[part];
-    } else if (node->is_array() && !part.empty() && part.find_first_not_of("0123456789") == std::string::npos &&
-               std::stoul(part) < node->size()) {
+    } else if (node->is_array() && !part.empty() && part.size() < kMaxIndexDigits &&
+               part.find_first_not_of("0123456789") == std::string::npos && std::stoul(part) < node->size()) {
       node = &(*node)[std::stoul(part)];
     } else {
       return nullptr;
@@ -73,13 +76,15 @@ int aggregate_sweep(const fs::path& out_dir, bool quiet) {
   }
 
   Json points = Json::array();
-  int done = 0, ok = 0, failed = 0, succeeded = 0, missing = 0;
+  int done = 0, ok = 0, failed = 0, succeeded = 0, missing = 0, damaged = 0;
   for (const Json& p : plan["points"]) {
     const std::string id = p["id"];
-    const fs::path dir = out_dir / kPointsDir / id;
-    const auto record = read_json(dir / kPointFile);
-    const bool is_done = record && record->value("hash", "") == p["hash"] && !record->value("interrupted", true);
-    const auto summary = is_done ? read_json(dir / "summary.json") : std::nullopt;
+    const PointRead read = read_point(out_dir, p);
+    // Whole JSON of the wrong shape was written by hand, not cut short: bad input, not a result.
+    if (!read.bad_input.empty()) throw InputError(read.bad_input);
+    const bool is_done = read.state == PointState::kDone || read.state == PointState::kRetry;
+    const Json* record = is_done ? &read.record : nullptr;
+    const std::optional<Json>& summary = read.summary;
     Json row;
     row["index"] = p["index"];
     row["id"] = id;
@@ -87,12 +92,20 @@ int aggregate_sweep(const fs::path& out_dir, bool quiet) {
     for (std::size_t a = 0; a < axes.size(); ++a) values[axes[a]] = p["values"][a];
     row["values"] = values;
     row["seed"] = p["seed"];
-    row["status"] = is_done ? (*record)["status"] : Json(record ? "interrupted" : "missing");
+    row["status"] = is_done                                    ? (*record)["status"]
+                    : read.state == PointState::kDamaged       ? Json("damaged")
+                    : read.state == PointState::kInterrupted   ? Json("interrupted")
+                                                               : Json("missing");
     row["exit_code"] = is_done ? (*record)["exit_code"] : Json(nullptr);
     row["wall_s"] = is_done ? (*record)["wall_s"] : Json(nullptr);
     row["slurm_job_id"] = is_done ? record->value("slurm_array_job_id", Json(nullptr)) : Json(nullptr);
     row["slurm_array_task_id"] = is_done ? record->value("slurm_array_task_id", Json(nullptr)) : Json(nullptr);
-    std::string reason = is_done ? record->value("reason", std::string()) : std::string();
+    std::string reason = is_done ? (*record)["reason"].get<std::string>() : read.damage;
+    if (read.state == PointState::kDamaged) {
+      ++damaged;
+      std::fprintf(stderr, "sweep: warning: point %s is damaged: %s; the next sweep into %s runs it again\n", id.c_str(),
+                   read.damage.c_str(), out_dir.c_str());
+    }
     Json metric_values = Json::object();
     for (const auto& m : metrics) {
       const Json* v = summary ? lookup(*summary, m) : nullptr;
@@ -133,7 +146,7 @@ int aggregate_sweep(const fs::path& out_dir, bool quiet) {
   sweep["success_criterion"] = success_text;
   sweep["plot_metric"] = plan.value("plot_metric", std::string());
   sweep["counts"] = {{"points", plan["points"].size()}, {"done", done}, {"exit_ok", ok}, {"failed", failed},
-                     {"succeeded", succeeded}, {"not_done", missing}};
+                     {"succeeded", succeeded}, {"not_done", missing}, {"damaged", damaged}};
   sweep["points"] = points;
   write_file_atomically(out_dir / "sweep.json", sweep.dump(1) + "\n");
 
@@ -152,14 +165,21 @@ int aggregate_sweep(const fs::path& out_dir, bool quiet) {
   }
   write_file_atomically(out_dir / "sweep.csv", csv);
 
+  // The plots are this table's alone: a stale one (a metric now without numbers) must not stay in the report.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const std::string ext = e.path().extension().string();
+    if (name.rfind("sweep_", 0) == 0 && (ext == ".png" || ext == ".svg") && e.is_regular_file(ec)) fs::remove(e.path(), ec);
+  }
   const std::string problem =
       run_plot_script("plot_sweep.py", out_dir, fs::path(plan.value("sweep_file", std::string("sweep"))).filename().string() +
                                                     " @ " + git_revision());
   if (!problem.empty()) std::fprintf(stderr, "sweep: warning: no plots: %s\n", problem.c_str());
   write_sweep_report(out_dir, sweep);
   if (!quiet)
-    std::fprintf(stderr, "sweep: %d of %zu points done (%d exited non-zero, %d succeeded, %d not done); %s\n", done,
-                 plan["points"].size(), failed, succeeded, missing, (out_dir / "sweep_report.html").c_str());
+    std::fprintf(stderr, "sweep: %d of %zu points done (%d exited non-zero, %d succeeded, %d not done, %d of them damaged); %s\n",
+                 done, plan["points"].size(), failed, succeeded, missing, damaged, (out_dir / "sweep_report.html").c_str());
   return done;
 }
 

@@ -14,6 +14,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,6 +23,7 @@
 #include "app/run.h"
 #include "app/run_common.h"
 #include "app/summary.h"
+#include "app/summary_schema.h"
 #include "app/sweep_files.h"
 #include "app/sweep_slurm.h"
 #include "core/input_error.h"
@@ -30,6 +32,9 @@ namespace quadsim::app {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
+
+// A point's child exits with this when it cannot redirect its output or outlive its supervisor (before anything runs).
+constexpr int kExitPointSetup = 71;
 
 // The file's text, or nullopt when it cannot be read.
 std::optional<std::string> read_text(const fs::path& file) {
@@ -50,14 +55,170 @@ std::optional<Json> read_json(const fs::path& file) {
   return j;
 }
 
-Json load_plan(const fs::path& out_dir) {
-  const fs::path file = out_dir / kPlanFile;
-  auto plan = read_json(file);
-  if (!plan || !plan->contains("points") || !(*plan)["points"].is_array())
-    throw input_error(file.string(), "(file)", "missing or not a sweep plan; expected the out directory of a quadsim sweep");
-  return *plan;
+namespace {
+
+// A JSON value as an error message quotes it, cut to one short line.
+std::string quoted(const Json& value) {
+  constexpr std::size_t kMaxQuote = 60;
+  std::string text = value.dump();
+  if (text.size() > kMaxQuote) text = text.substr(0, kMaxQuote) + "...";
+  return text;
 }
 
+std::string expected(const std::string& key, const Json& value, const std::string& what) {
+  return key + ": value " + quoted(value) + ", expected " + what;
+}
+
+bool is_hash(const Json& v) {
+  return v.is_string() && v.get<std::string>().size() == 8 &&
+         v.get<std::string>().find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+bool is_string_list(const Json& v) {
+  return v.is_array() && std::all_of(v.begin(), v.end(), [](const Json& x) { return x.is_string(); });
+}
+
+// What is wrong with a plan, "" if nothing: every field the workers and the aggregate read.
+std::string plan_problem(const Json& plan) {
+  if (!plan.is_object()) return expected("(top)", plan, "an object (a sweep plan)");
+  for (const char* key : {"sweep_file", "base", "success", "plot_metric"})
+    if (!plan.contains(key) || !plan[key].is_string()) return expected(key, plan.value(key, Json()), "a string");
+  for (const char* key : {"axes", "metrics"})
+    if (!plan.contains(key) || !is_string_list(plan[key])) return expected(key, plan.value(key, Json()), "a list of strings");
+  if (!plan.contains("timeout_s") || !plan["timeout_s"].is_number() || !(plan["timeout_s"].get<double>() > 0.0))
+    return expected("timeout_s", plan.value("timeout_s", Json()), "a number of seconds > 0");
+  if (!plan.contains("points") || !plan["points"].is_array())
+    return expected("points", plan.value("points", Json()), "a list of points");
+  const std::size_t axes = plan["axes"].size();
+  for (std::size_t i = 0; i < plan["points"].size(); ++i) {
+    const Json& p = plan["points"][i];
+    const std::string where = "points[" + std::to_string(i) + "]";
+    if (!p.is_object()) return expected(where, p, "an object");
+    if (!p.contains("index") || !p["index"].is_number_integer() || p["index"].get<long long>() != static_cast<long long>(i))
+      return expected(where + ".index", p.value("index", Json()), std::to_string(i));
+    if (!p.contains("hash") || !is_hash(p["hash"])) return expected(where + ".hash", p.value("hash", Json()), "8 hex digits");
+    // The id names the point's folder: exactly index and hash, so it cannot climb out of OUT/points.
+    SweepPoint identity;
+    identity.index = static_cast<int>(i);
+    identity.hash = p["hash"].get<std::string>();
+    if (!p.contains("id") || p["id"] != identity.id())
+      return expected(where + ".id", p.value("id", Json()), "'" + identity.id() + "' (index-hash)");
+    if (!p.contains("seed") || !p["seed"].is_number_unsigned())
+      return expected(where + ".seed", p.value("seed", Json()), "a seed (an integer >= 0)");
+    if (!p.contains("values") || !p["values"].is_array() || p["values"].size() != axes)
+      return expected(where + ".values", p.value("values", Json()), "a list of " + std::to_string(axes) + " values (one per axis)");
+    if (!p.contains("overrides") || !is_string_list(p["overrides"]))
+      return expected(where + ".overrides", p.value("overrides", Json()), "a list of --set assignments");
+  }
+  return "";
+}
+
+}  // namespace
+
+Json load_plan(const fs::path& out_dir) {
+  const fs::path file = out_dir / kPlanFile;
+  const auto text = read_text(file);
+  if (!text) throw input_error(file.string(), "(file)", "missing or unreadable; expected the out directory of a quadsim sweep");
+  Json plan = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (plan.is_discarded()) throw input_error(file.string(), "(file)", "not valid JSON (cut short or overwritten); expected a sweep plan");
+  const std::string problem = plan_problem(plan);
+  if (!problem.empty()) throw InputError(file.string() + ": " + problem);
+  return plan;
+}
+
+namespace {
+
+// Statuses that failed for the machine's reasons, not the point's: the next sweep runs them again.
+bool failed_for_the_machine(const Json& record) {
+  const std::string status = record["status"];
+  const int code = record["exit_code"];
+  return status == "output_failed" || status == "video_failed" || (status == "crashed" && code == 128 + SIGKILL) ||
+         (status == "error" && code == kExitPointSetup);
+}
+
+// What is wrong with a whole-JSON point.json, "" if nothing.
+std::string record_problem(const Json& r) {
+  if (!r.is_object()) return expected("(top)", r, "an object (a point record)");
+  if (!r.contains("hash") || !is_hash(r["hash"])) return expected("hash", r.value("hash", Json()), "8 hex digits");
+  for (const char* key : {"interrupted", "summary"})
+    if (!r.contains(key) || !r[key].is_boolean()) return expected(key, r.value(key, Json()), "true or false");
+  static const char* const kStatuses[] = {"ok",           "fell",          "diverged", "timeout", "crashed",
+                                          "bad_input",    "video_failed",  "output_failed", "error", "interrupted"};
+  if (!r.contains("status") || !r["status"].is_string() ||
+      std::none_of(std::begin(kStatuses), std::end(kStatuses), [&](const char* s) { return r["status"] == s; }))
+    return expected("status", r.value("status", Json()), "a point status (ok, fell, diverged, timeout, crashed, ...)");
+  if (!r.contains("exit_code") || !r["exit_code"].is_number_integer())
+    return expected("exit_code", r.value("exit_code", Json()), "an integer");
+  if (!r.contains("wall_s") || !r["wall_s"].is_number()) return expected("wall_s", r.value("wall_s", Json()), "a number");
+  if (!r.contains("reason") || !r["reason"].is_string()) return expected("reason", r.value("reason", Json()), "a string");
+  for (const char* key : {"slurm_array_job_id", "slurm_array_task_id"})
+    if (r.contains(key) && !r[key].is_null() && !r[key].is_string()) return expected(key, r[key], "a string or null");
+  return "";
+}
+
+// What is wrong with a whole-JSON summary.json, "" if nothing: its scenario's keys (app/summary_schema.h) typed.
+std::string summary_problem(const Json& s) {
+  if (!s.is_object()) return expected("(top)", s, "an object (a run's summary)");
+  std::optional<ScenarioKind> kind;
+  for (const auto& [k, name] : kScenarioNames.names)
+    if (s.contains("scenario") && s["scenario"] == name) kind = k;
+  if (!kind) return expected("scenario", s.value("scenario", Json()), "stand, locomotion or swing_leg");
+  for (const SummaryKey& key : summary_keys(*kind)) {
+    const Json* v = &s;
+    std::stringstream parts{std::string(key.path)};
+    for (std::string part; v && std::getline(parts, part, '.');)
+      v = v->is_object() && v->contains(part) ? &(*v)[part] : nullptr;
+    if (v && !v->is_null() && !summary_type_matches(key.type, *v))
+      return expected(std::string(key.path), *v, std::string("a ") + std::string(summary_type_name(key.type)));
+  }
+  return "";
+}
+
+}  // namespace
+
+PointRead read_point(const fs::path& out_dir, const Json& plan_point) {
+  PointRead r;
+  const fs::path dir = out_dir / kPointsDir / plan_point["id"].get<std::string>();
+  auto damaged = [&](const std::string& why) {
+    r.state = PointState::kDamaged;
+    r.damage = why;
+    return r;
+  };
+  const fs::path record_file = dir / kPointFile;
+  std::error_code ec;
+  if (!fs::exists(record_file, ec)) return r;
+  const auto text = read_text(record_file);
+  if (!text) return damaged("point.json cannot be read");
+  Json record = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (record.is_discarded()) return damaged("point.json is not valid JSON (cut short or overwritten)");
+  if (const std::string problem = record_problem(record); !problem.empty()) {
+    r.bad_input = record_file.string() + ": " + problem;
+    return damaged("point.json: " + problem);
+  }
+  if (record["hash"] != plan_point["hash"])
+    return damaged("point.json is of another config (hash " + record["hash"].get<std::string>() + ", the plan's " +
+                   plan_point["hash"].get<std::string>() + ")");
+  r.record = std::move(record);
+  if (r.record["interrupted"].get<bool>()) {
+    r.state = PointState::kInterrupted;
+    return r;
+  }
+  if (r.record["summary"].get<bool>()) {
+    const fs::path summary_file = dir / "summary.json";
+    if (!fs::exists(summary_file, ec)) return damaged("summary.json is missing (the run wrote one)");
+    const auto summary_text = read_text(summary_file);
+    if (!summary_text) return damaged("summary.json cannot be read");
+    Json summary = Json::parse(*summary_text, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded()) return damaged("summary.json is not valid JSON (cut short or overwritten)");
+    if (const std::string problem = summary_problem(summary); !problem.empty()) {
+      r.bad_input = summary_file.string() + ": " + problem;
+      return damaged("summary.json: " + problem);
+    }
+    r.summary = std::move(summary);
+  }
+  r.state = failed_for_the_machine(r.record) ? PointState::kRetry : PointState::kDone;
+  return r;
+}
 
 namespace {
 
@@ -68,8 +229,6 @@ constexpr double kProgressPeriod_s = 1.0;
 constexpr double kProgressQuiet_s = 30.0;
 // A worker asked to stop gets this long to record its point before it is killed.
 constexpr double kStopGrace_s = 10.0;
-// A point's child exits with this when it cannot redirect its output (before anything runs).
-constexpr int kExitPointSetup = 71;
 
 // A YAML value's text as JSON: numbers, bools and strings as such, lists as arrays.
 Json yaml_to_json(const YAML::Node& n) {
@@ -123,12 +282,6 @@ Json plan_json(const SweepPlan& plan) {
   }
   j["points"] = points;
   return j;
-}
-
-// Done: point.json whole, from this plan's config, and not cut short by a stop.
-bool point_done(const fs::path& out_dir, const std::string& id, const std::string& hash) {
-  const auto record = read_json(out_dir / kPointsDir / id / kPointFile);
-  return record && record->value("hash", "") == hash && !record->value("interrupted", true);
 }
 
 std::string last_line(const fs::path& file) {
@@ -189,10 +342,14 @@ PointProcess start_point(const fs::path& out_dir, const Json& plan, int index, c
   const fs::path err_file = dir / "run.stderr";
   std::fflush(stdout);
   std::fflush(stderr);
+  const pid_t supervisor = ::getpid();
   const int pid = ::fork();
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     ::setpgid(0, 0);
+    // Dies with its supervisor (kill -9 of the sweep): an orphan would run on
+    // unsupervised, holding the sweep's lock (inherited across the fork).
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != supervisor) ::_exit(kExitPointSetup);
     const int out = ::open("/dev/null", O_WRONLY);
     const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
     if (out < 0 || err < 0 || ::dup2(out, STDOUT_FILENO) < 0 || ::dup2(err, STDERR_FILENO) < 0) ::_exit(kExitPointSetup);
@@ -390,6 +547,20 @@ void run_local(const fs::path& out_dir, const std::vector<int>& todo, const Swee
   outcome.points_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// How two plans differ, "" if they are the same plan (the revision and the sweep file's path aside).
+std::string plan_difference(const Json& old, const Json& now) {
+  for (const char* key : {"axes", "metrics", "success", "plot_metric", "timeout_s"})
+    if (old[key] != now[key]) return std::string(key) + " " + quoted(old[key]) + " there, " + quoted(now[key]) + " here";
+  const Json& a = old["points"];
+  const Json& b = now["points"];
+  if (a.size() != b.size()) return std::to_string(a.size()) + " points there, " + std::to_string(b.size()) + " here";
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i]["id"] != b[i]["id"] || a[i]["overrides"] != b[i]["overrides"])
+      return "point " + std::to_string(i) + " is " + a[i]["id"].get<std::string>() + " there, " + b[i]["id"].get<std::string>() +
+             " here";
+  return "";
+}
+
 }  // namespace
 
 std::string describe_points(const SweepPlan& plan) {
@@ -422,19 +593,49 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   const bool earlier = fs::exists(out_dir / kPlanFile);
   if (options.resume && !earlier)
     throw input_error("command line", "--resume", "'" + out_dir.string() + "' holds no earlier sweep (no plan.json)");
+  const Json plan_j = plan_json(plan);
+  // Only the same plan resumes: another would replace the table and mix its points with the old ones.
+  if (earlier) {
+    const std::string afresh = "; to start afresh, remove it (rm -r '" + out_dir.string() + "') or choose another --out";
+    Json old;
+    try {
+      old = load_plan(out_dir);
+    } catch (const InputError& e) {
+      throw input_error("command line", "--out", "'" + out_dir.string() + "' holds a plan.json that is not a whole sweep plan (" +
+                                                     e.what() + ")" + afresh);
+    }
+    const std::string difference = plan_difference(old, plan_j);
+    if (!difference.empty())
+      throw input_error("command line", "--out", "'" + out_dir.string() + "' holds another sweep's plan (" + difference +
+                                                     "); the same plan resumes there" + afresh);
+  }
   if (options.backend == SweepBackend::kSlurm) check_slurm_submission(out_dir, plan, options);
   // The sweep holds its directory; each point's run holds its own.
   OutDirLock lock(out_dir);
-  const Json plan_j = plan_json(plan);
   write_file_atomically(out_dir / kPlanFile, plan_j.dump(1) + "\n");
   std::vector<int> todo;
-  for (const auto& p : plan.points) {
-    if (point_done(out_dir, p.id(), p.hash)) ++outcome.skipped;
-    else todo.push_back(p.index);
+  int retries = 0;
+  for (const Json& p : plan_j["points"]) {
+    const PointRead read = read_point(out_dir, p);
+    if (!needs_run(read)) {
+      ++outcome.skipped;
+      continue;
+    }
+    todo.push_back(p["index"].get<int>());
+    retries += read.state == PointState::kRetry;
+    if (read.state == PointState::kDamaged && !options.quiet)
+      std::fprintf(stderr, "sweep: point %s is damaged (%s); running it again\n", p["id"].get<std::string>().c_str(),
+                   read.damage.c_str());
   }
+  // A point to run drops its old record now: until it runs again it is missing, never its old result.
+  for (const int i : todo) {
+    std::error_code ec;
+    fs::remove(out_dir / kPointsDir / plan.points[i].id() / kPointFile, ec);
+  }
+  const std::string again = retries > 0 ? ", " + std::to_string(retries) + " of them again: failed for the machine's reasons" : "";
   if (!options.quiet)
-    std::fprintf(stderr, "sweep: %d points, %d already done, %zu to run (%s) into %s\n", outcome.points, outcome.skipped,
-                 todo.size(), options.backend == SweepBackend::kLocal ? "local" : "slurm", out_dir.c_str());
+    std::fprintf(stderr, "sweep: %d points, %d already done, %zu to run%s (%s) into %s\n", outcome.points, outcome.skipped,
+                 todo.size(), again.c_str(), options.backend == SweepBackend::kLocal ? "local" : "slurm", out_dir.c_str());
   if (options.backend == SweepBackend::kLocal) {
     if (!todo.empty()) run_local(out_dir, todo, options, outcome, plan_j);
   } else {
@@ -445,12 +646,15 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options) {
       outcome.interrupted_by = stop_signal();
       outcome.ran = static_cast<int>(todo.size());
       for (const int i : todo) {
-        const auto record = read_json(out_dir / kPointsDir / plan.points[i].id() / kPointFile);
-        if (!record || record->value("exit_code", -1) != 0) ++outcome.failed;
+        const PointRead read = read_point(out_dir, plan_j["points"][i]);
+        const bool ended = read.state == PointState::kDone || read.state == PointState::kRetry;
+        if (!ended || read.record["exit_code"] != 0) ++outcome.failed;
       }
     }
   }
   aggregate_sweep(out_dir, options.quiet);
+  // A stop during the aggregate (its plot script killed) is an interrupted sweep too.
+  if (outcome.interrupted_by == 0) outcome.interrupted_by = stop_signal();
   return outcome;
 }
 

@@ -97,14 +97,12 @@ bool shell_safe(const std::string& path) {
 int done_count(const fs::path& out_dir, const std::vector<int>& todo, int& failed) {
   int done = 0;
   failed = 0;
-  const auto plan_j = read_json(out_dir / kPlanFile);
-  if (!plan_j) return 0;
+  const Summary plan_j = load_plan(out_dir);
   for (const int i : todo) {
-    const std::string id = (*plan_j)["points"][i]["id"];
-    const auto record = read_json(out_dir / kPointsDir / id / kPointFile);
-    if (!record) continue;
+    const PointRead read = read_point(out_dir, plan_j["points"][i]);
+    if (read.state != PointState::kDone && read.state != PointState::kRetry) continue;
     ++done;
-    if (record->value("exit_code", -1) != 0) ++failed;
+    if (read.record["exit_code"] != 0) ++failed;
   }
   return done;
 }

@@ -205,7 +205,7 @@ def main():
     parser.add_argument("--title", default="")
     args = parser.parse_args()
     sweep = json.loads((args.sweep_dir / "sweep.json").read_text())
-    points = [p for p in sweep["points"] if p["status"] not in ("missing", "interrupted")]
+    points = [p for p in sweep["points"] if p["status"] not in ("missing", "interrupted", "damaged")]
     if not points or not sweep["axes"]:
         return
     if len(sweep["axes"]) == 1:

@@ -7,11 +7,17 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <optional>
 #include <set>
+#include <sstream>
 
 #include "app/summary.h"
+#include "app/summary_schema.h"
 #include "app/sweep.h"
 #include "core/input_error.h"
 #include "quadsim_process.h"
@@ -304,12 +310,13 @@ TEST_CASE("sweep: a point past its timeout is killed and recorded; the sweep goe
 TEST_CASE("sweep: Ctrl-C stops the sweep, keeps finished points, and a re-run completes it", "[sweep]") {
   const fs::path dir = test::scratch_dir("sweep_sigint");
   const fs::path file = dir / "long.yaml";
-  test::write_text(file, "base: " + kStand + "\naxes: [{key: duration_s, values: [1, 2, 3, 300]}]\n");
+  // The 100 s stand takes ~5 s of wall time: long enough to be interrupted, short enough to run again.
+  test::write_text(file, "base: " + kStand + "\naxes: [{key: duration_s, values: [1, 2, 3, 100]}]\n");
   const fs::path out = dir / "out";
   {
     QuadsimProcess p({"sweep", file.string(), "--out", out.string(), "--jobs", "1"}, dir);
     REQUIRE(p.started());
-    // Wait until the 300 s point is running, then interrupt.
+    // Wait until the 100 s point is running, then interrupt.
     const bool long_running = test::wait_until([&] { return p.err().find("3/4 points done") != std::string::npos; }, 120.0);
     REQUIRE(long_running);
     ::kill(p.pid(), SIGINT);
@@ -318,8 +325,7 @@ TEST_CASE("sweep: Ctrl-C stops the sweep, keeps finished points, and a re-run co
   const Json sweep = read_json(out / "sweep.json");
   CHECK(sweep["counts"]["done"] == 3);
   CHECK(sweep["points"][3]["status"] == "interrupted");
-  // The re-run (with a shorter last point: a new hash, so a new point) finishes without re-running the others.
-  test::write_text(file, "base: " + kStand + "\naxes: [{key: duration_s, values: [1, 2, 3, 4]}]\n");
+  // The re-run of the same plan finishes the interrupted point without re-running the others.
   std::string err;
   REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string()}, dir, &err) == kExitOk);
   CHECK(err.find("3 already done, 1 to run") != std::string::npos);
@@ -405,4 +411,468 @@ TEST_CASE("a run names its outputs on stderr, --quiet is silent, render-figures 
   std::vector<std::string> written;
   for (const auto& e : fs::recursive_directory_iterator(strips)) written.push_back(e.path().filename().string());
   CHECK(written == std::vector<std::string>{"s.png"});
+}
+
+// Issue 22: no sweep result silently wrong.
+namespace {
+
+// A sweep file in dir: two stand gains, one seed, short points.
+fs::path write_small_sweep(const fs::path& dir, const std::string& extra = "", const std::string& duration = "0.5") {
+  const fs::path file = dir / "small.yaml";
+  test::write_text(file, "base: " + kStand + "\n"
+                         "set: [duration_s=" + duration + "]\n"
+                         "axes:\n"
+                         "  - key: stand.kp_Nm_per_rad\n"
+                         "    values: [[100, 100, 100], [200, 200, 200]]\n"
+                         "metrics: [base_height_mean_m, fell]\n"
+                         "success: \"fell == false\"\n"
+                         "timeout_s: 120\n" + extra);
+  return file;
+}
+
+// A process's parent pid and state letter from /proc/<pid>/stat; nullopt once it is gone.
+struct ProcStat {
+  int ppid = 0;
+  char state = '?';
+};
+std::optional<ProcStat> proc_stat(int pid) {
+  const std::string text = test::read_text(fs::path("/proc") / std::to_string(pid) / "stat");
+  const auto close = text.rfind(')');
+  if (text.empty() || close == std::string::npos) return std::nullopt;
+  std::istringstream in(text.substr(close + 2));
+  ProcStat s;
+  in >> s.state >> s.ppid;
+  return s;
+}
+
+// Alive: running or asleep, not gone and not a zombie waiting for a reaper.
+bool alive(int pid) {
+  const auto s = proc_stat(pid);
+  return s && s->state != 'Z' && s->state != 'X';
+}
+
+// The live children of pid whose command line contains `what` ("" for any).
+std::vector<int> children_of(int pid, const std::string& what = "") {
+  std::vector<int> found;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const int child = std::stoi(name);
+    const auto s = proc_stat(child);
+    if (!s || s->ppid != pid || !alive(child)) continue;
+    if (!what.empty() && test::read_text(e.path() / "cmdline").find(what) == std::string::npos) continue;
+    found.push_back(child);
+  }
+  return found;
+}
+
+// Every leaf of a JSON object as a dotted path (objects recursed, arrays and scalars leaves).
+void leaves(const Json& j, const std::string& prefix, std::map<std::string, Json>& out) {
+  for (const auto& [k, v] : j.items()) {
+    const std::string path = prefix.empty() ? k : prefix + "." + k;
+    if (v.is_object()) leaves(v, path, out);
+    else out[path] = v;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("summary schema: every scenario kind's summary.json has exactly the declared keys, of the declared types",
+          "[sweep][schema]") {
+  const fs::path dir = test::scratch_dir("summary_schema");
+  struct Kind {
+    app::ScenarioKind kind;
+    std::string config;
+    std::vector<std::string> args;
+  };
+  // Plots on, so the keys written only with plots are there too.
+  const std::vector<Kind> kinds = {
+      {app::ScenarioKind::kStand, "configs/stand.yaml", {"--duration", "0.3"}},
+      {app::ScenarioKind::kLocomotion, "configs/trot.yaml", {"--duration", "0.3"}},
+      {app::ScenarioKind::kSwingLeg, "configs/swing_leg.yaml", {"--duration", "0.3"}},
+  };
+  for (const Kind& k : kinds) {
+    INFO(k.config);
+    const fs::path out = dir / fs::path(k.config).stem();
+    std::vector<std::string> args = {"run", (test::source_dir() / k.config).string(), "--out", out.string(), "--quiet"};
+    args.insert(args.end(), k.args.begin(), k.args.end());
+    REQUIRE(run_quadsim(args, dir) == kExitOk);
+    std::map<std::string, Json> real;
+    leaves(read_json(out / "summary.json"), "", real);
+    std::map<std::string, app::SummaryType> declared;
+    for (const app::SummaryKey& key : app::summary_keys(k.kind)) declared[std::string(key.path)] = key.type;
+    // A null leaf may stand for an object the schema declares inside (slurm without Slurm).
+    auto null_parent = [&](const std::string& path) {
+      for (const auto& [p, v] : real)
+        if (v.is_null() && path.rfind(p + ".", 0) == 0) return true;
+      return false;
+    };
+    for (const auto& [path, value] : real) {
+      INFO("written, not declared: " << path << " = " << value.dump());
+      const auto d = declared.find(path);
+      if (d != declared.end()) {
+        CHECK((value.is_null() || app::summary_type_matches(d->second, value)));
+      } else {
+        CHECK(value.is_null());
+        CHECK(std::any_of(declared.begin(), declared.end(),
+                          [&](const auto& kv) { return kv.first.rfind(path + ".", 0) == 0; }));
+      }
+    }
+    for (const auto& [path, type] : declared) {
+      INFO("declared, not written: " << path);
+      CHECK((real.count(path) == 1 || null_parent(path)));
+    }
+  }
+}
+
+TEST_CASE("sweep: a metric, plot metric or criterion key that the scenario's summary lacks is refused before anything runs, "
+          "with a did-you-mean",
+          "[sweep][schema]") {
+  const fs::path dir = test::scratch_dir("sweep_metric_schema");
+  struct Case {
+    const char* what;
+    std::string body;
+    std::vector<std::string> expected;
+  };
+  const std::string axis = "axes: [{key: duration_s, values: [0.2]}]\n";
+  const std::vector<Case> cases = {
+      {"misspelled metric", axis + "metrics: [base_height_mean_mm]\n",
+       {"metrics", "'base_height_mean_mm' is not a key of a stand summary", "did you mean 'base_height_mean_m'?"}},
+      {"a locomotion metric on a stand", axis + "metrics: [vx_mean_mps]\n", {"metrics", "'vx_mean_mps'"}},
+      {"misspelled nested metric", axis + "metrics: [video.fsp]\n", {"metrics", "did you mean 'video.fps'?"}},
+      {"misspelled plot metric", axis + "metrics: [fell]\nplots: {metric: max_tlit_rad}\n",
+       {"plots.metric", "did you mean 'max_tilt_rad'?"}},
+      {"misspelled criterion key", axis + "success: \"fel == false and max_tilt_rad < 0.3\"\n",
+       {"success", "key 'fel'", "did you mean 'fell'?"}},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    const fs::path file = dir / "bad.yaml";
+    test::write_text(file, "base: " + kStand + "\n" + c.body);
+    for (const bool dry : {true, false}) {
+      const fs::path out = dir / "out";
+      std::vector<std::string> args = {"sweep", file.string(), "--out", out.string()};
+      if (dry) args.push_back("--dry-run");
+      std::string err;
+      CHECK(run_quadsim(args, dir, &err) == kExitBadInput);
+      const std::string line = one_line_error(err);
+      CHECK(line.find('\n') == std::string::npos);
+      CHECK(line.rfind("quadsim: error: " + file.string(), 0) == 0);
+      for (const auto& e : c.expected) CHECK(line.find(e) != std::string::npos);
+      CHECK_FALSE(fs::exists(out));
+    }
+  }
+  // Real keys pass: nested ones, into arrays, objects whole.
+  const fs::path good = dir / "good.yaml";
+  test::write_text(good, "base: " + kStand + "\n" + axis +
+                             "metrics: [base_height_mean_m, video.fps, video.snapshots.0, slurm.array_task_id]\n"
+                             "success: \"not fell and max_tilt_rad < 0.3\"\n");
+  CHECK(run_quadsim({"sweep", good.string(), "--dry-run"}, dir) == kExitOk);
+}
+
+TEST_CASE("sweep: a plan larger than max_points is refused at once with its size; max_points and --max-points raise it",
+          "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_limit");
+  const fs::path file = dir / "huge.yaml";
+  // 1000^3 x 2 seeds: expanded, it would be 2e9 points (the planner once grew to 2.7 GB on 1e9).
+  test::write_text(file, "base: " + kStand + "\naxes:\n"
+                         "  - {key: duration_s, range: {from: 1, to: 2, count: 1000}}\n"
+                         "  - {key: log.rate_hz, range: {from: 10, to: 100, count: 1000}}\n"
+                         "  - {key: evaluation.settle_s, range: {from: 0.1, to: 0.5, count: 1000}}\n"
+                         "seeds: 2\n");
+  // Refused from the sizes alone: well inside this, where expanding would take minutes.
+  constexpr double kRefusedWithin_s = 20.0;
+  const auto start = std::chrono::steady_clock::now();
+  std::string err;
+  CHECK(run_quadsim({"sweep", file.string(), "--dry-run"}, dir, &err) == kExitBadInput);
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < kRefusedWithin_s);
+  const std::string line = one_line_error(err);
+  CHECK(line.find('\n') == std::string::npos);
+  CHECK(line.find("2000000000 points (1000 x 1000 x 1000 x 2 seeds)") != std::string::npos);
+  CHECK(line.find("limit of 100000") != std::string::npos);
+  CHECK(line.find("--max-points") != std::string::npos);
+
+  // A limit below a small plan refuses it; the key and the flag raise it.
+  const fs::path small = dir / "small.yaml";
+  const std::string body = "base: " + kStand + "\naxes: [{key: duration_s, values: [0.1, 0.2]}]\nseeds: 2\n";
+  test::write_text(small, body + "max_points: 3\n");
+  CHECK(run_quadsim({"sweep", small.string(), "--dry-run"}, dir, &err) == kExitBadInput);
+  CHECK(err.find("4 points (2 x 2 seeds), more than the limit of 3") != std::string::npos);
+  CHECK(run_quadsim({"sweep", small.string(), "--dry-run", "--max-points", "4"}, dir) == kExitOk);
+  test::write_text(small, body + "max_points: 4\n");
+  CHECK(run_quadsim({"sweep", small.string(), "--dry-run"}, dir) == kExitOk);
+  CHECK(run_quadsim({"sweep", small.string(), "--dry-run", "--max-points", "3"}, dir, &err) == kExitBadInput);
+  CHECK(err.find("--max-points") != std::string::npos);
+}
+
+TEST_CASE("sweep: kill -9 of the sweep takes its running points with it, and a resume runs at once", "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_orphans");
+  const fs::path file = dir / "long.yaml";
+  // Two 300 s stands (~15 s of wall time each) that the resume cuts short at its 3 s timeout.
+  test::write_text(file, "base: " + kStand + "\naxes: [{key: stand.kp_Nm_per_rad, values: [[100, 100, 100], [200, 200, 200]]}]\n"
+                         "set: [duration_s=300]\ntimeout_s: 3\n");
+  const fs::path out = dir / "out";
+  std::vector<int> workers;
+  {
+    QuadsimProcess p({"sweep", file.string(), "--out", out.string(), "--jobs", "2"}, dir);
+    REQUIRE(p.started());
+    REQUIRE(test::wait_until([&] { return children_of(p.pid()).size() == 2; }, 30.0));
+    workers = children_of(p.pid());
+    ::kill(p.pid(), SIGKILL);
+    CHECK(WIFSIGNALED(p.wait()));
+  }
+  // Gone at once (SIGKILL from the kernel), not after their 15 s.
+  constexpr double kWorkersGoneWithin_s = 2.0;
+  CHECK(test::wait_until([&] { return std::none_of(workers.begin(), workers.end(), alive); }, kWorkersGoneWithin_s));
+  std::string err;
+  CHECK(run_quadsim({"sweep", file.string(), "--out", out.string(), "--resume"}, dir, &err) == kExitOk);
+  INFO(err);
+  CHECK(err.find("0 already done, 2 to run") != std::string::npos);
+  const Json sweep = read_json(out / "sweep.json");
+  CHECK(sweep["counts"]["done"] == 2);
+  CHECK(sweep["points"][0]["status"] == "timeout");
+}
+
+TEST_CASE("sweep: a signal during the aggregation stops the plot script and the sweep exits 128 + signal", "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_aggregate_signal");
+  const fs::path file = write_small_sweep(dir, "", "0.2");
+  const fs::path out = dir / "out";
+  constexpr int kExitSigterm = 128 + SIGTERM;
+  {
+    QuadsimProcess p({"sweep", file.string(), "--out", out.string(), "--jobs", "1"}, dir);
+    REQUIRE(p.started());
+    // The plot script is the sweep's child only during the aggregation.
+    REQUIRE(test::wait_until([&] { return !children_of(p.pid(), "plot_sweep.py").empty(); }, 60.0));
+    ::kill(p.pid(), SIGTERM);
+    CHECK(exit_code(p.wait()) == kExitSigterm);
+    CHECK(p.err().find("interrupted by SIGTERM") != std::string::npos);
+  }
+  // The points are kept: the same plan resumes, runs nothing and plots.
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, dir) == kExitOk);
+  CHECK(fs::exists(out / "sweep_success.png"));
+  // `sweep aggregate` alone, the same.
+  QuadsimProcess a({"sweep", "aggregate", out.string()}, dir);
+  REQUIRE(a.started());
+  REQUIRE(test::wait_until([&] { return !children_of(a.pid(), "plot_sweep.py").empty(); }, 60.0));
+  ::kill(a.pid(), SIGTERM);
+  CHECK(exit_code(a.wait()) == kExitSigterm);
+}
+
+TEST_CASE("sweep: a different plan into an existing sweep directory is refused, saying how to start afresh; the same plan "
+          "resumes",
+          "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_other_plan");
+  const fs::path file = write_small_sweep(dir, "", "0.2");
+  const fs::path out = dir / "out";
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, dir) == kExitOk);
+  const std::string plan = test::read_text(out / "plan.json");
+  const std::string csv = test::read_text(out / "sweep.csv");
+  // A plan of one point where there were two, a changed point, other metrics.
+  const fs::path other_dir = dir / "other";
+  fs::create_directories(other_dir);
+  const fs::path one = other_dir / "one.yaml";
+  test::write_text(one, "base: " + kStand + "\nset: [duration_s=0.2]\naxes: [{key: stand.kp_Nm_per_rad, values: [[100, 100, 100]]}]\n"
+                        "metrics: [base_height_mean_m, fell]\nsuccess: \"fell == false\"\ntimeout_s: 120\n");
+  const fs::path changed = write_small_sweep(other_dir, "", "0.3");
+  const fs::path metrics = other_dir / "metrics.yaml";
+  test::write_text(metrics, test::read_text(file) + "plots: {metric: fell}\n");
+  for (const auto& [other, expected] : std::vector<std::pair<fs::path, std::string>>{
+           {one, "2 points there, 1 here"}, {changed, "point 0 is 0000-"}, {metrics, "plot_metric \"\" there, \"fell\" here"}}) {
+    INFO(other);
+    std::string err;
+    CHECK(run_quadsim({"sweep", other.string(), "--out", out.string()}, dir, &err) == kExitBadInput);
+    const std::string line = one_line_error(err);
+    CHECK(line.find('\n') == std::string::npos);
+    CHECK(line.find("holds another sweep's plan") != std::string::npos);
+    CHECK(line.find(expected) != std::string::npos);
+    CHECK(line.find("rm -r '" + out.string() + "'") != std::string::npos);
+    // Nothing replaced.
+    CHECK(test::read_text(out / "plan.json") == plan);
+    CHECK(test::read_text(out / "sweep.csv") == csv);
+  }
+  // The same plan, from a copy of the file elsewhere: resumes, runs nothing.
+  const fs::path copy = other_dir / "copy.yaml";
+  fs::copy_file(file, copy, fs::copy_options::overwrite_existing);
+  std::string err;
+  CHECK(run_quadsim({"sweep", copy.string(), "--out", out.string(), "--resume"}, dir, &err) == kExitOk);
+  CHECK(err.find("2 already done, 0 to run") != std::string::npos);
+  REQUIRE(run_quadsim({"sweep", "aggregate", out.string(), "--quiet"}, dir) == kExitOk);
+  CHECK(read_json(out / "sweep.json")["points"].size() == 2);
+}
+
+TEST_CASE("sweep: a point whose summary.json or point.json is cut, deleted or not JSON is reported damaged with the reason, "
+          "and the next sweep runs it again",
+          "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_damaged");
+  const fs::path file = write_small_sweep(dir, "", "0.2");
+  const fs::path out = dir / "out";
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, dir) == kExitOk);
+  const Json before = read_json(out / "sweep.json");
+  const fs::path point = out / "points" / before["points"][1]["id"].get<std::string>();
+  struct Case {
+    const char* what;
+    std::function<void()> damage;
+    std::string reason;
+  };
+  const std::string summary = test::read_text(point / "summary.json");
+  const std::vector<Case> cases = {
+      {"summary cut", [&] { test::write_text(point / "summary.json", summary.substr(0, summary.size() / 2)); },
+       "summary.json is not valid JSON"},
+      {"summary deleted", [&] { fs::remove(point / "summary.json"); }, "summary.json is missing"},
+      {"summary not JSON", [&] { test::write_text(point / "summary.json", "garbage\n"); }, "summary.json is not valid JSON"},
+      {"point.json cut", [&] { test::write_text(point / "point.json", "{\"index\": 1, \"hash\""); }, "point.json is not valid JSON"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    c.damage();
+    std::string err;
+    REQUIRE(run_quadsim({"sweep", "aggregate", out.string()}, dir, &err) == kExitOk);
+    const Json sweep = read_json(out / "sweep.json");
+    const Json& row = sweep["points"][1];
+    CHECK(row["status"] == "damaged");
+    CHECK(row["success"] == false);
+    CHECK(row["reason"].get<std::string>().find(c.reason) != std::string::npos);
+    CHECK(sweep["counts"]["done"] == 1);
+    CHECK(sweep["counts"]["damaged"] == 1);
+    CHECK(err.find("warning: point " + row["id"].get<std::string>() + " is damaged: " + c.reason) != std::string::npos);
+    CHECK(test::read_text(out / "sweep.csv").find(",damaged,") != std::string::npos);
+    // The resume runs it again, alone, and the table is whole again.
+    REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--resume"}, dir, &err) == kExitOk);
+    CHECK(err.find("1 already done, 1 to run") != std::string::npos);
+    CHECK(comparable(read_json(out / "sweep.json")) == comparable(before));
+  }
+}
+
+TEST_CASE("sweep aggregate: a point.json or summary.json of the wrong shape or field type is one line naming file and key, "
+          "exit 2",
+          "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_wrong_types");
+  const fs::path file = write_small_sweep(dir, "", "0.2");
+  const fs::path out = dir / "out";
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, dir) == kExitOk);
+  const Json sweep = read_json(out / "sweep.json");
+  const fs::path point = out / "points" / sweep["points"][0]["id"].get<std::string>();
+  const Json summary = read_json(point / "summary.json");
+  const Json record = read_json(point / "point.json");
+  struct Case {
+    const char* what;
+    fs::path file;
+    Json content;
+    std::vector<std::string> expected;
+  };
+  Json fell_yes = summary;
+  fell_yes["fell"] = "yes";
+  Json height_list = summary;
+  height_list["base_height_mean_m"] = Json::array({1, 2});
+  Json exit_text = record;
+  exit_text["exit_code"] = "0";
+  Json status_number = record;
+  status_number["status"] = 3;
+  const std::vector<Case> cases = {
+      {"fell: \"yes\"", point / "summary.json", fell_yes, {"summary.json: fell: value \"yes\", expected a bool"}},
+      {"a list for a number", point / "summary.json", height_list, {"summary.json: base_height_mean_m: value [1,2], expected a number"}},
+      {"an array at the top of summary.json", point / "summary.json", Json::array({summary}), {"summary.json: (top)", "expected an object"}},
+      {"an array at the top of point.json", point / "point.json", Json::array({record}), {"point.json: (top)", "expected an object"}},
+      {"exit_code as text", point / "point.json", exit_text, {"point.json: exit_code: value \"0\", expected an integer"}},
+      {"status a number", point / "point.json", status_number, {"point.json: status: value 3"}},
+      {"plan.json points not a list", out / "plan.json", Json{{"points", 3}}, {"plan.json: "}},
+  };
+  const std::string plan = test::read_text(out / "plan.json");
+  for (const auto& c : cases) {
+    INFO(c.what);
+    const std::string original = test::read_text(c.file);
+    test::write_text(c.file, c.content.dump(1));
+    std::string err;
+    CHECK(run_quadsim({"sweep", "aggregate", out.string()}, dir, &err) == kExitBadInput);
+    const std::string line = one_line_error(err);
+    CHECK(line.find('\n') == std::string::npos);
+    CHECK(line.rfind("quadsim: error: " + c.file.string(), 0) == 0);
+    for (const auto& e : c.expected) CHECK(line.find(e) != std::string::npos);
+    test::write_text(c.file, original);
+  }
+  CHECK(run_quadsim({"sweep", "aggregate", out.string(), "--quiet"}, dir) == kExitOk);
+}
+
+TEST_CASE("sweep: --resume runs again a point that failed for the machine's reasons (its output could not be written)",
+          "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_machine_failure");
+  const fs::path file = write_small_sweep(dir, "", "0.2");
+  const fs::path out = dir / "out";
+  const app::SweepPlan plan = app::load_sweep(file);
+  // A directory where the point's log.csv goes: its run cannot write it (exit 6), as on a full disk.
+  const fs::path blocked = out / "points" / plan.points[1].id() / "log.csv";
+  fs::create_directories(blocked);
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, dir) == kExitOk);
+  CHECK(read_json(out / "sweep.json")["points"][1]["status"] == "output_failed");
+  fs::remove_all(blocked);  // the disk freed
+  std::string err;
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--resume"}, dir, &err) == kExitOk);
+  CHECK(err.find("1 already done, 1 to run, 1 of them again: failed for the machine's reasons") != std::string::npos);
+  const Json sweep = read_json(out / "sweep.json");
+  CHECK(sweep["points"][1]["status"] == "ok");
+  CHECK(sweep["counts"]["succeeded"] == 2);
+}
+
+TEST_CASE("sweep: every point's outputs stay inside its own folder, checked before anything runs", "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_outputs_inside");
+  struct Case {
+    const char* what;
+    std::string body;
+    std::vector<std::string> expected;
+  };
+  const std::vector<Case> cases = {
+      {"absolute video.file", "set: [video.enabled=true, video.file=" + (dir / "same.mp4").string() +
+                                   "]\naxes: [{key: duration_s, values: [0.2, 0.3]}]\n",
+       {"base / set", "video.file", "absolute path: every point would write the same file"}},
+      {"escaping axis value", "axes: [{key: video.file, values: [v.mp4, ../../../x.mp4]}]\nset: [video.enabled=true]\n",
+       {"axes[0] (video.file) value ../../../x.mp4", "leaves the point's folder"}},
+      {"escaping frames_dir", "axes: [{key: video.frames_dir, values: [frames, ../frames]}]\n",
+       {"axes[0] (video.frames_dir) value ../frames", "leaves the point's folder"}},
+      {"absolute file only with video on: the combination", "axes: [{key: video.file, values: [v.mp4, /tmp/x.mp4]}, "
+                                                             "{key: video.enabled, values: [false, true]}]\n",
+       {"point 3", "video.file", "absolute path"}},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    const fs::path file = dir / "bad.yaml";
+    test::write_text(file, "base: " + kStand + "\n" + c.body);
+    const fs::path out = dir / "out";
+    for (const bool dry : {true, false}) {
+      std::vector<std::string> args = {"sweep", file.string(), "--out", out.string()};
+      if (dry) args.push_back("--dry-run");
+      std::string err;
+      CHECK(run_quadsim(args, dir, &err) == kExitBadInput);
+      const std::string line = one_line_error(err);
+      CHECK(line.find('\n') == std::string::npos);
+      CHECK(line.rfind("quadsim: error: " + file.string(), 0) == 0);
+      for (const auto& e : c.expected) CHECK(line.find(e) != std::string::npos);
+      CHECK_FALSE(fs::exists(out));
+    }
+  }
+  CHECK_FALSE(fs::exists(dir / "same.mp4"));
+}
+
+TEST_CASE("sweep point: a plan.json point id that is not its index and hash is refused, nothing written outside", "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_point_id");
+  const fs::path file = write_small_sweep(dir, "", "0.2");
+  const fs::path out = dir / "sweep";
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, dir) == kExitOk);
+  Json plan = read_json(out / "plan.json");
+  const std::string good = plan["points"][0]["id"];
+  const std::vector<std::string> bad_ids = {"../../escaped", "0000-" + plan["points"][1]["hash"].get<std::string>(),
+                                           "0001-" + good.substr(5)};
+  for (const std::string& bad : bad_ids) {
+    INFO(bad);
+    plan["points"][0]["id"] = bad;
+    test::write_text(out / "plan.json", plan.dump(1));
+    std::string err;
+    CHECK(run_quadsim({"sweep", "point", out.string(), "0"}, dir, &err) == kExitBadInput);
+    const std::string line = one_line_error(err);
+    CHECK(line.find('\n') == std::string::npos);
+    CHECK(line.find("plan.json: points[0].id: value \"" + bad + "\", expected '" + good + "'") != std::string::npos);
+    CHECK(run_quadsim({"sweep", "aggregate", out.string()}, dir, &err) == kExitBadInput);
+  }
+  CHECK_FALSE(fs::exists(dir / "escaped"));
+  CHECK_FALSE(fs::exists(out / "escaped"));
 }

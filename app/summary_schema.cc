@@ -1,0 +1,200 @@
+#include "app/summary_schema.h"
+
+#include "app/scenario.h"
+
+#include <algorithm>
+#include <vector>
+
+namespace quadsim::app {
+namespace {
+
+using T = SummaryType;
+
+// Written by record_outcome() and finish_summary() (app/run_common.cc) for every kind.
+constexpr SummaryKey kCommonKeys[] = {
+    {"sim_time_s", T::kNumber},     {"wall_time_s", T::kNumber},        {"real_time_factor", T::kNumber},
+    {"steps", T::kNumber},          {"fell", T::kBool},                 {"fell_at_s", T::kNumber},
+    {"diverged", T::kBool},         {"diverged_at_s", T::kNumber},      {"diverged_where", T::kString},
+    {"scenario", T::kString},       {"seed", T::kNumber},               {"config_path", T::kString},
+    {"git_revision", T::kString},   {"slurm.job_id", T::kString},       {"slurm.array_job_id", T::kString},
+    {"slurm.array_task_id", T::kString}, {"interrupted", T::kBool},     {"signal", T::kString},
+    {"interrupted_at_s", T::kNumber}, {"report_wall_s", T::kNumber},
+};
+
+// render::Recorder::finish() (stand and locomotion).
+constexpr SummaryKey kVideoKeys[] = {
+    {"video.file", T::kString},     {"video.frames", T::kNumber},       {"video.fps", T::kNumber},
+    {"video.width", T::kNumber},    {"video.height", T::kNumber},       {"video.frames_dir", T::kString},
+    {"video.snapshots", T::kArray}, {"video.render_wall_s", T::kNumber}, {"video.error", T::kString},
+};
+
+// app/scenario_stand.cc
+constexpr SummaryKey kStandKeys[] = {
+    {"base_height_mean_m", T::kNumber},
+    {"base_height_std_m", T::kNumber},
+    {"max_tilt_rad", T::kNumber},
+    {"max_foot_slide_m", T::kNumber},
+    {"statistics_from_s", T::kNumber},
+    {"robot_path", T::kString},
+    {"urdf_path", T::kString},
+    {"state_source", T::kString},
+};
+
+// app/scenario_locomotion.cc (add_statistics and LocomotionScenario::run)
+constexpr SummaryKey kLocomotionKeys[] = {
+    {"evaluation_from_s", T::kNumber},
+    {"vx_mean_mps", T::kNumber},
+    {"vx_cmd_mps", T::kNumber},
+    {"vx_rms_error_mps", T::kNumber},
+    {"yaw_rate_mean_rps", T::kNumber},
+    {"yaw_rate_cmd_rps", T::kNumber},
+    {"yaw_change_rad", T::kNumber},
+    {"base_height_mean_m", T::kNumber},
+    {"base_height_std_m", T::kNumber},
+    {"height_ref_mean_m", T::kNumber},
+    {"max_tilt_rad", T::kNumber},
+    {"early_contacts", T::kNumber},
+    {"lost_contacts", T::kNumber},
+    {"touchdowns", T::kNumber},
+    {"touchdown_error_ms_mean", T::kNumber},
+    {"touchdown_error_ms_max", T::kNumber},
+    {"touchdown_error_ms_bias", T::kNumber},
+    {"swing_targets_out_of_reach", T::kNumber},
+    {"mpc_solves", T::kNumber},
+    {"mpc_solve_ms_p50", T::kNumber},
+    {"mpc_solve_ms_p99", T::kNumber},
+    {"mpc_fallbacks", T::kNumber},
+    {"mpc_failures", T::kNumber},
+    {"mpc_budget_overruns", T::kNumber},
+    {"mpc_iterations_mean", T::kNumber},
+    {"segment_settle_s", T::kNumber},
+    {"segments", T::kArray},
+    {"gait_changes", T::kArray},
+    {"mpc_linear_solver", T::kString},
+    {"mpc_rate_hz", T::kNumber},
+    {"mpc_async", T::kBool},
+    {"mpc_mass_kg", T::kNumber},
+    {"mpc_inertia_kgm2", T::kArray},
+    {"mpc_body_source", T::kString},
+    {"ground_friction", T::kNumber},
+    {"mpc_mu", T::kNumber},
+    {"mpc_mu_source", T::kString},
+    {"mpc_mu_above_ground", T::kBool},
+    {"wall_s_per_sim_s.physics", T::kNumber},
+    {"wall_s_per_sim_s.controller", T::kNumber},
+    {"wall_s_per_sim_s.mpc", T::kNumber},
+    {"wall_s_per_sim_s.observers", T::kNumber},
+    {"final_position_m", T::kArray},
+    {"terrain", T::kString},
+    {"robot_path", T::kString},
+    {"state_source", T::kString},
+    {"plots_error", T::kString},  // with locomotion.plots only
+};
+
+// app/scenario_swing_leg.cc
+constexpr SummaryKey kSwingLegKeys[] = {
+    {"controller", T::kString},
+    {"law", T::kString},
+    {"plant", T::kString},
+    {"foot_error_max_m", T::kNumber},
+    {"foot_error_rms_m", T::kNumber},
+    {"foot_error_max_whole_run_m", T::kNumber},
+    {"joint_error_max_rad", T::kArray},
+    {"statistics_from_s", T::kNumber},
+    {"torque_max_nm", T::kNumber},
+    {"saturated_steps", T::kNumber},
+    {"near_singular_steps", T::kNumber},
+    {"urdf_path", T::kString},
+    {"inertia", T::kString},
+    {"controller_dynamics", T::kString},
+    {"state_source", T::kString},
+    {"figure_error", T::kString},  // with swing_leg.plots only
+    {"plots_error", T::kString},   // with swing_leg.plots only
+};
+
+// A kind's own keys after the common ones (and the video's, for kinds that film).
+std::vector<SummaryKey> joined(std::span<const SummaryKey> own, bool video) {
+  std::vector<SummaryKey> keys(std::begin(kCommonKeys), std::end(kCommonKeys));
+  if (video) keys.insert(keys.end(), std::begin(kVideoKeys), std::end(kVideoKeys));
+  keys.insert(keys.end(), own.begin(), own.end());
+  return keys;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::span<const SummaryKey> summary_keys(ScenarioKind kind) {
+  static const std::vector<SummaryKey> stand = joined(kStandKeys, records_video(ScenarioKind::kStand));
+  static const std::vector<SummaryKey> locomotion = joined(kLocomotionKeys, records_video(ScenarioKind::kLocomotion));
+  static const std::vector<SummaryKey> swing_leg = joined(kSwingLegKeys, records_video(ScenarioKind::kSwingLeg));
+  switch (kind) {
+    case ScenarioKind::kStand: return stand;
+    case ScenarioKind::kLocomotion: return locomotion;
+    case ScenarioKind::kSwingLeg: return swing_leg;
+  }
+  return {};
+}
+
+bool summary_has(ScenarioKind kind, std::string_view path) {
+  for (const SummaryKey& key : summary_keys(kind)) {
+    if (path == key.path) return true;
+    // An object above leaves: wall_s_per_sim_s, video.
+    if (key.path.size() > path.size() && key.path.starts_with(path) && key.path[path.size()] == '.') return true;
+    // Into an array: segments.0.vx_mean_mps.
+    if (key.type == SummaryType::kArray && path.size() > key.path.size() && path.starts_with(key.path) &&
+        path[key.path.size()] == '.')
+      return true;
+  }
+  return false;
+}
+
+std::string nearest_summary_key(ScenarioKind kind, std::string_view path) {
+  // Near: at most a third of the name's letters changed (a typo, not another key).
+  const std::size_t limit = std::max<std::size_t>(2, path.size() / 3);
+  std::string best;
+  std::size_t best_distance = limit + 1;
+  for (const SummaryKey& key : summary_keys(kind)) {
+    const std::size_t d = edit_distance(path, key.path);
+    if (d < best_distance) {
+      best_distance = d;
+      best = key.path;
+    }
+  }
+  return best;
+}
+
+std::string_view summary_type_name(SummaryType type) {
+  switch (type) {
+    case SummaryType::kNumber: return "number";
+    case SummaryType::kBool: return "bool";
+    case SummaryType::kString: return "string";
+    case SummaryType::kArray: return "array";
+  }
+  return "?";
+}
+
+bool summary_type_matches(SummaryType type, const Summary& value) {
+  switch (type) {
+    case SummaryType::kNumber: return value.is_number();
+    case SummaryType::kBool: return value.is_boolean();
+    case SummaryType::kString: return value.is_string();
+    case SummaryType::kArray: return value.is_array();
+  }
+  return false;
+}
+
+}  // namespace quadsim::app
