@@ -4,3 +4,15 @@
 add_test(NAME plots_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plots.py $<TARGET_FILE:quadsim>
                                  ${QUADSIM_SOURCE_DIR})
 set_tests_properties(plots_test PROPERTIES LABELS plots TIMEOUT 120)
+
+# The measured figures of README.md and docs/*.md are what docs/figures/figures.json holds, dated,
+# and a rerun of the cheap deterministic ones repeats them (scripts/regenerate_figures.py writes both).
+foreach(mode_name IN ITEMS "blocks;figures_docs_blocks_match_figures_json"
+                           "rerun;figures_a1_and_tracking_rerun_match_the_docs"
+                           "push;figures_push_limit_holds_at_every_phase")
+  list(GET mode_name 0 mode)
+  list(GET mode_name 1 name)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_figures.py ${mode}
+                                $<TARGET_FILE:quadsim> ${QUADSIM_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS figures TIMEOUT 300)
+endforeach()
