@@ -14,6 +14,7 @@ that a rerun of the cheap, deterministic figures still gives the committed numbe
 --only NAME   regenerate these sets only (the others keep their committed data)
 --check       write nothing: rerun the deterministic sets and compare with the committed data
               (within the tolerances below), and check every block against its data; exit 1 if stale
+--render      run nothing: rewrite the blocks from docs/figures/figures.json (after a wording change)
 --jobs N      sweep workers (default 2)
 
 Exit 0 done (or --check found nothing stale), 1 stale (--check), 2 bad input or a refused run.
@@ -277,11 +278,15 @@ def render_push_readme(entry):
     for name, side in (("+y", "to the left"), ("-y", "to the right")):
         d = lim[name]
         parts.append(f"{limit_text(d)} {side} ({name})")
+    again = sorted({f for d in lim.values() for f in d["survived_again_N"]})
+    note = (f" Above the limit survival depends on the phase and is not monotone in the force (every phase "
+            f"survives again at some larger forces, {fmt_n(again[0])}-{fmt_n(again[-1])}), so no larger force is "
+            "safe." if again else "")
     return (f"**Push limit** (`configs/push.yaml`: trot at {data['vx_mps']:g} m/s, a lateral push of "
             f"{data['push_duration_s']:g} s): the robot survives, at every one of {len(lim['+y']['times_s'])} "
-            f"push times across its {data['cycle_s']:g} s gait cycle, {parts[0]} and {parts[1]}; the worst "
-            f"phases and the whole grid are in `docs/locomotion.md` (`{data['command']}`, {stamp(entry)}; "
-            f"{regen('push_limit')}).")
+            f"push times across its {data['cycle_s']:g} s gait cycle, {parts[0]} and {parts[1]}: the worst "
+            f"case over the phase.{note} The worst phases and the whole grid are in `docs/locomotion.md` "
+            f"(`{data['command']}`, {stamp(entry)}; {regen('push_limit')}).")
 
 
 def limit_text(d):
@@ -374,7 +379,7 @@ def render_tracking(entry):
         td = "-" if row["touchdown_error_ms_mean"] is None else \
             f"{row['touchdown_error_ms_mean']:.1f} / {row['touchdown_error_ms_max']:.1f}"
         contacts = "-" if row["early_contacts"] is None else f"{row['early_contacts']} / {row['lost_contacts']}"
-        lines.append(f"| {row['gait']} | {cmd:g} | {vx} | {tracking_target(row['gait'], cmd)} | {contacts} | {td} |")
+        lines.append(f"| {row['gait']} | {cmd:.1f} | {vx} | {tracking_target(row['gait'], cmd)} | {contacts} | {td} |")
     return "\n".join(lines)
 
 
@@ -407,8 +412,9 @@ def bench_figures(what, res):
                 "second thread")
     if what == "sweep":
         sl = res.get("slurm") or {}
+        why = [line.strip() for line in str(sl.get("why_not", "?")).splitlines() if line.strip()]
         slurm = (f"Slurm submission to first task {sl['submit_to_first_task_s']:.2f} s"
-                 if sl.get("submit_to_first_task_s") is not None else f"Slurm not measured ({sl.get('why_not', '?')})")
+                 if sl.get("submit_to_first_task_s") is not None else f"Slurm not measured ({why[-1] if why else '?'})")
         return (f"{res['points']} five-second trot points: {res['points_per_minute_1_worker']:.0f} points/min with "
                 f"1 worker, {res['points_per_minute_2_workers']:.0f} with 2 (parallel efficiency "
                 f"{res['parallel_efficiency_2_workers']:.2f}); per-point overhead "
@@ -557,6 +563,7 @@ def main(argv):
     ap.add_argument("--quadsim", default=str(SRC / DEFAULT_EXE))
     ap.add_argument("--only", default=",".join(SETS))
     ap.add_argument("--check", action="store_true")
+    ap.add_argument("--render", action="store_true")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--allow-dirty", action="store_true")
     ap.add_argument("--keep", help="run in this directory and keep the runs (default: a temporary one)")
@@ -572,6 +579,9 @@ def main(argv):
         raise Refused(f"command line: --quadsim {args.quadsim}: no such file (build it: cmake --build build "
                       "--target quadsim)")
     store = load_store()
+    if args.render:
+        write_blocks(store, sets)
+        return 0
     if args.check:
         # Deterministic sets are rerun; benchmark timings are machine-dependent, so only their stamp is checked.
         sets = [s for s in sets if s != "benchmarks"]

@@ -24,7 +24,7 @@ import tempfile
 
 MODE = sys.argv[1]
 EXE = pathlib.Path(sys.argv[2])
-SRC = pathlib.Path(sys.argv[3])
+SRC = pathlib.Path(sys.argv[3]).resolve()
 sys.path.insert(0, str(SRC / "scripts"))
 
 import yaml  # noqa: E402
