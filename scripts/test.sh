@@ -45,8 +45,10 @@ step "ASan + UBSan suite"
 # All but the tracking study (the "tracking: ..." cases, issue 12's figures):
 # it reruns the same controller for 15 s per gait and speed, which takes no code
 # path the other closed-loop tests do not, and under ASan it is 8 of the
-# suite's 26 CPU minutes. The Release pass runs it.
-ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800 -E '^tracking: '
+# suite's 26 CPU minutes. The Release pass runs it. Nor the figures_* tests: they
+# check the docs' figures, which are the Release build's (scripts/regenerate_figures.py),
+# and a push at the limit is a chaotic outcome another compiler's rounding may flip.
+ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800 -E '^tracking: |^figures_'
 
 fuzz_seconds="${QUADSIM_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then
