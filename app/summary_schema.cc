@@ -56,6 +56,7 @@ constexpr SummaryKey kLocomotionKeys[] = {
     {"early_contacts", T::kNumber},
     {"lost_contacts", T::kNumber},
     {"touchdowns", T::kNumber},
+    {"late_touchdowns", T::kNumber},
     {"touchdown_error_ms_mean", T::kNumber},
     {"touchdown_error_ms_max", T::kNumber},
     {"touchdown_error_ms_bias", T::kNumber},
