@@ -464,3 +464,27 @@ TEST_CASE("the MPC's friction follows the ground: trot on friction 0.2 and 0.1",
   CHECK(high.summary["mpc_mu"].get<double>() == 0.45);
   CHECK(high.summary["mpc_mu_above_ground"].get<bool>());
 }
+
+TEST_CASE("tracking: lost contacts mean the ground was not found: fast gaits and the A1 lose at most 2 % of touch-downs",
+          "[closed-loop][tracking][contacts]") {
+  // Issue 22: their feet land 10-20 ms after the schedule, past the 10 ms tolerance, and
+  // every one of those landings used to count as lost (pronk 1.0 m/s: 144 of 148). Late
+  // is late: counted in late_touchdowns, its lateness in the touch-down error.
+  constexpr double kMaxLostFraction = 0.02;
+  struct Case { const char* gait; double vx; const char* robot; };
+  const Case c = GENERATE(Case{"pronk", 1.0, ""}, Case{"pace", 1.5, ""}, Case{"gallop", 1.0, ""},
+                          Case{"trot", 1.0, "../robots/a1/a1.yaml"});
+  std::vector<std::string> overrides{"duration_s=10", std::string("locomotion.gaits[1].gait=gaits/") + c.gait + ".yaml",
+                                     "locomotion.commands[1].vx_mps=" + std::to_string(c.vx)};
+  if (*c.robot) overrides.push_back(std::string("robot=") + c.robot);
+  const Run r = run("trot.yaml", overrides, "lost_fraction");
+  const auto& s = r.summary;
+  INFO(c.gait << " at " << c.vx << " m/s " << c.robot << ": " << s.dump(2));
+  REQUIRE_FALSE(s["fell"].get<bool>());
+  const long touchdowns = s["touchdowns"].get<long>();
+  REQUIRE(touchdowns > 50);
+  CHECK(static_cast<double>(s["lost_contacts"].get<long>()) <= kMaxLostFraction * touchdowns);
+  // The late ones are counted as late, and within what the touch-down error reports.
+  CHECK(s["late_touchdowns"].get<long>() <= touchdowns);
+  if (s["late_touchdowns"].get<long>() > 0) CHECK(s["touchdown_error_ms_max"].get<double>() > 10.0);
+}
