@@ -1,5 +1,6 @@
 #include "app/summary_schema.h"
 
+#include "app/config_io.h"
 #include "app/scenario.h"
 
 #include <algorithm>
@@ -121,21 +122,6 @@ std::vector<SummaryKey> joined(std::span<const SummaryKey> own, bool video) {
   return keys;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 }  // namespace
 
 std::span<const SummaryKey> summary_keys(ScenarioKind kind) {
@@ -164,18 +150,9 @@ bool summary_has(ScenarioKind kind, std::string_view path) {
 }
 
 std::string nearest_summary_key(ScenarioKind kind, std::string_view path) {
-  // Near: at most a third of the name's letters changed (a typo, not another key).
-  const std::size_t limit = std::max<std::size_t>(2, path.size() / 3);
-  std::string best;
-  std::size_t best_distance = limit + 1;
-  for (const SummaryKey& key : summary_keys(kind)) {
-    const std::size_t d = edit_distance(path, key.path);
-    if (d < best_distance) {
-      best_distance = d;
-      best = key.path;
-    }
-  }
-  return best;
+  std::vector<std::string> paths;
+  for (const SummaryKey& key : summary_keys(kind)) paths.emplace_back(key.path);
+  return config::closest_name(std::string(path), paths);  // the config's did-you-mean rule
 }
 
 std::string_view summary_type_name(SummaryType type) {
