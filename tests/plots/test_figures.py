@@ -79,12 +79,17 @@ def mode_blocks():
     for problem in rf.stale_blocks(store):
         check(False, problem)
     in_git = rf.git("rev-parse", "--git-dir").returncode == 0
+    # A shallow clone (CI may make one) lacks the older commits: their ancestry cannot be checked there.
+    shallow = in_git and rf.git("rev-parse", "--is-shallow-repository").stdout.strip() == "true"
     for name in rf.SETS:
         rev = entry(store, name).get("revision", "")
         check(bool(rev), f"{name}: no revision")
         check(not rev.endswith("-dirty"), f"{name}: measured at {rev}, from uncommitted code")
         if in_git and rev:
             commit = rev.removesuffix("-dirty").rsplit("-g", 1)[-1]
+            if shallow and rf.git("cat-file", "-e", commit + "^{commit}").returncode != 0:
+                print(f"{name}: revision {rev} is outside this shallow clone; its ancestry is not checked")
+                continue
             check(rf.git("merge-base", "--is-ancestor", commit, "HEAD").returncode == 0,
                   f"{name}: revision {rev} is not a commit of this history")
     bench = entry(store, "benchmarks")
