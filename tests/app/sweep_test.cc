@@ -86,6 +86,29 @@ std::string one_line_error(const std::string& err) {
   return e;
 }
 
+// A sweep file of stand.yaml plus `body`, swept into dir/out (with --dry-run too
+// when `dry_run_too`): exit 2, one line naming the file and holding each of
+// `expected`, and nothing written.
+void check_sweep_refused(const fs::path& dir, const std::string& body, const std::vector<std::string>& expected,
+                         bool dry_run_too) {
+  const fs::path file = dir / "bad.yaml";
+  test::write_text(file, "base: " + kStand + "\n" + body);
+  const fs::path out = dir / "out";
+  for (const bool dry : {false, true}) {
+    if (dry && !dry_run_too) continue;
+    INFO((dry ? "with --dry-run" : "without --dry-run"));
+    std::vector<std::string> args = {"sweep", file.string(), "--out", out.string()};
+    if (dry) args.push_back("--dry-run");
+    std::string err;
+    CHECK(run_quadsim(args, dir, &err) == kExitBadInput);
+    const std::string line = one_line_error(err);
+    CHECK(line.find('\n') == std::string::npos);
+    CHECK(line.rfind("quadsim: error: " + file.string(), 0) == 0);
+    for (const auto& e : expected) CHECK(line.find(e) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("sweep: a grid expands in order, with exact range ends, seeds innermost", "[sweep]") {
@@ -195,16 +218,7 @@ TEST_CASE("sweep: a bad sweep file is one line naming what is wrong, exit 2, not
   };
   for (const auto& c : cases) {
     INFO(c.what);
-    const fs::path file = dir / "bad.yaml";
-    test::write_text(file, "base: " + kStand + "\n" + c.body);
-    const fs::path out = dir / "out";
-    std::string err;
-    CHECK(run_quadsim({"sweep", file.string(), "--out", out.string()}, dir, &err) == kExitBadInput);
-    const std::string line = one_line_error(err);
-    CHECK(line.find('\n') == std::string::npos);
-    CHECK(line.rfind("quadsim: error: " + file.string(), 0) == 0);
-    for (const auto& e : c.expected) CHECK(line.find(e) != std::string::npos);
-    CHECK_FALSE(fs::exists(out));
+    check_sweep_refused(dir, c.body, c.expected, false);
   }
 }
 
@@ -548,20 +562,7 @@ TEST_CASE("sweep: a metric, plot metric or criterion key that the scenario's sum
   };
   for (const auto& c : cases) {
     INFO(c.what);
-    const fs::path file = dir / "bad.yaml";
-    test::write_text(file, "base: " + kStand + "\n" + c.body);
-    for (const bool dry : {true, false}) {
-      const fs::path out = dir / "out";
-      std::vector<std::string> args = {"sweep", file.string(), "--out", out.string()};
-      if (dry) args.push_back("--dry-run");
-      std::string err;
-      CHECK(run_quadsim(args, dir, &err) == kExitBadInput);
-      const std::string line = one_line_error(err);
-      CHECK(line.find('\n') == std::string::npos);
-      CHECK(line.rfind("quadsim: error: " + file.string(), 0) == 0);
-      for (const auto& e : c.expected) CHECK(line.find(e) != std::string::npos);
-      CHECK_FALSE(fs::exists(out));
-    }
+    check_sweep_refused(dir, c.body, c.expected, true);
   }
   // Real keys pass: nested ones, into arrays, objects whole.
   const fs::path good = dir / "good.yaml";
@@ -835,20 +836,7 @@ TEST_CASE("sweep: every point's outputs stay inside its own folder, checked befo
   };
   for (const auto& c : cases) {
     INFO(c.what);
-    const fs::path file = dir / "bad.yaml";
-    test::write_text(file, "base: " + kStand + "\n" + c.body);
-    const fs::path out = dir / "out";
-    for (const bool dry : {true, false}) {
-      std::vector<std::string> args = {"sweep", file.string(), "--out", out.string()};
-      if (dry) args.push_back("--dry-run");
-      std::string err;
-      CHECK(run_quadsim(args, dir, &err) == kExitBadInput);
-      const std::string line = one_line_error(err);
-      CHECK(line.find('\n') == std::string::npos);
-      CHECK(line.rfind("quadsim: error: " + file.string(), 0) == 0);
-      for (const auto& e : c.expected) CHECK(line.find(e) != std::string::npos);
-      CHECK_FALSE(fs::exists(out));
-    }
+    check_sweep_refused(dir, c.body, c.expected, true);
   }
   CHECK_FALSE(fs::exists(dir / "same.mp4"));
 }
