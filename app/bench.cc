@@ -53,7 +53,7 @@ nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_
   const sim::RobotConfig& robot = quadruped->config();
   QuadrupedPlant plant(*quadruped, {}, EstimationConfig{}, 0);
   StandController controller(robot.standing_pose_rad, StandGains{});
-  quadruped->reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);
+  reset_to_start(*quadruped, config, robot_yaml.string());  // toes on the ground, not 5.8 mm in
   TimedPlant timed(plant);
   using StandStep = Step<RobotState, Command, StandOutput>;
   simulate(timed, NoCommand{}, controller, kWarmupSteps + steps, std::span<Observer<StandStep>* const>());

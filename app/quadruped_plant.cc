@@ -120,7 +120,7 @@ std::unique_ptr<sim::Quadruped> load_quadruped(const RunConfig& config, const si
   return std::make_unique<sim::Quadruped>(description, robot, options);
 }
 
-Vec3 reset_to_start(sim::Quadruped& quadruped, const RunConfig& config, const std::string& config_file) {
+void reset_to_start(sim::Quadruped& quadruped, const RunConfig& config, const std::string& config_file) {
   // Bullet pushes a foot that starts inside the ground out at once, a jolt the
   // controller did not ask for (the Laikago's 0.48 m put its toes 5.8 mm in).
   constexpr double kStartPenetrationTolerance_m = 1e-6;
@@ -142,7 +142,6 @@ Vec3 reset_to_start(sim::Quadruped& quadruped, const RunConfig& config, const st
     throw input_error(from_config ? config_file : robot.source.string(),
                       from_config ? "initial.base_height_m" : "nominal.drop_height_m", problem);
   }
-  return start_W;
 }
 
 bool fallen(const RobotState& s, const sim::PhysicsWorld& world, const EvaluationConfig& e) {

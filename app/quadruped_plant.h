@@ -52,9 +52,10 @@ std::unique_ptr<sim::Quadruped> load_quadruped(const RunConfig& config, const si
 
 // Puts the robot where a run starts: the base level, initial.base_height_m (or
 // the robot's nominal.drop_height_m) above the terrain at the origin, the legs
-// in the standing pose, at rest; returns the base position. Throws InputError,
-// naming the key that set the height, when a foot would start inside the ground.
-Vec3 reset_to_start(sim::Quadruped& quadruped, const RunConfig& config, const std::string& config_file);
+// in the standing pose, at rest. Throws InputError, naming the key that set
+// the height, when a foot would start inside the ground: scenarios call it
+// when they are prepared, to check, and as each run starts.
+void reset_to_start(sim::Quadruped& quadruped, const RunConfig& config, const std::string& config_file);
 
 // Fell: the base below evaluation.min_base_height_m above the terrain under it, or tilted past max_tilt_rad.
 bool fallen(const RobotState& state, const sim::PhysicsWorld& world, const EvaluationConfig& evaluation);

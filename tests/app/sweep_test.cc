@@ -529,8 +529,9 @@ TEST_CASE("summary schema: every scenario kind's summary.json has exactly the de
         CHECK((value.is_null() || app::summary_type_matches(d->second, value)));
       } else {
         CHECK(value.is_null());
+        const std::string prefix = path + ".";  // clang 14 cannot capture a structured binding
         CHECK(std::any_of(declared.begin(), declared.end(),
-                          [&](const auto& kv) { return kv.first.rfind(path + ".", 0) == 0; }));
+                          [&prefix](const auto& kv) { return kv.first.rfind(prefix, 0) == 0; }));
       }
     }
     for (const auto& [path, type] : declared) {
