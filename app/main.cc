@@ -30,7 +30,7 @@
 
 namespace {
 
-// Exit codes, also listed in --help and in the README's table (tests/app/cli_parity_test.cc checks each).
+// Exit codes, also listed in --help and in docs/guide.md's table (tests/app/cli_parity_test.cc checks each).
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Regenerate the measured figures of README.md and docs/*.md from the repository's own commands.
+"""Regenerate the measured figures of docs/*.md (the guide among them) from the repository's own commands.
 
 Usage: scripts/regenerate_figures.py [--quadsim EXE] [--only NAME[,NAME...]] [--check] [--jobs N]
                                      [--allow-dirty] [--keep DIR]
@@ -7,7 +7,7 @@ Usage: scripts/regenerate_figures.py [--quadsim EXE] [--only NAME[,NAME...]] [--
 Each figure set (push_limit, a1, tracking, benchmarks) runs quadsim (run, sweep or bench, with the
 built binary), stores what it measured in docs/figures/figures.json with the git revision and the
 exact commands, and rewrites the blocks between `<!-- figures:NAME begin -->` and
-`<!-- figures:NAME end -->` in README.md and docs/*.md from that data alone. Run it before a
+`<!-- figures:NAME end -->` in docs/*.md from that data alone. Run it before a
 release; tests/plots/test_figures.py checks that the blocks are what figures.json renders to and
 that a rerun of the cheap, deterministic figures still gives the committed numbers.
 
@@ -48,7 +48,7 @@ HEIGHT_TOL_M = 0.0005               # 0.5 mm on a mean height (docs print millim
 
 PUSH_SWEEP = "configs/sweeps/push_limit.yaml"
 TRACKING_SWEEP = "configs/sweeps/tracking.yaml"
-A1_ROBOT = "../robots/a1/a1.yaml"   # relative to the config, as README's --set robot=... example
+A1_ROBOT = "../robots/a1/a1.yaml"   # relative to the config, as the guide's --set robot=... example
 A1_STAND_DURATION_S = 10           # as tests/locomotion/robots_test.cc
 BENCHES = ("physics", "mpc", "trot", "sweep", "render")
 GAIT_NAMES = ("trot", "pace", "walk", "bound", "pronk", "gallop")
@@ -141,7 +141,7 @@ def source_revision(exe_revision, allow_dirty):
     if not head:
         raise Refused(f"{SRC}: not a git work tree; the figures need the revision they come from")
     status = git("status", "--porcelain", "--untracked-files=normal").stdout.splitlines()
-    written = {"README.md", DATA_FILE} | {rel(p) for p in (SRC / "docs").glob("*.md")}
+    written = {DATA_FILE} | {rel(p) for p in (SRC / "docs").glob("*.md")}
     others = [line[3:] for line in status if line[3:] not in written]
     dirty = exe_revision.endswith("-dirty") or bool(others)
     if exe_revision.removesuffix("-dirty") != head:
@@ -271,7 +271,7 @@ def regen(name):
     return f"`scripts/regenerate_figures.py --only {name}`"
 
 
-def render_push_readme(entry):
+def render_push_guide(entry):
     data = entry["data"]
     lim = push_limits(data)
     parts = []
@@ -450,7 +450,7 @@ def render_benchmarks(entry):
 
 # file -> block name -> (figure set, renderer)
 BLOCKS = {
-    "README.md": {"push_limit": ("push_limit", render_push_readme), "a1": ("a1", render_a1),
+    "docs/guide.md": {"push_limit": ("push_limit", render_push_guide), "a1": ("a1", render_a1),
                   "benchmarks": ("benchmarks", render_benchmarks)},
     "docs/locomotion.md": {"push_limit": ("push_limit", render_push_docs), "tracking": ("tracking", render_tracking)},
 }

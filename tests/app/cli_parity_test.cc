@@ -1,5 +1,5 @@
 // validate and run agree on every bad input (issue 11.2), and the exit codes
-// are the README's (issue 13.3): each case goes through the real quadsim
+// are the guide's (docs/guide.md; issue 13.3): each case goes through the real quadsim
 // binary, as `validate` and as `run --out <fresh dir>`, and must exit 2 with
 // the same single line, writing nothing.
 #include <catch2/catch.hpp>
@@ -305,9 +305,9 @@ std::vector<std::string> substituted(std::vector<std::string> args, const std::f
   return args;
 }
 
-// The README's exit-code table: rows "| <code> | ... |" after the "Exit code" heading.
+// The guide's exit-code table: rows "| <code> | ... |" after the "Exit code" heading.
 std::set<int> documented_exit_codes() {
-  std::istringstream readme(read(test::source_dir() / "README.md"));
+  std::istringstream readme(read(test::source_dir() / "docs/guide.md"));
   std::set<int> codes;
   bool in_table = false;
   const std::regex row(R"(^\| *(\d+) *\|)");
@@ -404,7 +404,7 @@ TEST_CASE("quadsim --version prints the version and the git revision", "[cli]") 
   CHECK(std::regex_match(o.out, std::regex(R"(quadsim \d+\.\d+\.\d+ \(git [0-9a-z-]+\)\n)")));
 }
 
-TEST_CASE("every exit code in the README's table comes from a real case", "[cli][exit-codes]") {
+TEST_CASE("every exit code in the guide's table comes from a real case", "[cli][exit-codes]") {
   // A disk a crashed earlier run left mounted in the scratch directory would keep it from being cleared.
   ::umount2((std::filesystem::path(QUADSIM_BINARY_DIR) / "test_scratch" / "cli_exit_codes" / "disk").c_str(), MNT_DETACH);
   const auto root = test::scratch_dir("cli_exit_codes");

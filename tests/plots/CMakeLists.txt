@@ -5,7 +5,7 @@ add_test(NAME plots_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/te
                                  ${QUADSIM_SOURCE_DIR})
 set_tests_properties(plots_test PROPERTIES LABELS plots TIMEOUT 120)
 
-# The measured figures of README.md and docs/*.md are what docs/figures/figures.json holds, dated,
+# The measured figures of docs/*.md (the guide among them) are what docs/figures/figures.json holds, dated,
 # and a rerun of the cheap deterministic ones repeats them (scripts/regenerate_figures.py writes both).
 foreach(mode_name IN ITEMS "blocks;figures_docs_blocks_match_figures_json"
                            "rerun;figures_a1_and_tracking_rerun_match_the_docs"

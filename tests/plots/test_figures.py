@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The measured figures in README.md and docs/*.md are not stale (issue 22 item 5).
+"""The measured figures in docs/*.md (the guide among them) are not stale (issue 22 item 5).
 
 Usage: /usr/bin/python3 tests/plots/test_figures.py MODE QUADSIM_EXE SOURCE_DIR
 
