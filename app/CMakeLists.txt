@@ -3,6 +3,7 @@ add_subdirectory(render)
 # Checked, link-refusing, atomic output files and the out-directory lock (used by render and app).
 add_library(quadsim_output output_file.cc)
 target_include_directories(quadsim_output PUBLIC ${QUADSIM_SOURCE_DIR})
+target_link_libraries(quadsim_output PUBLIC quadsim_core)
 
 set(revision_cc ${CMAKE_CURRENT_BINARY_DIR}/revision.cc)
 add_custom_target(quadsim_revision
@@ -29,6 +30,8 @@ add_library(quadsim_app
   segment_stats.cc
   log_histogram.cc
   quadruped_plant.cc
+  robot_scenario.cc
+  simulation.cc
   ${scenario_sources}
   csv_log.cc
   run.cc

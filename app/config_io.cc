@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <fstream>
+#include <sstream>
 #include <map>
 
 #include <yaml-cpp/eventhandler.h>
@@ -449,9 +450,18 @@ YAML::Node load_yaml(const std::filesystem::path& file) {
   // The error_code form: a name too long or unreadable is "not found", not an exception.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw input_error(file.string(), "(file)", "not found");
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw input_error(file.string(), "(file)", "cannot read it");
+  return load_yaml_text(text.str(), file.string());
+}
+
+YAML::Node load_yaml_text(const std::string& text, const std::string& label) {
+  const std::filesystem::path file(label);
   try {
-    YAML::Node root = YAML::LoadFile(file.string());
-    std::ifstream in(file);
+    YAML::Node root = YAML::Load(text);
+    std::istringstream in(text);
     YAML::Parser parser(in);
     DuplicateKeyFinder finder(file.string());
     // The first document only, as LoadFile reads: on some malformed input (a stray '}') yaml-cpp's

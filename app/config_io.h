@@ -254,6 +254,8 @@ inline constexpr std::size_t kMaxYamlNodes = 100000;
 // nodes once its aliases are expanded (counted from the parser's events, so a
 // bomb is refused at once, as it is read) is an InputError.
 YAML::Node load_yaml(const std::filesystem::path& file);
+// The same checks for YAML text; `label` names it in messages.
+YAML::Node load_yaml_text(const std::string& text, const std::string& label);
 
 // One step of a --set key: a field name, or a list index ("a.b[1][2].c" is a, b, [1], [2], c).
 struct KeyStep {

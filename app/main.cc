@@ -20,6 +20,7 @@
 #include "app/output_file.h"
 #include "app/report.h"
 #include "app/run.h"
+#include "app/simulation_impl.h"
 #include "app/run_common.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
@@ -203,7 +204,7 @@ int run_command(CommandLine c, bool validate_only) {
   }
   if (!c.frames_dir.empty()) config.video.frames_dir = std::filesystem::absolute(c.frames_dir).string();
   // validate is the run's setup without the loop: the same checks, nothing written.
-  const std::unique_ptr<app::Scenario> scenario = app::prepare(config, c.config_file);
+  std::unique_ptr<app::Scenario> scenario = app::prepare(config, c.config_file);
   // The command line's output paths last, so a bad config is reported the same by run and validate.
   const std::filesystem::path out = c.out_dir.empty() ? default_out_dir(c.config_file) : std::filesystem::path(c.out_dir);
   check_writable_dir("--out", out.string(), out);
@@ -215,12 +216,13 @@ int run_command(CommandLine c, bool validate_only) {
     for (const std::string& line : scenario->details()) std::printf("%s\n", line.c_str());
     return kExitOk;
   }
-  app::RunOptions options;
-  options.config_path = c.config_file;
-  options.out_dir = out;
-  options.progress = !c.quiet;
   app::install_stop_signals();
-  const app::RunResult result = scenario->run(options);
+  quadsim::SimulationOptions options;
+  options.out = out;
+  options.progress = !c.quiet;
+  quadsim::Simulation simulation = app::make_simulation(config, c.config_file, options, std::move(scenario));
+  simulation.run_until(config.duration_s);
+  const app::RunResult result = app::finish_run(simulation);
   std::printf("%s\n", result.summary.dump(2).c_str());
   // The summary on stdout is an output too (a pipe, a file on a full disk): checked.
   if (std::fflush(stdout) != 0) {

@@ -15,7 +15,7 @@
 namespace quadsim::app {
 
 // One CSV row every `every` steps; `append` adds a step's values in channel
-// order. Also the place a stop signal stops the run (app/run_common.h).
+// order.
 template <class StepT>
 class LogObserver final : public Observer<StepT> {
  public:
@@ -37,8 +37,6 @@ class LogObserver final : public Observer<StepT> {
       append_(step, row_);
       log_.write(row_);
     }
-    // Every scenario logs, so a stop signal (SIGINT, SIGTERM, SIGHUP) ends every run here, at the next step.
-    if (const int signal = stop_signal()) return Stop{Stop::Kind::kInterrupted, signal_name(signal)};
     return std::nullopt;
   }
 

@@ -32,6 +32,8 @@ class QuadrupedPlant {
   // Applies the pushes active now, then steps the physics under the torques.
   void step(const RobotCommand& torques);
 
+  // One more push, from push.t_s on.
+  void add_push(const PushConfig& push) { pushes_.push_back(push); }
   // The force pushing the base at time t (world frame, N): the sum of the active pushes.
   Vec3 push_force_W(double time_s) const;
   // What the controller was given, for the summary.

@@ -2,6 +2,7 @@
 #include "core/input_error.h"
 
 #include "app/scenario.h"
+#include "app/simulation_impl.h"
 #include "core/rotation.h"
 
 namespace quadsim::app {
@@ -56,7 +57,27 @@ std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem
 }
 
 RunResult run_scenario(const RunConfig& config, const RunOptions& options) {
-  return prepare(config, options.config_path)->run(options);
+  quadsim::SimulationOptions o;
+  o.out = options.out_dir;
+  o.progress = options.progress;
+  quadsim::Simulation simulation = make_simulation(config, options.config_path, o);
+  simulation.run_until(config.duration_s);
+  return finish_run(simulation);
 }
+
+namespace {
+
+InputError no_robot(const char* what) {
+  return input_error("scenario", what, "scenario swing_leg is one leg on a fixed base; a robot's state and commands need scenario stand or locomotion");
+}
+
+}  // namespace
+
+RobotState Scenario::truth() const { throw no_robot("state"); }
+quadsim::MotionCommand Scenario::command() const { throw no_robot("command"); }
+void Scenario::set_command(const quadsim::MotionCommand&) { throw input_error("set_command", "scenario", "a stand takes no commands; expected scenario locomotion"); }
+void Scenario::apply_push(const Vec3&, double, const Vec3&) { throw no_robot("apply_push"); }
+void Scenario::set_state(const RobotState&) { throw no_robot("set_state"); }
+const sim::Quadruped& Scenario::quadruped() const { throw no_robot("robot"); }
 
 }  // namespace quadsim::app

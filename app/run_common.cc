@@ -213,10 +213,11 @@ OutDirLock prepare_out_dir(const RunConfig& config, const RunOptions& options) {
   return lock;
 }
 
-void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions& options) {
+void add_provenance(Summary& s, const RunConfig& config, const std::filesystem::path& config_path,
+                    const std::string& interrupted_by) {
   s["scenario"] = kScenarioNames(config.scenario);
   s["seed"] = config.seed;
-  s["config_path"] = std::filesystem::absolute(options.config_path).lexically_normal().string();
+  s["config_path"] = std::filesystem::absolute(config_path).lexically_normal().string();
   s["git_revision"] = git_revision();
   // Under Slurm (a sweep's array task), which job and task ran this.
   const char* job = std::getenv("SLURM_JOB_ID");
@@ -227,9 +228,14 @@ void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions
                                                {"array_job_id", array_job ? nlohmann::json(array_job) : nlohmann::json(nullptr)},
                                                {"array_task_id", task ? nlohmann::json(task) : nlohmann::json(nullptr)}};
   const int signal = stop_signal();
-  s["interrupted"] = signal != 0;
+  const bool interrupted = signal != 0 || !interrupted_by.empty();
+  s["interrupted"] = interrupted;
   s["signal"] = signal != 0 ? nlohmann::json(signal_name(signal)) : nlohmann::json(nullptr);
-  s["interrupted_at_s"] = signal != 0 && s.contains("sim_time_s") ? s["sim_time_s"] : nlohmann::json(nullptr);
+  s["interrupted_at_s"] = interrupted && s.contains("sim_time_s") ? s["sim_time_s"] : nlohmann::json(nullptr);
+}
+
+void finish_summary(nlohmann::json& s, const RunConfig& config, const RunOptions& options, const std::string& interrupted_by) {
+  add_provenance(s, config, options.config_path, interrupted_by);
   if (options.progress) std::fprintf(stderr, "  writing report.html ...\n");
   const auto report_start = std::chrono::steady_clock::now();
   write_report(options.out_dir, config, s);

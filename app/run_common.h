@@ -26,12 +26,17 @@ void write_atomically(const std::filesystem::path& file, const std::string& text
 // unusable or busy out directory, or a config output path outside it.
 [[nodiscard]] OutDirLock prepare_out_dir(const RunConfig& config, const RunOptions& options);
 
-// Adds git revision, config path, seed and whether a signal interrupted the
-// run (interrupted, signal, interrupted_at_s) to a summary; then writes it last.
-void finish_summary(Summary& summary, const RunConfig& config, const RunOptions& options);
+// Adds scenario, seed, config path, git revision, the Slurm job, and whether
+// the run was interrupted (interrupted, signal, interrupted_at_s): by
+// `interrupted_by` (the loop's stop: a signal's name, or "interrupt()") or by a
+// stop signal that came after the loop.
+void add_provenance(Summary& summary, const RunConfig& config, const std::filesystem::path& config_path,
+                    const std::string& interrupted_by);
+// add_provenance, then report.html, then summary.json, last.
+void finish_summary(Summary& summary, const RunConfig& config, const RunOptions& options, const std::string& interrupted_by);
 
-// SIGINT, SIGTERM and SIGHUP ask the run to stop at its next step (the log
-// observer turns it into a Stop); a second one ends the process at once.
+// SIGINT, SIGTERM and SIGHUP ask the run to stop at its next step (the loop
+// turns it into a Stop, app/simulate.h); a second one ends the process at once.
 void install_stop_signals();
 // The signal that asked the run to stop, 0 if none.
 int stop_signal();

@@ -130,10 +130,27 @@ long step_count(double duration_s, double dt_s, const std::string& where, const 
   return static_cast<long>(steps);
 }
 
+namespace {
+
+RunConfig read_run_config(YAML::Node root, const std::filesystem::path& file, const std::vector<std::string>& overrides);
+
+}  // namespace
+
 RunConfig load_run_config(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   // The file's own name first: messages and summary.json quote it.
   check_utf8_path(config::kCommandLine, "config", file.string());
-  YAML::Node root = config::load_yaml(file);
+  return read_run_config(config::load_yaml(file), file, overrides);
+}
+
+RunConfig load_run_config_text(const std::string& yaml, const std::filesystem::path& label,
+                               const std::vector<std::string>& overrides) {
+  check_utf8_path(config::kCommandLine, "config", label.string());
+  return read_run_config(config::load_yaml_text(yaml, label.string()), label, overrides);
+}
+
+namespace {
+
+RunConfig read_run_config(YAML::Node root, const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   if (!root.IsMap()) throw input_error(file.string(), "(top level)", "expected a mapping of keys");
   std::vector<std::string> overridden;
   for (const auto& o : overrides) {
@@ -158,5 +175,7 @@ RunConfig load_run_config(const std::filesystem::path& file, const std::vector<s
   step_count(rc.duration_s, rc.physics.dt_s, blame("duration_s"), where("duration_s"));
   return rc;
 }
+
+}  // namespace
 
 }  // namespace quadsim::app

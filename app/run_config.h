@@ -200,5 +200,9 @@ void check_utf8_path(const std::string& where, const std::string& key, const std
 // key checked against RunConfig's fields) and checks cross-field rules (throws
 // InputError; a problem with a key --set wrote names the command line).
 RunConfig load_run_config(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+// The same from YAML text; `label` stands for the file in messages, and paths
+// in the text are relative to its directory.
+RunConfig load_run_config_text(const std::string& yaml, const std::filesystem::path& label,
+                               const std::vector<std::string>& overrides = {});
 
 }  // namespace quadsim::app

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <deque>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -14,6 +15,7 @@
 #include "app/config_io.h"
 #include "app/observers.h"
 #include "app/quadruped_plant.h"
+#include "app/robot_scenario.h"
 #include "app/scenario.h"
 #include "app/segment_stats.h"
 #include "core/rotation.h"
@@ -185,13 +187,15 @@ void append_diagnostics(const Command& cmd, const RobotState& seen, const Locomo
 
 using LocomotionStep = Step<RobotState, Command, LocomotionOutput>;
 
-// The command schedule and the gait schedule, as one Command at any time.
+// The command schedule and the gait schedule, as one Command at any time;
+// a command set from outside (Simulation::set_command) replaces both from then on.
 class LocomotionSchedule {
  public:
   LocomotionSchedule(const std::vector<CommandSegment>& commands, const std::vector<GaitChange>& gaits,
                      double body_height_m)
       : commands_(commands), gaits_(gaits), body_height_m_(body_height_m) {}
   Command at(double t) const {
+    if (set_) return *set_;
     const CommandSegment* segment = in_force(commands_, t);
     const CommandSegment s = segment ? *segment : CommandSegment{};  // before the first: at rest
     Command c{s.vx_mps, s.vy_mps, s.wz_rps};
@@ -200,11 +204,13 @@ class LocomotionSchedule {
     c.gait = &in_force(gaits_, t)->gait;  // the first gait starts at t_s 0 (load_gaits)
     return c;
   }
+  void set(const Command& command) { set_ = command; }
 
  private:
   const std::vector<CommandSegment>& commands_;
   const std::vector<GaitChange>& gaits_;
   double body_height_m_;
+  std::optional<Command> set_;
 };
 
 // Tracking statistics over the evaluation window, tilt after settling, falls, MPC timing.
@@ -356,70 +362,6 @@ std::vector<GaitChange> load_gaits(const LocomotionConfig& lc, const std::string
   return changes;
 }
 
-class LocomotionScenario final : public Scenario {
- public:
-  LocomotionScenario(const RunConfig& config, const std::filesystem::path& config_path)
-      : config_(config),
-        gaits_(load_gaits(config.locomotion, config_path.string())),
-        quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
-        plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
-        controller_(checked(config.locomotion.controller, config_path.string(), ground_friction(*quadruped_, config)),
-                    locomotion_robot(quadruped_->model(), ground_friction(*quadruped_, config)), gaits_.front().gait) {
-    check_reach(config_, config_path.string());
-    reset_to_start(*quadruped_, config_, config_path.string());
-  }
-
-  std::string describe() const override {
-    std::string gaits;
-    for (const GaitChange& g : gaits_) gaits += (gaits.empty() ? "" : " -> ") + g.gait.name;
-    return "robot " + quadruped_->config().source.string() + ", gaits " + gaits + ", " +
-           std::to_string(config_.locomotion.commands.size()) + " command segments, " +
-           std::to_string(config_.locomotion.pushes.size()) + " pushes, terrain " + kTerrainNames(config_.terrain.type);
-  }
-
-  RunResult run(const RunOptions& options) override;
-
-  // validate: each command segment's full command, every key resolved.
-  std::vector<std::string> details() const override {
-    std::vector<std::string> lines;
-    const std::vector<SegmentCommand> segs = segments();
-    // Before the first segment (or without any) the schedule commands standing still at the default height.
-    const double rest_until_s = segs.empty() ? config_.duration_s : segs.front().t_from_s;
-    if (rest_until_s > 0.0) {
-      char line[160];
-      std::snprintf(line, sizeof line, "  before any segment: t 0-%g s, at rest (vx_mps 0, vy_mps 0, wz_rps 0), body_height_m %g, body_pitch_rad 0",
-                    rest_until_s, default_body_height_m());
-      lines.emplace_back(line);
-    }
-    for (std::size_t i = 0; i < segs.size(); ++i) {
-      const SegmentCommand& c = segs[i];
-      char line[320];
-      std::snprintf(line, sizeof line,
-                    "  segment %zu: t %g-%g s, vx_mps %g, vy_mps %g, wz_rps %g, body_height_m %g, body_pitch_rad %g, gait %s",
-                    i, c.t_from_s, c.t_to_s, c.vx_mps, c.vy_mps, c.wz_rps, c.body_height_m, c.body_pitch_rad,
-                    c.gait.empty() ? "-" : c.gait.c_str());
-      lines.emplace_back(line);
-    }
-    return lines;
-  }
-
- private:
-  RunConfig config_;
-  std::vector<GaitChange> gaits_;
-  std::unique_ptr<sim::Quadruped> quadruped_;
-  QuadrupedPlant plant_;
-  LocomotionController controller_;
-
-  std::vector<SegmentCommand> segments() const {
-    std::vector<std::pair<double, std::string>> gaits;
-    for (const GaitChange& g : gaits_) gaits.emplace_back(g.t_s, g.gait.name);
-    return command_segments(config_.locomotion.commands, gaits, config_.duration_s, default_body_height_m());
-  }
-  double default_body_height_m() const {
-    return config_.locomotion.body_height_m.value_or(quadruped_->config().nominal.body_height_m);
-  }
-};
-
 // The evaluator's figures of the run, into the summary.
 void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   const mpc::MpcStats& mpc_stats = eval.mpc;
@@ -462,55 +404,221 @@ void add_statistics(const LocomotionEvaluator& eval, Summary& s) {
   s["gait_changes"] = changes;
 }
 
-RunResult LocomotionScenario::run(const RunOptions& options) {
+// A user's swing law (include/quadsim/controller.h) as the controller's SwingLaw.
+class UserSwingLaw final : public SwingLaw {
+ public:
+  explicit UserSwingLaw(quadsim::SwingController& user) : user_(user) {}
+  Vec3 torque(const LaikagoLeg&, const SwingLawInput& in, const RobotState& state) override {
+    quadsim::SwingReference r;
+    r.position = in.ref.foot.p_0;
+    r.velocity = in.ref.foot.v_0;
+    r.acceleration = in.ref.foot.a_0;
+    r.q = in.ref.joint.q;
+    r.qd = in.ref.joint.qd;
+    r.qdd = in.ref.joint.qdd;
+    r.foot_position_world = in.p_ref_W;
+    r.foothold_world = in.foothold_W;
+    r.gravity_hip = in.g_0;
+    return user_.compute(static_cast<int>(index(in.leg)), in.phase, r, to_public(state));
+  }
+
+ private:
+  quadsim::SwingController& user_;
+};
+
+class LocomotionScenario final : public Scenario {
+ public:
+  LocomotionScenario(const RunConfig& config, const std::filesystem::path& config_path)
+      : config_(config),
+        file_(config_path.string()),
+        gaits_(load_gaits(config.locomotion, file_)),
+        quadruped_(load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
+        plant_(*quadruped_, config.locomotion.pushes, config.estimation, config.seed),
+        controller_(checked(config.locomotion.controller, file_, ground_friction(*quadruped_, config)),
+                    locomotion_robot(quadruped_->model(), ground_friction(*quadruped_, config)), gaits_.front().gait),
+        schedule_(config_.locomotion.commands, gaits_, default_body_height_m()) {
+    check_reach(config_, file_);
+    reset_to_start(*quadruped_, config_, file_);
+  }
+
+  std::string describe() const override {
+    std::string gaits;
+    for (const GaitChange& g : gaits_) gaits += (gaits.empty() ? "" : " -> ") + g.gait.name;
+    return "robot " + quadruped_->config().source.string() + ", gaits " + gaits + ", " +
+           std::to_string(config_.locomotion.commands.size()) + " command segments, " +
+           std::to_string(config_.locomotion.pushes.size()) + " pushes, terrain " + kTerrainNames(config_.terrain.type);
+  }
+
+  // validate: each command segment's full command, every key resolved.
+  std::vector<std::string> details() const override {
+    std::vector<std::string> lines;
+    const std::vector<SegmentCommand> segs = segments();
+    // Before the first segment (or without any) the schedule commands standing still at the default height.
+    const double rest_until_s = segs.empty() ? config_.duration_s : segs.front().t_from_s;
+    if (rest_until_s > 0.0) {
+      char line[160];
+      std::snprintf(line, sizeof line, "  before any segment: t 0-%g s, at rest (vx_mps 0, vy_mps 0, wz_rps 0), body_height_m %g, body_pitch_rad 0",
+                    rest_until_s, default_body_height_m());
+      lines.emplace_back(line);
+    }
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const SegmentCommand& c = segs[i];
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "  segment %zu: t %g-%g s, vx_mps %g, vy_mps %g, wz_rps %g, body_height_m %g, body_pitch_rad %g, gait %s",
+                    i, c.t_from_s, c.t_to_s, c.vx_mps, c.vy_mps, c.wz_rps, c.body_height_m, c.body_pitch_rad,
+                    c.gait.empty() ? "-" : c.gait.c_str());
+      lines.emplace_back(line);
+    }
+    return lines;
+  }
+
+  void start(const UserParts& user, const RunOptions* outputs) override;
+  void add_user_observer(std::shared_ptr<quadsim::Observer> observer) override {
+    user_observers_.push_back(std::make_unique<UserObserver<LocomotionStep>>(std::move(observer)));
+    loop_->add(user_observers_.back().get());
+  }
+  std::optional<Stop> step() override { return loop_->step(); }
+  std::optional<Stop> check() override { return loop_->check(); }
+  const LoopResult& loop() const override { return loop_->result(); }
+  double time_s() const override { return quadruped_->time_s(); }
+  double fell_at_s() const override { return eval_->fell_at_s; }
+  void add_figures(Summary& s) const override;
+  bool finish_outputs(Summary& s, const RunOptions* outputs) override;
+
+  RobotState truth() const override { return quadruped_->state(); }
+  quadsim::MotionCommand command() const override { return to_public(schedule_.at(quadruped_->time_s())); }
+  void set_command(const quadsim::MotionCommand& c) override;
+  void apply_push(const Vec3& force_W, double duration_s, const Vec3& point_B) override {
+    plant_.add_push({quadruped_->time_s(), duration_s, force_W, point_B});
+  }
+  void set_state(const RobotState& state) override { quadruped_->set_state(state); }
+  const sim::Quadruped& quadruped() const override { return *quadruped_; }
+
+ private:
+  using Slot = ControllerSlot<LocomotionController, LocomotionOutput>;
+  using LocomotionLoop = Loop<QuadrupedPlant, LocomotionSchedule, Slot, LocomotionStep>;
+
+  std::vector<SegmentCommand> segments() const {
+    std::vector<std::pair<double, std::string>> gaits;
+    for (const GaitChange& g : gaits_) gaits.emplace_back(g.t_s, g.gait.name);
+    return command_segments(config_.locomotion.commands, gaits, config_.duration_s, default_body_height_m());
+  }
+  double default_body_height_m() const {
+    return config_.locomotion.body_height_m.value_or(quadruped_->config().nominal.body_height_m);
+  }
+
+  RunConfig config_;
+  std::string file_;
+  std::vector<GaitChange> gaits_;
+  std::deque<Gait> set_gaits_;  // gaits set_command loaded from files (stable addresses for Command::gait)
+  std::unique_ptr<sim::Quadruped> quadruped_;
+  QuadrupedPlant plant_;
+  LocomotionController controller_;
+  LocomotionSchedule schedule_;
+  std::unique_ptr<UserSwingLaw> user_swing_;
+  std::unique_ptr<Slot> slot_;
+  std::unique_ptr<LocomotionLoop> loop_;
+  std::unique_ptr<LocomotionEvaluator> eval_;
+  EventsSinceRow events_;
+  std::optional<OutDirLock> out_lock_;
+  std::unique_ptr<render::Recorder> recorder_;
+  std::unique_ptr<LogObserver<LocomotionStep>> log_;
+  std::unique_ptr<VideoObserver<LocomotionStep>> video_;
+  std::unique_ptr<Progress> progress_;
+  std::unique_ptr<ProgressObserver<LocomotionStep>> progress_line_;
+  std::vector<std::unique_ptr<UserObserver<LocomotionStep>>> user_observers_;
+  std::string controller_name_ = "built-in: MPC in stance, proposed swing law";
+};
+
+void LocomotionScenario::start(const UserParts& user, const RunOptions* outputs) {
+  const double ground_mu = ground_friction(*quadruped_, config_);
+  if (outputs) {
+    out_lock_.emplace(prepare_out_dir(config_, *outputs));
+    if (const auto& mu = config_.locomotion.controller.mpc_mu; mu && *mu > ground_mu)
+      std::fprintf(stderr, "quadsim: warning: locomotion.mpc.mu %s is above the ground's friction %s (foot x terrain): planned forces can slip\n",
+                   config::number_text(*mu).c_str(), config::number_text(ground_mu).c_str());
+    recorder_ = std::make_unique<render::Recorder>(config_.video, outputs->out_dir, quadruped_->physics(), config_.duration_s);
+  }
+  reset_to_start(*quadruped_, config_, file_);
+  if (user.swing_controller) {
+    user_swing_ = std::make_unique<UserSwingLaw>(*user.swing_controller);
+    controller_.set_swing_law(user_swing_.get());
+    controller_name_ = "built-in MPC in stance, the user's swing law";
+  }
+  if (user.controller) controller_name_ = "the user's, for all four legs";
+  slot_ = std::make_unique<Slot>(controller_, user.controller.get());
+  loop_ = std::make_unique<LocomotionLoop>(plant_, schedule_, *slot_);
+  loop_->set_interrupt_check(user.interrupted);
+  eval_ = std::make_unique<LocomotionEvaluator>(config_, quadruped_->physics(), segments());
+  loop_->add(eval_.get());
+  if (outputs) {
+    log_ = std::make_unique<LogObserver<LocomotionStep>>(
+        outputs->out_dir / "log.csv", locomotion_channels(), log_decimation(config_.log.rate_hz, config_.physics.dt_s),
+        [this](const LocomotionStep& s, std::vector<double>& row) {
+          append_state(s.truth, row);
+          append_diagnostics(s.command, s.seen, s.output.diagnostics, events_, row);
+          for (int i = 0; i < 3; ++i) row.push_back(events_.push_W[i]);
+          row.push_back(quadruped_->physics().terrain_height(s.truth.base.p_W.x(), s.truth.base.p_W.y()));
+          events_ = {};
+        },
+        [this](const LocomotionStep& s) {
+          events_.add(s.output.diagnostics);
+          // The push this step applies (QuadrupedPlant::step acts at the state's time).
+          events_.add_push(plant_.push_force_W(s.truth.time_s));
+        });
+    video_ = std::make_unique<VideoObserver<LocomotionStep>>(*recorder_, *quadruped_, [this](const LocomotionStep& s) {
+      render::OverlayInfo info;
+      info.gait = s.command.gait->name;
+      info.command = s.command;
+      info.push_force_W = plant_.push_force_W(s.truth.time_s);
+      for (const LegDiagnostics& l : s.output.diagnostics.legs)
+        if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
+      return info;
+    });
+    loop_->add(log_.get());
+    loop_->add(video_.get());
+  }
+  if (user.progress) {
+    progress_ = std::make_unique<Progress>(true, config_.duration_s);
+    progress_line_ = std::make_unique<ProgressObserver<LocomotionStep>>(*progress_);
+    loop_->add(progress_line_.get());
+  }
+  for (const auto& o : user.observers) add_user_observer(o);
+}
+
+void LocomotionScenario::set_command(const quadsim::MotionCommand& c) {
+  const std::string where = "set_command";
+  for (const auto& [key, v] : {std::pair{"vx", c.vx}, std::pair{"vy", c.vy}, std::pair{"wz", c.wz}, std::pair{"body_pitch", c.body_pitch}})
+    if (!std::isfinite(v)) throw input_error(where, key, "value " + config::number_text(v) + ", expected a finite number");
+  if (!(c.body_height > 0.0 && c.body_height < 2.0))
+    throw input_error(where, "body_height", "value " + config::number_text(c.body_height) + " m, expected in (0, 2) m");
+  Command command{c.vx, c.vy, c.wz};
+  command.body_height_m = c.body_height;
+  command.body_pitch_rad = c.body_pitch;
+  // A gait the config lists, by name; else a gait file.
+  for (const GaitChange& g : gaits_)
+    if (g.gait.name == c.gait) command.gait = &g.gait;
+  for (const Gait& g : set_gaits_)
+    if (!command.gait && g.name == c.gait) command.gait = &g;
+  if (!command.gait) {
+    std::error_code ec;
+    if (c.gait.empty() || !std::filesystem::is_regular_file(c.gait, ec)) {
+      std::string names;
+      for (const GaitChange& g : gaits_) names += (names.empty() ? "" : ", ") + g.gait.name;
+      throw input_error(where, "gait", "'" + c.gait + "' is neither a gait of the config (" + names + ") nor a gait YAML file");
+    }
+    command.gait = &set_gaits_.emplace_back(load_gait(c.gait));
+  }
+  schedule_.set(command);
+}
+
+void LocomotionScenario::add_figures(Summary& s) const {
   const LocomotionConfig& lc = config_.locomotion;
   const sim::RobotConfig& robot = quadruped_->config();
-  const OutDirLock out_lock = prepare_out_dir(config_, options);
   const double ground_mu = ground_friction(*quadruped_, config_);
-  if (const auto& mu = lc.controller.mpc_mu; mu && *mu > ground_mu)
-    std::fprintf(stderr, "quadsim: warning: locomotion.mpc.mu %s is above the ground's friction %s (foot x terrain): planned forces can slip\n",
-                 config::number_text(*mu).c_str(), config::number_text(ground_mu).c_str());
-  render::Recorder recorder(config_.video, options.out_dir, quadruped_->physics(), config_.duration_s);
-  reset_to_start(*quadruped_, config_, options.config_path.string());
-
-  EventsSinceRow events;
-  LogObserver<LocomotionStep> log(
-      options.out_dir / "log.csv", locomotion_channels(), log_decimation(config_.log.rate_hz, config_.physics.dt_s),
-      [&events, this](const LocomotionStep& s, std::vector<double>& row) {
-        append_state(s.truth, row);
-        append_diagnostics(s.command, s.seen, s.output.diagnostics, events, row);
-        for (int i = 0; i < 3; ++i) row.push_back(events.push_W[i]);
-        row.push_back(quadruped_->physics().terrain_height(s.truth.base.p_W.x(), s.truth.base.p_W.y()));
-        events = {};
-      },
-      [&events, this](const LocomotionStep& s) {
-        events.add(s.output.diagnostics);
-        // The push this step applies (QuadrupedPlant::step acts at the state's time).
-        events.add_push(plant_.push_force_W(s.truth.time_s));
-      });
-  VideoObserver<LocomotionStep> video(recorder, *quadruped_, [this](const LocomotionStep& s) {
-    render::OverlayInfo info;
-    info.gait = s.command.gait->name;
-    info.command = s.command;
-    info.push_force_W = plant_.push_force_W(s.truth.time_s);
-    for (const LegDiagnostics& l : s.output.diagnostics.legs)
-      if (l.phase == LegPhase::kSwing) info.footholds_W.push_back(l.foothold_W);
-    return info;
-  });
-  LocomotionEvaluator eval(config_, quadruped_->physics(), segments());
-  Progress progress(options.progress, config_.duration_s);
-  ProgressObserver<LocomotionStep> progress_line(progress);
-  Observer<LocomotionStep>* const observers[] = {&eval, &log, &video, &progress_line};
-  const LoopResult loop =
-      simulate(plant_, LocomotionSchedule(lc.commands, gaits_, lc.body_height_m.value_or(robot.nominal.body_height_m)), controller_,
-               std::lround(config_.duration_s / config_.physics.dt_s), std::span<Observer<LocomotionStep>* const>(observers));
-  progress.done();
-
-  RunResult result;
-  const double sim_s = loop.sim_time_s;
-  record_outcome(outcome(loop, progress.wall_s(), eval.fell_at_s), result);
-  Summary& s = result.summary;
-  add_statistics(eval, s);
+  const LoopResult& loop = loop_->result();
+  add_statistics(*eval_, s);
   const LocomotionParams& cp = lc.controller;
   s["mpc_linear_solver"] = cp.mpc.solver.tuning.linear_solver == mpc::LinearSolver::kMumps ? "mumps" : "sparse_ldl";
   s["mpc_rate_hz"] = cp.mpc_rate_hz;
@@ -526,26 +634,31 @@ RunResult LocomotionScenario::run(const RunOptions& options) {
   s["mpc_mu"] = cp.mpc_mu.value_or(mpc_mu_for_ground(ground_mu));
   s["mpc_mu_source"] = cp.mpc_mu ? "config (locomotion.mpc.mu)" : "ground friction / sqrt(2), at most 0.45";
   s["mpc_mu_above_ground"] = cp.mpc_mu && *cp.mpc_mu > ground_mu;
+  const double sim_s = loop.sim_time_s;
   const double per_sim_s = sim_s > 0.0 ? 1.0 / sim_s : 0.0;
   s["wall_s_per_sim_s"] = {{"physics", loop.timing.plant_s * per_sim_s},
                            {"controller", loop.timing.controller_s * per_sim_s},
-                           {"mpc", eval.mpc_solve_total_s * per_sim_s},
+                           {"mpc", eval_->mpc_solve_total_s * per_sim_s},
                            {"observers", loop.timing.observers_s * per_sim_s}};
-  s["final_position_m"] = {eval.final_position_W.x(), eval.final_position_W.y(), eval.final_position_W.z()};
+  s["final_position_m"] = {eval_->final_position_W.x(), eval_->final_position_W.y(), eval_->final_position_W.z()};
   s["terrain"] = kTerrainNames(config_.terrain.type);
   s["robot_path"] = robot.source.string();
   s["state_source"] = plant_.state_source();
-  if (lc.plots) {
-    const std::string title = options.config_path.filename().string() + " @ " + git_revision();
-    if (options.progress) std::fprintf(stderr, "  plotting (scripts/plot_locomotion.py) ...\n");
-    const std::string problem = run_plot_script("plot_locomotion.py", options.out_dir, title);
+  s["controller"] = controller_name_;
+}
+
+bool LocomotionScenario::finish_outputs(Summary& s, const RunOptions* outputs) {
+  if (progress_) progress_->done();
+  if (!outputs) return false;
+  if (config_.locomotion.plots) {
+    const std::string title = outputs->config_path.filename().string() + " @ " + git_revision();
+    if (outputs->progress) std::fprintf(stderr, "  plotting (scripts/plot_locomotion.py) ...\n");
+    const std::string problem = run_plot_script("plot_locomotion.py", outputs->out_dir, title);
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
     s["plots_error"] = problem;
   }
-  s["video"] = recorder.finish();
-  result.video_failed = recorder.video_failed();
-  finish_summary(s, config_, options);
-  return result;
+  s["video"] = recorder_->finish();
+  return recorder_->video_failed();
 }
 
 }  // namespace

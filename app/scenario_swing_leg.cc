@@ -400,38 +400,65 @@ class FootPathObserver final : public Observer<SwingStep> {
 class SwingLegScenario final : public Scenario {
  public:
   SwingLegScenario(const RunConfig& config, const std::filesystem::path& config_path)
-      : config_(config), setup_(load_swing_setup(config, config_path)) {}
+      : config_(config), setup_(load_swing_setup(config, config_path)), eval_(config_.swing_leg) {}
   std::string describe() const override { return setup_.title; }
-  RunResult run(const RunOptions& options) override;
+
+  void start(const UserParts& user, const RunOptions* outputs) override {
+    if (user.controller)
+      throw input_error(config_.robot.path.empty() ? std::string("swing_leg") : config_.robot.path.string(), "controller",
+                        "scenario swing_leg runs the thesis's single-leg laws; a user controller needs scenario stand or locomotion");
+    if (outputs) out_lock_.emplace(prepare_out_dir(config_, *outputs));
+    // At rest at the first reference point.
+    setup_.plant->reset(swing::circle_reference(*setup_.controller_model, setup_.circle, setup_.branch, 0.0).joint.q);
+    const double dt = config_.physics.dt_s;
+    const long log_every = log_decimation(config_.log.rate_hz, dt);
+    plant_ = std::make_unique<SwingLoopPlant>(*setup_.plant, dt);
+    controller_ = std::make_unique<SwingLegController>(setup_, dt);
+    loop_ = std::make_unique<SwingLoop>(*plant_, schedule_, *controller_);
+    loop_->set_interrupt_check(user.interrupted);
+    loop_->add(&eval_);
+    if (outputs) {
+      log_ = std::make_unique<LogObserver<SwingStep>>(outputs->out_dir / "log.csv", swing_channels(), log_every, append_swing_row);
+      loop_->add(log_.get());
+    }
+    foot_path_ = std::make_unique<FootPathObserver>(log_every);
+    loop_->add(foot_path_.get());
+    if (user.progress) {
+      progress_ = std::make_unique<Progress>(true, config_.duration_s);
+      progress_line_ = std::make_unique<ProgressObserver<SwingStep>>(*progress_);
+      loop_->add(progress_line_.get());
+    }
+    for (const auto& o : user.observers) add_user_observer(o);
+  }
+  void add_user_observer(std::shared_ptr<quadsim::Observer>) override {
+    throw input_error("swing_leg", "observer", "scenario swing_leg has no robot state to observe; an observer needs scenario stand or locomotion");
+  }
+  std::optional<Stop> step() override { return loop_->step(); }
+  std::optional<Stop> check() override { return loop_->check(); }
+  const LoopResult& loop() const override { return loop_->result(); }
+  double time_s() const override { return plant_->state().time_s; }
+  void add_figures(Summary& s) const override;
+  bool finish_outputs(Summary& s, const RunOptions* outputs) override;
 
  private:
+  using SwingLoop = Loop<SwingLoopPlant, NoSchedule, SwingLegController, SwingStep>;
   RunConfig config_;
   SwingSetup setup_;
+  NoSchedule schedule_;
+  SwingEvaluator eval_;
+  std::optional<OutDirLock> out_lock_;
+  std::unique_ptr<SwingLoopPlant> plant_;
+  std::unique_ptr<SwingLegController> controller_;
+  std::unique_ptr<SwingLoop> loop_;
+  std::unique_ptr<LogObserver<SwingStep>> log_;
+  std::unique_ptr<FootPathObserver> foot_path_;
+  std::unique_ptr<Progress> progress_;
+  std::unique_ptr<ProgressObserver<SwingStep>> progress_line_;
 };
 
-RunResult SwingLegScenario::run(const RunOptions& options) {
+void SwingLegScenario::add_figures(Summary& s) const {
   const SwingLegConfig& c = config_.swing_leg;
-  const OutDirLock out_lock = prepare_out_dir(config_, options);
-  // At rest at the first reference point.
-  setup_.plant->reset(swing::circle_reference(*setup_.controller_model, setup_.circle, setup_.branch, 0.0).joint.q);
-  const double dt = config_.physics.dt_s;
-  const long log_every = log_decimation(config_.log.rate_hz, dt);
-  SwingLoopPlant plant(*setup_.plant, dt);
-  SwingLegController controller(setup_, dt);
-
-  SwingEvaluator eval(c);
-  LogObserver<SwingStep> log(options.out_dir / "log.csv", swing_channels(), log_every, append_swing_row);
-  FootPathObserver foot_path(log_every);
-  Progress progress(options.progress, config_.duration_s);
-  ProgressObserver<SwingStep> progress_line(progress);
-  Observer<SwingStep>* const observers[] = {&eval, &log, &foot_path, &progress_line};
-  const LoopResult loop = simulate(plant, NoSchedule{}, controller, std::lround(config_.duration_s / dt),
-                                   std::span<Observer<SwingStep>* const>(observers));
-  progress.done();
-
-  RunResult result;
-  record_outcome(outcome(loop, progress.wall_s(), -1.0), result);
-  nlohmann::json& s = result.summary;
+  const SwingEvaluator& eval = eval_;
   const long n = eval.n_stats;
   auto stat = [&](double v) { return n > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
   s["controller"] = kLawNames(c.controller);
@@ -450,16 +477,19 @@ RunResult SwingLegScenario::run(const RunOptions& options) {
   s["inertia"] = kInertiaNames(c.inertia);
   s["controller_dynamics"] = kDynamicsNames(c.controller_dynamics);
   s["state_source"] = c.plant == SwingPlantKind::kBullet ? "Bullet ground truth" : "analytic plant state";
-  if (c.plots) {
-    s["figure_error"] = render_leg_figure(c, setup_.plant->state().q, foot_path.path, options.out_dir / "leg_foot_path.png");
-    if (options.progress) std::fprintf(stderr, "  plotting (scripts/plot_swing_leg.py) ...\n");
-    const std::string problem = run_plot_script("plot_swing_leg.py", options.out_dir, setup_.title,
-                                                {"--stats-from-s", std::to_string(eval.stats_from_s)});
-    if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
-    s["plots_error"] = problem;
-  }
-  finish_summary(s, config_, options);
-  return result;
+}
+
+bool SwingLegScenario::finish_outputs(Summary& s, const RunOptions* outputs) {
+  if (progress_) progress_->done();
+  const SwingLegConfig& c = config_.swing_leg;
+  if (!outputs || !c.plots) return false;
+  s["figure_error"] = render_leg_figure(c, setup_.plant->state().q, foot_path_->path, outputs->out_dir / "leg_foot_path.png");
+  if (outputs->progress) std::fprintf(stderr, "  plotting (scripts/plot_swing_leg.py) ...\n");
+  const std::string problem = run_plot_script("plot_swing_leg.py", outputs->out_dir, setup_.title,
+                                              {"--stats-from-s", std::to_string(eval_.stats_from_s)});
+  if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
+  s["plots_error"] = problem;
+  return false;
 }
 
 }  // namespace

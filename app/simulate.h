@@ -14,15 +14,17 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace quadsim::app {
 
 // Why a run ended before its last step.
 struct Stop {
-  enum class Kind { kFell, kDiverged, kInterrupted } kind = Kind::kFell;  // kInterrupted: a stop signal
+  enum class Kind { kFell, kDiverged, kInterrupted, kObserver } kind = Kind::kFell;  // kInterrupted: a stop signal or a request
   std::string where;
 };
 
@@ -57,43 +59,78 @@ struct LoopResult {
   LoopTiming timing;
 };
 
-// Steps until `steps` physics steps have been taken or something stops the
-// run. Observers see each state a control was computed from (steps of them);
-// the final state is checked for divergence only.
+// The loop, one step at a time: the state is observed, checked, controlled
+// and stepped. It owns stopping: a divergence, an observer's Stop (a fall, a
+// foot far off its reference) or an interrupt (`interrupted` returns why, or
+// nothing) ends it, with or without a log.
 template <class Plant, class Schedule, class Controller, class StepT>
-LoopResult simulate(Plant& plant, const Schedule& schedule, Controller& controller, long steps,
-                    std::span<Observer<StepT>* const> observers) {
-  using Clock = std::chrono::steady_clock;
-  auto lap = [](Clock::time_point& t0) {
-    const Clock::time_point t1 = Clock::now();
+class Loop {
+ public:
+  Loop(Plant& plant, Schedule& schedule, Controller& controller) : plant_(plant), schedule_(schedule), controller_(controller) {}
+
+  // Observers see steps in the order added.
+  void add(Observer<StepT>* observer) { observers_.push_back(observer); }
+  void set_interrupt_check(std::function<std::optional<std::string>()> check) { interrupted_ = std::move(check); }
+
+  // Observes and controls the present state, then steps the plant; a stop
+  // found before the step leaves the plant where it is.
+  std::optional<Stop> step() {
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point t0 = Clock::now();
+    if (auto stop = check()) return stop;
+    const auto truth = plant_.state();
+    const auto command = schedule_.at(truth.time_s);
+    const auto seen = plant_.sense(truth);
+    const auto output = controller_.compute(seen, command);
+    result_.timing.controller_s += lap(t0);
+    const StepT step{result_.steps, truth, seen, command, output};
+    std::optional<Stop> stop;
+    for (Observer<StepT>* o : observers_)
+      if (auto s = o->on_step(step); s && !stop) stop = std::move(s);
+    result_.timing.observers_s += lap(t0);
+    if (!stop && interrupted_)
+      if (auto why = interrupted_()) stop = Stop{Stop::Kind::kInterrupted, *why};
+    if (stop) return result_.stop = std::move(stop);
+    plant_.step(output.torques);
+    result_.timing.plant_s += lap(t0);
+    ++result_.steps;
+    return std::nullopt;
+  }
+  // The divergence check of the state reached (a run's last state is checked, not controlled).
+  std::optional<Stop> check() {
+    const auto truth = plant_.state();
+    result_.sim_time_s = truth.time_s;
+    if (auto where = plant_.divergence(truth)) return result_.stop = Stop{Stop::Kind::kDiverged, *where};
+    return std::nullopt;
+  }
+  const LoopResult& result() const { return result_; }
+
+ private:
+  static double lap(std::chrono::steady_clock::time_point& t0) {
+    const auto t1 = std::chrono::steady_clock::now();
     const double s = std::chrono::duration<double>(t1 - t0).count();
     t0 = t1;
     return s;
-  };
-  LoopResult result;
-  for (long k = 0;; ++k) {
-    Clock::time_point t0 = Clock::now();
-    const auto truth = plant.state();
-    result.sim_time_s = truth.time_s;
-    if (auto where = plant.divergence(truth)) {
-      result.stop = Stop{Stop::Kind::kDiverged, *where};
-      break;
-    }
-    if (k == steps) break;  // the final state is checked, not controlled
-    const auto command = schedule.at(truth.time_s);
-    const auto seen = plant.sense(truth);
-    const auto output = controller.compute(seen, command);
-    result.timing.controller_s += lap(t0);
-    const StepT step{k, truth, seen, command, output};
-    for (Observer<StepT>* o : observers)
-      if (auto stop = o->on_step(step); stop && !result.stop) result.stop = std::move(stop);
-    result.timing.observers_s += lap(t0);
-    if (result.stop) break;
-    plant.step(output.torques);
-    result.timing.plant_s += lap(t0);
-    result.steps = k + 1;
   }
-  return result;
+  Plant& plant_;
+  Schedule& schedule_;
+  Controller& controller_;
+  std::vector<Observer<StepT>*> observers_;
+  std::function<std::optional<std::string>()> interrupted_;
+  LoopResult result_;
+};
+
+// Steps until `steps` physics steps have been taken or something stops the
+// run; the final state is checked for divergence only.
+template <class Plant, class Schedule, class Controller, class StepT>
+LoopResult simulate(Plant& plant, Schedule schedule, Controller& controller, long steps,
+                    std::span<Observer<StepT>* const> observers) {
+  Loop<Plant, Schedule, Controller, StepT> loop(plant, schedule, controller);
+  for (Observer<StepT>* o : observers) loop.add(o);
+  while (loop.result().steps < steps)
+    if (loop.step()) return loop.result();
+  loop.check();
+  return loop.result();
 }
 
 }  // namespace quadsim::app

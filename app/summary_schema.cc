@@ -39,9 +39,10 @@ constexpr SummaryKey kStandKeys[] = {
     {"robot_path", T::kString},
     {"urdf_path", T::kString},
     {"state_source", T::kString},
+    {"controller", T::kString},  // the built-in joint PD or the user's (quadsim::Controller)
 };
 
-// app/scenario_locomotion.cc (add_statistics and LocomotionScenario::run)
+// app/scenario_locomotion.cc (add_statistics, LocomotionScenario::add_figures and finish_outputs)
 constexpr SummaryKey kLocomotionKeys[] = {
     {"evaluation_from_s", T::kNumber},
     {"vx_mean_mps", T::kNumber},
@@ -90,6 +91,7 @@ constexpr SummaryKey kLocomotionKeys[] = {
     {"terrain", T::kString},
     {"robot_path", T::kString},
     {"state_source", T::kString},
+    {"controller", T::kString},  // built-in, or the user's swing law or controller (include/quadsim/controller.h)
     {"plots_error", T::kString},  // with locomotion.plots only
 };
 

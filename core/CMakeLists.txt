@@ -6,5 +6,6 @@ add_library(quadsim_core
   urdf_chain.cc
   schema.cc
 )
-target_include_directories(quadsim_core PUBLIC ${QUADSIM_SOURCE_DIR})
+# include/: the public API's headers (quadsim/*.h), which core's InputError is part of.
+target_include_directories(quadsim_core PUBLIC ${QUADSIM_SOURCE_DIR} ${QUADSIM_SOURCE_DIR}/include)
 target_link_libraries(quadsim_core PUBLIC Eigen3::Eigen)

@@ -1,18 +1,13 @@
-// The one exception type for bad user input: files, keys, values.
-//
-// Its message is a single line that names the file, the key or element, the
-// bad value and what was expected. The app prints it and exits non-zero.
+// The one exception type for bad user input (quadsim::InputError, part of the
+// public API: include/quadsim/input_error.h) and the house format of its
+// one-line message.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
-namespace quadsim {
+#include "quadsim/input_error.h"
 
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace quadsim {
 
 // "<file>: <where>: <problem>" — the house format for input errors.
 inline InputError input_error(const std::string& file, const std::string& where, const std::string& problem) {

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <assimp/cimport.h>
@@ -338,6 +340,19 @@ struct PhysicsWorld::Impl {
     limits[key] = std::move(c);
   }
 
+  // EXPERIMENT
+  void clear_contact_caches() {
+    const char* env = std::getenv("QS_RESTORE_MODE");
+    const int mode = env ? std::atoi(env) : 0;
+    if (mode == 1) {
+      for (int i = 0; i < dispatcher->getNumManifolds(); ++i) dispatcher->getManifoldByIndexInternal(i)->clearManifold();
+    } else if (mode == 2) {
+      btOverlappingPairCache* pairs = world->getBroadphase()->getOverlappingPairCache();
+      for (auto& c : colliders)
+        if (c) pairs->cleanProxyFromPairs(c->getBroadphaseHandle(), dispatcher.get());
+    }
+  }
+
   void sync_transforms() {
     btAlignedObjectArray<btQuaternion> world_to_local;
     btAlignedObjectArray<btVector3> local_origin;
@@ -375,6 +390,7 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& description, const PhysicsOpt
   // Split impulse leaves multibody joint-limit penetration uncorrected (measured: a knee
   // driven at 20 N m stayed 0.07 rad past its limit); Baumgarte correction holds it.
   m.world->getSolverInfo().m_splitImpulse = false;
+  if (std::getenv("QS_WARM")) m.world->getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
   m.build_ground();
   m.build_body();
   reset(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(num_joints()));
@@ -425,6 +441,37 @@ void PhysicsWorld::set_joint_velocities(const Eigen::VectorXd& qd) {
   for (int j = 0; j < num_joints(); ++j) impl_->body->setJointVel(impl_->joint_link(j), qd[j]);
 }
 
+void PhysicsWorld::set_state(double time_s, const Eigen::Isometry3d& T_WB, const Vec3& v_W, const Vec3& omega_W,
+                             const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  Impl& m = *impl_;
+  const int n = num_joints();
+  if (q.size() != n || qd.size() != n)
+    throw std::invalid_argument("PhysicsWorld::set_state: " + std::to_string(q.size()) + " joint angles and " +
+                                std::to_string(qd.size()) + " rates; expected " + std::to_string(n) + " each");
+  if (!std::isfinite(time_s) || !T_WB.matrix().allFinite() || !v_W.allFinite() || !omega_W.allFinite() ||
+      !q.allFinite() || !qd.allFinite())
+    throw std::invalid_argument("PhysicsWorld::set_state: a non-finite value; expected finite time, pose, twist and joints");
+  // Bullet's base is the root's principal (COM) frame; its quaternion rotates world into base.
+  const Eigen::Isometry3d T_W_com = T_WB * m.frames[0].T_LB;
+  m.body->setBasePos(bt(Vec3(T_W_com.translation())));
+  m.body->setWorldToBaseRot(bt(Quat(T_W_com.linear()).normalized()).inverse());
+  for (int j = 0; j < n; ++j) {
+    m.body->setJointPos(m.joint_link(j), q[j]);
+    m.body->setJointVel(m.joint_link(j), qd[j]);
+  }
+  // v_com = v_origin - omega x (origin - com), with the lever arm base_velocity_W() reads back.
+  const Vec3 r = base_pose().translation() - m.bullet_frame_pose(0).translation();
+  m.body->setBaseOmega(bt(omega_W));
+  m.body->setBaseVel(bt(Vec3(v_W - omega_W.cross(r))));
+  m.body->clearForcesAndTorques();
+  m.body->clearConstraintForces();
+  m.tau.setZero();
+  m.last_tau.setZero();
+  m.time_s = time_s;
+  m.sync_transforms();
+  m.clear_contact_caches();
+}
+
 void PhysicsWorld::set_joint_torques(const Eigen::VectorXd& tau) { impl_->tau = tau; }
 
 void PhysicsWorld::apply_external_force(int link, const Vec3& force_W, const Vec3& point_W) {
@@ -472,6 +519,15 @@ Eigen::VectorXd PhysicsWorld::joint_velocities() const {
   Eigen::VectorXd qd(num_joints());
   for (int j = 0; j < num_joints(); ++j) qd[j] = impl_->body->getJointVel(impl_->joint_link(j));
   return qd;
+}
+
+Eigen::VectorXd PhysicsWorld::debug_raw() const {
+  Eigen::VectorXd r(13);
+  const btMultiBody& b = *impl_->body;
+  r << b.getBasePos().x(), b.getBasePos().y(), b.getBasePos().z(), b.getWorldToBaseRot().x(), b.getWorldToBaseRot().y(),
+      b.getWorldToBaseRot().z(), b.getWorldToBaseRot().w(), b.getBaseOmega().x(), b.getBaseOmega().y(), b.getBaseOmega().z(),
+      b.getBaseVel().x(), b.getBaseVel().y(), b.getBaseVel().z();
+  return r;
 }
 
 Eigen::VectorXd PhysicsWorld::applied_torques() const { return impl_->last_tau; }

@@ -79,6 +79,17 @@ class PhysicsWorld {
   // Teleports the robot; velocities are zeroed.
   void reset(const Eigen::Isometry3d& T_WB, const Eigen::VectorXd& q);
   void set_joint_velocities(const Eigen::VectorXd& qd);
+  // Restores a state as the getters below read it: the root link frame's pose
+  // T_WB, its origin's velocity v_W and the angular velocity omega_W (world),
+  // the joint angles and rates, and the clock. The getters read back q, qd,
+  // omega_W and time_s exactly, T_WB and v_W to rounding (1e-12). Bullet's
+  // contact caches (persistent manifolds, their warm-start impulses) are
+  // cleared, so what follows does not depend on the world's history; pending
+  // torques and forces are dropped, and applied_torques() and ground_contact()
+  // read zero until the next step. Throws std::invalid_argument on a wrong
+  // size or a non-finite value.
+  void set_state(double time_s, const Eigen::Isometry3d& T_WB, const Vec3& v_W, const Vec3& omega_W,
+                 const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 
   // Held for the next step only.
   void set_joint_torques(const Eigen::VectorXd& tau);
@@ -90,6 +101,7 @@ class PhysicsWorld {
   Vec3 base_omega_W() const;
   Eigen::VectorXd joint_positions() const;
   Eigen::VectorXd joint_velocities() const;
+  Eigen::VectorXd debug_raw() const;  // EXPERIMENT
   Eigen::VectorXd applied_torques() const;  // as applied in the last step
   Eigen::Isometry3d link_pose(int link) const;  // URDF link frame in world
   GroundContact ground_contact(int link) const;  // from the last step

@@ -40,7 +40,8 @@ LocomotionController::LocomotionController(const LocomotionParams& params, const
       robot_(robot),
       scheduler_(initial_gait),
       legs_{LaikagoLeg(robot.legs[0], "FR leg"), LaikagoLeg(robot.legs[1], "FL leg"), LaikagoLeg(robot.legs[2], "RR leg"),
-            LaikagoLeg(robot.legs[3], "RL leg")} {
+            LaikagoLeg(robot.legs[3], "RL leg")},
+      proposed_swing_(params.swing_gains, robot.torque_limit_Nm) {
   forces_W_.fill(Vec3::Zero());  // Eigen leaves vectors uninitialised; predict() reads these before the first plan
   params_.mpc = with_body(params.mpc, params, robot);
   mpc::validate(params_.mpc);
@@ -328,7 +329,7 @@ Vec3 LocomotionController::stance_torque(Leg leg, const RobotState& state) const
   return tau;
 }
 
-Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W) {
+Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W, double phase) {
   const LaikagoLeg& model = legs_[index(leg)];
   const LegState& ls = state.legs[index(leg)];
   const Mat3 R = state.base.R_WB.toRotationMatrix();
@@ -361,18 +362,36 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
     ref.joint.qdd.setZero();
     ref.foot.p_0 = model.foot_position(ls.q);
   }
-  swing::SwingInput in;
-  in.q = ls.q;
-  in.qd = ls.qd;
+  SwingLawInput in;
+  in.leg = leg;
+  in.phase = phase;
   in.ref = ref;
   in.g_0 = R.transpose() * Vec3(0.0, 0.0, -kGravity);
-  swing::SwingLawOptions options;
-  options.torque_limit_Nm = robot_.torque_limit_Nm;
-  const swing::SwingTorque out = swing::proposed_swing_torque(model, in, params_.swing_gains, options);
+  in.p_ref_W = ref_W.p;
+  in.foothold_W = control_[index(leg)].foothold_W;
   LegDiagnostics& d = diag_.legs[index(leg)];
   d.p_ref_W = ref_W.p;
   d.q_ref = ref.joint.q;
-  d.near_singular = out.near_singular;
+  if (swing_law_) {
+    d.near_singular = false;
+    return swing_law_->torque(model, in, state);
+  }
+  const Vec3 tau = proposed_swing_.torque(model, in, state);
+  d.near_singular = proposed_swing_.near_singular;
+  return tau;
+}
+
+Vec3 ProposedSwingLaw::torque(const LaikagoLeg& model, const SwingLawInput& in, const RobotState& state) {
+  const LegState& ls = state.legs[index(in.leg)];
+  swing::SwingInput law_in;
+  law_in.q = ls.q;
+  law_in.qd = ls.qd;
+  law_in.ref = in.ref;
+  law_in.g_0 = in.g_0;
+  swing::SwingLawOptions options;
+  options.torque_limit_Nm = torque_limit_Nm_;
+  const swing::SwingTorque out = swing::proposed_swing_torque(model, law_in, gains_, options);
+  near_singular = out.near_singular;
   return out.tau;
 }
 
@@ -435,7 +454,7 @@ LocomotionOutput LocomotionController::compute(const RobotState& state, const Co
                                  params_.touchdown_speed_mps};
       ref = traj.at(t - c.swing_start_s);
     }
-    out[index(leg)].tau = swing_torque(leg, state, ref);
+    out[index(leg)].tau = swing_torque(leg, state, ref, (t - c.swing_start_s) / c.swing_duration_s);
   }
   result.diagnostics = diag_;
   return result;

@@ -263,6 +263,40 @@ struct LocomotionOutput {
   LocomotionDiagnostics diagnostics;
 };
 
+// One leg in swing as a swing law sees it: the leg, its phase (0 at lift-off,
+// 1 at the scheduled touch-down, beyond while searching for the ground), the
+// reference the swing trajectory asks for (foot and joints, hip frame), and
+// the state.
+struct SwingLawInput {
+  Leg leg = Leg::FR;
+  double phase = 0.0;
+  swing::SwingReference ref;
+  Vec3 g_0 = Vec3::Zero();         // gravity in the hip frame's axes, m/s^2
+  Vec3 p_ref_W = Vec3::Zero();     // the foot reference in world, m
+  Vec3 foothold_W = Vec3::Zero();  // where the swing ends, m
+};
+
+// The law that turns a swing leg's reference into its torques. The built-in
+// one is the thesis's proposed law (ProposedSwingLaw); set_swing_law puts
+// another in its place.
+class SwingLaw {
+ public:
+  virtual ~SwingLaw() = default;
+  virtual Vec3 torque(const LaikagoLeg& model, const SwingLawInput& in, const RobotState& state) = 0;
+};
+
+// Eqs. 3.4-3.6 (corrected), with the controller's gains and torque limit.
+class ProposedSwingLaw final : public SwingLaw {
+ public:
+  ProposedSwingLaw(const swing::ProposedGains& gains, const Vec3& torque_limit_Nm) : gains_(gains), torque_limit_Nm_(torque_limit_Nm) {}
+  Vec3 torque(const LaikagoLeg& model, const SwingLawInput& in, const RobotState& state) override;
+  bool near_singular = false;  // of the last torque()
+
+ private:
+  swing::ProposedGains gains_;
+  Vec3 torque_limit_Nm_;
+};
+
 class LocomotionController {
  public:
   // The schedule starts with initial_gait at t = 0. Throws
@@ -273,6 +307,8 @@ class LocomotionController {
   // When the command's gait (if set) differs from the last one commanded, the
   // switch is made in phase (GaitScheduler::request).
   LocomotionOutput compute(const RobotState& state, const Command& command);
+  // Puts `law` in place of the proposed swing law (nullptr: back to it); it outlives its use.
+  void set_swing_law(SwingLaw* law) { swing_law_ = law; }
 
  private:
   // The contact state machine's per-leg value plus what the controller keeps beside it.
@@ -293,7 +329,7 @@ class LocomotionController {
   Vec3 nominal_foot_W(Leg leg, const Vec3& p_com_W, double yaw) const;
   Vec3 foothold(Leg leg, const RobotState& state, const Command& command, double t_touchdown) const;
   Vec3 stance_torque(Leg leg, const RobotState& state) const;
-  Vec3 swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W);
+  Vec3 swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W, double phase);
   Vec3 command_velocity_W(const Command& command, double yaw) const;
   // The whole robot's centre of mass and its velocity, world frame, from the
   // base state and the legs' joint angles and rates (the MPC's body state).
@@ -312,6 +348,8 @@ class LocomotionController {
   PerLeg<LaikagoLeg> legs_;
   PerLeg<LegControl> control_;
   std::unique_ptr<mpc::ConvexMpc> mpc_;
+  ProposedSwingLaw proposed_swing_;
+  SwingLaw* swing_law_ = nullptr;  // the user's, else proposed_swing_
   std::unique_ptr<mpc::AsyncMpc> async_mpc_;
   PerLeg<Vec3> forces_W_{};
   double next_mpc_s_ = 0.0;
