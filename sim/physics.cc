@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <assimp/cimport.h>
@@ -338,6 +339,12 @@ struct PhysicsWorld::Impl {
     limits[key] = std::move(c);
   }
 
+  // Forgets every contact point the dispatcher keeps between steps, so the next
+  // step's contacts come from the restored pose alone (set_state).
+  void clear_contact_caches() {
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i) dispatcher->getManifoldByIndexInternal(i)->clearManifold();
+  }
+
   void sync_transforms() {
     btAlignedObjectArray<btQuaternion> world_to_local;
     btAlignedObjectArray<btVector3> local_origin;
@@ -423,6 +430,37 @@ void PhysicsWorld::reset(const Eigen::Isometry3d& T_WB, const Eigen::VectorXd& q
 
 void PhysicsWorld::set_joint_velocities(const Eigen::VectorXd& qd) {
   for (int j = 0; j < num_joints(); ++j) impl_->body->setJointVel(impl_->joint_link(j), qd[j]);
+}
+
+void PhysicsWorld::set_state(double time_s, const Eigen::Isometry3d& T_WB, const Vec3& v_W, const Vec3& omega_W,
+                             const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  Impl& m = *impl_;
+  const int n = num_joints();
+  if (q.size() != n || qd.size() != n)
+    throw std::invalid_argument("PhysicsWorld::set_state: " + std::to_string(q.size()) + " joint angles and " +
+                                std::to_string(qd.size()) + " rates; expected " + std::to_string(n) + " each");
+  if (!std::isfinite(time_s) || !T_WB.matrix().allFinite() || !v_W.allFinite() || !omega_W.allFinite() ||
+      !q.allFinite() || !qd.allFinite())
+    throw std::invalid_argument("PhysicsWorld::set_state: a non-finite value; expected finite time, pose, twist and joints");
+  // Bullet's base is the root's principal (COM) frame; its quaternion rotates world into base.
+  const Eigen::Isometry3d T_W_com = T_WB * m.frames[0].T_LB;
+  m.body->setBasePos(bt(Vec3(T_W_com.translation())));
+  m.body->setWorldToBaseRot(bt(Quat(T_W_com.linear()).normalized()).inverse());
+  for (int j = 0; j < n; ++j) {
+    m.body->setJointPos(m.joint_link(j), q[j]);
+    m.body->setJointVel(m.joint_link(j), qd[j]);
+  }
+  // v_com = v_origin - omega x (origin - com), with the lever arm base_velocity_W() reads back.
+  const Vec3 r = base_pose().translation() - m.bullet_frame_pose(0).translation();
+  m.body->setBaseOmega(bt(omega_W));
+  m.body->setBaseVel(bt(Vec3(v_W - omega_W.cross(r))));
+  m.body->clearForcesAndTorques();
+  m.body->clearConstraintForces();
+  m.tau.setZero();
+  m.last_tau.setZero();
+  m.time_s = time_s;
+  m.sync_transforms();
+  m.clear_contact_caches();
 }
 
 void PhysicsWorld::set_joint_torques(const Eigen::VectorXd& tau) { impl_->tau = tau; }

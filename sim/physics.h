@@ -79,6 +79,19 @@ class PhysicsWorld {
   // Teleports the robot; velocities are zeroed.
   void reset(const Eigen::Isometry3d& T_WB, const Eigen::VectorXd& q);
   void set_joint_velocities(const Eigen::VectorXd& qd);
+  // Restores a state as the getters below read it: the root link frame's pose
+  // T_WB, its origin's velocity v_W and the angular velocity omega_W (world),
+  // the joint angles and rates, and the clock. omega_W, q, qd and time_s read
+  // back exactly; T_WB and v_W pass through the COM frame and a quaternion and
+  // read back to 1e-12 (measured 1e-16). Bullet's own base quaternion is rebuilt,
+  // not recovered, so stepping on replays the original to rounding, not bit for
+  // bit (tests/sim/restore_test.cc). Contact points kept between steps are
+  // cleared, so what follows does not depend on the world's past; pending
+  // torques and forces are dropped, and applied_torques() and ground_contact()
+  // read zero until the next step. Throws std::invalid_argument on a wrong size
+  // or a non-finite value.
+  void set_state(double time_s, const Eigen::Isometry3d& T_WB, const Vec3& v_W, const Vec3& omega_W,
+                 const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 
   // Held for the next step only.
   void set_joint_torques(const Eigen::VectorXd& tau);

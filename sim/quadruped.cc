@@ -85,6 +85,20 @@ void Quadruped::reset(const Vec3& p_W, const Vec3& leg_q) {
   physics_.reset(T, q);
 }
 
+void Quadruped::set_state(const RobotState& s) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(physics_.num_joints());
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(physics_.num_joints());
+  for (Leg leg : kAllLegs)
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      q[joints_[index(leg)][k]] = s.legs[index(leg)].q[k];
+      qd[joints_[index(leg)][k]] = s.legs[index(leg)].qd[k];
+    }
+  Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
+  T_WB.linear() = s.base.R_WB.normalized().toRotationMatrix();
+  T_WB.translation() = s.base.p_W;
+  physics_.set_state(s.time_s, T_WB, s.base.v_W, s.base.omega_W, q, qd);
+}
+
 void Quadruped::step(const RobotCommand& command) {
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(physics_.num_joints());
   const Eigen::VectorXd qd = physics_.joint_velocities();

@@ -72,6 +72,9 @@ class Quadruped {
 
   // Base at p_W, level, legs in the standing pose, at rest.
   void reset(const Vec3& p_W, const Vec3& leg_q);
+  // Restores s.time_s, s.base and each leg's q and qd (PhysicsWorld::set_state).
+  // tau, contact, f_contact_W, p_contact_W and p_foot_W are outputs and are ignored.
+  void set_state(const RobotState& s);
   // Clamps torques to the limits (and to zero beyond the velocity limit in
   // the direction of motion), then steps the physics once.
   void step(const RobotCommand& command);
