@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -340,17 +339,10 @@ struct PhysicsWorld::Impl {
     limits[key] = std::move(c);
   }
 
-  // EXPERIMENT
+  // Forgets every contact point the dispatcher keeps between steps, so the next
+  // step's contacts come from the restored pose alone (set_state).
   void clear_contact_caches() {
-    const char* env = std::getenv("QS_RESTORE_MODE");
-    const int mode = env ? std::atoi(env) : 0;
-    if (mode == 1) {
-      for (int i = 0; i < dispatcher->getNumManifolds(); ++i) dispatcher->getManifoldByIndexInternal(i)->clearManifold();
-    } else if (mode == 2) {
-      btOverlappingPairCache* pairs = world->getBroadphase()->getOverlappingPairCache();
-      for (auto& c : colliders)
-        if (c) pairs->cleanProxyFromPairs(c->getBroadphaseHandle(), dispatcher.get());
-    }
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i) dispatcher->getManifoldByIndexInternal(i)->clearManifold();
   }
 
   void sync_transforms() {
@@ -390,7 +382,6 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& description, const PhysicsOpt
   // Split impulse leaves multibody joint-limit penetration uncorrected (measured: a knee
   // driven at 20 N m stayed 0.07 rad past its limit); Baumgarte correction holds it.
   m.world->getSolverInfo().m_splitImpulse = false;
-  if (std::getenv("QS_WARM")) m.world->getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
   m.build_ground();
   m.build_body();
   reset(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(num_joints()));
@@ -519,15 +510,6 @@ Eigen::VectorXd PhysicsWorld::joint_velocities() const {
   Eigen::VectorXd qd(num_joints());
   for (int j = 0; j < num_joints(); ++j) qd[j] = impl_->body->getJointVel(impl_->joint_link(j));
   return qd;
-}
-
-Eigen::VectorXd PhysicsWorld::debug_raw() const {
-  Eigen::VectorXd r(13);
-  const btMultiBody& b = *impl_->body;
-  r << b.getBasePos().x(), b.getBasePos().y(), b.getBasePos().z(), b.getWorldToBaseRot().x(), b.getWorldToBaseRot().y(),
-      b.getWorldToBaseRot().z(), b.getWorldToBaseRot().w(), b.getBaseOmega().x(), b.getBaseOmega().y(), b.getBaseOmega().z(),
-      b.getBaseVel().x(), b.getBaseVel().y(), b.getBaseVel().z();
-  return r;
 }
 
 Eigen::VectorXd PhysicsWorld::applied_torques() const { return impl_->last_tau; }

@@ -81,13 +81,15 @@ class PhysicsWorld {
   void set_joint_velocities(const Eigen::VectorXd& qd);
   // Restores a state as the getters below read it: the root link frame's pose
   // T_WB, its origin's velocity v_W and the angular velocity omega_W (world),
-  // the joint angles and rates, and the clock. The getters read back q, qd,
-  // omega_W and time_s exactly, T_WB and v_W to rounding (1e-12). Bullet's
-  // contact caches (persistent manifolds, their warm-start impulses) are
-  // cleared, so what follows does not depend on the world's history; pending
+  // the joint angles and rates, and the clock. omega_W, q, qd and time_s read
+  // back exactly; T_WB and v_W pass through the COM frame and a quaternion and
+  // read back to 1e-12 (measured 1e-16). Bullet's own base quaternion is rebuilt,
+  // not recovered, so stepping on replays the original to rounding, not bit for
+  // bit (tests/sim/restore_test.cc). Contact points kept between steps are
+  // cleared, so what follows does not depend on the world's past; pending
   // torques and forces are dropped, and applied_torques() and ground_contact()
-  // read zero until the next step. Throws std::invalid_argument on a wrong
-  // size or a non-finite value.
+  // read zero until the next step. Throws std::invalid_argument on a wrong size
+  // or a non-finite value.
   void set_state(double time_s, const Eigen::Isometry3d& T_WB, const Vec3& v_W, const Vec3& omega_W,
                  const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 
@@ -101,7 +103,6 @@ class PhysicsWorld {
   Vec3 base_omega_W() const;
   Eigen::VectorXd joint_positions() const;
   Eigen::VectorXd joint_velocities() const;
-  Eigen::VectorXd debug_raw() const;  // EXPERIMENT
   Eigen::VectorXd applied_torques() const;  // as applied in the last step
   Eigen::Isometry3d link_pose(int link) const;  // URDF link frame in world
   GroundContact ground_contact(int link) const;  // from the last step
