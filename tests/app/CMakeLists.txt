@@ -23,3 +23,7 @@ add_dependencies(segment_tests quadsim)
 # The single-leg figure's axes (app/render_tools.h with_xz_axes_cm).
 quadsim_add_test(figure_axes_tests figure_axes_test.cc)
 target_link_libraries(figure_axes_tests PRIVATE quadsim_app)
+
+# quadsim::Simulation through its public headers only (include/quadsim/).
+quadsim_add_test(simulation_tests simulation_test.cc)
+target_link_libraries(simulation_tests PRIVATE quadsim_app)
