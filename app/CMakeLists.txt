@@ -31,7 +31,11 @@ add_library(quadsim_app
   log_histogram.cc
   quadruped_plant.cc
   robot_scenario.cc
+  locomotion_evaluator.cc
+  locomotion_gaits.cc
+  locomotion_log.cc
   simulation.cc
+  swing_leg_setup.cc
   ${scenario_sources}
   csv_log.cc
   run.cc

@@ -116,4 +116,15 @@ struct LocomotionConfig {
   }
 };
 
+// A gait of the schedule, from its t_s on.
+struct GaitChange {
+  double t_s;
+  Gait gait;
+};
+
+// The config's gait schedule, each file loaded and checked (throws InputError
+// naming the key; a missing file's message lists the gait files near it), and
+// its command times checked for order.
+std::vector<GaitChange> load_gaits(const LocomotionConfig& lc, const std::string& file);
+
 }  // namespace quadsim::app
