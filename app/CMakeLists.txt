@@ -34,6 +34,7 @@ add_library(quadsim_app
   locomotion_evaluator.cc
   locomotion_gaits.cc
   locomotion_log.cc
+  scenario.cc
   simulation.cc
   swing_leg_setup.cc
   ${scenario_sources}

@@ -12,6 +12,7 @@
 #include "controllers/stand_controller.h"
 #include "app/quadruped_plant.h"
 #include "app/simulate.h"
+#include "app/simulation_impl.h"
 #include "sim/quadruped.h"
 
 namespace quadsim::app {

@@ -7,6 +7,7 @@
 #include "app/render/renderer.h"
 #include "app/render_tools.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "controllers/stand_controller.h"
 #include "sim/quadruped.h"
 

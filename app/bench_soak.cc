@@ -13,6 +13,7 @@
 #include "app/bench.h"
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 
 namespace quadsim::app {
 namespace {

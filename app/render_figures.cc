@@ -8,6 +8,7 @@
 #include "app/render_tools.h"
 #include "app/output_file.h"
 #include "app/scenario.h"
+#include "app/simulation_impl.h"
 #include "core/input_error.h"
 
 #include <stdlib.h>

@@ -1,8 +1,6 @@
 #include "app/run.h"
 #include "core/input_error.h"
 
-#include "app/scenario.h"
-#include "app/simulation_impl.h"
 #include "core/rotation.h"
 
 namespace quadsim::app {
@@ -49,35 +47,5 @@ void append_state(const RobotState& s, std::vector<double>& row) {
     for (int i = 0; i < 3; ++i) row.push_back(ls.p_foot_W[i]);
   }
 }
-
-std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem::path& config_path) {
-  for (const auto& [kind, prepare_kind] : kScenarioKinds)
-    if (kind == config.scenario) return prepare_kind(config, config_path);
-  throw std::logic_error("scenario kind without an entry in kScenarioKinds (app/scenario.h)");
-}
-
-RunResult run_scenario(const RunConfig& config, const RunOptions& options) {
-  quadsim::SimulationOptions o;
-  o.out = options.out_dir;
-  o.progress = options.progress;
-  quadsim::Simulation simulation = make_simulation(config, options.config_path, o);
-  simulation.run_until(config.duration_s);
-  return finish_run(simulation);
-}
-
-namespace {
-
-InputError no_robot(const char* what) {
-  return input_error("scenario", what, "scenario swing_leg is one leg on a fixed base; a robot's state and commands need scenario stand or locomotion");
-}
-
-}  // namespace
-
-RobotState Scenario::truth() const { throw no_robot("state"); }
-quadsim::MotionCommand Scenario::command() const { throw no_robot("command"); }
-void Scenario::set_command(const quadsim::MotionCommand&) { throw input_error("set_command", "scenario", "a stand takes no commands; expected scenario locomotion"); }
-void Scenario::apply_push(const Vec3&, double, const Vec3&) { throw no_robot("apply_push"); }
-void Scenario::set_state(const RobotState&) { throw no_robot("set_state"); }
-const sim::Quadruped& Scenario::quadruped() const { throw no_robot("robot"); }
 
 }  // namespace quadsim::app

@@ -31,10 +31,6 @@ struct RunResult {
   bool video_failed = false;  // a video was asked for and ffmpeg failed; the other outputs are written
 };
 
-// Throws InputError for inputs that only turn out bad once loaded (URDF,
-// robot YAML); a diverging simulation is not an exception: it stops, and the
-// summary says when and where.
-RunResult run_scenario(const RunConfig& config, const RunOptions& options);
 
 // The log's channels for a robot state, names carrying their units.
 std::vector<std::string> state_channels();

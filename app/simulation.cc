@@ -301,6 +301,15 @@ Simulation make_simulation(const RunConfig& config, const std::filesystem::path&
   return Simulation(std::move(impl));
 }
 
+RunResult run_scenario(const RunConfig& config, const RunOptions& options) {
+  quadsim::SimulationOptions o;
+  o.out = options.out_dir;
+  o.progress = options.progress;
+  quadsim::Simulation simulation = make_simulation(config, options.config_path, o);
+  simulation.run_until(config.duration_s);
+  return finish_run(simulation);
+}
+
 RunResult finish_run(Simulation& simulation) {
   simulation.finish();
   return simulation.impl().result;

@@ -21,7 +21,12 @@ quadsim::Simulation make_simulation(const RunConfig& config, const std::filesyst
                                     quadsim::SimulationOptions options, std::unique_ptr<Scenario> prepared = nullptr);
 // Simulation::finish(), with what the exit code needs (fell, diverged, video failed).
 RunResult finish_run(quadsim::Simulation& simulation);
-// The public summary as the app's JSON, and back.
+// A whole run as `quadsim run` makes it, from a loaded config. Throws
+// InputError for inputs that only turn out bad once loaded (URDF, robot
+// YAML); a diverging simulation is not an exception: it stops, and the
+// summary says when and where.
+RunResult run_scenario(const RunConfig& config, const RunOptions& options);
+// The public summary from the app's JSON.
 quadsim::Value to_value(const Summary& summary);
 
 }  // namespace quadsim::app

@@ -10,6 +10,7 @@
 #include "core/input_error.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
+#include "app/simulation_impl.h"
 #include "sim/quadruped.h"
 #include "sim/urdf.h"
 #include "test_paths.h"

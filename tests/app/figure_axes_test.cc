@@ -9,6 +9,7 @@
 #include "app/render_tools.h"
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "test_paths.h"
 
 using namespace quadsim;

@@ -7,6 +7,7 @@
 #include "app/run.h"
 #include "app/config_io.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "test_paths.h"
 
 using namespace quadsim;

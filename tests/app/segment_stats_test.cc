@@ -13,6 +13,7 @@
 #include "app/run.h"
 #include "app/run_config.h"
 #include "app/segment_stats.h"
+#include "app/simulation_impl.h"
 #include "quadsim_process.h"
 #include "test_paths.h"
 

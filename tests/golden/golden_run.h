@@ -8,6 +8,7 @@
 
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "golden_log.h"
 
 namespace quadsim::test {

@@ -7,6 +7,7 @@
 
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "golden_run.h"
 #include "test_paths.h"
 

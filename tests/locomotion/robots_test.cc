@@ -13,6 +13,7 @@
 #include "app/run.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
+#include "app/simulation_impl.h"
 #include "core/input_error.h"
 #include "golden_log.h"
 #include "test_paths.h"

@@ -8,6 +8,7 @@
 #include "app/render/renderer.h"
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "test_paths.h"
 
 using namespace quadsim;

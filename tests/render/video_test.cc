@@ -16,6 +16,7 @@
 #include "app/render/video_writer.h"
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "test_paths.h"
 
 extern char** environ;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "app/scenario.h"
+#include "app/simulation_impl.h"
 #include "core/input_error.h"
 #include "swing_run.h"
 

@@ -10,6 +10,7 @@
 
 #include "app/run.h"
 #include "app/run_config.h"
+#include "app/simulation_impl.h"
 #include "test_paths.h"
 
 namespace quadsim::test {
