@@ -2,7 +2,7 @@
 """The include graph of quadsim's sources, by layer, with its cycles and its
 upward includes.
 
-Usage: scripts/include_graph.py [SOURCE_DIR] [--json]
+Usage: scripts/include_graph.py [SOURCE_DIR] [--json] [--allow MODULE ...]
 
 A module is a header and its .cc (app/sweep_run.h + app/sweep_run.cc); an edge
 A -> B says some file of A includes a header of B. Layers, bottom up:
@@ -13,8 +13,9 @@ A -> B says some file of A includes a header of B. Layers, bottom up:
   app               configs, scenarios, Simulation, outputs, the CLI (app/render inside)
   app/python        the Python module
 
-A file may include its own layer and those below. Exit 1 when a module cycle
-or an upward include exists, else 0; the listing says which.
+A file may include its own layer and those below. Exit 1 when an upward
+include exists or a module cycle that contains none of the --allow modules
+(the known cycles, while they last), else 0; the listing says which.
 """
 import json
 import os
@@ -93,7 +94,9 @@ def cycles(edges):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    argv = sys.argv[1:]
+    allowed = {argv[i + 1] for i, a in enumerate(argv) if a == "--allow" and i + 1 < len(argv)}
+    args = [a for i, a in enumerate(argv) if not a.startswith("--") and (i == 0 or argv[i - 1] != "--allow")]
     source_dir = args[0] if args else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     files = read_graph(source_dir)
     edges, upward = {}, []
@@ -126,7 +129,10 @@ def main():
         print(f"cycles: {len(found)}" + "".join("\n  " + " <-> ".join(c) for c in found))
         print(f"upward includes: {len(upward)}" + "".join(f"\n  {a} -> {b}" for a, b in upward))
         print("scenario modules (lines): " + ", ".join(f"{m} {n}" for m, n in report["scenario_lines"].items()))
-    return 1 if found or upward else 0
+    new_cycles = [c for c in found if not allowed.intersection(c)]
+    if allowed:
+        print(f"cycles not allowed: {len(new_cycles)}")
+    return 1 if new_cycles or upward else 0
 
 
 if __name__ == "__main__":

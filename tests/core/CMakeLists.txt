@@ -6,3 +6,10 @@ if(QUADSIM_WITH_SIM)
   target_sources(core_tests PRIVATE urdf_chain_files_test.cc)
   target_link_libraries(core_tests PRIVATE quadsim_sim quadsim_legs)
 endif()
+
+# The layers of the source tree (scripts/include_graph.py): no include from a lower layer
+# to a higher one (core < sim, controllers < app < app/python; sim and controllers apart),
+# and no module cycle but the three issue 24 is to remove.
+add_test(NAME "include graph: no upward include and no new module cycle"
+  COMMAND /usr/bin/python3 ${QUADSIM_SOURCE_DIR}/scripts/include_graph.py ${QUADSIM_SOURCE_DIR}
+          --allow app/render/renderer --allow app/report --allow app/sweep_run)
