@@ -55,11 +55,13 @@ endif()
 set(QUADSIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(QUADSIM_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared)
 
+include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(controllers)
 if(QUADSIM_WITH_SIM)
   add_subdirectory(sim)
   add_subdirectory(app)
+  include(cmake/install.cmake)
 endif()
 
 enable_testing()

@@ -32,6 +32,7 @@ add_library(quadsim_app
   quadruped_plant.cc
   robot_scenario.cc
   simulation.cc
+  data_dir.cc
   ${scenario_sources}
   csv_log.cc
   run.cc
@@ -54,9 +55,28 @@ add_library(quadsim_app
 )
 add_dependencies(quadsim_app quadsim_revision)
 target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
-target_compile_definitions(quadsim_app PRIVATE QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}")
-target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_controllers quadsim_swing quadsim_locomotion yaml-cpp nlohmann_json::nlohmann_json)
+# No source path is compiled in: data (robots, configs, plot scripts) is found at run time (app/data_dir.h).
+target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_controllers quadsim_swing quadsim_locomotion yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_executable(quadsim main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)
 target_compile_definitions(quadsim PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
+set_target_properties(quadsim PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# libquadsim.so, the installed library (quadsim::quadsim): the whole app inside,
+# its interface the public headers (include/quadsim) and Eigen only. The target
+# is quadsim_shared because `quadsim` is the executable.
+# Its only source of its own is generated: CMake wants one, and the code is the app's archive.
+set(libquadsim_cc ${CMAKE_CURRENT_BINARY_DIR}/libquadsim.cc)
+file(CONFIGURE OUTPUT ${libquadsim_cc} CONTENT "// libquadsim.so: quadsim_app's archive, whole (app/CMakeLists.txt).\n")
+add_library(quadsim_shared SHARED ${libquadsim_cc})
+add_library(quadsim::quadsim ALIAS quadsim_shared)
+# Whole: nothing in the library itself references the app's objects.
+target_link_libraries(quadsim_shared PRIVATE $<LINK_LIBRARY:WHOLE_ARCHIVE,quadsim_app>)
+target_link_libraries(quadsim_shared PUBLIC Eigen3::Eigen)
+target_include_directories(quadsim_shared PUBLIC
+  $<BUILD_INTERFACE:${QUADSIM_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# 0.x: a minor version may change the ABI, so the SONAME carries it (libquadsim.so.0.1).
+set_target_properties(quadsim_shared PROPERTIES
+  OUTPUT_NAME quadsim EXPORT_NAME quadsim
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "app/data_dir.h"
 #include "app/run.h"
 #include "app/run_common.h"
 #include "app/run_config.h"
@@ -72,17 +73,17 @@ nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_
 }  // namespace
 
 nlohmann::json bench_physics(int steps) {
-  const std::filesystem::path source(QUADSIM_SOURCE_DIR);
+  const std::filesystem::path data = data_dir();
   nlohmann::json out;
   out["benchmark"] = "physics: standing Laikago, 1 kHz, step + state read-out";
-  out["project"] = time_standing(source / "robots/laikago/laikago.yaml", false, steps);
-  out["project_feet_only"] = time_standing(source / "robots/laikago/laikago.yaml", true, steps);
-  const std::filesystem::path pybullet = source / "tests/data/laikago_pybullet.yaml";
-  if (std::filesystem::exists(source / "../shared/robots/laikago-pybullet/laikago_toes_zup.urdf")) {
+  out["project"] = time_standing(data / "robots/laikago/laikago.yaml", false, steps);
+  out["project_feet_only"] = time_standing(data / "robots/laikago/laikago.yaml", true, steps);
+  const std::filesystem::path pybullet = pybullet_reference();
+  if (!pybullet.empty()) {
     out["pybullet"] = time_standing(pybullet, false, steps);
     out["pybullet_feet_only"] = time_standing(pybullet, true, steps);
   } else {
-    out["pybullet"] = "skipped: ../shared/robots/laikago-pybullet is absent";
+    out["pybullet"] = "skipped: ../shared/robots/laikago-pybullet is absent (a source build's share/quadsim/reference)";
   }
   return out;
 }
@@ -117,8 +118,7 @@ nlohmann::json bench_mpc(int problems) {
 }
 
 nlohmann::json bench_trot(double duration_s) {
-  const std::filesystem::path source(QUADSIM_SOURCE_DIR);
-  const std::filesystem::path config = source / "configs/trot.yaml";
+  const std::filesystem::path config = data_dir() / "configs/trot.yaml";
   nlohmann::json out;
   out["benchmark"] = "trot: configs/trot.yaml, no video, no plots";
   for (const bool async : {false, true}) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unistd.h>
 
+#include "app/data_dir.h"
 #include "app/render/renderer.h"
 #include "app/render_tools.h"
 #include "app/run_config.h"
@@ -78,24 +79,24 @@ nlohmann::json timed_run(const std::filesystem::path& config_file, std::vector<s
 }  // namespace
 
 nlohmann::json bench_render() {
-  const std::filesystem::path source(QUADSIM_SOURCE_DIR);
-  const std::filesystem::path laikago = source / "robots/laikago/laikago.yaml";
+  const std::filesystem::path data = data_dir();
+  const std::filesystem::path laikago = data / "robots/laikago/laikago.yaml";
   nlohmann::json out;
   out["benchmark"] = "render: OSMesa (llvmpipe) frames of the standing Laikago, median of " +
                      std::to_string(kTimedFrames) + " (render, read-out, text)";
   out["frame_ms_640x480"] = time_frames(laikago, 640, 480);
   out["frame_ms_1280x720"] = time_frames(laikago, 1280, 720);
   out["frame_ms_640x480_supersample_2"] = time_frames(laikago, 640, 480, 2);
-  const std::filesystem::path pybullet = source / "tests/data/laikago_pybullet.yaml";
-  if (std::filesystem::exists(source / "../shared/robots/laikago-pybullet/laikago_toes_zup.urdf"))
+  const std::filesystem::path pybullet = pybullet_reference();
+  if (!pybullet.empty())
     out["frame_ms_640x480_pybullet_meshes"] = time_frames(pybullet, 640, 480);
 
   // Whole runs with video: physics, control, rendering and the pipe to ffmpeg (x264 ultrafast).
   const std::string duration = "duration_s=" + std::to_string(kTrotRunDuration_s);
-  const nlohmann::json trot = timed_run(source / "configs/trot.yaml", {duration, "video.enabled=true"});
-  const nlohmann::json trot_plain = timed_run(source / "configs/trot.yaml", {duration});
+  const nlohmann::json trot = timed_run(data / "configs/trot.yaml", {duration, "video.enabled=true"});
+  const nlohmann::json trot_plain = timed_run(data / "configs/trot.yaml", {duration});
   const nlohmann::json stand =
-      timed_run(source / "configs/stand.yaml", {"duration_s=" + std::to_string(kVideoRunDuration_s), "video.enabled=true"});
+      timed_run(data / "configs/stand.yaml", {"duration_s=" + std::to_string(kVideoRunDuration_s), "video.enabled=true"});
   out["real_time_factor_with_video"] = trot["real_time_factor"];
   out["real_time_factor_with_video_note"] =
       "configs/trot.yaml (1 s stand, then trot) with 30 fps 640x480 video; the same run without video and the "

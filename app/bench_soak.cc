@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/bench.h"
+#include "app/data_dir.h"
 #include "app/run.h"
 #include "app/run_config.h"
 
@@ -87,7 +88,7 @@ double slope_bytes_per_s(const std::vector<Sample>& samples, double from_s) {
 }
 
 nlohmann::json soak_case(const std::string& name, double duration_s, const std::vector<std::string>& overrides) {
-  const std::filesystem::path config = std::filesystem::path(QUADSIM_SOURCE_DIR) / "configs/trot.yaml";
+  const std::filesystem::path config = data_dir() / "configs/trot.yaml";
   RunOptions o;
   o.config_path = config;
   o.out_dir = std::filesystem::temp_directory_path() / ("quadsim_bench_soak_" + name);

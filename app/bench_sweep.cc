@@ -12,15 +12,13 @@
 
 #include "app/bench.h"
 #include "app/output_file.h"
+#include "app/data_dir.h"
 #include "app/run_common.h"
 #include "app/sweep.h"
 #include "app/sweep_files.h"
 #include "app/sweep_run.h"
 #include "app/sweep_slurm.h"
 
-#ifndef QUADSIM_SOURCE_DIR
-#error "QUADSIM_SOURCE_DIR must be defined by the build"
-#endif
 
 namespace quadsim::app {
 namespace {
@@ -64,7 +62,7 @@ Summary bench_sweep(const PointRunner& runner) {
   const fs::path dir = tmpl;
   const fs::path file = dir / "bench.yaml";
   // Plots off: a point's plots are post-processing, not the per-point overhead measured here.
-  write_file_atomically(file, "base: " + (fs::path(QUADSIM_SOURCE_DIR) / "configs/trot.yaml").string() +
+  write_file_atomically(file, "base: " + (data_dir() / "configs/trot.yaml").string() +
                                   "\nset: [duration_s=" + std::to_string(static_cast<int>(kPointDuration_s)) +
                                   ", locomotion.plots=false, estimation.velocity_noise_mps=0.01]\n"
                                   "axes: [{key: 'locomotion.commands[1].vx_mps', values: [0.3, 0.5, 0.7, 0.9]}]\n"

@@ -20,6 +20,7 @@
 #include <cstring>
 #include <thread>
 
+#include "app/data_dir.h"
 #include "core/input_error.h"
 
 extern char** environ;
@@ -179,7 +180,12 @@ ChildResult run_child(const std::vector<std::string>& args, double deadline_s, c
 
 std::string run_plot_script(const std::string& script, const std::filesystem::path& out_dir, const std::string& title,
                             const std::vector<std::string>& extra_args) {
-  const std::string path = std::string(QUADSIM_SOURCE_DIR) + "/scripts/" + script;
+  std::string path;
+  try {
+    path = (data_dir() / "scripts" / script).string();
+  } catch (const DataDirError& e) {
+    return e.what();  // the plots' problem, in the summary; the run itself stands
+  }
   if (stop_signal() != 0) return "not run: the run was interrupted by " + signal_name(stop_signal());
   if (access(kPython, X_OK) != 0) return std::string(kPython) + " not found; install python3-matplotlib";
   std::vector<std::string> args = {kPython, path, out_dir.string(), "--title", title};

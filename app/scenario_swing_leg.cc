@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "app/data_dir.h"
 #include "app/observers.h"
 #include "core/input_error.h"
 #include "app/quadruped_plant.h"
@@ -229,7 +230,7 @@ std::string render_leg_figure(const SwingLegConfig& c, const Vec3& q, const std:
   constexpr int kWidth_px = 640, kHeight_px = 480;
   try {
     const std::filesystem::path urdf = c.urdf.path.empty()
-                                           ? std::filesystem::path(QUADSIM_SOURCE_DIR) / "robots/thesis_leg/thesis_leg_isotropic.urdf"
+                                           ? data_dir() / "robots/thesis_leg/thesis_leg_isotropic.urdf"
                                            : c.urdf.path;
     sim::PhysicsOptions o;
     o.fixed_base = true;

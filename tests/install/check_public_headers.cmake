@@ -1,0 +1,21 @@
+# Fails naming each #include in HEADERS/*.h that is neither the standard
+# library's (<name>, no dot, no slash), Eigen's (<Eigen/...>) nor quadsim's own
+# ("quadsim/..."): the public API carries no Bullet, Ipopt, yaml-cpp or JSON type.
+file(GLOB headers ${HEADERS}/*.h)
+if(NOT headers)
+  message(FATAL_ERROR "no public headers in ${HEADERS}")
+endif()
+set(bad "")
+foreach(header ${headers})
+  file(STRINGS ${header} includes REGEX "^[ \t]*#[ \t]*include")
+  foreach(line ${includes})
+    if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*(<[a-z_]+>|<Eigen/[A-Za-z]+>|\"quadsim/[a-z_]+\\.h\")")
+      string(APPEND bad "\n  ${header}: ${line}")
+    endif()
+  endforeach()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "public headers include what the installed API cannot carry:${bad}")
+endif()
+list(LENGTH headers n)
+message(STATUS "${n} public headers include only the standard library, Eigen and quadsim")
