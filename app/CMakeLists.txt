@@ -57,6 +57,13 @@ target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
 target_compile_definitions(quadsim_app PRIVATE QUADSIM_SOURCE_DIR="${QUADSIM_SOURCE_DIR}")
 target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_controllers quadsim_swing quadsim_locomotion yaml-cpp nlohmann_json::nlohmann_json)
 
+# The command line as a function (app/cli.h): the executable's main() and the Python module's `-m quadsim`.
+add_library(quadsim_cli STATIC cli.cc)
+target_link_libraries(quadsim_cli PUBLIC quadsim_app PRIVATE CLI11::CLI11)
+target_compile_definitions(quadsim_cli PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
+
 add_executable(quadsim main.cc)
-target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)
-target_compile_definitions(quadsim PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(quadsim PRIVATE quadsim_cli)
+
+# The Python module (app/python/), built into build/python/.
+add_subdirectory(python)
