@@ -16,7 +16,7 @@ endfunction()
 # with QUADSIM_WITH_SIM. sim, app and render need Bullet throughout.
 set(parts core leg mpc swing locomotion)
 if(QUADSIM_WITH_SIM)
-  list(APPEND parts sim app render report fuzz plots)
+  list(APPEND parts sim app render report fuzz plots python)
 endif()
 foreach(part ${parts})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
