@@ -10,6 +10,7 @@ packages=(
   libbullet-dev libeigen3-dev coinor-libipopt-dev liburdfdom-dev libassimp-dev
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev catch2
   ffmpeg python3 python3-matplotlib python3-numpy
+  pybind11-dev python3-pybind11 python3-pytest   # the Python module (app/python/) and its tests (tests/python/)
   libjs-three chromium   # the run report's 3D replay (three.js r111, copied beside report.html) and its browser tests
   clang libclang-rt-14-dev llvm   # the fuzzers (scripts/test.sh): Debian's clang, its libFuzzer, llvm-symbolizer
   slurmctld slurmd slurm-client munge   # the Slurm sweep backend's test: scripts/slurm_cluster.sh runs a private cluster

@@ -3,12 +3,14 @@
 
 For each leg in swing, every physics step (1 kHz):
 
-    tau = J(q)^T (Kp (p_ref - p) + Kd (v_ref - v)) + M(q) J(q)^-1 a_ref + g(q)
+    tau = J(q)^T (Kp (p_ref - p) + Kd (v_ref - v)) + M(q) qdd_ref + g(q)
 
 with p = foot_position(q) and v = J(q) qd the foot relative to the hip in hip-frame axes (the
 reference's velocity is relative to the moving hip frame too), M and g the leg's mass matrix and
 gravity torques from sim.robot (the exact leg model the built-in controllers use), g taken with
-the reference's gravity_hip so that it holds on a tilted base. The gait scheduler, the stance MPC
+the reference's gravity_hip so that it holds on a tilted base. The feedforward M(q) qdd_ref is the
+reference's own acceleration in joint space (J^-1 (a_ref - J' qd) from its inverse kinematics),
+so no Jacobian is inverted here, near full stretch included. The gait scheduler, the stance MPC
 and the contact logic stay the built-in ones.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/impedance_swing.py [--duration 10] [--out DIR]
@@ -25,8 +27,6 @@ import quadsim
 KP_N_PER_M = np.array([2000.0, 2000.0, 2000.0])
 KD_NS_PER_M = np.array([50.0, 50.0, 50.0])
 JOINTS_PER_LEG = 3
-# Below this |det J| the leg is near full stretch: the acceleration feedforward (J^-1) is left out.
-MIN_JACOBIAN_DET = 1e-4
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.path.dirname(os.path.dirname(HERE))
@@ -48,8 +48,8 @@ def impedance_swing(robot, kp=KP_N_PER_M, kd=KD_NS_PER_M, feedforward=True):
         v = J @ qd
         force = kp * (reference.position - p) + kd * (reference.velocity - v)
         tau = J.T @ force + model.gravity(q, reference.gravity_hip)
-        if feedforward and abs(np.linalg.det(J)) > MIN_JACOBIAN_DET:
-            tau += model.mass_matrix(q) @ np.linalg.solve(J, reference.acceleration)
+        if feedforward:
+            tau += model.mass_matrix(q) @ reference.qdd
         return tau
 
     return swing

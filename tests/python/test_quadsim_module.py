@@ -318,3 +318,24 @@ def test_run_returns_the_summary_as_the_cli_writes_it(tmp_path):
     assert summary["steps"] == written["steps"] == 1000
     doc = quadsim.Simulation.__init__.__doc__
     assert "config: os.PathLike" in doc and "swing_controller: object = None" in doc
+
+
+def test_interrupt_from_another_thread_stops_run_until():
+    sim = quadsim.Simulation(TROT, set={"duration_s": 600, **NO_PLOTS})
+    timer = threading.Timer(0.2, sim.interrupt)
+    timer.start()
+    try:
+        assert sim.run_until(600.0) is False
+    finally:
+        timer.cancel()
+    assert 0.0 < sim.time < 100.0
+    assert sim.stop_reason == ("interrupted", "interrupt()")
+
+
+def test_from_yaml_steps_as_the_file_does():
+    from_text = quadsim.Simulation.from_yaml(TROT.read_text(), TROT.parent, set={"duration_s": 1})
+    from_file = quadsim.Simulation(TROT, set={"duration_s": 1})
+    from_text.step(300)
+    from_file.step(300)
+    assert np.array_equal(from_text.state.q, from_file.state.q)
+    assert from_text.state.t == from_file.state.t == pytest.approx(0.3)
