@@ -63,9 +63,13 @@ target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
 # No source path is compiled in: data (robots, configs, plot scripts) is found at run time (app/data_dir.h).
 target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_controllers quadsim_swing quadsim_locomotion yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
+# The command line as a function (app/cli.h): the executable's main() and the Python module's `-m quadsim`.
+add_library(quadsim_cli STATIC cli.cc)
+target_link_libraries(quadsim_cli PUBLIC quadsim_app PRIVATE CLI11::CLI11)
+target_compile_definitions(quadsim_cli PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
+
 add_executable(quadsim main.cc)
-target_link_libraries(quadsim PRIVATE quadsim_app CLI11::CLI11)
-target_compile_definitions(quadsim PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(quadsim PRIVATE quadsim_cli)
 set_target_properties(quadsim PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # libquadsim.so, the installed library (quadsim::quadsim): the whole app inside,
@@ -85,3 +89,9 @@ target_include_directories(quadsim_shared PUBLIC
 set_target_properties(quadsim_shared PROPERTIES
   OUTPUT_NAME quadsim EXPORT_NAME quadsim
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+
+# The Python module (app/python/), built into build/python/. Not in a sanitized
+# tree: an ASan-instrumented module cannot be loaded into Debian's python3.
+if(NOT QUADSIM_SANITIZE)
+  add_subdirectory(python)
+endif()

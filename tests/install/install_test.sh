@@ -7,7 +7,8 @@
 #     (no LD_LIBRARY_PATH: its RPATH finds P/lib), its exit status and log.csv checked;
 #  3. P/bin/quadsim runs stand (its log byte-identical to stand_pd's), swing_leg and a short trot from P/share/quadsim, with no
 #     QUADSIM_DATA_DIR, and the plots ran (summary.json's plots_error and figure_error empty);
-#  4. no installed file, binaries included, contains the source or build directory's path.
+#  4. the installed Python module (unsanitized builds) runs the stand from P alone, the CLI's bytes;
+#  5. no installed file, binaries included, contains the source or build directory's path.
 set -euo pipefail
 cmake="$1" build="$2" source="$3" cxx="$4" flags="${5:-}"
 tmp="$(mktemp -d /tmp/quadsim_install_test.XXXXXX)"
@@ -67,6 +68,16 @@ check_plots "$tmp/swing_leg" plots_error figure_error
 step quadsim_trot "$prefix/bin/quadsim" run "$data/configs/trot.yaml" --duration 1 --out "$tmp/trot"
 check_plots "$tmp/trot" plots_error
 ls "$tmp/trot"/*.png > /dev/null 2>&1 || fail "the installed trot wrote no plots"
+# The installed Python module (not in a sanitized build, which has none): found
+# by its install path alone, its data beside it, its log the CLI's.
+if [ -z "$flags" ]; then
+  site="$prefix/lib/python3/dist-packages"
+  [ -e "$site/quadsim/__init__.py" ] || fail "cmake --install put no Python package in $site"
+  step python_stand env -u PYTHONPATH PYTHONPATH="$site" /usr/bin/python3 -c \
+    "import quadsim; quadsim.run('$data/configs/stand.yaml', set=['duration_s=3'], out='$tmp/py_stand')"
+  cmp "$tmp/py_stand/log.csv" "$tmp/stand/log.csv" > /dev/null \
+    || fail "the installed Python module's stand log differs from the installed quadsim's"
+fi
 
 # Binary files included (-a): a compiled-in path would show up as a string.
 for dir in "$(realpath "$source")" "$(realpath "$build")"; do
