@@ -48,7 +48,10 @@ step "ASan + UBSan suite"
 # suite's 26 CPU minutes. The Release pass runs it. Nor the figures_* tests: they
 # check the docs' figures, which are the Release build's (scripts/regenerate_figures.py),
 # and a push at the limit is a chaotic outcome another compiler's rounding may flip.
-ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800 -E '^tracking: |^figures_'
+# Nor the install test (label install): it reinstalls and reruns, uninstrumented code
+# paths aside, what the sanitized suite runs in place. The Python module is not
+# built in this tree (an instrumented module cannot load into Debian's python3).
+ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800 -E '^tracking: |^figures_' -LE install
 
 fuzz_seconds="${QUADSIM_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then
