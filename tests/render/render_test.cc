@@ -296,7 +296,7 @@ TEST_CASE("terrain relief shows as more shades on a height field than on flat gr
 TEST_CASE("level ground above or below zero is tinted apart from ground at zero", "[render][terrain]") {
   // Equal normals light a raised plateau exactly as the ground at z = 0: only the relief tint tells them apart.
   Scene scene;
-  const auto dir = test::scratch_dir("render_relief");
+  const auto dir = test::scratch_dir("render_relief_level");
   RobotDescription empty = scene.description;
   for (auto& link : empty.links) link.visuals.clear();
   render::Camera camera;

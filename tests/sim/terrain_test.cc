@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "sim/physics.h"
 #include "sim/terrain.h"
@@ -16,10 +19,13 @@ using namespace quadsim;
 
 namespace {
 
-// A free ball of radius kBallRadius_m, the only link.
+// A free ball of radius kBallRadius_m, the only link. Its URDF goes to a
+// directory of this process's own: ctest runs each case as a process, and
+// scratch_dir() empties the directory it names, so a shared one raced (a case
+// failed once when another emptied it between the write and the load).
 constexpr double kBallRadius_m = 0.02;
 RobotDescription ball() {
-  const std::filesystem::path file = test::scratch_dir("terrain_ball") / "ball.urdf";
+  const std::filesystem::path file = test::scratch_dir("terrain_ball_" + std::to_string(::getpid())) / "ball.urdf";
   std::ofstream(file) << R"(<robot name="ball"><link name="ball"><inertial><mass value="1"/>
     <inertia ixx="1.6e-4" iyy="1.6e-4" izz="1.6e-4" ixy="0" ixz="0" iyz="0"/></inertial>
     <collision><geometry><sphere radius="0.02"/></geometry></collision></link></robot>)";
