@@ -121,24 +121,30 @@ Vector12 torques_of(const py::object& out, const char* who) {
   return tau;
 }
 
-class PyController final : public quadsim::Controller {
+// A Python callable called from the loop: with the GIL, and an exception it
+// raises kept for the caller of step()/run_until() (the simulation stops at
+// once); the loop then gets `fallback`.
+class PyCallback {
  public:
-  PyController(py::object f, PySimulation* owner) : f_(std::move(f)), owner_(owner) {}
-  ~PyController() override {
+  PyCallback(py::object f, PySimulation* owner) : f_(std::move(f)), owner_(owner) {}
+  ~PyCallback() {
     py::gil_scoped_acquire gil;
     f_ = py::object();
   }
-  Vector12 compute(const State& state, const MotionCommand& command) override {
+
+ protected:
+  template <class T, class Call>
+  T call(T fallback, Call&& body) {
     py::gil_scoped_acquire gil;
     try {
-      return torques_of(f_(state, command), "controller");
+      return body(f_);
     } catch (py::error_already_set& e) {
       keep_error(owner_, std::move(e));
     } catch (const py::builtin_exception& e) {
       e.set_error();
       keep_error(owner_, py::error_already_set());
     }
-    return Vector12::Zero();
+    return fallback;
   }
 
  private:
@@ -146,17 +152,20 @@ class PyController final : public quadsim::Controller {
   PySimulation* owner_;
 };
 
-class PySwingController final : public quadsim::SwingController {
+class PyController final : public quadsim::Controller, PyCallback {
  public:
-  PySwingController(py::object f, PySimulation* owner) : f_(std::move(f)), owner_(owner) {}
-  ~PySwingController() override {
-    py::gil_scoped_acquire gil;
-    f_ = py::object();
+  using PyCallback::PyCallback;
+  Vector12 compute(const State& state, const MotionCommand& command) override {
+    return call(Vector12(Vector12::Zero()), [&](py::object& f) { return torques_of(f(state, command), "controller"); });
   }
+};
+
+class PySwingController final : public quadsim::SwingController, PyCallback {
+ public:
+  using PyCallback::PyCallback;
   Vector3 compute(int leg, double phase, const SwingReference& reference, const State& state) override {
-    py::gil_scoped_acquire gil;
-    try {
-      const py::object out = f_(leg, phase, reference, state);
+    return call(Vector3(Vector3::Zero()), [&](py::object& f) {
+      const py::object out = f(leg, phase, reference, state);
       Vector3 tau;
       try {
         tau = out.cast<Vector3>();
@@ -166,40 +175,16 @@ class PySwingController final : public quadsim::SwingController {
       }
       if (!tau.allFinite()) throw py::value_error("swing_controller returned a non-finite torque for leg " + std::to_string(leg));
       return tau;
-    } catch (py::error_already_set& e) {
-      keep_error(owner_, std::move(e));
-    } catch (const py::builtin_exception& e) {
-      e.set_error();
-      keep_error(owner_, py::error_already_set());
-    }
-    return Vector3::Zero();
+    });
   }
-
- private:
-  py::object f_;
-  PySimulation* owner_;
 };
 
-class PyObserver final : public quadsim::Observer {
+class PyObserver final : public quadsim::Observer, PyCallback {
  public:
-  PyObserver(py::object f, PySimulation* owner) : f_(std::move(f)), owner_(owner) {}
-  ~PyObserver() override {
-    py::gil_scoped_acquire gil;
-    f_ = py::object();
-  }
+  using PyCallback::PyCallback;
   bool on_step(const State& truth, const MotionCommand& command) override {
-    py::gil_scoped_acquire gil;
-    try {
-      return py::bool_(f_(truth, command));
-    } catch (py::error_already_set& e) {
-      keep_error(owner_, std::move(e));
-    }
-    return false;
+    return call(false, [&](py::object& f) { return static_cast<bool>(py::bool_(f(truth, command))); });
   }
-
- private:
-  py::object f_;
-  PySimulation* owner_;
 };
 
 class PySimulation {
