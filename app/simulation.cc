@@ -133,13 +133,17 @@ struct Simulation::Impl {
   void refuse_if_finished(const char* what) const {
     if (finished) throw std::logic_error(std::string("quadsim::Simulation::") + what + " after finish()");
   }
-  app::Summary figures() const {
+  // The outcome so far (fell, diverged, timing) and the scenario's figures.
+  app::RunResult so_far() const {
     app::RunResult r;
-    const app::LoopResult& loop = scenario->loop();
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    app::record_outcome(app::outcome(loop, wall_s, scenario->fell_at_s()), r);
+    app::record_outcome(app::outcome(scenario->loop(), wall_s, scenario->fell_at_s()), r);
     scenario->add_figures(r.summary);
-    return r.summary;
+    return r;
+  }
+  // What interrupted the loop ("" if nothing did): a signal's name or "interrupt()".
+  std::string interrupted_by() const {
+    return stop && stop->kind == StopReason::Kind::kInterrupted ? stop->where : std::string();
   }
   bool step_one() {
     if (auto s = scenario->step()) {
@@ -192,18 +196,12 @@ Value Simulation::finish() {
   // The last state is checked, not controlled.
   if (!m.stop)
     if (auto s = m.scenario->check()) m.stop = public_stop(*s);
-  app::RunResult r;
-  const app::LoopResult& loop = m.scenario->loop();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.started).count();
-  app::record_outcome(app::outcome(loop, wall_s, m.scenario->fell_at_s()), r);
-  m.scenario->add_figures(r.summary);
+  app::RunResult r = m.so_far();
   r.video_failed = m.scenario->finish_outputs(r.summary, m.outputs ? &*m.outputs : nullptr);
-  const std::string interrupted_by =
-      m.stop && m.stop->kind == StopReason::Kind::kInterrupted ? m.stop->where : std::string();
   if (m.outputs)
-    app::finish_summary(r.summary, m.config, *m.outputs, interrupted_by);
+    app::finish_summary(r.summary, m.config, *m.outputs, m.interrupted_by());
   else
-    app::add_provenance(r.summary, m.config, m.config_path, interrupted_by);
+    app::add_provenance(r.summary, m.config, m.config_path, m.interrupted_by());
   m.result = std::move(r);
   m.finished = true;
   return app::to_value(m.result.summary);
@@ -261,9 +259,8 @@ void Simulation::reset(unsigned seed) {
 Value Simulation::summary() const {
   Impl& m = *impl_;
   if (m.finished) return app::to_value(m.result.summary);
-  app::Summary s = m.figures();
-  app::add_provenance(s, m.config, m.config_path,
-                      m.stop && m.stop->kind == StopReason::Kind::kInterrupted ? m.stop->where : std::string());
+  app::Summary s = m.so_far().summary;
+  app::add_provenance(s, m.config, m.config_path, m.interrupted_by());
   return app::to_value(s);
 }
 
