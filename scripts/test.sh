@@ -51,7 +51,14 @@ step "ASan + UBSan suite"
 # Nor the install test (label install): it reinstalls and reruns, uninstrumented code
 # paths aside, what the sanitized suite runs in place. The Python module is not
 # built in this tree (an instrumented module cannot load into Debian's python3).
-ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800 -E '^tracking: |^figures_' -LE install
+# Nor two kinds of long rerun whose code paths shorter sanitized cases take:
+# "every shipped locomotion config runs on the A1 and the PyBullet Laikago"
+# (28 runs; the robots' stand, trot and turn cases load and walk both robots
+# under ASan) and the 20 s walks on the kalman estimate (the 3 s realistic
+# determinism case runs the same sensors, filter and motors). Together they
+# were about 330 of the sanitized suite's 1790 CPU seconds.
+asan_excluded='^tracking: |^figures_|^every shipped locomotion config runs on |^trot on the kalman estimate .* walks 20 s'
+ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 1800 -E "$asan_excluded" -LE install
 
 fuzz_seconds="${QUADSIM_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then
