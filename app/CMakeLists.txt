@@ -1,7 +1,7 @@
-# The application: configs, runs, logs, benchmarks and the quadsim executable.
+# The application, in rooms (app/README.md): configs, runs, logs, benchmarks and the quadsim executable.
 add_subdirectory(render)
 # Checked, link-refusing, atomic output files and the out-directory lock (used by render and app).
-add_library(quadsim_output output_file.cc)
+add_library(quadsim_output outputs/output_file.cc)
 target_include_directories(quadsim_output PUBLIC ${QUADSIM_SOURCE_DIR})
 target_link_libraries(quadsim_output PUBLIC quadsim_core)
 
@@ -21,54 +21,30 @@ add_custom_command(OUTPUT ${report_assets_cc}
   DEPENDS report/replay.js report/report.css report/sweep.js report/errors.js report/embed.cmake
   COMMENT "Embedding the report pages' replay.js, sweep.js, errors.js and report.css")
 
-# Every scenario kind is one file, scenario_<kind>.cc (app/scenario.h lists them).
-file(GLOB scenario_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario_*.cc)
+# Every scenario kind is one file, scenarios/scenario_<kind>.cc (app/scenarios/scenario.h lists them).
+file(GLOB scenario_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/scenario_*.cc)
 add_library(quadsim_app
-  config_io.cc
-  run_config.cc
-  faults.cc
-  run_common.cc
-  segment_stats.cc
-  log_histogram.cc
-  quadruped_plant.cc
-  sensors.cc
-  state_estimator.cc
-  estimation_stats.cc
-  robot_scenario.cc
-  locomotion_evaluator.cc
-  locomotion_gaits.cc
-  locomotion_log.cc
-  scenario.cc
-  simulation.cc
-  swing_leg_setup.cc
-  data_dir.cc
-  ${scenario_sources}
-  csv_log.cc
-  run.cc
-  bench.cc
-  bench_render.cc
-  bench_soak.cc
-  bench_sweep.cc
-  render_figures.cc
-  sweep_expr.cc
-  sweep.cc
-  summary_schema.cc
-  sweep_run.cc
-  sweep_slurm.cc
-  sweep_aggregate.cc
-  sweep_report.cc
-  report.cc
-  report_data.cc
+  # app/README.md: the rooms, bottom up.
+  outputs/csv_log.cc outputs/log_histogram.cc
+  config/config_io.cc config/run_config.cc config/locomotion_gaits.cc config/faults.cc config/data_dir.cc
+  report/report.cc report/report_data.cc
+  plant/quadruped_plant.cc plant/sensors.cc plant/state_estimator.cc plant/estimation_stats.cc
+  run/run.cc run/run_common.cc
+  scenarios/scenario.cc ${scenario_sources} scenarios/robot_scenario.cc scenarios/locomotion_evaluator.cc
+  scenarios/segment_stats.cc scenarios/locomotion_log.cc scenarios/swing_leg_setup.cc scenarios/summary_schema.cc
+  simulation/simulation.cc simulation/render_figures.cc
+  sweep/sweep.cc sweep/sweep_expr.cc sweep/sweep_run.cc sweep/sweep_slurm.cc sweep/sweep_aggregate.cc sweep/sweep_report.cc
+  bench/bench.cc bench/bench_render.cc bench/bench_soak.cc bench/bench_sweep.cc
   ${report_assets_cc}
   ${revision_cc}
 )
 add_dependencies(quadsim_app quadsim_revision)
 target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
-# No source path is compiled in: data (robots, configs, plot scripts) is found at run time (app/data_dir.h).
+# No source path is compiled in: data (robots, configs, plot scripts) is found at run time (app/config/data_dir.h).
 target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_controllers quadsim_swing quadsim_locomotion yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
-# The command line as a function (app/cli.h): the executable's main() and the Python module's `-m quadsim`.
-add_library(quadsim_cli STATIC cli.cc)
+# The command line as a function (app/cli/cli.h): the executable's main() and the Python module's `-m quadsim`.
+add_library(quadsim_cli STATIC cli/cli.cc)
 target_link_libraries(quadsim_cli PUBLIC quadsim_app PRIVATE CLI11::CLI11)
 target_compile_definitions(quadsim_cli PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
 

@@ -1,6 +1,6 @@
 # The installed quadsim (docs/architecture.md, "Installed layout"): the CLI,
 # libquadsim.so with its public headers and CMake package, and the data a run
-# needs in share/quadsim, found at run time (app/data_dir.h). Nothing installed
+# needs in share/quadsim, found at run time (app/config/data_dir.h). Nothing installed
 # names the source tree.
 include(CMakePackageConfigHelpers)
 
@@ -18,7 +18,7 @@ file(MAKE_DIRECTORY ${build_data_dir})
 foreach(dir ${QUADSIM_DATA_SUBDIRS} scripts)
   file(CREATE_LINK ${QUADSIM_SOURCE_DIR}/${dir} ${build_data_dir}/${dir} SYMBOLIC)
 endforeach()
-# The benches' PyBullet reference model: source builds only (app/data_dir.h, pybullet_reference).
+# The benches' PyBullet reference model: source builds only (app/config/data_dir.h, pybullet_reference).
 file(CREATE_LINK ${QUADSIM_SOURCE_DIR}/tests/data ${build_data_dir}/reference SYMBOLIC)
 
 install(TARGETS quadsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

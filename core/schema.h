@@ -2,7 +2,7 @@
 //
 // A struct that is read from a file lists its fields once:
 //   template <class V> void visit(V& v) { v("dt_s", dt_s, between(1e-5, 0.01)); ... }
-// app/config_io.h reads and writes such structs; a controller's parameter
+// app/config/config_io.h reads and writes such structs; a controller's parameter
 // struct carries its own visit, so its defaults live in one place.
 #pragma once
 

@@ -4,13 +4,23 @@ upward includes.
 
 Usage: scripts/include_graph.py [SOURCE_DIR] [--json] [--allow MODULE ...]
 
-A module is a header and its .cc (app/sweep_run.h + app/sweep_run.cc); an edge
+A module is a header and its .cc (app/sweep/sweep_run.h + app/sweep/sweep_run.cc); an edge
 A -> B says some file of A includes a header of B. Layers, bottom up:
 
   include/quadsim   the public API's vocabulary (its headers include only each other)
   core              the shared vocabulary
   sim, controllers  the simulator and the controllers (never each other)
-  app               configs, scenarios, Simulation, outputs, the CLI (app/render inside)
+  app               the application, in rooms (app/README.md), bottom up:
+    app/outputs       checked files, the CSV log, the summary type
+    app/render        the off-screen renderer and video
+    app/config        the config structs, their YAML reading and checks, data paths
+    app/report, app/plant   the run report; the plant, sensors and estimator (apart)
+    app/run           one run's shared pieces: out directory, provenance, outcome
+    app/scenarios     the scenario kinds, their evaluators, logs and summary keys
+    app/simulation    the steppable quadsim::Simulation and the figure strips
+    app/sweep         studies: the plan, the backends, aggregation, the sweep report
+    app/bench         the benchmark programs
+    app/cli           the command line; then app/main.cc
   app/python        the Python module
 
 A file may include its own layer and those below. Exit 1 when an upward
@@ -22,7 +32,12 @@ import os
 import re
 import sys
 
-LAYERS = [("include", 0), ("core", 1), ("sim", 2), ("controllers", 2), ("app/python", 4), ("app", 3)]
+LAYERS = [("include", 0), ("core", 1), ("sim", 2), ("controllers", 2), ("app/python", 4),
+          ("app/outputs", 3.0), ("app/render", 3.1), ("app/config", 3.2), ("app/report", 3.3), ("app/plant", 3.3),
+          ("app/run", 3.4), ("app/scenarios", 3.5), ("app/simulation", 3.6), ("app/sweep", 3.7), ("app/bench", 3.8),
+          ("app/cli", 3.9), ("app", 3.95)]
+# Layers of the same level that may not include each other, like sim and controllers.
+APART = [{"sim", "controllers"}, {"app/report", "app/plant"}]
 SOURCE_DIRS = ["include", "core", "sim", "controllers", "app"]
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
@@ -108,7 +123,7 @@ def main():
             if b != a:
                 edges.setdefault(a, set()).add(b)
             lb, lev_b = layer_of(inc)
-            sideways = {la, lb} == {"sim", "controllers"}
+            sideways = {la, lb} in APART
             if lev_b is not None and lev_a is not None and (lev_b > lev_a or sideways):
                 upward.append((f, inc))
     found = cycles(edges)

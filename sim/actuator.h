@@ -2,7 +2,7 @@
 // hybrid command of the Unitree SDKs (core/types.h LegCommand), an ideal
 // actuator (today's clamp) or a geared DC motor (torque-speed curve, current
 // limit, gearbox friction) behind a low-level PD loop, and the command delay.
-// No Bullet here: the plant (app/quadruped_plant.cc) feeds the torques to sim::Quadruped.
+// No Bullet here: the plant (app/plant/quadruped_plant.cc) feeds the torques to sim::Quadruped.
 #pragma once
 
 #include <cstddef>

@@ -23,7 +23,7 @@ struct LegNames {
   std::string foot;                               // link whose sphere touches the ground
 };
 
-// The robot YAML as plain data (parsed in app/config.cc).
+// The robot YAML as plain data (parsed in app/config/run_config.cc).
 struct RobotConfig {
   std::filesystem::path source;   // the robot YAML, for messages
   std::filesystem::path urdf;     // absolute

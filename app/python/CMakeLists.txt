@@ -23,7 +23,7 @@ add_custom_target(quadsim_python_package ALL DEPENDS ${package_files})
 add_dependencies(quadsim_python quadsim_python_package)
 
 # Installed as Debian lays out Python packages: P/lib/python3/dist-packages/quadsim
-# (the module finds P/share/quadsim from there, app/data_dir.h).
+# (the module finds P/share/quadsim from there, app/config/data_dir.h).
 set(QUADSIM_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/quadsim)
 install(TARGETS quadsim_python LIBRARY DESTINATION ${QUADSIM_PYTHON_INSTALL_DIR})
 install(FILES quadsim/__init__.py quadsim/__main__.py DESTINATION ${QUADSIM_PYTHON_INSTALL_DIR})

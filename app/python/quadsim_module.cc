@@ -15,7 +15,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "app/cli.h"
+#include "app/cli/cli.h"
 #include "quadsim/simulation.h"
 
 namespace py = pybind11;

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "app/output_file.h"
+#include "app/outputs/output_file.h"
 
 namespace quadsim::render {
 
@@ -25,7 +25,7 @@ std::uint64_t image_hash(const Image& image) {
 }
 
 void write_png(const std::filesystem::path& file, const Image& image) {
-  // Encoded in memory, then written without following a link (app/output_file.h):
+  // Encoded in memory, then written without following a link (app/outputs/output_file.h):
   // libpng's own fopen would write through a link planted at the name.
   png_image png{};
   png.version = PNG_IMAGE_VERSION;

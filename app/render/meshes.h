@@ -10,7 +10,7 @@
 namespace quadsim::render {
 
 // One material's triangles of a mesh file, in the file's frame (no GL needed):
-// what compile_mesh draws, also exported by the HTML report (app/report.cc).
+// what compile_mesh draws, also exported by the HTML report (app/report/report.cc).
 using MeshTriangles = sim::MeshTriangles;
 
 // Reads a mesh file through sim::read_mesh (the reader load_urdf checks every

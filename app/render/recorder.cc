@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/output_file.h"
+#include "app/outputs/output_file.h"
 #include "app/render/renderer.h"
 #include "app/render/video_writer.h"
 #include "core/rotation.h"

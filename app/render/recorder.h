@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "app/summary.h"
+#include "app/outputs/summary.h"
 
 #include "app/render/render_config.h"
 #include "sim/physics.h"

@@ -1,5 +1,5 @@
 // The `video` section of a scenario: what a run renders and where it goes.
-// Header only, so that app/run_config.h can hold it; the renderer reads it.
+// Header only, so that app/config/run_config.h can hold it; the renderer reads it.
 #pragma once
 
 #include <string>

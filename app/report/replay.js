@@ -1,6 +1,6 @@
 // The run report's 3D replay (three.js r111 from Debian's libjs-three, global THREE).
 //
-// Inputs, set by the <script> files beside it (app/report.cc writes them):
+// Inputs, set by the <script> files beside it (app/report/report.cc writes them):
 //   window.QUADSIM_SCENE: the URDF tree (links with visuals, joints with their
 //     log channel), meshes as triangles, the terrain, pushes and events;
 //   window.QUADSIM_LOG: the log's replay channels as columns, at log.rate_hz.

@@ -40,7 +40,7 @@ struct MpcBenchmarkReport {
   std::string linear_solver;  // sparse_ldl or mumps
   double final_vx_mps = 0;        // closed-loop sanity of the problems:
   double height_rms_error_m = 0;  // the SRB robot walks and keeps its height
-  // Every field by name, for printing (app/bench.cc writes JSON).
+  // Every field by name, for printing (app/bench/bench.cc writes JSON).
   template <class V> void visit(V& v) const {
     v("problems", problems), v("seed", seed), v("passes", passes);
     v("solve_ms_p50", solve_ms_p50), v("solve_ms_p99", solve_ms_p99), v("solve_ms_max", solve_ms_max);

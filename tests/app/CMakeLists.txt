@@ -15,13 +15,13 @@ target_link_libraries(app_tests PRIVATE quadsim_app)
 target_compile_definitions(app_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
 add_dependencies(app_tests quadsim)
 
-# Per-segment figures of a locomotion run (app/segment_stats.h): its own binary, Bullet runs included.
+# Per-segment figures of a locomotion run (app/scenarios/segment_stats.h): its own binary, Bullet runs included.
 quadsim_add_test(segment_tests segment_stats_test.cc)
 target_link_libraries(segment_tests PRIVATE quadsim_app)
 target_compile_definitions(segment_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
 add_dependencies(segment_tests quadsim)
 
-# The single-leg figure's axes (app/render_tools.h with_xz_axes_cm).
+# The single-leg figure's axes (app/scenarios/render_tools.h with_xz_axes_cm).
 quadsim_add_test(figure_axes_tests figure_axes_test.cc)
 target_link_libraries(figure_axes_tests PRIVATE quadsim_app)
 
@@ -29,7 +29,7 @@ target_link_libraries(figure_axes_tests PRIVATE quadsim_app)
 quadsim_add_test(simulation_tests simulation_test.cc)
 target_link_libraries(simulation_tests PRIVATE quadsim_app)
 
-# The sensors, the kalman estimator and the plant's sensing side (app/sensors.h, app/state_estimator.h), closed-loop runs included.
+# The sensors, the kalman estimator and the plant's sensing side (app/plant/sensors.h, app/plant/state_estimator.h), closed-loop runs included.
 quadsim_add_test(sensing_tests sensing_test.cc)
 target_link_libraries(sensing_tests PRIVATE quadsim_app)
 target_include_directories(sensing_tests PRIVATE ${QUADSIM_SOURCE_DIR}/tests/locomotion ${QUADSIM_SOURCE_DIR}/tests/golden)

@@ -8,9 +8,9 @@
 #include <map>
 #include <sstream>
 
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/simulation_impl.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/simulation/simulation_impl.h"
 #include "sim/actuator.h"
 #include "test_paths.h"
 

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/faults.h"
-#include "app/quadruped_plant.h"
-#include "app/run_config.h"
+#include "app/config/faults.h"
+#include "app/plant/quadruped_plant.h"
+#include "app/config/run_config.h"
 #include "core/input_error.h"
 #include "sim/actuator.h"
 #include "sim/terrain.h"

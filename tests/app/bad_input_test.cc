@@ -6,11 +6,11 @@
 #include <fstream>
 #include <sys/wait.h>
 
-#include "app/run.h"
+#include "app/run/run.h"
 #include "core/input_error.h"
-#include "app/run_config.h"
-#include "app/scenario.h"
-#include "app/simulation_impl.h"
+#include "app/config/run_config.h"
+#include "app/scenarios/scenario.h"
+#include "app/simulation/simulation_impl.h"
 #include "sim/quadruped.h"
 #include "sim/urdf.h"
 #include "input_error_of.h"

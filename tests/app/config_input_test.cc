@@ -9,9 +9,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "app/config_io.h"
-#include "app/run_config.h"
-#include "app/scenario.h"
+#include "app/config/config_io.h"
+#include "app/config/run_config.h"
+#include "app/scenarios/scenario.h"
 #include "controllers/mpc/mpc_types.h"
 #include "core/input_error.h"
 #include "input_error_of.h"

@@ -1,4 +1,4 @@
-// The log's number format (app/csv_log.h): std::to_chars must write what
+// The log's number format (app/outputs/csv_log.h): std::to_chars must write what
 // printf's "%.12g" wrote, byte for byte, so logs and goldens keep their text.
 #include <catch2/catch.hpp>
 
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "app/csv_log.h"
+#include "app/outputs/csv_log.h"
 #include "test_paths.h"
 
 using quadsim::test::scratch_dir;

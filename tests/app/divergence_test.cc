@@ -1,12 +1,12 @@
-// The plant's divergence check (app/quadruped_plant.h): non-finite or exploding
+// The plant's divergence check (app/plant/quadruped_plant.h): non-finite or exploding
 // state is divergence; distance travelled is not.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <limits>
 
-#include "app/quadruped_plant.h"
-#include "app/run_config.h"
+#include "app/plant/quadruped_plant.h"
+#include "app/config/run_config.h"
 #include "test_paths.h"
 
 using namespace quadsim;

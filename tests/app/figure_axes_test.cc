@@ -1,15 +1,15 @@
-// The single-leg figure's axes (app/render_tools.h with_xz_axes_cm): ticks where
+// The single-leg figure's axes (app/scenarios/render_tools.h with_xz_axes_cm): ticks where
 // the camera puts those coordinates, a frame of the stated margins, a refusal of
 // a camera that does not look along +y; and leg_foot_path.png has them.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
-#include "app/config_io.h"
-#include "app/render_tools.h"
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/simulation_impl.h"
+#include "app/config/config_io.h"
+#include "app/scenarios/render_tools.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/simulation/simulation_impl.h"
 #include "test_paths.h"
 
 using namespace quadsim;
@@ -17,7 +17,7 @@ using namespace quadsim;
 namespace {
 
 constexpr int kViewW_px = 640, kViewH_px = 480;
-// with_xz_axes_cm's margins (app/render_figures.cc): left, right, top, bottom.
+// with_xz_axes_cm's margins (app/simulation/render_figures.cc): left, right, top, bottom.
 constexpr int kLeft_px = 74, kRight_px = 24, kTop_px = 40, kBottom_px = 58;
 // A pixel of the tick ink (40, 44, 52) is darker than this in every channel; white and the grey view are lighter.
 constexpr int kInkMax = 80;

@@ -1,4 +1,4 @@
-// The constant-memory quantiles of a run's MPC solve times (app/log_histogram.h)
+// The constant-memory quantiles of a run's MPC solve times (app/outputs/log_histogram.h)
 // against the exact ones over every sample (app::percentile).
 #include <catch2/catch.hpp>
 
@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "app/log_histogram.h"
-#include "app/run_common.h"
+#include "app/outputs/log_histogram.h"
+#include "app/run/run_common.h"
 
 using namespace quadsim;
 

@@ -10,10 +10,10 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
-#include "app/output_file.h"
+#include "app/outputs/output_file.h"
 #include "app/render/image.h"
 #include "app/render/video_writer.h"
-#include "app/run_common.h"
+#include "app/run/run_common.h"
 #include "core/input_error.h"
 #include "quadsim_process.h"
 #include "test_paths.h"
@@ -206,7 +206,7 @@ bool exited(pid_t pid) {
 
 TEST_CASE("a signal that arrives after summary.json is written leaves the run's own exit code, as the summary says",
           "[reliability][signals]") {
-  // The run's test hook (app/run_common.cc): once summary.json is written it says so on the FIFO and
+  // The run's test hook (app/run/run_common.cc): once summary.json is written it says so on the FIFO and
   // waits until the test, having sent SIGINT, opens the FIFO for writing. No sleep decides the moment.
   const auto root = test::scratch_dir("reliability_signal_after_summary");
   const auto out = root / "out";

@@ -5,10 +5,10 @@
 #include <sstream>
 #include <thread>
 
-#include "app/run.h"
-#include "app/config_io.h"
-#include "app/run_config.h"
-#include "app/simulation_impl.h"
+#include "app/run/run.h"
+#include "app/config/config_io.h"
+#include "app/config/run_config.h"
+#include "app/simulation/simulation_impl.h"
 #include "test_paths.h"
 
 using namespace quadsim;

@@ -1,4 +1,4 @@
-// Per-segment figures (app/segment_stats.h): the statistics of a synthetic
+// Per-segment figures (app/scenarios/segment_stats.h): the statistics of a synthetic
 // sample stream whose means are known exactly, the segments of a schedule with
 // keys left out, the thesis schedule's turn, forward and sideways segments in a
 // whole run, a gait change that waits for its phase, and validate's lines.
@@ -9,11 +9,11 @@
 #include <cmath>
 #include <regex>
 
-#include "app/config_io.h"
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/segment_stats.h"
-#include "app/simulation_impl.h"
+#include "app/config/config_io.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/scenarios/segment_stats.h"
+#include "app/simulation/simulation_impl.h"
 #include "quadsim_process.h"
 #include "test_paths.h"
 

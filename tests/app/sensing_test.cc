@@ -1,5 +1,5 @@
-// The sensors (app/sensors.h), the kalman estimator (app/state_estimator.h)
-// and the plant's sensing side (app/quadruped_plant.h): the filter on a
+// The sensors (app/plant/sensors.h), the kalman estimator (app/plant/state_estimator.h)
+// and the plant's sensing side (app/plant/quadruped_plant.h): the filter on a
 // hand-made trajectory with known truth, the sensor faults' times, seeded
 // noise, the truth unchanged by ideal sensors, bad config values, and the
 // trot on the estimate.
@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "app/quadruped_plant.h"
-#include "app/run_config.h"
-#include "app/sensors.h"
-#include "app/state_estimator.h"
+#include "app/plant/quadruped_plant.h"
+#include "app/config/run_config.h"
+#include "app/plant/sensors.h"
+#include "app/plant/state_estimator.h"
 #include "closed_loop_run.h"
 #include "controllers/leg/laikago_leg.h"
 #include "core/input_error.h"

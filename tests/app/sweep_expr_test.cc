@@ -1,4 +1,4 @@
-// The sweep's success-criterion language (app/sweep_expr.h): precedence, each
+// The sweep's success-criterion language (app/sweep/sweep_expr.h): precedence, each
 // operator and function, strings, nested keys, every parse error with its
 // message and column, type errors, missing keys, IEEE behaviour.
 #include <catch2/catch.hpp>
@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
-#include "app/summary.h"
-#include "app/sweep_expr.h"
+#include "app/outputs/summary.h"
+#include "app/sweep/sweep_expr.h"
 
 using namespace quadsim;
 using app::Criterion;

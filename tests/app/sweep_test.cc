@@ -16,10 +16,10 @@
 #include <set>
 #include <sstream>
 
-#include "app/summary.h"
-#include "app/summary_schema.h"
-#include "app/sweep.h"
-#include "app/sweep_slurm.h"
+#include "app/outputs/summary.h"
+#include "app/scenarios/summary_schema.h"
+#include "app/sweep/sweep.h"
+#include "app/sweep/sweep_slurm.h"
 #include "core/input_error.h"
 #include "quadsim_process.h"
 #include "slurm_cluster.h"

@@ -8,8 +8,9 @@ if(QUADSIM_WITH_SIM)
 endif()
 
 # The layers of the source tree (scripts/include_graph.py): no include from a lower layer
-# to a higher one (core < sim, controllers < app < app/python; sim and controllers apart),
-# and no module cycle but the two issue 24 is to remove (app/sweep_run <-> app/sweep_slurm is gone).
+# to a higher one (core < sim, controllers < app's rooms (app/README.md) < app/python;
+# sim and controllers apart, app/report and app/plant apart), and no module cycle but
+# the renderer's, whose parts draw through one another inside app/render.
 add_test(NAME "include graph: no upward include and no new module cycle"
   COMMAND /usr/bin/python3 ${QUADSIM_SOURCE_DIR}/scripts/include_graph.py ${QUADSIM_SOURCE_DIR}
-          --allow app/render/renderer --allow app/report)
+          --allow app/render/renderer)

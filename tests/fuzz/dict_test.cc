@@ -16,9 +16,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "app/config_io.h"
-#include "app/locomotion_config.h"
-#include "app/run_config.h"
+#include "app/config/config_io.h"
+#include "app/config/locomotion_config.h"
+#include "app/config/run_config.h"
 #include "test_paths.h"
 
 using namespace quadsim;

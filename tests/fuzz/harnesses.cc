@@ -9,9 +9,9 @@
 
 #include <unistd.h>
 
-#include "app/config_io.h"
-#include "app/run_config.h"
-#include "app/sweep_expr.h"
+#include "app/config/config_io.h"
+#include "app/config/run_config.h"
+#include "app/sweep/sweep_expr.h"
 #include "controllers/locomotion/gait.h"
 #include "core/input_error.h"
 #include "sim/quadruped.h"
@@ -102,7 +102,7 @@ int robot(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path file = scratch() / "robot.yaml";
   write_file(file, yaml);
   try {
-    // As app/quadruped_plant.cc's load_quadruped, with default physics.
+    // As app/plant/quadruped_plant.cc's load_quadruped, with default physics.
     const sim::RobotConfig robot = app::load_robot(file);
     const RobotDescription description = sim::load_urdf(robot.urdf);
     if (description.find_link(robot.base_link) != 0) return 0;  // load_quadruped's InputError

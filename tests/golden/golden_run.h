@@ -6,9 +6,9 @@
 #include <utility>
 #include <vector>
 
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/simulation_impl.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/simulation/simulation_impl.h"
 #include "golden_log.h"
 
 namespace quadsim::test {

@@ -34,7 +34,7 @@ add_test(NAME install_then_build_example_out_of_tree
           ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${QUADSIM_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${example_flags}")
 set_tests_properties(install_then_build_example_out_of_tree PROPERTIES LABELS install TIMEOUT 300)
 
-# app/data_dir.h: the override, its error, the build tree's layout, and a quadsim copied away.
+# app/config/data_dir.h: the override, its error, the build tree's layout, and a quadsim copied away.
 quadsim_add_test(data_dir_tests data_dir_test.cc)
 target_link_libraries(data_dir_tests PRIVATE quadsim_app)
 target_compile_definitions(data_dir_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")

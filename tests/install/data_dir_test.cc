@@ -1,4 +1,4 @@
-// Where a run finds its robots, configs and plot scripts (app/data_dir.h):
+// Where a run finds its robots, configs and plot scripts (app/config/data_dir.h):
 // nothing compiled in, so a quadsim copied away from its tree says so.
 #include <catch2/catch.hpp>
 
@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/data_dir.h"
+#include "app/config/data_dir.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;

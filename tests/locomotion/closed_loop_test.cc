@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "closed_loop_run.h"
-#include "app/simulation_impl.h"
+#include "app/simulation/simulation_impl.h"
 
 using namespace quadsim;
 

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/simulation_impl.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/simulation/simulation_impl.h"
 #include "golden_run.h"
 #include "test_paths.h"
 

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/scenario.h"
-#include "app/simulation_impl.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/scenarios/scenario.h"
+#include "app/simulation/simulation_impl.h"
 #include "core/input_error.h"
 #include "golden_log.h"
 #include "test_paths.h"

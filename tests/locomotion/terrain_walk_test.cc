@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/scenario.h"
+#include "app/scenarios/scenario.h"
 #include "closed_loop_run.h"
 #include "core/input_error.h"
 

@@ -6,9 +6,9 @@
 
 #include "app/render/image.h"
 #include "app/render/renderer.h"
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/simulation_impl.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/simulation/simulation_impl.h"
 #include "test_paths.h"
 
 using namespace quadsim;

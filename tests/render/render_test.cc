@@ -9,7 +9,7 @@
 #include "app/render/font.h"
 #include "app/render/image.h"
 #include "app/render/renderer.h"
-#include "app/run_config.h"
+#include "app/config/run_config.h"
 #include "core/input_error.h"
 #include "sim/quadruped.h"
 #include "test_paths.h"

@@ -1,4 +1,4 @@
-// The run report (app/report.h) in headless Chromium: a short trot's page
+// The run report (app/report/report.h) in headless Chromium: a short trot's page
 // loads from file:// without a console error, draws its 3D canvas, poses the
 // robot where the log says, and its slider, step and overlay toggles work; a
 // run that fell shows the fall in its timeline; `quadsim report` rebuilds a page.
@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/report.h"
+#include "app/report/report.h"
 #include "chromium.h"
 #include "quadsim_process.h"
 #include "test_paths.h"

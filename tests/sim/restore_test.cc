@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/run_config.h"
+#include "app/config/run_config.h"
 #include "controllers/stand_controller.h"
 #include "sim/quadruped.h"
 #include "test_paths.h"

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "app/run_config.h"
+#include "app/config/run_config.h"
 #include "core/rotation.h"
 #include "controllers/stand_controller.h"
 #include "sim/quadruped.h"

@@ -1,7 +1,7 @@
 // Loading URDFs into the Bullet multibody: the project's Laikago and PyBullet's.
 #include <catch2/catch.hpp>
 
-#include "app/run_config.h"
+#include "app/config/run_config.h"
 #include "core/input_error.h"
 #include "sim/physics.h"
 #include "sim/quadruped.h"

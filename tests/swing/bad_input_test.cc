@@ -2,8 +2,8 @@
 // the key, the value and what was expected; nothing is written.
 #include <catch2/catch.hpp>
 
-#include "app/scenario.h"
-#include "app/simulation_impl.h"
+#include "app/scenarios/scenario.h"
+#include "app/simulation/simulation_impl.h"
 #include "core/input_error.h"
 #include "swing_run.h"
 

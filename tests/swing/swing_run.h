@@ -8,9 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/run.h"
-#include "app/run_config.h"
-#include "app/simulation_impl.h"
+#include "app/run/run.h"
+#include "app/config/run_config.h"
+#include "app/simulation/simulation_impl.h"
 #include "test_paths.h"
 
 namespace quadsim::test {

@@ -1,0 +1,367 @@
+#include "app/bench/bench.h"
+
+#include <sched.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include <unistd.h>
+
+#include "app/config/config_io.h"
+#include "app/config/data_dir.h"
+#include "app/run/run.h"
+#include "app/run/run_common.h"
+#include "app/config/run_config.h"
+#include "controllers/mpc/mpc_benchmark.h"
+#include "controllers/locomotion/locomotion_controller.h"
+#include "controllers/stand_controller.h"
+#include "app/plant/quadruped_plant.h"
+#include "app/plant/simulate.h"
+#include "app/simulation/simulation_impl.h"
+#include "sim/quadruped.h"
+#include "sim/terrain.h"
+#include "quadsim/simulation.h"
+
+namespace quadsim::app {
+namespace {
+
+// Let the dropped robot land and settle before timing.
+constexpr int kWarmupSteps = 1000;
+
+struct NoCommand {
+  Command at(double) const { return {}; }
+};
+
+// The plant's step and state read-out, timed one by one.
+class TimedPlant {
+ public:
+  explicit TimedPlant(QuadrupedPlant& plant) : plant_(plant), state_(plant.state()) {}
+  RobotState state() const { return state_; }
+  std::optional<std::string> divergence(const RobotState& s) const { return plant_.divergence(s); }
+  RobotState sense(const RobotState& truth) { return plant_.sense(truth); }
+  void step(const RobotCommand& torques) {
+    const auto t0 = std::chrono::steady_clock::now();
+    plant_.step(torques);
+    state_ = plant_.state();
+    const auto t1 = std::chrono::steady_clock::now();
+    step_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  std::vector<double> step_us;
+
+ private:
+  QuadrupedPlant& plant_;
+  RobotState state_;
+};
+
+nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_only, int steps) {
+  RunConfig config;
+  config.robot.path = robot_yaml;
+  config.physics.feet_only_collision = feet_only;
+  const std::unique_ptr<sim::Quadruped> quadruped = load_quadruped(config, sim::Terrain{});
+  const sim::RobotConfig& robot = quadruped->config();
+  QuadrupedPlant plant(*quadruped, {}, EstimationConfig{}, 0);
+  StandController controller(robot.standing_pose_rad, StandGains{});
+  reset_to_start(*quadruped, config, robot_yaml.string());  // toes on the ground, not 5.8 mm in
+  TimedPlant timed(plant);
+  using StandStep = Step<RobotState, Command, StandOutput>;
+  simulate(timed, NoCommand{}, controller, kWarmupSteps + steps, std::span<Observer<StandStep>* const>());
+  const std::vector<double> step_us(timed.step_us.begin() + kWarmupSteps, timed.step_us.end());
+  double total_us = 0.0;
+  for (double us : step_us) total_us += us;
+  return {{"urdf", robot.urdf.string()},
+          {"collision", feet_only ? "feet only" : "all shapes"},
+          {"steps", steps},
+          {"step_us_median", percentile(step_us, 0.5)},
+          {"step_us_p99", percentile(step_us, 0.99)},
+          {"real_time_factor", config.physics.dt_s * 1e6 * steps / total_us},
+          {"base_height_m", timed.state().base.p_W.z()}};
+}
+
+}  // namespace
+
+nlohmann::json bench_physics(int steps) {
+  const std::filesystem::path data = data_dir();
+  nlohmann::json out;
+  out["benchmark"] = "physics: standing Laikago, 1 kHz, step + state read-out";
+  out["project"] = time_standing(data / "robots/laikago/laikago.yaml", false, steps);
+  out["project_feet_only"] = time_standing(data / "robots/laikago/laikago.yaml", true, steps);
+  const std::filesystem::path pybullet = pybullet_reference();
+  if (!pybullet.empty()) {
+    out["pybullet"] = time_standing(pybullet, false, steps);
+    out["pybullet_feet_only"] = time_standing(pybullet, true, steps);
+  } else {
+    out["pybullet"] = "skipped: ../shared/robots/laikago-pybullet is absent (a source build's share/quadsim/reference)";
+  }
+  return out;
+}
+
+// An MPC benchmark report as JSON, field by field.
+struct JsonFieldWriter {
+  nlohmann::json& j;
+  template <class T> void operator()(const char* key, const T& x) { j[key] = x; }
+};
+static nlohmann::json to_json(const mpc::MpcBenchmarkReport& report) {
+  nlohmann::json j;
+  JsonFieldWriter w{j};
+  report.visit(w);
+  return j;
+}
+
+// The MPC's parameters and the benchmark's geometry for a robot YAML, as the
+// trot scenario derives them (whole mass, trunk inertia, friction, fz bounds).
+static std::pair<mpc::MpcParams, mpc::MpcBenchmarkRobot> mpc_bench_robot(const std::filesystem::path& robot_yaml) {
+  RunConfig config;
+  config.robot.path = robot_yaml;
+  const std::unique_ptr<sim::Quadruped> quadruped = load_quadruped(config, sim::Terrain{});
+  const sim::RobotModel& model = quadruped->model();
+  const LocomotionParams locomotion;
+  mpc::MpcParams params;
+  params.mass_kg = model.body.mass_kg;
+  params.inertia_B = model.trunk.inertia;
+  params.mu = mpc_mu_for_ground(model.config.contact.friction * config.terrain.friction);
+  params.fz_min_N = locomotion.mpc_fz_min_weights * params.mass_kg * kGravity;
+  params.fz_max_N = locomotion.mpc_fz_max_weights * params.mass_kg * kGravity;
+  mpc::MpcBenchmarkRobot robot;
+  robot.name = robot_yaml.stem().string();
+  for (Leg leg : kAllLegs) {
+    // Under the hip, out by the thigh's lateral offset (LocomotionController::nominal_foot_W).
+    const LaikagoLegParams& p = model.legs[index(leg)];
+    Vec3 foot_B = p.p_BH;
+    foot_B.y() += p.p_hip_to_pitch.y() + p.p_pitch_to_knee.y();
+    foot_B.z() = 0.0;
+    robot.foot_nominal_B[index(leg)] = foot_B;
+  }
+  robot.com_height_m = model.config.nominal.body_height_m + model.body.com_B.z();
+  return {params, robot};
+}
+
+nlohmann::json bench_mpc(int problems, const std::filesystem::path& robot_yaml) {
+  constexpr unsigned kSeed = 1;
+  mpc::MpcParams params;
+  mpc::MpcBenchmarkRobot robot;
+  if (!robot_yaml.empty()) std::tie(params, robot) = mpc_bench_robot(robot_yaml);
+  nlohmann::json out = to_json(mpc::run_mpc_benchmark(problems, kSeed, params, robot));
+  out["benchmark"] = "mpc: condensed convex MPC on Ipopt, seeded closed-loop trot problems on the SRB model";
+  // The same problems with Debian's MUMPS as Ipopt's linear solver, for the ratio.
+  mpc::MpcParams with_mumps = params;
+  with_mumps.solver.tuning.linear_solver = mpc::LinearSolver::kMumps;
+  const nlohmann::json mumps = to_json(mpc::run_mpc_benchmark(problems, kSeed, with_mumps, robot));
+  out["mumps"] = {{"solve_ms_p50", mumps["solve_ms_p50"]},
+                  {"solve_ms_p99", mumps["solve_ms_p99"]},
+                  {"iterations_mean", mumps["iterations_mean"]},
+                  {"fallbacks", mumps["fallbacks"]}};
+  out["speedup_p50_vs_mumps"] = mumps["solve_ms_p50"].get<double>() / out["solve_ms_p50"].get<double>();
+  out["speedup_p99_vs_mumps"] = mumps["solve_ms_p99"].get<double>() / out["solve_ms_p99"].get<double>();
+  return out;
+}
+
+namespace {
+
+// Thread CPU time, s: the loop's own thread, whatever else the machine runs.
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+double wall_now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The torques the loop applied, step by step, for the physics-alone replay.
+class TorqueRecorder : public quadsim::Observer {
+ public:
+  bool on_step(const quadsim::State& truth, const quadsim::MotionCommand&) override {
+    torques.push_back(truth.tau);
+    positions.push_back(truth.base_position);
+    return false;
+  }
+  std::vector<quadsim::Vector12> torques;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+// One trot: its start-up, its loop (CPU of the process: the loop's thread
+// and, with async on, the MPC's worker) and the torques it applied.
+struct TrotRound {
+  double startup_cpu_s = 0.0, startup_wall_s = 0.0, loop_cpu_s = 0.0, loop_wall_s = 0.0, sim_s = 0.0;
+  quadsim::Value summary;
+  std::shared_ptr<TorqueRecorder> recorder = std::make_shared<TorqueRecorder>();
+};
+
+TrotRound run_trot(const std::filesystem::path& config, const std::filesystem::path& robot, bool async,
+                   double duration_s) {
+  TrotRound r;
+  quadsim::SimulationOptions o;
+  o.set = {"robot=" + robot.string(), "duration_s=" + config::number_text(duration_s), "locomotion.plots=false",
+           "video.enabled=false", std::string("locomotion.mpc.async=") + (async ? "true" : "false")};
+  o.out = std::filesystem::temp_directory_path() / ("quadsim_bench_trot_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(o.out);
+  const double cpu0 = process_cpu_s(), wall0 = wall_now_s();
+  quadsim::Simulation sim(config, o);
+  sim.add_observer(r.recorder);
+  const double cpu1 = process_cpu_s(), wall1 = wall_now_s();
+  sim.run();
+  r.loop_cpu_s = process_cpu_s() - cpu1;
+  r.loop_wall_s = wall_now_s() - wall1;
+  r.startup_cpu_s = cpu1 - cpu0;
+  r.startup_wall_s = wall1 - wall0;
+  r.sim_s = sim.time();
+  r.summary = sim.summary();
+  sim.finish();
+  std::filesystem::remove_all(o.out);
+  return r;
+}
+
+// The physics alone on the same robot and terrain: the trot's torques applied
+// open loop from the same start. The physics is deterministic, so the replay
+// repeats the trot's contacts and its work exactly (`replay_matches` checks
+// every step's base position bit for bit). An observer sees each state before
+// the step that follows it, so the torques it saw at step k + 1 are those of
+// step k, and the last step's are not seen. Returns the thread CPU time per
+// replayed simulated second, s/s.
+double replay_physics(const std::filesystem::path& config, const std::filesystem::path& robot,
+                      const TorqueRecorder& trot, bool& matches) {
+  const RunConfig c = load_run_config(config, {"robot=" + robot.string()});
+  const std::unique_ptr<sim::Quadruped> quadruped = load_quadruped(c, sim::make_terrain(c.terrain, c.seed));
+  reset_to_start(*quadruped, c, config.string());
+  const std::size_t steps = trot.torques.size() - 1;
+  std::vector<RobotCommand> commands(steps);
+  for (std::size_t k = 0; k < steps; ++k)
+    for (Leg leg : kAllLegs)
+      for (std::size_t j = 0; j < kJointsPerLeg; ++j)
+        commands[k][index(leg)].tau[j] = trot.torques[k + 1][static_cast<int>(kJointsPerLeg * index(leg) + j)];
+  std::vector<Vec3> positions(steps);
+  const double cpu0 = thread_cpu_s();
+  for (std::size_t k = 0; k < steps; ++k) {
+    quadruped->step(commands[k]);
+    positions[k] = quadruped->state().base.p_W;
+  }
+  const double cpu_s = thread_cpu_s() - cpu0;
+  matches = true;
+  for (std::size_t k = 0; k < steps; ++k) matches = matches && positions[k] == Vec3(trot.positions[k + 1]);
+  return cpu_s / (static_cast<double>(steps) * c.physics.dt_s);
+}
+
+// Rounds of the sync trot, the async trot and the replay, interleaved so that
+// the machine's drift falls on all three alike; medians.
+constexpr int kTrotRounds = 3;
+
+nlohmann::json trot_figures(const std::filesystem::path& config, const std::filesystem::path& robot,
+                            double duration_s) {
+  std::vector<double> sync_cpu, async_cpu, physics_cpu, sync_wall, async_wall, startup_cpu, startup_wall;
+  TrotRound last_sync, last_async;
+  bool replay_matches = true;
+  for (int round = 0; round < kTrotRounds; ++round) {
+    TrotRound sync = run_trot(config, robot, false, duration_s);
+    TrotRound async = run_trot(config, robot, true, duration_s);
+    bool matches = false;
+    physics_cpu.push_back(replay_physics(config, robot, *sync.recorder, matches));
+    replay_matches = replay_matches && matches;
+    sync_cpu.push_back(sync.loop_cpu_s / sync.sim_s);
+    async_cpu.push_back(async.loop_cpu_s / async.sim_s);
+    sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
+    async_wall.push_back(async.loop_wall_s / async.sim_s);
+    startup_cpu.push_back(sync.startup_cpu_s);
+    startup_wall.push_back(sync.startup_wall_s);
+    last_sync = std::move(sync);
+    last_async = std::move(async);
+  }
+  const double ms = 1e3;
+  const double loop = percentile(sync_cpu, 0.5), physics = percentile(physics_cpu, 0.5);
+  // Wall time per part, from the loop's own clocks (app/plant/simulate.h); in the sync
+  // loop one thread does everything, so these shares are its CPU's too.
+  const quadsim::Value& t = last_sync.summary["wall_s_per_sim_s"];
+  const quadsim::Value& ta = last_async.summary["wall_s_per_sim_s"];
+  nlohmann::json j = {
+      {"robot", robot.string()},
+      {"sim_time_s", last_sync.sim_s},
+      {"fell", last_sync.summary["fell"].as_bool() || last_async.summary["fell"].as_bool()},
+      {"cpu_ms_per_sim_s", {{"loop", loop * ms}, {"physics_alone", physics * ms}, {"loop_async", percentile(async_cpu, 0.5) * ms}}},
+      {"loop_to_physics_cpu_ratio", loop / physics},
+      {"replay_matches", replay_matches},
+      {"wall_ms_per_sim_s",
+       {{"loop", percentile(sync_wall, 0.5) * ms},
+        {"loop_async", percentile(async_wall, 0.5) * ms},
+        {"physics", t["physics"].as_number() * ms},
+        {"mpc", t["mpc"].as_number() * ms},
+        {"swing_and_scheduling", (t["controller"].as_number() - t["mpc"].as_number()) * ms},
+        {"observers", t["observers"].as_number() * ms},
+        {"async_controller_including_wait", ta["controller"].as_number() * ms},
+        {"async_mpc_on_second_thread", ta["mpc"].as_number() * ms}}},
+      {"startup_cpu_ms", percentile(startup_cpu, 0.5) * ms},
+      {"startup_wall_ms", percentile(startup_wall, 0.5) * ms},
+      {"mpc_solve_ms_p50", last_sync.summary["mpc_solve_ms_p50"].as_number()},
+      {"mpc_solve_ms_p99", last_sync.summary["mpc_solve_ms_p99"].as_number()},
+      {"real_time_factor", 1.0 / percentile(sync_wall, 0.5)},
+      {"real_time_factor_async", 1.0 / percentile(async_wall, 0.5)}};
+  return j;
+}
+
+}  // namespace
+
+// Which case the async trot measured: the async run again with the process
+// pinned to one CPU (AsyncMpc then solves on the caller's thread), and
+// whether a second core was free (runnable threads on the machine, from
+// /proc/stat, sampled before the runs, against the CPUs this process may use).
+static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config, double duration_s) {
+  cpu_set_t all;
+  CPU_ZERO(&all);
+  sched_getaffinity(0, sizeof all, &all);
+  long runnable = -1;
+  std::ifstream stat("/proc/stat");
+  for (std::string key; stat >> key;) {
+    if (key == "procs_running") {
+      stat >> runnable;
+      break;
+    }
+  }
+  const int cpus = CPU_COUNT(&all);
+  nlohmann::json out = {{"usable_cpus", cpus}, {"runnable_threads_before", runnable},
+                        {"second_core_free", cpus >= 2 && runnable >= 0 && runnable < cpus}};
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &all)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  }
+  for (const bool async : {false, true}) {
+    RunOptions o;
+    o.config_path = config;
+    o.out_dir = std::filesystem::temp_directory_path() / "quadsim_bench_trot_one_cpu";
+    o.progress = false;
+    const RunConfig c = load_run_config(
+        config, {"duration_s=" + std::to_string(duration_s), "locomotion.plots=false", "video.enabled=false",
+                 std::string("locomotion.mpc.async=") + (async ? "true" : "false")});
+    sched_setaffinity(0, sizeof one, &one);  // threads started from here on inherit it
+    const RunResult r = run_scenario(c, o);
+    sched_setaffinity(0, sizeof all, &all);
+    out[async ? "one_cpu_async_real_time_factor" : "one_cpu_sync_real_time_factor"] = r.summary["real_time_factor"];
+    std::filesystem::remove_all(o.out_dir);
+  }
+  return out;
+}
+nlohmann::json bench_trot(double duration_s) {
+  const std::filesystem::path data = data_dir();
+  const std::filesystem::path config = data / "configs/trot.yaml";
+  nlohmann::json out;
+  out["benchmark"] = "trot: configs/trot.yaml with its log, no video, no plots; CPU and wall time per simulated second, "
+                     "medians of " + std::to_string(kTrotRounds) + " interleaved rounds of sync, async and physics alone";
+  out["laikago"] = trot_figures(config, data / "robots/laikago/laikago.yaml", duration_s);
+  out["a1"] = trot_figures(config, data / "robots/a1/a1.yaml", duration_s);
+  out["cores_online"] = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+  out["targets"] = {{"laikago.loop_to_physics_cpu_ratio", "<= 2.0"}, {"a1.loop_to_physics_cpu_ratio", "<= 2.5"}};
+  out["loop_to_physics_cpu_ratio"] = out["laikago"]["loop_to_physics_cpu_ratio"];
+  out["real_time_factor"] = out["laikago"]["real_time_factor"];
+  out["async_cases"] = bench_trot_async_cases(config, duration_s);
+  return out;
+}
+
+}  // namespace quadsim::app

@@ -1,0 +1,516 @@
+// quadsim: the command line (app/cli/cli.h); app/main.cc and the Python module's
+// `python3 -m quadsim` both run it.
+#include "app/cli/cli.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <optional>
+#include <utility>
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include "app/bench/bench.h"
+#include "app/config/config_io.h"
+#include "app/scenarios/render_tools.h"
+#include "app/outputs/output_file.h"
+#include "app/report/report.h"
+#include "app/run/run.h"
+#include "app/simulation/simulation_impl.h"
+#include "app/run/run_common.h"
+#include "app/config/run_config.h"
+#include "app/scenarios/scenario.h"
+#include "app/sweep/sweep.h"
+#include "app/sweep/sweep_run.h"
+#include "app/sweep/sweep_slurm.h"
+#include "core/input_error.h"
+
+namespace {
+
+// Exit codes, also listed in --help and in docs/guide.md's table (tests/app/cli_parity_test.cc checks each).
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 2;
+constexpr int kExitDiverged = 3;
+constexpr int kExitFell = 4;
+constexpr int kExitVideoFailed = 5;
+constexpr int kExitOutputFailed = 6;
+constexpr int kExitSlurmFailed = 7;
+// A run stopped by a signal exits like a shell reports a signal: 128 + its number.
+constexpr int kExitSignalBase = 128;
+constexpr int kExitInternal = 70;
+
+constexpr const char* kFooter = R"(
+Examples:
+  quadsim run configs/trot.yaml                  stand 1 s, then trot at 0.5 m/s: log, plots, summary in out/trot/
+  quadsim run configs/trot.yaml --video trot.mp4 the same with a video (also pace, pronk, gallop, walk,
+                                                 bound, turn, push, rough, step, thesis_schedule)
+  quadsim run configs/trot.yaml --set locomotion.mpc.rate_hz=100 --set locomotion.mpc.async=true
+  quadsim run configs/trot.yaml --set locomotion.mpc.linear_solver=mumps   Ipopt with MUMPS instead of our LDL^T
+  quadsim run configs/stand.yaml                 stand for 10 s, outputs in out/stand/
+  quadsim run configs/stand.yaml --out /tmp/s --duration 3 --set stand.kp_Nm_per_rad=[200,200,200]
+  quadsim validate configs/stand.yaml            check a config without running it
+  quadsim run configs/swing_leg.yaml             thesis Sect. 3.2: one leg's foot on a 2.5 cm circle
+                                                 (Bullet plant; _analytic, _jt, _fast, _faster, _large vary it);
+                                                 log, summary with foot_error_max_m, PNG plots in out/swing_leg/
+  quadsim bench physics                          physics speed, as JSON
+  quadsim bench mpc [--robot robots/a1/a1.yaml]  MPC solve times (CPU and wall) on 300 seeded trot problems, vs MUMPS
+  quadsim bench trot                             real-time factor of a 20 s trot and where the time goes
+  quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
+  quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
+  quadsim bench render                           frame cost and real-time factor with video
+  quadsim bench soak [--duration 3600]           memory (RSS) over a long trot, and with video: growth per hour
+  quadsim bench sweep                            sweep throughput with 1 and 2 workers, per-point overhead,
+                                                 Slurm submit-to-start latency when a controller answers
+  quadsim sweep configs/sweeps/speed_gaits.yaml --jobs 2      a study: every point its own run, then
+                                                 sweep.csv, sweep.json and plots in out/sweeps/speed_gaits/
+  quadsim sweep configs/sweeps/terrain.yaml --dry-run         list the points without running them
+  quadsim sweep configs/sweeps/push_recovery.yaml --backend slurm --partition short --wait
+  quadsim sweep aggregate out/sweeps/speed_gaits             rebuild the table and plots from the points
+
+A sweep exits 0 when it ran, whatever its points did: a point that fell, diverged,
+crashed or timed out is a result (its status and reason are in sweep.csv).
+  quadsim report out/trot                        rebuild a run's report.html (3D replay, plots, timeline)
+
+Outputs of a run (in --out, default out/<config name>/):
+  config.resolved.yaml  every value used, defaults included (a valid config itself)
+  log.csv               time series; the header names each channel with its unit suffix
+  report.html           the run on one page, offline: summary, config, plots, video, events, 3D replay
+  summary.json          written last: sim/wall time, real-time factor, fell, diverged,
+                        base height statistics, tilt, git revision and config path
+
+Exit codes: 0 ok, 2 bad input or command line (one line naming file, key, value, expectation;
+            nothing written), 3 simulation diverged (summary says when and where), 4 robot fell,
+            5 the video failed (ffmpeg missing or failing; the other outputs are written),
+            6 an output could not be written (disk full, I/O error, a symbolic link in --out),
+            7 sweep --backend slurm: sbatch or squeue failed (not installed, no controller, bad partition),
+            128 + signal: stopped by SIGINT (130), SIGTERM (143) or SIGHUP (129) at the next step,
+            outputs written and summary.json saying "interrupted": true,
+            70 internal error (a bug in quadsim; please report it).
+)";
+
+// Set by app/CMakeLists.txt from project(VERSION).
+#ifndef QUADSIM_VERSION
+#define QUADSIM_VERSION "unknown"
+#endif
+
+constexpr const char* kCommandLine = "command line";
+
+std::filesystem::path default_out_dir(const std::filesystem::path& config) {
+  return std::filesystem::path("out") / config.stem();
+}
+
+// CLI11's messages may span lines; ours are one.
+std::string one_line(std::string text) {
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  for (char& c : text)
+    if (c == '\n') c = ' ';
+  return text;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+// --duration: a number, finite and > 0 here; its step count is checked against
+// the config's physics.dt_s once that is loaded (app::step_count).
+double duration_value(const std::string& text) {
+  double value = 0.0;
+  const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);  // from_chars takes no '+'
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value) || value <= 0.0)
+    throw quadsim::input_error(kCommandLine, "--duration", "value '" + text + "', expected a finite number of seconds > 0");
+  return value;
+}
+
+// Every path on the command line must be valid UTF-8 (app::check_utf8_path says why).
+void check_utf8_paths(const std::vector<std::pair<const char*, std::string>>& paths) {
+  for (const auto& [option, path] : paths)
+    if (!path.empty()) quadsim::app::check_utf8_path(kCommandLine, option, path);
+}
+
+// A directory named on the command line (--out, --frames, --video's) must be
+// one a run can create or fill: checked before anything is written, by
+// validate too (a path under a file, or a read-only parent, would otherwise
+// fail mid-run as an internal error).
+void check_writable_dir(const std::string& option, const std::string& value, const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path existing = fs::absolute(dir, ec);
+  while (!fs::exists(existing, ec) && existing.has_parent_path() && existing != existing.parent_path())
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw quadsim::input_error(kCommandLine, option, "'" + value + "': '" + existing.string() + "' is not a directory");
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    throw quadsim::input_error(kCommandLine, option, "'" + value + "': cannot write into '" + existing.string() + "' (" +
+                                                         std::strerror(errno) + ")");
+}
+
+// What the command line said, for the command functions below.
+struct CommandLine {
+  std::string config_file;
+  std::string out_dir;
+  std::string duration_text;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  bool report = true;  // a sweep's point: its sweep file's report
+  std::string video_file;
+  std::string frames_dir;
+  std::vector<double> figure_times;
+  std::string strip_file;
+  std::string bench_what;
+  std::string bench_robot;  // bench mpc: the robot YAML the problems are made for (empty: the Laikago)
+  // sweep
+  std::string sweep_dir;
+  std::vector<int> sweep_indices;
+  int jobs = 0;
+  std::string backend = "local";
+  bool resume = false;
+  bool dry_run = false;
+  bool wait = false;
+  std::string partition;
+  double time_min = 0.0;
+  int mem_mb = 0;
+  int throttle = -1;
+  int max_points = 0;  // 0: the sweep file's max_points
+  int bench_steps = 5000;
+  double soak_duration_s = 3600.0;        // issue 13: a 1 h trot
+  double soak_video_duration_s = 600.0;   // the video case: 10 min (frames cost 3x the physics)
+};
+
+// run and validate: the same setup; validate stops before the loop.
+int run_command(CommandLine c, bool validate_only) {
+  using namespace quadsim;
+  check_utf8_paths({{"config", c.config_file}, {"--out", c.out_dir}, {"--video", c.video_file}, {"--frames", c.frames_dir}});
+  const std::optional<double> duration_s = c.duration_text.empty() ? std::nullopt : std::optional(duration_value(c.duration_text));
+  app::RunConfig config = app::load_run_config(c.config_file, c.overrides);
+  if (duration_s) {
+    app::step_count(*duration_s, config.physics.dt_s, kCommandLine, "--duration");
+    config.duration_s = *duration_s;
+  }
+  // An option the scenario cannot honour is an error, never silently dropped.
+  if (!app::records_video(config.scenario) && (!c.video_file.empty() || !c.frames_dir.empty()))
+    throw quadsim::input_error(kCommandLine, c.video_file.empty() ? "--frames" : "--video",
+                               "scenario " + std::string(app::kScenarioNames(config.scenario)) +
+                                   " records no video (it has no world to film)");
+  // Paths from the command line are the user's, relative to the working directory.
+  if (!c.video_file.empty()) {
+    config.video.enabled = true;
+    config.video.file = std::filesystem::absolute(c.video_file).string();
+  }
+  if (!c.frames_dir.empty()) config.video.frames_dir = std::filesystem::absolute(c.frames_dir).string();
+  // validate is the run's setup without the loop: the same checks, nothing written.
+  std::unique_ptr<app::Scenario> scenario = app::prepare(config, c.config_file);
+  // The command line's output paths last, so a bad config is reported the same by run and validate.
+  const std::filesystem::path out = c.out_dir.empty() ? default_out_dir(c.config_file) : std::filesystem::path(c.out_dir);
+  check_writable_dir("--out", out.string(), out);
+  if (!c.video_file.empty())
+    check_writable_dir("--video", c.video_file, std::filesystem::absolute(c.video_file).parent_path());
+  if (!c.frames_dir.empty()) check_writable_dir("--frames", c.frames_dir, c.frames_dir);
+  if (validate_only) {
+    std::printf("%s: ok (%s)\n", c.config_file.c_str(), scenario->describe().c_str());
+    for (const std::string& line : scenario->details()) std::printf("%s\n", line.c_str());
+    return kExitOk;
+  }
+  app::install_stop_signals();
+  quadsim::SimulationOptions options;
+  options.out = out;
+  options.progress = !c.quiet;
+  options.report = c.report;
+  quadsim::Simulation simulation = app::make_simulation(config, c.config_file, options, std::move(scenario));
+  simulation.run_until(config.duration_s);
+  const app::RunResult result = app::finish_run(simulation);
+  std::printf("%s\n", result.summary.dump(2).c_str());
+  // The summary on stdout is an output too (a pipe, a file on a full disk): checked.
+  if (std::fflush(stdout) != 0) {
+    std::fprintf(stderr, "quadsim: error: cannot write the summary to stdout: %s\n", std::strerror(errno));
+    return kExitOutputFailed;
+  }
+  if (!c.quiet) {
+    // Where to look: the page first (it shows everything), then the files.
+    std::error_code ec;
+    int plots = 0;
+    for (const auto& e : std::filesystem::directory_iterator(out, ec)) plots += e.path().extension() == ".png";
+    std::fprintf(stderr, "quadsim: outputs in %s: report.html (open it in a browser), summary.json, log.csv, "
+                         "config.resolved.yaml, %d PNG plot(s)%s\n",
+                 out.c_str(), plots, config.video.enabled ? (", " + config.video.file).c_str() : "");
+  }
+  // The summary decides: a signal after summary.json was composed is not the run's outcome (docs/reliability.md).
+  if (result.summary.value("interrupted", false)) {
+    const int signal = app::stop_signal();
+    std::fprintf(stderr, "quadsim: interrupted by %s at t = %.4g s; outputs written\n",
+                 app::signal_name(signal).c_str(), result.summary["sim_time_s"].get<double>());
+    return kExitSignalBase + signal;
+  }
+  if (result.diverged) {
+    std::fprintf(stderr, "quadsim: simulation diverged at t = %.4f s: %s\n",
+                 result.summary["diverged_at_s"].get<double>(), result.summary["diverged_where"].get<std::string>().c_str());
+    return kExitDiverged;
+  }
+  if (result.fell) return kExitFell;
+  return result.video_failed ? kExitVideoFailed : kExitOk;
+}
+
+int render_figures_command(const CommandLine& c) {
+  using namespace quadsim;
+  check_utf8_paths({{"config", c.config_file}, {"--out", c.out_dir}, {"--strip", c.strip_file}});
+  const app::RunConfig config = app::load_run_config(c.config_file, c.overrides);
+  app::RunOptions options;
+  options.config_path = c.config_file;
+  options.out_dir = c.out_dir.empty() ? std::filesystem::path("out/figures") / std::filesystem::path(c.config_file).stem()
+                                    : std::filesystem::path(c.out_dir);
+  options.progress = false;
+  const std::filesystem::path strip = c.strip_file.empty() ? options.out_dir / "strip.png" : std::filesystem::path(c.strip_file);
+  app::render_strip(config, options, c.figure_times, strip);
+  std::printf("%s\n", strip.string().c_str());
+  return kExitOk;
+}
+
+int run_point_in_process(const std::string& base, const std::filesystem::path& out_dir,
+                         const std::vector<std::string>& overrides, bool report);
+
+int bench_command(const CommandLine& c) {
+  using namespace quadsim;
+  constexpr int kMpcProblems = 300;      // issue 5: at least 300 trot problems
+  constexpr double kTrotDuration_s = 20.0;  // issue 6: a 20 s trot
+  const nlohmann::json figures_json = c.bench_what == "render" ? app::bench_render()
+                                      : c.bench_what == "mpc"  ? app::bench_mpc(kMpcProblems, c.bench_robot)
+                                      : c.bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
+                                      : c.bench_what == "sweep" ? app::bench_sweep(run_point_in_process)
+                                      : c.bench_what == "soak"  ? app::bench_soak(c.soak_duration_s, c.soak_video_duration_s)
+                                                             : app::bench_physics(c.bench_steps);
+  std::printf("%s\n", figures_json.dump(2).c_str());
+  return kExitOk;
+}
+
+// The executable itself, for the sweep's workers and array tasks.
+std::filesystem::path self_executable() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find quadsim's own executable: " + ec.message());
+  return self;
+}
+
+// A command's exceptions as exit codes, each with one line on stderr.
+int guarded(const std::function<int()>& command) {
+  using namespace quadsim;
+  try {
+    return command();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const app::SlurmError& e) {
+    std::fprintf(stderr, "quadsim: error: %s\n", e.what());
+    return kExitSlurmFailed;
+  } catch (const app::OutputError& e) {
+    std::fprintf(stderr, "quadsim: error: %s; the run stopped\n", e.what());
+    return kExitOutputFailed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quadsim: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}
+
+// A sweep's point, exactly as `quadsim run BASE --out DIR --quiet --set ...` runs it.
+int run_point_in_process(const std::string& base, const std::filesystem::path& out_dir,
+                         const std::vector<std::string>& overrides, bool report) {
+  CommandLine c;
+  c.config_file = base;
+  c.out_dir = out_dir.string();
+  c.overrides = overrides;
+  c.quiet = true;
+  c.report = report;
+  return guarded([&] { return run_command(c, false); });
+}
+
+int sweep_command(const CommandLine& c, bool aggregate, bool point) {
+  using namespace quadsim;
+  if (point) return app::run_points(c.sweep_dir, c.sweep_indices, run_point_in_process);
+  if (aggregate) {
+    // Interrupted like every command: the plot script is stopped and the exit says so.
+    app::install_stop_signals();
+    app::aggregate_sweep(c.sweep_dir, c.quiet);
+    if (app::stop_signal() != 0) {
+      std::fprintf(stderr, "quadsim: sweep aggregate interrupted by %s\n", app::signal_name(app::stop_signal()).c_str());
+      return kExitSignalBase + app::stop_signal();
+    }
+    return kExitOk;
+  }
+  const app::SweepPlan plan =
+      app::load_sweep(c.config_file, c.max_points > 0 ? std::optional<int>(c.max_points) : std::nullopt);
+  if (c.dry_run) {
+    std::printf("%s", app::describe_points(plan).c_str());
+    std::printf("%zu points\n", plan.points.size());
+    return kExitOk;
+  }
+  app::SweepOptions options;
+  options.out_dir = c.out_dir.empty() ? std::filesystem::path("out/sweeps") / std::filesystem::path(c.config_file).stem()
+                                      : std::filesystem::path(c.out_dir);
+  check_writable_dir("--out", options.out_dir.string(), options.out_dir);
+  options.backend = c.backend == "slurm" ? app::SweepBackend::kSlurm : app::SweepBackend::kLocal;
+  options.jobs = c.jobs;
+  options.resume = c.resume;
+  options.wait = c.wait;
+  options.quiet = c.quiet;
+  options.slurm = plan.spec.slurm;
+  if (!c.partition.empty()) options.slurm.partition = c.partition;
+  if (c.time_min > 0.0) options.slurm.time_min = c.time_min;
+  if (c.mem_mb > 0) options.slurm.mem_mb = c.mem_mb;
+  if (c.throttle >= 0) options.slurm.throttle = c.throttle;
+  options.quadsim = self_executable();
+  options.runner = run_point_in_process;
+  app::install_stop_signals();
+  const app::SweepOutcome outcome = app::run_sweep(plan, options);
+  if (options.backend == app::SweepBackend::kSlurm && !c.wait && !outcome.slurm_job_id.empty()) {
+    std::printf("%s\n", outcome.slurm_job_id.c_str());
+    std::fprintf(stderr, "sweep: when job %s has ended: quadsim sweep aggregate %s\n", outcome.slurm_job_id.c_str(),
+                 std::filesystem::absolute(options.out_dir).lexically_normal().c_str());
+  }
+  if (outcome.interrupted_by != 0) {
+    std::fprintf(stderr, "quadsim: sweep interrupted by %s; finished points kept, re-run to resume\n",
+                 app::signal_name(outcome.interrupted_by).c_str());
+    return kExitSignalBase + outcome.interrupted_by;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+namespace quadsim::app {
+
+int cli_main(int argc, char** argv) {
+  using namespace quadsim;
+  CLI::App cli{"quadsim: model-based quadruped locomotion in a headless Bullet world (1 kHz).\n"
+               "Reproduces \"Control of a quadruped leg using an analytical approach\" (2021).",
+               "quadsim"};
+  cli.footer(kFooter);
+  cli.set_version_flag("--version", std::string("quadsim ") + QUADSIM_VERSION + " (git " + app::git_revision() + ")");
+
+  CommandLine c;
+  std::string& config_file = c.config_file;
+  std::string& out_dir = c.out_dir;
+  std::vector<std::string>& overrides = c.overrides;
+  // validate is the run's setup, so it takes the run's command line and checks all of it.
+  auto add_run_options = [&](CLI::App* sub) {
+    sub->add_option("config", config_file, "Scenario YAML (e.g. configs/stand.yaml)");
+    sub->add_option("--out", out_dir, "Output directory (default out/<config name>)");
+    sub->add_option("--duration", c.duration_text, "Simulated seconds; overrides duration_s");
+    // One value per --set: `--set a=1 cfg.yaml` leaves cfg.yaml the config, not a second override.
+    sub->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable")->allow_extra_args(false);
+    sub->add_flag("--quiet", c.quiet, "No progress on stderr");
+    sub->add_option("--video", c.video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
+    sub->add_option("--frames", c.frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
+  };
+  CLI::App* run = cli.add_subcommand("run", "Run a scenario and write its log, plots and summary.");
+  add_run_options(run);
+
+  std::vector<double>& figure_times = c.figure_times;
+  std::string& strip_file = c.strip_file;
+  CLI::App* figures = cli.add_subcommand("render-figures", "Render a strip of frames of a scenario at given times (PNG).");
+  figures->add_option("config", config_file, "Scenario YAML");
+  figures->add_option("--times", figure_times, "Simulated times of the frames, s")->required()->expected(1, -1);
+  figures->add_option("--out", out_dir, "Output directory (default out/figures/<config name>)");
+  figures->add_option("--strip", strip_file, "Strip PNG (default <out>/strip.png)");
+  figures->add_option("--set", overrides, "Override a config value: key.path=value (YAML), repeatable")->allow_extra_args(false);
+
+  CLI::App* validate = cli.add_subcommand(
+      "validate", "Check a scenario (and its robot and URDF) and run's options without running it; writes nothing.");
+  add_run_options(validate);
+
+  std::string& bench_what = c.bench_what;
+  int& bench_steps = c.bench_steps;
+  CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
+  bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render", "sweep", "soak"}));
+  bench->add_option("--robot", c.bench_robot, "mpc: robot YAML the problems are made for (default: the Laikago), e.g. robots/a1/a1.yaml");
+  bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
+  bench->add_option("--duration", c.soak_duration_s, "soak: simulated seconds of the trot without video (default 3600)")
+      ->check(CLI::Range(10.0, 1e6));
+  bench->add_option("--video-duration", c.soak_video_duration_s,
+                    "soak: simulated seconds of the trot with a 160x120 video, 0 for none (default 600)")
+      ->check(CLI::Range(0.0, 1e6));
+
+  CLI::App* sweep = cli.add_subcommand("sweep", "Run a study: a base scenario over a grid or sample of parameters and seeds,\n"
+                                                "every point its own process, locally or as a Slurm job array.");
+  sweep->add_option("sweep_file", config_file, "Sweep YAML (e.g. configs/sweeps/speed_gaits.yaml; docs/sweeps.md)");
+  sweep->add_option("--out", out_dir, "Output directory (default out/sweeps/<sweep name>); re-running into it resumes");
+  sweep->add_option("--jobs,-j", c.jobs, "Local worker processes (default: the number of cores)")->check(CLI::Range(1, 1024));
+  sweep->add_option("--backend", c.backend, "Where the points run: local or slurm")->check(CLI::IsMember({"local", "slurm"}));
+  sweep->add_flag("--resume", c.resume, "Run only the points not done yet (the default into an existing out dir; "
+                                        "with this flag, an out dir with no earlier sweep is an error)");
+  sweep->add_flag("--dry-run", c.dry_run, "Check the sweep file and print its points; run and write nothing");
+  sweep->add_option("--max-points", c.max_points,
+                    "Refuse a plan of more points than this (default: the sweep file's max_points, 100000)")
+      ->check(CLI::Range(1, app::kMaxMaxPoints));
+  sweep->add_flag("--wait", c.wait, "slurm: wait for the job array to end, then aggregate");
+  sweep->add_flag("--quiet", c.quiet, "No progress on stderr");
+  sweep->add_option("--partition", c.partition, "slurm: partition (overrides slurm.partition)");
+  sweep->add_option("--time-min", c.time_min, "slurm: time limit per task, minutes (overrides slurm.time_min)")
+      ->check(CLI::Range(1.0, 10080.0));
+  sweep->add_option("--mem-mb", c.mem_mb, "slurm: memory per task, MB (overrides slurm.mem_mb)")->check(CLI::Range(64, 1048576));
+  sweep->add_option("--throttle", c.throttle, "slurm: at most this many tasks at once (%N; 0 = no limit)")
+      ->check(CLI::Range(0, 100000));
+  CLI::App* sweep_aggregate = sweep->add_subcommand("aggregate", "Rebuild sweep.csv, sweep.json and the plots from a sweep's out directory.");
+  sweep_aggregate->add_option("dir", c.sweep_dir, "The sweep's out directory")->required();
+  sweep_aggregate->add_flag("--quiet", c.quiet, "No summary line on stderr");
+  CLI::App* sweep_point = sweep->add_subcommand("point", "Run points of a sweep, one after another (what a Slurm array task runs).");
+  sweep_point->add_option("dir", c.sweep_dir, "The sweep's out directory")->required();
+  sweep_point->add_option("index", c.sweep_indices, "The points' indices")->required()->check(CLI::NonNegativeNumber);
+  std::string report_dir;
+  CLI::App* report = cli.add_subcommand("report", "Rebuild a finished run's report.html from its out directory.");
+  report->add_option("out_dir", report_dir, "A run's out directory")->required();
+
+  // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
+  try {
+    // A first word that is no command: named, with the nearest command (CLI11 says only "not expected").
+    std::vector<std::string> commands;
+    for (const CLI::App* sub : {run, validate, figures, bench, sweep, report}) commands.push_back(sub->get_name());
+    if (argc > 1 && argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end())
+      throw CLI::ParseError("unknown command '" + std::string(argv[1]) + "'" + config::did_you_mean(argv[1], commands) +
+                                "; expected one of: " + joined(commands), 0);
+    // `sweep agregate DIR` would read "agregate" as the sweep file: a near miss of a sweep command is named.
+    if (argc > 2 && std::string(argv[1]) == sweep->get_name() && argv[2][0] != '-' && !std::filesystem::exists(argv[2]))
+      if (const std::string near = config::did_you_mean(argv[2], {"aggregate", "point"}); !near.empty())
+        throw CLI::ParseError("sweep: unknown command '" + std::string(argv[2]) + "'" + near +
+                                  "; expected a sweep file, or one of: aggregate, point", 0);
+    cli.parse(argc, argv);
+    // Checked here rather than by CLI11, which reports a missing argument before an unknown one.
+    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench, sweep or report", 0);
+    for (const CLI::App* sub : {run, validate, figures})
+      if (*sub && config_file.empty()) throw CLI::ParseError(sub->get_name() + ": expected a config file (scenario YAML)", 0);
+    if (*sweep && !*sweep_aggregate && !*sweep_point && config_file.empty())
+      throw CLI::ParseError("sweep: expected a sweep file (or: sweep aggregate DIR)", 0);
+
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "quadsim: error: %s: %s\n", kCommandLine, one_line(e.what()).c_str());
+    return kExitBadInput;
+  }
+
+  return guarded([&]() -> int {
+    if (*run || *validate) return run_command(c, static_cast<bool>(*validate));
+    if (*figures) return render_figures_command(c);
+    if (*bench) return bench_command(c);
+    if (*sweep) return sweep_command(c, static_cast<bool>(*sweep_aggregate), static_cast<bool>(*sweep_point));
+    if (*report) {
+      app::write_report_from_dir(report_dir);
+      std::printf("%s\n", (std::filesystem::path(report_dir) / app::kReportFileName).string().c_str());
+    }
+    return kExitOk;
+  });
+}
+
+}  // namespace quadsim::app

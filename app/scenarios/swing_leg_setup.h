@@ -1,0 +1,43 @@
+// The single-leg swing experiment's inputs (thesis Sect. 3.2): the leg's
+// plant (its exact analytic model or its URDF in Bullet), the controller's
+// leg model, the circle and the law, loaded and checked.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "app/config/run_config.h"
+#include "controllers/leg/thesis_leg.h"
+#include "controllers/swing/analytic_leg_plant.h"
+#include "controllers/swing/circle_reference.h"
+#include "controllers/swing/swing_controller.h"
+
+namespace quadsim::app {
+
+// A plant: one leg with a fixed base, stepped at dt under held torques.
+class SwingPlant {
+ public:
+  virtual ~SwingPlant() = default;
+  virtual void reset(const Vec3& q) = 0;
+  virtual void step(const Vec3& tau) = 0;
+  virtual swing::LegJointState state() const = 0;
+  virtual Vec3 foot_position_0() const = 0;
+};
+
+// Everything a run needs, loaded and checked.
+struct SwingSetup {
+  std::unique_ptr<ThesisLeg> controller_model;
+  std::unique_ptr<SwingPlant> plant;
+  swing::CircleParams circle;
+  KneeBranch branch = KneeBranch::kBackward;
+  swing::SwingParams law;
+  std::string title;
+};
+
+// Throws InputError for a bad leg, URDF, circle out of reach or law parameter.
+SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path& config_file);
+// The law's name with its gains, for titles and the summary.
+std::string law_name(const SwingLegConfig& c);
+
+}  // namespace quadsim::app

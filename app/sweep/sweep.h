@@ -1,0 +1,159 @@
+// A sweep: one base scenario run at many points of a parameter space.
+//
+// A sweep file (configs/sweeps/*.yaml, docs/sweeps.md) names a base scenario,
+// axes (a --set key with a list of values or a numeric range), how the axes
+// combine, seeds, the summary keys to tabulate and a success criterion.
+// load_sweep() expands it into points and checks every point against the
+// scenario's own schema before anything runs: a point is the base scenario
+// plus --set assignments, so a sweep can only ask for what `quadsim run
+// --set` accepts.
+//
+// Each point runs as its own process (forked by the local pool, or by `quadsim
+// sweep point OUT INDEX...` in a Slurm array task) into OUT/points/<id>/, where
+// id = 4-digit index + '-' + 8 hex digits of the point's resolved config:
+// the same point has the same directory whatever the backend or order, and a
+// changed point a new one.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/schema.h"
+
+namespace quadsim::app {
+
+enum class AxisScale { kLinear, kLog };
+inline const config::Names<AxisScale> kAxisScaleNames{{{AxisScale::kLinear, "linear"}, {AxisScale::kLog, "log"}}};
+
+// count values from `from` to `to` (both included), evenly spaced on the scale.
+struct AxisRange {
+  double from = 0.0;
+  double to = 1.0;
+  int count = 2;
+  AxisScale scale = AxisScale::kLinear;
+  template <class V> void visit(V& v) {
+    v("from", from);
+    v("to", to);
+    v("count", count, config::between(1, 100000));
+    v("scale", scale, kAxisScaleNames);
+  }
+};
+
+// One dimension: a --set key (list indices allowed: locomotion.commands[1].vx_mps)
+// and either a list of YAML values or a numeric range.
+struct SweepAxis {
+  std::string key;
+  std::vector<config::YamlText> values;
+  std::optional<AxisRange> range;
+  template <class V> void visit(V& v) {
+    v("key", key);
+    v("values", values);
+    v("range", range);
+  }
+};
+
+// grid: every combination (first axis slowest); zip: the i-th value of every
+// axis together (equal lengths); random / latin_hypercube: `samples` points
+// drawn with sample_seed (ranges continuous, log-uniform on a log scale;
+// value lists by index; Latin hypercube: one sample per stratum of each axis).
+enum class Combine { kGrid, kZip, kRandom, kLatinHypercube };
+inline const config::Names<Combine> kCombineNames{
+    {{Combine::kGrid, "grid"}, {Combine::kZip, "zip"}, {Combine::kRandom, "random"}, {Combine::kLatinHypercube, "latin_hypercube"}}};
+
+// What an array task asks Slurm for (the command line may override each).
+struct SlurmOptions {
+  std::string partition;        // "" = the cluster's default partition
+  double time_min = 30.0;       // per task
+  int mem_mb = 2048;            // per task
+  int throttle = 0;             // at most this many tasks at once (%N); 0 = no limit
+  int points_per_task = 0;      // points one array task runs, one after another; 0 = chosen (docs/slurm.md)
+  int max_queued_tasks = 0;     // the site's per-user queue limit (MaxSubmitJobs); 0 = half of MaxJobCount
+  template <class V> void visit(V& v) {
+    v("partition", partition);
+    v("time_min", time_min, config::between(1.0, 10080.0));
+    v("mem_mb", mem_mb, config::between(64, 1048576));
+    v("throttle", throttle, config::between(0, 100000));
+    v("points_per_task", points_per_task, config::between(0, 100000));
+    v("max_queued_tasks", max_queued_tasks, config::between(0, 100000000));
+  }
+};
+
+struct SweepPlots {
+  std::string metric;  // heat map and line plots: this summary key (default: the first of metrics)
+  template <class V> void visit(V& v) { v("metric", metric); }
+};
+
+// A plan of more points than this is refused before it is expanded (a typo's
+// grid of 10^9 points would fill memory); max_points: or --max-points raise it.
+inline constexpr int kDefaultMaxPoints = 100000;
+// The most a sweep file or --max-points may allow (every point is checked as a scenario up front).
+inline constexpr int kMaxMaxPoints = 100000000;
+
+// The sweep file, as written.
+struct SweepFile {
+  config::FilePath base;                // the scenario, relative to the sweep file
+  std::vector<std::string> set;         // fixed --set assignments for every point
+  std::vector<SweepAxis> axes;
+  Combine combine = Combine::kGrid;
+  int samples = 0;                      // random / latin_hypercube
+  unsigned sample_seed = 0;
+  config::YamlText seeds;               // a count n (seeds 0..n-1) or a list; unset: the base's seed
+  std::vector<std::string> metrics;     // summary keys for sweep.csv and the plots
+  std::string success;                  // criterion (app/sweep/sweep_expr.h); "" = the run exited 0
+  double timeout_s = 600.0;             // per point, wall clock
+  int max_points = kDefaultMaxPoints;   // a larger plan is refused before it is expanded
+  bool report = false;                  // each point's report.html (else `quadsim report OUT/points/<id>` on demand)
+  SlurmOptions slurm;
+  SweepPlots plots;
+  template <class V> void visit(V& v) {
+    v("base", base);
+    v("set", set);
+    v("axes", axes);
+    v("combine", combine, kCombineNames);
+    v("samples", samples, config::between(0, 1000000));
+    v("sample_seed", sample_seed);
+    v("seeds", seeds);
+    v("metrics", metrics);
+    v("success", success);
+    v("timeout_s", timeout_s, config::between(1.0, 1e6));
+    v("max_points", max_points, config::between(1, kMaxMaxPoints));
+    v("report", report);
+    v("slurm", slurm);
+    v("plots", plots);
+  }
+};
+
+struct SweepPoint {
+  int index = 0;
+  std::vector<std::string> values;     // one per axis, as YAML text
+  unsigned seed = 0;
+  std::vector<std::string> overrides;  // set, then the axes, then seed=: what `quadsim run --set` gets
+  std::string hash;                    // 8 hex digits of the resolved config (FNV-1a 64, folded)
+  double duration_s = 0.0;             // simulated; for the Slurm backend's estimate of a point's wall time
+  std::string id() const;              // "0007-1a2b3c4d"
+};
+
+struct SweepPlan {
+  std::filesystem::path file;         // the sweep file, absolute
+  SweepFile spec;
+  std::vector<std::string> axis_keys;
+  std::vector<SweepPoint> points;
+};
+
+// Reads and expands a sweep file; every point is loaded as a scenario (its
+// keys and ranges checked, its robot and URDF loaded once per robot, its
+// outputs inside its own folder) and the metrics and success criterion are
+// checked against the scenario's summary keys (app/scenarios/summary_schema.h) before
+// this returns. A plan larger than max_points (the file's, or the override)
+// is refused from the axes' sizes, before anything is expanded. Throws
+// InputError naming the sweep file and the axis, value or key at fault.
+SweepPlan load_sweep(const std::filesystem::path& file, std::optional<int> max_points = std::nullopt);
+
+// 64-bit FNV-1a: a stable hash for point identities (std::hash is not stable
+// across library versions).
+std::uint64_t fnv1a64(const std::string& text);
+
+}  // namespace quadsim::app

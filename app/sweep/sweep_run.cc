@@ -1,0 +1,697 @@
+#include "app/sweep/sweep_run.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "app/config/config_io.h"
+#include "app/outputs/output_file.h"
+#include "app/run/run.h"
+#include "app/run/run_common.h"
+#include "app/outputs/summary.h"
+#include "app/scenarios/summary_schema.h"
+#include "app/sweep/sweep_files.h"
+#include "app/sweep/sweep_slurm.h"
+#include "core/input_error.h"
+
+namespace quadsim::app {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+// A point's child exits with this when it cannot redirect its output or outlive its supervisor (before anything runs).
+constexpr int kExitPointSetup = 71;
+
+// The file's text, or nullopt when it cannot be read.
+std::optional<std::string> read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return std::nullopt;
+  return ss.str();
+}
+
+// A JSON file, or nullopt when it is missing or not whole JSON (a point killed mid-write has none).
+std::optional<Json> read_json(const fs::path& file) {
+  const auto text = read_text(file);
+  if (!text) return std::nullopt;
+  Json j = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return std::nullopt;
+  return j;
+}
+
+namespace {
+
+// A JSON value as an error message quotes it, cut to one short line.
+std::string quoted(const Json& value) {
+  constexpr std::size_t kMaxQuote = 60;
+  std::string text = value.dump();
+  if (text.size() > kMaxQuote) text = text.substr(0, kMaxQuote) + "...";
+  return text;
+}
+
+std::string expected(const std::string& key, const Json& value, const std::string& what) {
+  return key + ": value " + quoted(value) + ", expected " + what;
+}
+
+bool is_hash(const Json& v) {
+  return v.is_string() && v.get<std::string>().size() == 8 &&
+         v.get<std::string>().find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+bool is_string_list(const Json& v) {
+  return v.is_array() && std::all_of(v.begin(), v.end(), [](const Json& x) { return x.is_string(); });
+}
+
+// What is wrong with a plan, "" if nothing: every field the workers and the aggregate read.
+std::string plan_problem(const Json& plan) {
+  if (!plan.is_object()) return expected("(top)", plan, "an object (a sweep plan)");
+  for (const char* key : {"sweep_file", "base", "success", "plot_metric"})
+    if (!plan.contains(key) || !plan[key].is_string()) return expected(key, plan.value(key, Json()), "a string");
+  for (const char* key : {"axes", "metrics"})
+    if (!plan.contains(key) || !is_string_list(plan[key])) return expected(key, plan.value(key, Json()), "a list of strings");
+  if (!plan.contains("timeout_s") || !plan["timeout_s"].is_number() || !(plan["timeout_s"].get<double>() > 0.0))
+    return expected("timeout_s", plan.value("timeout_s", Json()), "a number of seconds > 0");
+  // Optional: a plan written before points could skip their report wrote every one.
+  if (plan.contains("report") && !plan["report"].is_boolean()) return expected("report", plan["report"], "true or false");
+  if (!plan.contains("points") || !plan["points"].is_array())
+    return expected("points", plan.value("points", Json()), "a list of points");
+  const std::size_t axes = plan["axes"].size();
+  for (std::size_t i = 0; i < plan["points"].size(); ++i) {
+    const Json& p = plan["points"][i];
+    const std::string where = "points[" + std::to_string(i) + "]";
+    if (!p.is_object()) return expected(where, p, "an object");
+    if (!p.contains("index") || !p["index"].is_number_integer() || p["index"].get<long long>() != static_cast<long long>(i))
+      return expected(where + ".index", p.value("index", Json()), std::to_string(i));
+    if (!p.contains("hash") || !is_hash(p["hash"])) return expected(where + ".hash", p.value("hash", Json()), "8 hex digits");
+    // The id names the point's folder: exactly index and hash, so it cannot climb out of OUT/points.
+    SweepPoint identity;
+    identity.index = static_cast<int>(i);
+    identity.hash = p["hash"].get<std::string>();
+    if (!p.contains("id") || p["id"] != identity.id())
+      return expected(where + ".id", p.value("id", Json()), "'" + identity.id() + "' (index-hash)");
+    if (!p.contains("seed") || !p["seed"].is_number_unsigned())
+      return expected(where + ".seed", p.value("seed", Json()), "a seed (an integer >= 0)");
+    if (!p.contains("values") || !p["values"].is_array() || p["values"].size() != axes)
+      return expected(where + ".values", p.value("values", Json()), "a list of " + std::to_string(axes) + " values (one per axis)");
+    if (!p.contains("overrides") || !is_string_list(p["overrides"]))
+      return expected(where + ".overrides", p.value("overrides", Json()), "a list of --set assignments");
+  }
+  return "";
+}
+
+}  // namespace
+
+Json load_plan(const fs::path& out_dir) {
+  const fs::path file = out_dir / kPlanFile;
+  const auto text = read_text(file);
+  if (!text) throw input_error(file.string(), "(file)", "missing or unreadable; expected the out directory of a quadsim sweep");
+  Json plan = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (plan.is_discarded()) throw input_error(file.string(), "(file)", "not valid JSON (cut short or overwritten); expected a sweep plan");
+  const std::string problem = plan_problem(plan);
+  if (!problem.empty()) throw InputError(file.string() + ": " + problem);
+  return plan;
+}
+
+namespace {
+
+// Statuses that failed for the machine's reasons, not the point's: the next sweep runs them again.
+bool failed_for_the_machine(const Json& record) {
+  const std::string status = record["status"];
+  const int code = record["exit_code"];
+  return status == "output_failed" || status == "video_failed" || (status == "crashed" && code == 128 + SIGKILL) ||
+         (status == "error" && code == kExitPointSetup);
+}
+
+// What is wrong with a whole-JSON point.json, "" if nothing.
+std::string record_problem(const Json& r) {
+  if (!r.is_object()) return expected("(top)", r, "an object (a point record)");
+  if (!r.contains("hash") || !is_hash(r["hash"])) return expected("hash", r.value("hash", Json()), "8 hex digits");
+  for (const char* key : {"interrupted", "summary"})
+    if (!r.contains(key) || !r[key].is_boolean()) return expected(key, r.value(key, Json()), "true or false");
+  static const char* const kStatuses[] = {"ok",           "fell",          "diverged", "timeout", "crashed",
+                                          "bad_input",    "video_failed",  "output_failed", "error", "interrupted"};
+  if (!r.contains("status") || !r["status"].is_string() ||
+      std::none_of(std::begin(kStatuses), std::end(kStatuses), [&](const char* s) { return r["status"] == s; }))
+    return expected("status", r.value("status", Json()), "a point status (ok, fell, diverged, timeout, crashed, ...)");
+  if (!r.contains("exit_code") || !r["exit_code"].is_number_integer())
+    return expected("exit_code", r.value("exit_code", Json()), "an integer");
+  if (!r.contains("wall_s") || !r["wall_s"].is_number()) return expected("wall_s", r.value("wall_s", Json()), "a number");
+  if (!r.contains("reason") || !r["reason"].is_string()) return expected("reason", r.value("reason", Json()), "a string");
+  for (const char* key : {"slurm_array_job_id", "slurm_array_task_id"})
+    if (r.contains(key) && !r[key].is_null() && !r[key].is_string()) return expected(key, r[key], "a string or null");
+  return "";
+}
+
+// What is wrong with a whole-JSON summary.json, "" if nothing: its scenario's keys (app/scenarios/summary_schema.h) typed.
+std::string summary_problem(const Json& s) {
+  if (!s.is_object()) return expected("(top)", s, "an object (a run's summary)");
+  std::optional<ScenarioKind> kind;
+  for (const auto& [k, name] : kScenarioNames.names)
+    if (s.contains("scenario") && s["scenario"] == name) kind = k;
+  if (!kind) return expected("scenario", s.value("scenario", Json()), "stand, locomotion or swing_leg");
+  for (const SummaryKey& key : summary_keys(*kind)) {
+    const Json* v = &s;
+    std::stringstream parts{std::string(key.path)};
+    for (std::string part; v && std::getline(parts, part, '.');)
+      v = v->is_object() && v->contains(part) ? &(*v)[part] : nullptr;
+    if (v && !v->is_null() && !summary_type_matches(key.type, *v))
+      return expected(std::string(key.path), *v, std::string("a ") + std::string(summary_type_name(key.type)));
+  }
+  return "";
+}
+
+}  // namespace
+
+PointRead read_point(const fs::path& out_dir, const Json& plan_point) {
+  PointRead r;
+  const fs::path dir = out_dir / kPointsDir / plan_point["id"].get<std::string>();
+  auto damaged = [&](const std::string& why) {
+    r.state = PointState::kDamaged;
+    r.damage = why;
+    return r;
+  };
+  const fs::path record_file = dir / kPointFile;
+  std::error_code ec;
+  if (!fs::exists(record_file, ec)) return r;
+  const auto text = read_text(record_file);
+  if (!text) return damaged("point.json cannot be read");
+  Json record = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (record.is_discarded()) return damaged("point.json is not valid JSON (cut short or overwritten)");
+  if (const std::string problem = record_problem(record); !problem.empty()) {
+    r.bad_input = record_file.string() + ": " + problem;
+    return damaged("point.json: " + problem);
+  }
+  if (record["hash"] != plan_point["hash"])
+    return damaged("point.json is of another config (hash " + record["hash"].get<std::string>() + ", the plan's " +
+                   plan_point["hash"].get<std::string>() + ")");
+  r.record = std::move(record);
+  if (r.record["interrupted"].get<bool>()) {
+    r.state = PointState::kInterrupted;
+    return r;
+  }
+  if (r.record["summary"].get<bool>()) {
+    const fs::path summary_file = dir / "summary.json";
+    if (!fs::exists(summary_file, ec)) return damaged("summary.json is missing (the run wrote one)");
+    const auto summary_text = read_text(summary_file);
+    if (!summary_text) return damaged("summary.json cannot be read");
+    Json summary = Json::parse(*summary_text, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded()) return damaged("summary.json is not valid JSON (cut short or overwritten)");
+    if (const std::string problem = summary_problem(summary); !problem.empty()) {
+      r.bad_input = summary_file.string() + ": " + problem;
+      return damaged("summary.json: " + problem);
+    }
+    r.summary = std::move(summary);
+  }
+  r.state = failed_for_the_machine(r.record) ? PointState::kRetry : PointState::kDone;
+  return r;
+}
+
+namespace {
+
+// How often the pool looks at its workers and prints progress.
+// Short: a point's wall time, as its supervisor measures it, includes this latency.
+constexpr auto kPoolPoll = std::chrono::milliseconds(2);
+constexpr double kProgressPeriod_s = 1.0;
+constexpr double kProgressQuiet_s = 30.0;
+// A worker asked to stop gets this long to record its point before it is killed.
+constexpr double kStopGrace_s = 10.0;
+// Wall seconds per simulated second of quadsim's slowest scenario (a trot, about 10x real time on one core).
+constexpr double kWallPerSimS = 0.1;
+
+// A YAML value's text as JSON: numbers, bools and strings as such, lists as arrays.
+Json yaml_to_json(const YAML::Node& n) {
+  if (n.IsSequence()) {
+    Json a = Json::array();
+    for (const auto& item : n) a.push_back(yaml_to_json(item));
+    return a;
+  }
+  if (n.IsMap()) {
+    Json o = Json::object();
+    for (const auto& kv : n) o[kv.first.Scalar()] = yaml_to_json(kv.second);
+    return o;
+  }
+  if (!n.IsScalar()) return nullptr;
+  const std::string& s = n.Scalar();
+  if (n.Tag() != "!") {  // unquoted: YAML's own types
+    if (s == "true" || s == "True") return true;
+    if (s == "false" || s == "False") return false;
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(s.c_str(), &end);
+    if (!s.empty() && end == s.c_str() + s.size() && errno == 0) return x;
+  }
+  return s;
+}
+
+Json value_json(const std::string& yaml_text) {
+  try {
+    return yaml_to_json(YAML::Load(yaml_text));
+  } catch (const YAML::Exception&) {
+    return yaml_text;
+  }
+}
+
+Json plan_json(const SweepPlan& plan) {
+  Json j;
+  j["sweep_file"] = plan.file.string();
+  j["base"] = plan.spec.base.path.string();
+  j["quadsim_revision"] = git_revision();
+  j["axes"] = plan.axis_keys;
+  j["metrics"] = plan.spec.metrics;
+  j["success"] = plan.spec.success;
+  j["timeout_s"] = plan.spec.timeout_s;
+  j["plot_metric"] = plan.spec.plots.metric;
+  j["report"] = plan.spec.report;
+  Json points = Json::array();
+  for (const auto& p : plan.points) {
+    Json values = Json::array();
+    for (const auto& v : p.values) values.push_back(value_json(v));
+    points.push_back({{"index", p.index}, {"id", p.id()}, {"hash", p.hash}, {"seed", p.seed},
+                      {"values", values}, {"overrides", p.overrides}});
+  }
+  j["points"] = points;
+  return j;
+}
+
+std::string last_line(const fs::path& file) {
+  const auto text = read_text(file);
+  if (!text) return "";
+  std::istringstream in(*text);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  constexpr std::size_t kMaxReason = 300;
+  if (last.size() > kMaxReason) last = last.substr(0, kMaxReason) + "...";
+  return last;
+}
+
+std::string env_or_empty(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+std::string hms(double s) {
+  const long t = std::lround(std::max(0.0, s));
+  char buffer[32];
+  if (t >= 3600) std::snprintf(buffer, sizeof buffer, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  else std::snprintf(buffer, sizeof buffer, "%ld:%02ld", t / 60, t % 60);
+  return buffer;
+}
+
+// A point's run in flight: a forked child of the supervisor (the sweep's
+// process locally, `sweep point` under Slurm) running `quadsim run` in-process.
+struct PointProcess {
+  int index = -1;
+  int pid = -1;
+  std::chrono::steady_clock::time_point started;
+  bool timed_out = false;    // killed past the sweep's timeout_s
+  bool interrupted = false;  // stopped because the sweep was
+};
+
+fs::path point_dir(const fs::path& out_dir, const Json& plan, int index) {
+  return out_dir / kPointsDir / plan["points"][index]["id"].get<std::string>();
+}
+
+// Forks the point's run. The child (its own process group, so a terminal's
+// Ctrl-C reaches the supervisor only) writes stdout to /dev/null and stderr to
+// run.stderr, runs the point as `quadsim run` would and exits with run's code.
+// A fork, not an exec: the supervisor has already paid for loading quadsim's
+// libraries, which is most of a short point's overhead.
+PointProcess start_point(const fs::path& out_dir, const Json& plan, int index, const PointRunner& runner) {
+  const Json& point = plan["points"][index];
+  const fs::path dir = point_dir(out_dir, plan, index);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError("cannot create " + dir.string() + ": " + ec.message());
+  // A stale record or summary from an interrupted attempt must not describe this one.
+  fs::remove(dir / kPointFile, ec);
+  fs::remove(dir / "summary.json", ec);
+  const std::string base = plan["base"];
+  const std::vector<std::string> overrides = point["overrides"];
+  const bool report = plan.value("report", true);
+  const fs::path err_file = dir / "run.stderr";
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t supervisor = ::getpid();
+  const int pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    // Dies with its supervisor (kill -9 of the sweep): an orphan would run on
+    // unsupervised, holding the sweep's lock (inherited across the fork).
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != supervisor) ::_exit(kExitPointSetup);
+    const int out = ::open("/dev/null", O_WRONLY);
+    const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
+    if (out < 0 || err < 0 || ::dup2(out, STDOUT_FILENO) < 0 || ::dup2(err, STDERR_FILENO) < 0) ::_exit(kExitPointSetup);
+    ::close(out);
+    ::close(err);
+    const int code = runner(base, dir, overrides, report);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::_exit(code);  // not exit(): the supervisor's atexit handlers and buffers are not the child's
+  }
+  return {index, pid, std::chrono::steady_clock::now()};
+}
+
+// How a point ended, as its point.json records it.
+struct PointEnd {
+  int index = -1;
+  int exit_code = -1;
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+};
+
+double cpu_seconds(const struct rusage& usage) {
+  constexpr double kMicro = 1e-6;
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         kMicro * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+// Writes the point's point.json from how its child ended (wait4 status and its CPU time, user + system).
+PointEnd finish_point(const fs::path& out_dir, const Json& plan, const PointProcess& p, int status, double cpu_s) {
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - p.started).count();
+  const Json& point = plan["points"][p.index];
+  const fs::path dir = point_dir(out_dir, plan, p.index);
+  const double timeout_s = plan.value("timeout_s", 600.0);
+  Json record;
+  record["index"] = p.index;
+  record["id"] = point["id"];
+  record["hash"] = point["hash"];
+  record["seed"] = point["seed"];
+  Json axes = Json::object();
+  for (std::size_t a = 0; a < plan["axes"].size(); ++a) axes[plan["axes"][a].get<std::string>()] = point["values"][a];
+  record["axes"] = axes;
+  record["wall_s"] = wall_s;
+  record["cpu_s"] = cpu_s;
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  record["host"] = host;
+  record["quadsim_revision"] = git_revision();
+  const std::string job = env_or_empty("SLURM_ARRAY_JOB_ID").empty() ? env_or_empty("SLURM_JOB_ID")
+                                                                       : env_or_empty("SLURM_ARRAY_JOB_ID");
+  record["slurm_job_id"] = env_or_empty("SLURM_JOB_ID").empty() ? Json(nullptr) : Json(env_or_empty("SLURM_JOB_ID"));
+  record["slurm_array_job_id"] = job.empty() ? Json(nullptr) : Json(job);
+  record["slurm_array_task_id"] = env_or_empty("SLURM_ARRAY_TASK_ID").empty() ? Json(nullptr)
+                                                                              : Json(env_or_empty("SLURM_ARRAY_TASK_ID"));
+  const auto summary = read_json(dir / "summary.json");
+  std::string state, reason;
+  int exit_code = -1;
+  bool interrupted = false;
+  if (p.timed_out) {
+    state = "timeout";
+    exit_code = 128 + SIGKILL;
+    char buffer[96];
+    std::snprintf(buffer, sizeof buffer, "still running after the timeout of %g s; killed", timeout_s);
+    reason = buffer;
+  } else if (p.interrupted || (WIFEXITED(status) && WEXITSTATUS(status) > 128)) {
+    // Stopped by the sweep, or by a signal that was not the sweep's (a Slurm time limit, scancel).
+    state = "interrupted";
+    interrupted = true;
+    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    reason = p.interrupted ? "the sweep was stopped by " + signal_name(stop_signal()) : "stopped by a signal";
+  } else if (WIFSIGNALED(status)) {
+    state = "crashed";
+    exit_code = 128 + WTERMSIG(status);
+    reason = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  } else {
+    exit_code = WEXITSTATUS(status);
+    switch (exit_code) {
+      case 0: state = "ok"; break;
+      case 2: state = "bad_input"; break;
+      case 3: state = "diverged"; break;
+      case 4: state = "fell"; break;
+      case 5: state = "video_failed"; break;
+      case 6: state = "output_failed"; break;
+      default: state = "error"; break;
+    }
+    if (exit_code == 4 && summary && (*summary)["fell_at_s"].is_number()) {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "fell at t = %.3f s", (*summary)["fell_at_s"].get<double>());
+      reason = buffer;
+    } else if (exit_code == 3 && summary && (*summary)["diverged_at_s"].is_number()) {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "diverged at t = %.4f s: ", (*summary)["diverged_at_s"].get<double>());
+      reason = buffer + summary->value("diverged_where", std::string());
+    } else if (exit_code == kExitPointSetup) {
+      reason = "could not open " + (dir / "run.stderr").string();
+    } else if (exit_code != 0) {
+      reason = last_line(dir / "run.stderr");
+    }
+  }
+  record["status"] = state;
+  record["exit_code"] = exit_code;
+  record["interrupted"] = interrupted;
+  record["reason"] = reason;
+  record["summary"] = summary.has_value();
+  write_file_atomically(dir / kPointFile, record.dump(2) + "\n");
+  return {p.index, exit_code, wall_s, cpu_s};
+}
+
+// Supervises running points until all have ended: past timeout_s a point is
+// killed (its process group); on a stop signal each gets SIGTERM (its run
+// stops at the next step and writes an interrupted summary) and, past
+// kStopGrace_s, SIGKILL. Calls on_end for each that ended (after point.json).
+class PointSupervisor {
+ public:
+  PointSupervisor(const fs::path& out_dir, const Json& plan) : out_dir_(out_dir), plan_(plan) {
+    timeout_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(plan.value("timeout_s", 600.0)));
+  }
+  void add(PointProcess p) { running_.push_back(p); }
+  std::size_t running() const { return running_.size(); }
+  // One look at every point; returns those that ended (their point.json written).
+  std::vector<PointEnd> poll() {
+    const auto now = std::chrono::steady_clock::now();
+    if (stop_signal() != 0 && !stopping_) {
+      stopping_ = true;
+      stop_deadline_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(kStopGrace_s));
+      for (auto& p : running_) {
+        p.interrupted = true;
+        ::kill(-p.pid, SIGTERM);
+      }
+    }
+    std::vector<PointEnd> ended;
+    for (std::size_t i = 0; i < running_.size();) {
+      PointProcess& p = running_[i];
+      if (!p.timed_out && !p.interrupted && now - p.started > timeout_) {
+        p.timed_out = true;
+        ::kill(-p.pid, SIGKILL);
+      }
+      if (stopping_ && now > stop_deadline_) ::kill(-p.pid, SIGKILL);
+      int status = 0;
+      struct rusage usage {};
+      const int r = ::wait4(p.pid, &status, WNOHANG, &usage);
+      if (r == p.pid) {
+        ended.push_back(finish_point(out_dir_, plan_, p, status, cpu_seconds(usage)));
+        running_.erase(running_.begin() + static_cast<long>(i));
+      } else {
+        ++i;
+      }
+    }
+    return ended;
+  }
+
+ private:
+  fs::path out_dir_;
+  const Json& plan_;
+  std::vector<PointProcess> running_;
+  std::chrono::steady_clock::duration timeout_{};
+  bool stopping_ = false;
+  std::chrono::steady_clock::time_point stop_deadline_;
+};
+
+// The local pool: at most `jobs` points at a time, each a forked child.
+void run_local(const fs::path& out_dir, const std::vector<int>& todo, const SweepOptions& options, SweepOutcome& outcome,
+               const Json& plan) {
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  PointSupervisor supervisor(out_dir, plan);
+  std::size_t next = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_print = start - std::chrono::hours(1);
+  double busy_s = 0.0;  // summed wall time of finished points, for the ETA
+  int finished = 0;
+  int printed_finished = -1;
+  auto print_progress = [&](bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    // On each finished point (at most once a second), else every kProgressQuiet_s.
+    const double since = std::chrono::duration<double>(now - last_print).count();
+    const bool news = finished != printed_finished && since >= kProgressPeriod_s;
+    if (options.quiet || (!force && !news && since < kProgressQuiet_s)) return;
+    last_print = now;
+    printed_finished = finished;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const int left = static_cast<int>(todo.size()) - finished;
+    std::string eta = "?";
+    if (finished > 0) eta = hms(busy_s / finished * left / std::min<double>(jobs, std::max(1, left)));
+    std::fprintf(stderr, "sweep: %d/%zu points done (%d failed, %zu running, %d already done), %s elapsed, ETA %s\n",
+                 finished, todo.size(), outcome.failed, supervisor.running(), outcome.skipped, hms(elapsed).c_str(),
+                 left == 0 ? "0:00" : eta.c_str());
+  };
+  while (next < todo.size() || supervisor.running() > 0) {
+    while (stop_signal() == 0 && next < todo.size() && static_cast<int>(supervisor.running()) < jobs)
+      supervisor.add(start_point(out_dir, plan, todo[next++], options.runner));
+    for (const PointEnd& end : supervisor.poll()) {
+      ++finished;
+      ++outcome.ran;
+      busy_s += end.wall_s;
+      if (end.exit_code != 0) ++outcome.failed;
+    }
+    if (stop_signal() != 0 && supervisor.running() == 0) break;
+    print_progress(false);
+    std::this_thread::sleep_for(kPoolPoll);
+  }
+  print_progress(true);
+  outcome.interrupted_by = stop_signal();
+  outcome.points_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// How two plans differ, "" if they are the same plan (the revision and the sweep file's path aside).
+std::string plan_difference(const Json& old, const Json& now) {
+  for (const char* key : {"axes", "metrics", "success", "plot_metric", "timeout_s"})
+    if (old[key] != now[key]) return std::string(key) + " " + quoted(old[key]) + " there, " + quoted(now[key]) + " here";
+  const Json& a = old["points"];
+  const Json& b = now["points"];
+  if (a.size() != b.size()) return std::to_string(a.size()) + " points there, " + std::to_string(b.size()) + " here";
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i]["id"] != b[i]["id"] || a[i]["overrides"] != b[i]["overrides"])
+      return "point " + std::to_string(i) + " is " + a[i]["id"].get<std::string>() + " there, " + b[i]["id"].get<std::string>() +
+             " here";
+  return "";
+}
+
+}  // namespace
+
+std::string describe_points(const SweepPlan& plan) {
+  std::string text;
+  for (const auto& p : plan.points) {
+    text += p.id();
+    for (std::size_t a = 0; a < p.values.size(); ++a) text += "  " + plan.axis_keys[a] + "=" + p.values[a];
+    text += "  seed=" + std::to_string(p.seed) + "\n";
+  }
+  return text;
+}
+
+int run_points(const fs::path& out_dir, const std::vector<int>& indices, const PointRunner& runner) {
+  const Json plan = load_plan(out_dir);
+  const Json& points = plan["points"];
+  for (const int index : indices)
+    if (index < 0 || index >= static_cast<int>(points.size()))
+      throw input_error((out_dir / kPlanFile).string(), "points",
+                        "no point " + std::to_string(index) + "; expected 0 to " + std::to_string(points.size() - 1));
+  install_stop_signals();
+  // One after another (a task has one CPU); a stop leaves the rest not run, for the next sweep to submit.
+  for (const int index : indices) {
+    if (stop_signal() != 0) break;
+    PointSupervisor supervisor(out_dir, plan);
+    supervisor.add(start_point(out_dir, plan, index, runner));
+    std::vector<PointEnd> ended;
+    while ((ended = supervisor.poll()).empty()) std::this_thread::sleep_for(kPoolPoll);
+    // One line a point on the task's stdout (its Slurm output file): which point ran, how it ended.
+    std::printf("sweep point %s: exit %d, %.3f s\n", points[index]["id"].get<std::string>().c_str(), ended.front().exit_code,
+                ended.front().wall_s);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options) {
+  SweepOutcome outcome;
+  outcome.points = static_cast<int>(plan.points.size());
+  const fs::path out_dir = fs::absolute(options.out_dir).lexically_normal();
+  const bool earlier = fs::exists(out_dir / kPlanFile);
+  if (options.resume && !earlier)
+    throw input_error("command line", "--resume", "'" + out_dir.string() + "' holds no earlier sweep (no plan.json)");
+  const Json plan_j = plan_json(plan);
+  // Only the same plan resumes: another would replace the table and mix its points with the old ones.
+  if (earlier) {
+    const std::string afresh = "; to start afresh, remove it (rm -r '" + out_dir.string() + "') or choose another --out";
+    Json old;
+    try {
+      old = load_plan(out_dir);
+    } catch (const InputError& e) {
+      throw input_error("command line", "--out", "'" + out_dir.string() + "' holds a plan.json that is not a whole sweep plan (" +
+                                                     e.what() + ")" + afresh);
+    }
+    const std::string difference = plan_difference(old, plan_j);
+    if (!difference.empty())
+      throw input_error("command line", "--out", "'" + out_dir.string() + "' holds another sweep's plan (" + difference +
+                                                     "); the same plan resumes there" + afresh);
+  }
+  if (options.backend == SweepBackend::kSlurm) check_slurm_submission(out_dir, plan, options);
+  // The sweep holds its directory; each point's run holds its own.
+  OutDirLock lock(out_dir);
+  write_file_atomically(out_dir / kPlanFile, plan_j.dump(1) + "\n");
+  std::vector<int> todo;
+  int retries = 0;
+  double done_wall_s = 0.0;  // of the points done, for the Slurm backend's estimate of a point's wall time
+  for (const Json& p : plan_j["points"]) {
+    const PointRead read = read_point(out_dir, p);
+    if (!needs_run(read)) {
+      ++outcome.skipped;
+      done_wall_s += read.record["wall_s"].get<double>();
+      continue;
+    }
+    todo.push_back(p["index"].get<int>());
+    retries += read.state == PointState::kRetry;
+    if (read.state == PointState::kDamaged && !options.quiet)
+      std::fprintf(stderr, "sweep: point %s is damaged (%s); running it again\n", p["id"].get<std::string>().c_str(),
+                   read.damage.c_str());
+  }
+  // A point to run drops its old record now: until it runs again it is missing, never its old result.
+  for (const int i : todo) {
+    std::error_code ec;
+    fs::remove(out_dir / kPointsDir / plan.points[i].id() / kPointFile, ec);
+  }
+  const std::string again = retries > 0 ? ", " + std::to_string(retries) + " of them again: failed for the machine's reasons" : "";
+  if (!options.quiet)
+    std::fprintf(stderr, "sweep: %d points, %d already done, %zu to run%s (%s) into %s\n", outcome.points, outcome.skipped,
+                 todo.size(), again.c_str(), options.backend == SweepBackend::kLocal ? "local" : "slurm", out_dir.c_str());
+  if (options.backend == SweepBackend::kLocal) {
+    if (!todo.empty()) run_local(out_dir, todo, options, outcome, plan_j);
+  } else {
+    if (!todo.empty()) {
+      // A point's wall time: the mean of those done, else their simulated time at quadsim's slowest pace.
+      double point_wall_s = 0.0;
+      if (outcome.skipped > 0) {
+        point_wall_s = done_wall_s / outcome.skipped;
+      } else {
+        for (const int i : todo) point_wall_s += plan.points[i].duration_s * kWallPerSimS / static_cast<double>(todo.size());
+      }
+      const std::vector<std::string> jobs = submit_slurm_arrays(out_dir, plan, todo, options, point_wall_s);
+      for (const auto& j : jobs) outcome.slurm_job_id += (outcome.slurm_job_id.empty() ? "" : ",") + j;
+      if (!options.wait) return outcome;
+      wait_slurm_arrays(out_dir, jobs, todo, options);
+      outcome.interrupted_by = stop_signal();
+      outcome.ran = static_cast<int>(todo.size());
+      for (const int i : todo) {
+        const PointRead read = read_point(out_dir, plan_j["points"][i]);
+        const bool ended = read.state == PointState::kDone || read.state == PointState::kRetry;
+        if (!ended || read.record["exit_code"] != 0) ++outcome.failed;
+      }
+    }
+  }
+  aggregate_sweep(out_dir, options.quiet);
+  // A stop during the aggregate (its plot script killed) is an interrupted sweep too.
+  if (outcome.interrupted_by == 0) outcome.interrupted_by = stop_signal();
+  return outcome;
+}
+
+}  // namespace quadsim::app
