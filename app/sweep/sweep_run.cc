@@ -9,7 +9,9 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include <fcntl.h>
@@ -232,8 +234,6 @@ constexpr double kProgressPeriod_s = 1.0;
 constexpr double kProgressQuiet_s = 30.0;
 // A worker asked to stop gets this long to record its point before it is killed.
 constexpr double kStopGrace_s = 10.0;
-// Wall seconds per simulated second of quadsim's slowest scenario (a trot, about 10x real time on one core).
-constexpr double kWallPerSimS = 0.1;
 
 // A YAML value's text as JSON: numbers, bools and strings as such, lists as arrays.
 Json yaml_to_json(const YAML::Node& n) {
@@ -577,7 +577,32 @@ std::string plan_difference(const Json& old, const Json& now) {
   return "";
 }
 
+// The local backend: the pool above.
+class LocalPool : public PointBackend {
+ public:
+  explicit LocalPool(const SweepOptions& options) : options_(options) {}
+  const char* name() const override { return "local"; }
+  void check(const fs::path&, const SweepPlan&) const override {}
+  bool run(const PointsToRun& points, SweepOutcome& outcome) override {
+    run_local(points.out_dir, points.todo, options_, outcome, points.plan_json);
+    return true;
+  }
+
+ private:
+  const SweepOptions& options_;
+};
+
 }  // namespace
+
+std::unique_ptr<PointBackend> make_point_backend(const SweepOptions& options) {
+  switch (options.backend) {
+    case SweepBackend::kLocal:
+      return std::make_unique<LocalPool>(options);
+    case SweepBackend::kSlurm:
+      return make_slurm_backend(options);
+  }
+  throw std::logic_error("make_point_backend: a SweepBackend without a backend");
+}
 
 std::string describe_points(const SweepPlan& plan) {
   std::string text;
@@ -635,7 +660,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options) {
       throw input_error("command line", "--out", "'" + out_dir.string() + "' holds another sweep's plan (" + difference +
                                                      "); the same plan resumes there" + afresh);
   }
-  if (options.backend == SweepBackend::kSlurm) check_slurm_submission(out_dir, plan, options);
+  const std::unique_ptr<PointBackend> backend = make_point_backend(options);
+  backend->check(out_dir, plan);
   // The sweep holds its directory; each point's run holds its own.
   OutDirLock lock(out_dir);
   write_file_atomically(out_dir / kPlanFile, plan_j.dump(1) + "\n");
@@ -663,30 +689,10 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   const std::string again = retries > 0 ? ", " + std::to_string(retries) + " of them again: failed for the machine's reasons" : "";
   if (!options.quiet)
     std::fprintf(stderr, "sweep: %d points, %d already done, %zu to run%s (%s) into %s\n", outcome.points, outcome.skipped,
-                 todo.size(), again.c_str(), options.backend == SweepBackend::kLocal ? "local" : "slurm", out_dir.c_str());
-  if (options.backend == SweepBackend::kLocal) {
-    if (!todo.empty()) run_local(out_dir, todo, options, outcome, plan_j);
-  } else {
-    if (!todo.empty()) {
-      // A point's wall time: the mean of those done, else their simulated time at quadsim's slowest pace.
-      double point_wall_s = 0.0;
-      if (outcome.skipped > 0) {
-        point_wall_s = done_wall_s / outcome.skipped;
-      } else {
-        for (const int i : todo) point_wall_s += plan.points[i].duration_s * kWallPerSimS / static_cast<double>(todo.size());
-      }
-      const std::vector<std::string> jobs = submit_slurm_arrays(out_dir, plan, todo, options, point_wall_s);
-      for (const auto& j : jobs) outcome.slurm_job_id += (outcome.slurm_job_id.empty() ? "" : ",") + j;
-      if (!options.wait) return outcome;
-      wait_slurm_arrays(out_dir, jobs, todo, options);
-      outcome.interrupted_by = stop_signal();
-      outcome.ran = static_cast<int>(todo.size());
-      for (const int i : todo) {
-        const PointRead read = read_point(out_dir, plan_j["points"][i]);
-        const bool ended = read.state == PointState::kDone || read.state == PointState::kRetry;
-        if (!ended || read.record["exit_code"] != 0) ++outcome.failed;
-      }
-    }
+                 todo.size(), again.c_str(), backend->name(), out_dir.c_str());
+  if (!todo.empty()) {
+    const PointsToRun points{out_dir, plan, plan_j, todo, outcome.skipped > 0 ? done_wall_s / outcome.skipped : 0.0};
+    if (!backend->run(points, outcome)) return outcome;
   }
   aggregate_sweep(out_dir, options.quiet);
   // A stop during the aggregate (its plot script killed) is an interrupted sweep too.

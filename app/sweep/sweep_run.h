@@ -1,5 +1,5 @@
-// Running a sweep: its out directory, the point supervisor, the local pool,
-// the Slurm backend and the aggregate.
+// Running a sweep: its out directory, the point supervisor, the local pool
+// (one of the two PointBackends, app/sweep/point_backend.h) and the aggregate.
 //
 // OUT/
 //   plan.json            the expanded points (what `sweep point` runs; written first)
@@ -20,20 +20,10 @@
 #include <vector>
 
 #include "app/sweep/sweep.h"
+#include "app/sweep/point_backend.h"
 #include "app/sweep/sweep_options.h"
 
 namespace quadsim::app {
-
-// What a sweep did, for its exit code and its last line.
-struct SweepOutcome {
-  int points = 0;
-  int skipped = 0;     // already done
-  int ran = 0;
-  int failed = 0;      // ran and exited non-zero (fell, diverged, crashed, timed out)
-  int interrupted_by = 0;  // the stop signal that ended the sweep, 0 if none
-  std::string slurm_job_id;  // slurm backend
-  double points_wall_s = 0.0;  // local: from the first point's start to the last one's end (no aggregate)
-};
 
 // Writes plan.json, runs the points that are not done (locally, or submits
 // them to Slurm), and aggregates (local, or slurm with wait). Throws

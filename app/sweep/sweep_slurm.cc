@@ -326,4 +326,47 @@ void wait_slurm_arrays(const fs::path& out_dir, const std::vector<std::string>& 
   }
 }
 
+namespace {
+
+// Wall seconds per simulated second of quadsim's slowest scenario (a trot, about 10x real time on one core).
+constexpr double kWallPerSimS = 0.1;
+
+class SlurmArrays : public PointBackend {
+ public:
+  explicit SlurmArrays(const SweepOptions& options) : options_(options) {}
+  const char* name() const override { return "slurm"; }
+  void check(const fs::path& out_dir, const SweepPlan& plan) const override {
+    check_slurm_submission(out_dir, plan, options_);
+  }
+  bool run(const PointsToRun& points, SweepOutcome& outcome) override {
+    // A point's wall time: the mean of those done, else their simulated time at quadsim's slowest pace.
+    double point_wall_s = points.done_wall_s_mean;
+    if (point_wall_s <= 0.0) {
+      for (const int i : points.todo)
+        point_wall_s += points.plan.points[i].duration_s * kWallPerSimS / static_cast<double>(points.todo.size());
+    }
+    const std::vector<std::string> jobs = submit_slurm_arrays(points.out_dir, points.plan, points.todo, options_, point_wall_s);
+    for (const auto& j : jobs) outcome.slurm_job_id += (outcome.slurm_job_id.empty() ? "" : ",") + j;
+    if (!options_.wait) return false;
+    wait_slurm_arrays(points.out_dir, jobs, points.todo, options_);
+    outcome.interrupted_by = stop_signal();
+    outcome.ran = static_cast<int>(points.todo.size());
+    for (const int i : points.todo) {
+      const PointRead read = read_point(points.out_dir, points.plan_json["points"][i]);
+      const bool ended = read.state == PointState::kDone || read.state == PointState::kRetry;
+      if (!ended || read.record["exit_code"] != 0) ++outcome.failed;
+    }
+    return true;
+  }
+
+ private:
+  const SweepOptions& options_;
+};
+
+}  // namespace
+
+std::unique_ptr<PointBackend> make_slurm_backend(const SweepOptions& options) {
+  return std::make_unique<SlurmArrays>(options);
+}
+
 }  // namespace quadsim::app

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "app/sweep/sweep.h"
+#include "app/sweep/point_backend.h"
 #include "app/sweep/sweep_options.h"
 
 namespace quadsim::app {
@@ -80,5 +81,9 @@ std::vector<std::string> submit_slurm_arrays(const std::filesystem::path& out_di
 // keeps failing.
 void wait_slurm_arrays(const std::filesystem::path& out_dir, const std::vector<std::string>& job_ids,
                        const std::vector<int>& todo, const SweepOptions& options);
+
+// The Slurm backend (app/sweep/point_backend.h): checks, then submits the
+// points as arrays of batched tasks; with options.wait, waits for them.
+std::unique_ptr<PointBackend> make_slurm_backend(const SweepOptions& options);
 
 }  // namespace quadsim::app
