@@ -28,10 +28,10 @@ struct ActuatorsConfig {
   // motor only: replaces the robot's motor torque_limit_Nm (the current limit), per joint.
   std::optional<Vec3> torque_limit_Nm;
   template <class V> void visit(V& v) {
-    v("model", model, kActuatorModelNames);
-    v("latency_s", latency_s, config::between(0.0, 1.0));
-    v("loop_rate_hz", loop_rate_hz, config::between(1.0, 1e5));
-    v("torque_limit_Nm", torque_limit_Nm, config::positive());
+    v("model", model, kActuatorModelNames, "ideal: the robot's limits clamp the command; motor: the robot's motor section");
+    v("latency_s", latency_s, config::between(0.0, 1.0), "the command reaches the motors this much later (rounded to physics steps)");
+    v("loop_rate_hz", loop_rate_hz, config::between(1.0, 1e5), "rate of the low-level PD loop; unset: every physics step");
+    v("torque_limit_Nm", torque_limit_Nm, config::positive(), "motor: replaces the robot's motor torque_limit_Nm, per joint");
   }
 };
 

@@ -161,7 +161,7 @@ double ConfigReader::number(const char* key, const YAML::Node& node, Range r) co
   return x;
 }
 
-void ConfigReader::operator()(const char* key, double& x, Range r) {
+void ConfigReader::field(const char* key, double& x, Range r) {
   if (const YAML::Node n = take(key)) x = number(key, n, r);
 }
 
@@ -182,15 +182,15 @@ I ConfigReader::integer(const char* key, const YAML::Node& n, Range r) const {
   return static_cast<I>(v);
 }
 
-void ConfigReader::operator()(const char* key, int& x, Range r) {
+void ConfigReader::field(const char* key, int& x, Range r) {
   if (const YAML::Node n = take(key)) x = integer<int>(key, n, r);
 }
 
-void ConfigReader::operator()(const char* key, unsigned& x, Range r) {
+void ConfigReader::field(const char* key, unsigned& x, Range r) {
   if (const YAML::Node n = take(key)) x = integer<unsigned>(key, n, r);
 }
 
-void ConfigReader::operator()(const char* key, bool& x) {
+void ConfigReader::field(const char* key, bool& x) {
   const YAML::Node n = take(key);
   if (!n) return;
   try {
@@ -200,7 +200,7 @@ void ConfigReader::operator()(const char* key, bool& x) {
   }
 }
 
-void ConfigReader::operator()(const char* key, std::string& x) {
+void ConfigReader::field(const char* key, std::string& x) {
   const YAML::Node n = take(key);
   if (!n) return;
   if (!n.IsScalar()) throw error(key, n, "expected a string");
@@ -210,7 +210,7 @@ void ConfigReader::operator()(const char* key, std::string& x) {
   x = n.Scalar();
 }
 
-void ConfigReader::operator()(const char* key, std::string& x, const Choice& choice) {
+void ConfigReader::field(const char* key, std::string& x, const Choice& choice) {
   const YAML::Node n = take(key);
   if (!n) return;
   std::string allowed;
@@ -221,7 +221,7 @@ void ConfigReader::operator()(const char* key, std::string& x, const Choice& cho
   x = n.Scalar();
 }
 
-void ConfigReader::operator()(const char* key, FilePath& x) {
+void ConfigReader::field(const char* key, FilePath& x) {
   const YAML::Node n = take(key);
   if (!n || n.IsNull()) return;  // null: unset (how ConfigWriter writes an unset path)
   if (!n.IsScalar()) throw error(key, n, "expected a file path");
@@ -241,7 +241,7 @@ void ConfigReader::operator()(const char* key, FilePath& x) {
     throw error_at(join(key), "path '" + printable(x.path.string()) + "' is not valid UTF-8 (" + bad + ")");
 }
 
-void ConfigReader::operator()(const char* key, Vec3& x, Range r) {
+void ConfigReader::field(const char* key, Vec3& x, Range r) {
   const YAML::Node n = take(key);
   if (!n) return;
   if (!n.IsSequence() || n.size() != 3) throw error(key, n, "expected a list of 3 numbers");
@@ -273,7 +273,7 @@ bool ConfigReader::present(const char* key) {
   return true;
 }
 
-void ConfigReader::operator()(const char* key, std::vector<double>& x, Range r) {
+void ConfigReader::field(const char* key, std::vector<double>& x, Range r) {
   const YAML::Node n = take(key);
   if (!n) return;
   if (!n.IsSequence()) throw error(key, n, "expected a list of numbers");
@@ -284,7 +284,7 @@ void ConfigReader::operator()(const char* key, std::vector<double>& x, Range r) 
   }
 }
 
-void ConfigReader::operator()(const char* key, std::vector<std::string>& x) {
+void ConfigReader::field(const char* key, std::vector<std::string>& x) {
   const YAML::Node n = take(key);
   if (!n) return;
   if (!n.IsSequence()) throw error(key, n, "expected a list of strings");
@@ -305,13 +305,13 @@ std::string flow_text(const YAML::Node& node) {
   return out.c_str();
 }
 
-void ConfigReader::operator()(const char* key, YamlText& x) {
+void ConfigReader::field(const char* key, YamlText& x) {
   const YAML::Node n = take(key);
   if (!n) return;
   x.text = flow_text(n);
 }
 
-void ConfigReader::operator()(const char* key, std::vector<YamlText>& x) {
+void ConfigReader::field(const char* key, std::vector<YamlText>& x) {
   const YAML::Node n = take(key);
   if (!n) return;
   if (!n.IsSequence()) throw error(key, n, "expected a list of values");

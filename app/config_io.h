@@ -60,18 +60,25 @@ class ConfigReader {
   static void read_file(const std::filesystem::path& file, T& out, const YAML::Node& root,
                         const std::vector<std::string>* overridden = nullptr);
 
-  void operator()(const char* key, double& x, Range r = any());
-  void operator()(const char* key, int& x, Range r = any());
-  void operator()(const char* key, unsigned& x, Range r = any());
-  void operator()(const char* key, bool& x);
-  void operator()(const char* key, std::string& x);
-  void operator()(const char* key, std::string& x, const Choice& choice);
-  void operator()(const char* key, FilePath& x);
-  void operator()(const char* key, Vec3& x, Range r = any());
+  // v(key, field, constraints..., doc): the doc string is for app/schema_doc.h, not for reading.
+  template <typename T, typename... A>
+  void operator()(const char* key, T& x, const A&... a) {
+    without_doc([&](const auto&... c) { field(key, x, c...); }, a...);
+  }
+
+  // One field of each type (what operator() calls).
+  void field(const char* key, double& x, Range r = any());
+  void field(const char* key, int& x, Range r = any());
+  void field(const char* key, unsigned& x, Range r = any());
+  void field(const char* key, bool& x);
+  void field(const char* key, std::string& x);
+  void field(const char* key, std::string& x, const Choice& choice);
+  void field(const char* key, FilePath& x);
+  void field(const char* key, Vec3& x, Range r = any());
   // A fixed-size matrix as a list of rows() * cols() numbers, row by row.
   template <int R, int C>
     requires(R * C != 3 || C != 1)
-  void operator()(const char* key, Eigen::Matrix<double, R, C>& x, Range r = any()) {
+  void field(const char* key, Eigen::Matrix<double, R, C>& x, Range r = any()) {
     double v[R * C];
     if (!numbers(key, v, R * C, r)) return;
     for (int i = 0; i < R; ++i)
@@ -79,39 +86,39 @@ class ConfigReader {
   }
   // Absent or null: unset (the default then comes from elsewhere, e.g. the robot model).
   template <typename T, typename... Constraint>
-  void operator()(const char* key, std::optional<T>& x, const Constraint&... c) {
+  void field(const char* key, std::optional<T>& x, const Constraint&... c) {
     if (!present(key)) {
       x.reset();
       return;
     }
     T value{};
     if (x) value = *x;
-    (*this)(key, value, c...);
+    field(key, value, c...);
     x = value;
   }
-  void operator()(const char* key, std::vector<double>& x, Range r = any());
-  void operator()(const char* key, std::vector<std::string>& x);
-  void operator()(const char* key, YamlText& x);
+  void field(const char* key, std::vector<double>& x, Range r = any());
+  void field(const char* key, std::vector<std::string>& x);
+  void field(const char* key, YamlText& x);
   // A list of YAML values of any shape.
-  void operator()(const char* key, std::vector<YamlText>& x);
+  void field(const char* key, std::vector<YamlText>& x);
   // An enum, written in YAML as one of its names.
   template <typename E>
     requires std::is_enum_v<E>
-  void operator()(const char* key, E& x, const Names<E>& names) {
+  void field(const char* key, E& x, const Names<E>& names) {
     Choice choice;
     std::string text;
     for (const auto& [value, name] : names.names) {
       choice.allowed.emplace_back(name);
       if (value == x) text = name;
     }
-    (*this)(key, text, choice);
+    field(key, text, choice);
     for (const auto& [value, name] : names.names)
       if (text == name) x = value;
   }
 
   template <typename T>
     requires requires(T t, ConfigReader& r) { t.visit(r); }
-  void operator()(const char* key, T& section) {
+  void field(const char* key, T& section) {
     const YAML::Node child = take(key);
     if (!child) return;
     if (!child.IsMap()) throw error(key, child, "expected a mapping");
@@ -122,7 +129,7 @@ class ConfigReader {
 
   template <typename T>
     requires requires(T t, ConfigReader& r) { t.visit(r); }
-  void operator()(const char* key, std::vector<T>& items) {
+  void field(const char* key, std::vector<T>& items) {
     const YAML::Node child = take(key);
     if (!child) return;
     if (!child.IsSequence()) throw error(key, child, "expected a list");
@@ -170,20 +177,25 @@ class ConfigWriter {
  public:
   explicit ConfigWriter(YAML::Emitter& out) : out_(out) {}
 
+  template <typename T, typename... A>
+  void operator()(const char* key, const T& x, const A&... a) {
+    without_doc([&](const auto&... c) { put(key, x, c...); }, a...);
+  }
+
+ private:
   template <typename T, typename... Constraint>
-  void operator()(const char* key, const T& x, const Constraint&...) {
+  void put(const char* key, const T& x, const Constraint&...) {
     out_ << YAML::Key << key << YAML::Value;
     write(x);
   }
   template <typename E>
     requires std::is_enum_v<E>
-  void operator()(const char* key, const E& x, const Names<E>& names) {
+  void put(const char* key, const E& x, const Names<E>& names) {
     out_ << YAML::Key << key << YAML::Value;
     for (const auto& [value, name] : names.names)
       if (value == x) write(std::string(name));
   }
 
- private:
   void write(double x) { out_ << x; }
   void write(int x) { out_ << x; }
   void write(unsigned x) { out_ << x; }

@@ -40,12 +40,12 @@ struct FaultConfig {
   FaultType type = FaultType::kLimp;
   double value = 0.0;  // torque_factor: the factor; imu_bias: rad/s; unused by the others
   template <class V> void visit(V& v) {
-    v("t_s", t_s, config::non_negative());
-    v("duration_s", duration_s, config::positive());
-    v("joint", joint);
-    v("sensor", sensor);
-    v("type", type, kFaultTypeNames);
-    v("value", value, config::between(-100.0, 100.0));
+    v("t_s", t_s, config::non_negative(), "the fault begins");
+    v("duration_s", duration_s, config::positive(), "how long it lasts (default: until the run ends)");
+    v("joint", joint, "limp, locked, torque_factor, encoder_freeze, encoder_dropout: the URDF joint it acts on");
+    v("sensor", sensor, "imu_bias, contact_stuck_on, contact_stuck_off: imu or <leg>_contact");
+    v("type", type, kFaultTypeNames, "what goes wrong");
+    v("value", value, config::between(-100.0, 100.0), "torque_factor, imu_bias: the torque factor, or the gyro bias step in rad/s");
   }
 };
 

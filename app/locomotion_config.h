@@ -20,10 +20,10 @@ struct GaitFile {
   std::vector<std::string> initial_state;  // "swing" or "stance"
   double stance_duration_s = 0.3;
   template <class V> void visit(V& v) {
-    v("duty_factor", duty_factor, config::between(0.01, 1.0));
-    v("initial_phase", initial_phase, config::Range{0.0, 1.0, false, true});
-    v("initial_state", initial_state);
-    v("stance_duration_s", stance_duration_s, config::between(0.05, 5.0));
+    v("duty_factor", duty_factor, config::between(0.01, 1.0), "fraction of the cycle each leg is in stance (FR, FL, RR, RL)");
+    v("initial_phase", initial_phase, config::Range{0.0, 1.0, false, true}, "phase of each leg at the start, a fraction of the cycle");
+    v("initial_state", initial_state, "each leg's state at the start: swing or stance");
+    v("stance_duration_s", stance_duration_s, config::between(0.05, 5.0), "duration of a stance");
   }
 };
 
@@ -39,12 +39,12 @@ struct CommandSegment {
   double body_height_m = 0.0;  // 0: locomotion.body_height_m (or the robot's nominal)
   double body_pitch_rad = 0.0; // desired body pitch (positive: nose down)
   template <class V> void visit(V& v) {
-    v("t_s", t_s, config::non_negative());
-    v("vx_mps", vx_mps, config::between(-3.0, 3.0));
-    v("vy_mps", vy_mps, config::between(-3.0, 3.0));
-    v("wz_rps", wz_rps, config::between(-5.0, 5.0));
-    v("body_height_m", body_height_m, config::between(0.0, 0.6));
-    v("body_pitch_rad", body_pitch_rad, config::between(-0.3, 0.3));
+    v("t_s", t_s, config::non_negative(), "the segment starts at this time (and lasts until the next)");
+    v("vx_mps", vx_mps, config::between(-3.0, 3.0), "forward velocity command, heading frame");
+    v("vy_mps", vy_mps, config::between(-3.0, 3.0), "sideways velocity command, heading frame");
+    v("wz_rps", wz_rps, config::between(-5.0, 5.0), "yaw rate command");
+    v("body_height_m", body_height_m, config::between(0.0, 0.6), "base height; 0: locomotion.body_height_m (or the robot's nominal)");
+    v("body_pitch_rad", body_pitch_rad, config::between(-0.3, 0.3), "desired body pitch (positive: nose down)");
   }
 };
 
@@ -53,8 +53,8 @@ struct GaitSegment {
   double t_s = 0.0;
   config::FilePath gait;
   template <class V> void visit(V& v) {
-    v("t_s", t_s, config::non_negative());
-    v("gait", gait);
+    v("t_s", t_s, config::non_negative(), "from this time on");
+    v("gait", gait, "this gait YAML (relative to the scenario)");
   }
 };
 
@@ -65,10 +65,10 @@ struct PushConfig {
   Vec3 force_N = Vec3::Zero();      // world frame
   Vec3 point_B_m = Vec3::Zero();    // where on the base, body frame
   template <class V> void visit(V& v) {
-    v("t_s", t_s, config::non_negative());
-    v("duration_s", duration_s, config::positive());
-    v("force_N", force_N, config::between(-5000.0, 5000.0));
-    v("point_B_m", point_B_m, config::between(-1.0, 1.0));
+    v("t_s", t_s, config::non_negative(), "the push starts");
+    v("duration_s", duration_s, config::positive(), "how long it lasts");
+    v("force_N", force_N, config::between(-5000.0, 5000.0), "the force, world frame");
+    v("point_B_m", point_B_m, config::between(-1.0, 1.0), "where on the base it acts, body frame");
   }
 };
 
@@ -85,12 +85,12 @@ struct EstimationConfig {
   double joint_angle_noise_rad = 0.0;
   double joint_rate_noise_rps = 0.0;
   template <class V> void visit(V& v) {
-    v("position_noise_m", position_noise_m, config::between(0.0, 0.1));
-    v("velocity_noise_mps", velocity_noise_mps, config::between(0.0, 1.0));
-    v("orientation_noise_rad", orientation_noise_rad, config::between(0.0, 0.2));
-    v("angular_velocity_noise_rps", angular_velocity_noise_rps, config::between(0.0, 2.0));
-    v("joint_angle_noise_rad", joint_angle_noise_rad, config::between(0.0, 0.1));
-    v("joint_rate_noise_rps", joint_rate_noise_rps, config::between(0.0, 5.0));
+    v("position_noise_m", position_noise_m, config::between(0.0, 0.1), "std dev of the base position noise");
+    v("velocity_noise_mps", velocity_noise_mps, config::between(0.0, 1.0), "std dev of the base velocity noise");
+    v("orientation_noise_rad", orientation_noise_rad, config::between(0.0, 0.2), "std dev of the base orientation noise");
+    v("angular_velocity_noise_rps", angular_velocity_noise_rps, config::between(0.0, 2.0), "std dev of the base angular velocity noise");
+    v("joint_angle_noise_rad", joint_angle_noise_rad, config::between(0.0, 0.1), "std dev of the joint angle noise");
+    v("joint_rate_noise_rps", joint_rate_noise_rps, config::between(0.0, 5.0), "std dev of the joint rate noise");
   }
 };
 
@@ -106,13 +106,13 @@ struct LocomotionConfig {
   double evaluation_window_s = 5.0;      // velocity statistics over the last this many seconds
   bool plots = true;                     // run scripts/plot_locomotion.py at the end
   template <class V> void visit(V& v) {
-    v("body_height_m", body_height_m, config::between(0.05, 2.0));
+    v("body_height_m", body_height_m, config::between(0.05, 2.0), "base height; unset: the robot's nominal.body_height_m");
     controller.visit(v);
-    v("gaits", gaits);
-    v("commands", commands);
-    v("pushes", pushes);
-    v("evaluation_window_s", evaluation_window_s, config::positive());
-    v("plots", plots);
+    v("gaits", gaits, "the gait schedule; the first entry at t_s 0");
+    v("commands", commands, "the velocity command schedule, piecewise constant");
+    v("pushes", pushes, "forces on the base");
+    v("evaluation_window_s", evaluation_window_s, config::positive(), "velocity statistics over the last this many seconds");
+    v("plots", plots, "run scripts/plot_locomotion.py at the end");
   }
 };
 

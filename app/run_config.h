@@ -30,18 +30,18 @@ struct LegNamesConfig {
   std::vector<std::string> joints;  // abduction, hip, knee
   std::string foot;
   template <class V> void visit(V& v) {
-    v("joints", joints);
-    v("foot", foot);
+    v("joints", joints, "the leg's URDF joints: abduction, hip, knee");
+    v("foot", foot, "the URDF link whose origin is the foot point");
   }
 };
 
 struct LegsConfig {
   LegNamesConfig FR, FL, RR, RL;
   template <class V> void visit(V& v) {
-    v("FR", FR);
-    v("FL", FL);
-    v("RR", RR);
-    v("RL", RL);
+    v("FR", FR, "front right leg");
+    v("FL", FL, "front left leg");
+    v("RR", RR, "rear right leg");
+    v("RL", RL, "rear left leg");
   }
 };
 
@@ -51,10 +51,10 @@ struct ContactConfig {
   double damping_Ns_per_m = 0.0;
   double spinning_friction = 0.0;
   template <class V> void visit(V& v) {
-    v("friction", friction, non_negative());
-    v("stiffness_N_per_m", stiffness_N_per_m, non_negative());
-    v("damping_Ns_per_m", damping_Ns_per_m, non_negative());
-    v("spinning_friction", spinning_friction, non_negative());
+    v("friction", friction, non_negative(), "friction coefficient of the feet");
+    v("stiffness_N_per_m", stiffness_N_per_m, non_negative(), "contact stiffness of the feet; 0: rigid contact");
+    v("damping_Ns_per_m", damping_Ns_per_m, non_negative(), "contact damping of the feet (with a stiffness)");
+    v("spinning_friction", spinning_friction, non_negative(), "torsional friction of the feet");
   }
 };
 
@@ -74,16 +74,16 @@ struct MotorFile {
   Vec3 coulomb_friction_Nm = Vec3::Zero();
   Vec3 viscous_friction_Nms_per_rad = Vec3::Zero();
   template <class V> void visit(V& v) {
-    v("stall_torque_Nm", stall_torque_Nm, positive());
-    v("no_load_speed_rps", no_load_speed_rps, positive());
-    v("torque_limit_Nm", torque_limit_Nm, positive());
-    v("torque_constant_Nm_per_A", torque_constant_Nm_per_A, positive());
-    v("resistance_ohm", resistance_ohm, positive());
-    v("gear_ratio", gear_ratio, positive());
-    v("bus_voltage_V", bus_voltage_V, positive());
-    v("current_limit_A", current_limit_A, positive());
-    v("coulomb_friction_Nm", coulomb_friction_Nm, non_negative());
-    v("viscous_friction_Nms_per_rad", viscous_friction_Nms_per_rad, non_negative());
+    v("stall_torque_Nm", stall_torque_Nm, positive(), "torque at zero speed, per joint (with no_load_speed_rps: the curve's ends)");
+    v("no_load_speed_rps", no_load_speed_rps, positive(), "joint speed at zero torque, per joint");
+    v("torque_limit_Nm", torque_limit_Nm, positive(), "the current limit as a joint torque, per joint (with the curve's ends)");
+    v("torque_constant_Nm_per_A", torque_constant_Nm_per_A, positive(), "motor torque per ampere (electrical figures)");
+    v("resistance_ohm", resistance_ohm, positive(), "winding resistance (electrical figures)");
+    v("gear_ratio", gear_ratio, positive(), "gearbox ratio, per joint (electrical figures)");
+    v("bus_voltage_V", bus_voltage_V, positive(), "supply voltage (electrical figures)");
+    v("current_limit_A", current_limit_A, positive(), "drive current limit (electrical figures)");
+    v("coulomb_friction_Nm", coulomb_friction_Nm, non_negative(), "gearbox Coulomb friction at the joint, per joint");
+    v("viscous_friction_Nms_per_rad", viscous_friction_Nms_per_rad, non_negative(), "gearbox viscous friction at the joint, per joint");
   }
 };
 
@@ -95,10 +95,10 @@ struct NominalFile {
   std::optional<Vec3> stand_kp_Nm_per_rad;
   std::optional<Vec3> stand_kd_Nms_per_rad;
   template <class V> void visit(V& v) {
-    v("body_height_m", body_height_m, between(0.05, 2.0));
-    v("drop_height_m", drop_height_m, between(0.05, 5.0));
-    v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative());
-    v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative());
+    v("body_height_m", body_height_m, between(0.05, 2.0), "standing base height, the locomotion default (required)");
+    v("drop_height_m", drop_height_m, between(0.05, 5.0), "base height a run starts from (required)");
+    v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative(), "stand controller stiffness per joint (required)");
+    v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative(), "stand controller damping per joint (required)");
   }
 };
 
@@ -116,18 +116,18 @@ struct RobotFile {
   NominalFile nominal;
   std::optional<MotorFile> motor;
   template <class V> void visit(V& v) {
-    v("urdf", urdf);
-    v("base_link", base_link);
-    v("legs", legs);
-    v("standing_pose_rad", standing_pose_rad);
-    v("torque_limit_Nm", torque_limit_Nm, positive());
-    v("velocity_limit_rps", velocity_limit_rps, positive());
-    v("position_limits_rad", position_limits_rad);
-    v("foot_radius_m", foot_radius_m, non_negative());
-    v("contact", contact);
-    v("leg_axis_tolerance", leg_axis_tolerance, between(0.0, 1e-3));
-    v("nominal", nominal);
-    v("motor", motor);
+    v("urdf", urdf, "the robot's URDF (required)");
+    v("base_link", base_link, "the URDF link of the base (trunk)");
+    v("legs", legs, "each leg's joints and foot link, named in the URDF");
+    v("standing_pose_rad", standing_pose_rad, "standing joint angles: abduction, hip, knee");
+    v("torque_limit_Nm", torque_limit_Nm, positive(), "joint torque limit per joint (ideal actuators)");
+    v("velocity_limit_rps", velocity_limit_rps, positive(), "joint speed limit per joint (ideal actuators)");
+    v("position_limits_rad", position_limits_rad, "empty, or lower and upper angle of abduction, hip, knee (6 numbers)");
+    v("foot_radius_m", foot_radius_m, non_negative(), "foot sphere radius, for the ground height of a foot");
+    v("contact", contact, "the feet's contact with the ground");
+    v("leg_axis_tolerance", leg_axis_tolerance, between(0.0, 1e-3), "how far the URDF's joint axes may be from the leg model's");
+    v("nominal", nominal, "the robot's operating figures");
+    v("motor", motor, "the motors' data sheet, for actuators.model motor; unset: none");
   }
 };
 
@@ -145,15 +145,15 @@ struct PhysicsConfig {
   int solver_iterations = 30;
   bool feet_only_collision = false;
   template <class V> void visit(V& v) {
-    v("dt_s", dt_s, between(1e-5, 0.01));
-    v("solver_iterations", solver_iterations, config::at_least(1));
-    v("feet_only_collision", feet_only_collision);
+    v("dt_s", dt_s, between(1e-5, 0.01), "physics time step");
+    v("solver_iterations", solver_iterations, config::at_least(1), "Bullet constraint solver iterations per step");
+    v("feet_only_collision", feet_only_collision, "only the feet collide with the ground");
   }
 };
 
 struct InitialConfig {
   std::optional<double> base_height_m;  // drop height of the base origin; unset: the robot's nominal.drop_height_m
-  template <class V> void visit(V& v) { v("base_height_m", base_height_m, between(0.05, 5.0)); }
+  template <class V> void visit(V& v) { v("base_height_m", base_height_m, between(0.05, 5.0), "drop height of the base origin; unset: the robot's nominal.drop_height_m"); }
 };
 
 // Unset gains: the robot's nominal.stand_kp_Nm_per_rad / stand_kd_Nms_per_rad.
@@ -161,14 +161,14 @@ struct StandConfig {
   std::optional<Vec3> kp_Nm_per_rad;
   std::optional<Vec3> kd_Nms_per_rad;
   template <class V> void visit(V& v) {
-    v("kp_Nm_per_rad", kp_Nm_per_rad, non_negative());
-    v("kd_Nms_per_rad", kd_Nms_per_rad, non_negative());
+    v("kp_Nm_per_rad", kp_Nm_per_rad, non_negative(), "stand PD stiffness per joint; unset: the robot's nominal");
+    v("kd_Nms_per_rad", kd_Nms_per_rad, non_negative(), "stand PD damping per joint; unset: the robot's nominal");
   }
 };
 
 struct LogConfig {
   double rate_hz = 100.0;
-  template <class V> void visit(V& v) { v("rate_hz", rate_hz, between(1.0, 1000.0)); }
+  template <class V> void visit(V& v) { v("rate_hz", rate_hz, between(1.0, 1000.0), "log.csv rows per simulated second"); }
 };
 
 struct EvaluationConfig {
@@ -177,10 +177,10 @@ struct EvaluationConfig {
   double max_tilt_rad = 0.8;        // above: fell
   bool stop_on_fall = true;
   template <class V> void visit(V& v) {
-    v("settle_s", settle_s, non_negative());
-    v("min_base_height_m", min_base_height_m, non_negative());
-    v("max_tilt_rad", max_tilt_rad, between(0.0, 3.1416));
-    v("stop_on_fall", stop_on_fall);
+    v("settle_s", settle_s, non_negative(), "statistics start after this time");
+    v("min_base_height_m", min_base_height_m, non_negative(), "a base below this height has fallen");
+    v("max_tilt_rad", max_tilt_rad, between(0.0, 3.1416), "a base tilted past this has fallen");
+    v("stop_on_fall", stop_on_fall, "stop the run when the robot falls (exit 4)");
   }
 };
 
@@ -211,24 +211,24 @@ struct RunConfig {
   ActuatorsConfig actuators;    // stand and locomotion
   std::vector<FaultConfig> faults;  // stand and locomotion; checked as read (app/run_config.cc)
   template <class V> void visit(V& v) {
-    v("robot", robot);
-    v("scenario", scenario, kScenarioNames);
-    v("duration_s", duration_s, positive());
-    v("seed", seed);
-    v("physics", physics);
-    v("initial", initial);
-    v("stand", stand);
-    v("log", log);
-    v("evaluation", evaluation);
-    v("video", video);
-    v("swing_leg", swing_leg);
-    v("locomotion", locomotion);
-    v("terrain", terrain);
-    v("estimation", estimation);
-    v("sensors", sensors);
-    v("estimator", estimator);
-    v("actuators", actuators);
-    v("faults", faults);
+    v("robot", robot, "the robot YAML (required except for swing_leg)");
+    v("scenario", scenario, kScenarioNames, "what the run does");
+    v("duration_s", duration_s, positive(), "simulated time of the run");
+    v("seed", seed, "seed of every random draw (noise, terrain)");
+    v("physics", physics, "the physics engine's settings");
+    v("initial", initial, "the robot's start");
+    v("stand", stand, "stand: the joint PD gains");
+    v("log", log, "log.csv");
+    v("evaluation", evaluation, "when statistics start and what counts as a fall");
+    v("video", video, "stand, locomotion: what is rendered, and where");
+    v("swing_leg", swing_leg, "swing_leg: the single-leg experiment of thesis Sect. 3.2");
+    v("locomotion", locomotion, "locomotion: controller, gaits, commands, pushes");
+    v("terrain", terrain, "locomotion: the ground");
+    v("estimation", estimation, "stand, locomotion: noise of the noisy_truth estimator");
+    v("sensors", sensors, "stand, locomotion: what the sensors report");
+    v("estimator", estimator, "stand, locomotion: what the controller is given from the sensors");
+    v("actuators", actuators, "stand, locomotion: between the command and the joints");
+    v("faults", faults, "stand, locomotion: motor, encoder, IMU and contact faults over time");
   }
 };
 

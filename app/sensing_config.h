@@ -21,8 +21,8 @@ struct AccelerometerConfig {
   double noise_density_mps2_per_sqrt_hz = 0.0;
   double bias_random_walk_mps3_per_sqrt_hz = 0.0;
   template <class V> void visit(V& v) {
-    v("noise_density_mps2_per_sqrt_hz", noise_density_mps2_per_sqrt_hz, config::between(0.0, 1.0));
-    v("bias_random_walk_mps3_per_sqrt_hz", bias_random_walk_mps3_per_sqrt_hz, config::between(0.0, 1.0));
+    v("noise_density_mps2_per_sqrt_hz", noise_density_mps2_per_sqrt_hz, config::between(0.0, 1.0), "white noise density (sigma of a sample at rate f: density sqrt(f))");
+    v("bias_random_walk_mps3_per_sqrt_hz", bias_random_walk_mps3_per_sqrt_hz, config::between(0.0, 1.0), "bias random walk density");
   }
 };
 
@@ -30,8 +30,8 @@ struct GyroscopeConfig {
   double noise_density_rps_per_sqrt_hz = 0.0;
   double bias_random_walk_rps2_per_sqrt_hz = 0.0;
   template <class V> void visit(V& v) {
-    v("noise_density_rps_per_sqrt_hz", noise_density_rps_per_sqrt_hz, config::between(0.0, 0.1));
-    v("bias_random_walk_rps2_per_sqrt_hz", bias_random_walk_rps2_per_sqrt_hz, config::between(0.0, 0.1));
+    v("noise_density_rps_per_sqrt_hz", noise_density_rps_per_sqrt_hz, config::between(0.0, 0.1), "white noise density");
+    v("bias_random_walk_rps2_per_sqrt_hz", bias_random_walk_rps2_per_sqrt_hz, config::between(0.0, 0.1), "bias random walk density");
   }
 };
 
@@ -43,10 +43,10 @@ struct ImuConfig {
   GyroscopeConfig gyroscope;
   SamplingConfig sampling;
   template <class V> void visit(V& v) {
-    v("accelerometer", accelerometer);
-    v("gyroscope", gyroscope);
-    v("rate_hz", sampling.rate_hz, config::between(0.0, 1e5));
-    v("latency_s", sampling.latency_s, config::between(0.0, 1.0));
+    v("accelerometer", accelerometer, "specific force, body axes");
+    v("gyroscope", gyroscope, "angular rate, body axes");
+    v("rate_hz", sampling.rate_hz, config::between(0.0, 1e5), "samples per second; 0: every physics step");
+    v("latency_s", sampling.latency_s, config::between(0.0, 1.0), "a sample is delivered this much later");
   }
   bool ideal() const {
     return accelerometer.noise_density_mps2_per_sqrt_hz == 0.0 && accelerometer.bias_random_walk_mps3_per_sqrt_hz == 0.0 &&
@@ -63,11 +63,11 @@ struct EncoderConfig {
   double rate_noise_rps = 0.0;
   SamplingConfig sampling;
   template <class V> void visit(V& v) {
-    v("counts_per_rev", counts_per_rev, config::between(0, 1 << 24));
-    v("angle_noise_rad", angle_noise_rad, config::between(0.0, 0.1));
-    v("rate_noise_rps", rate_noise_rps, config::between(0.0, 5.0));
-    v("rate_hz", sampling.rate_hz, config::between(0.0, 1e5));
-    v("latency_s", sampling.latency_s, config::between(0.0, 1.0));
+    v("counts_per_rev", counts_per_rev, config::between(0, 1 << 24), "angle quantisation; 0: continuous");
+    v("angle_noise_rad", angle_noise_rad, config::between(0.0, 0.1), "std dev of the angle noise");
+    v("rate_noise_rps", rate_noise_rps, config::between(0.0, 5.0), "std dev of the rate noise");
+    v("rate_hz", sampling.rate_hz, config::between(0.0, 1e5), "samples per second; 0: every physics step");
+    v("latency_s", sampling.latency_s, config::between(0.0, 1.0), "a sample is delivered this much later");
   }
   bool ideal() const {
     return counts_per_rev == 0 && angle_noise_rad == 0.0 && rate_noise_rps == 0.0 && sampling.rate_hz == 0.0 &&
@@ -88,12 +88,12 @@ struct ContactSensorConfig {
   double force_noise_N = 0.0;  // per world axis, threshold only
   SamplingConfig sampling;
   template <class V> void visit(V& v) {
-    v("type", type, kContactSensorNames);
-    v("on_threshold_N", on_threshold_N, config::between(0.0, 1e4));
-    v("off_threshold_N", off_threshold_N, config::between(0.0, 1e4));
-    v("force_noise_N", force_noise_N, config::between(0.0, 1e3));
-    v("rate_hz", sampling.rate_hz, config::between(0.0, 1e5));
-    v("latency_s", sampling.latency_s, config::between(0.0, 1.0));
+    v("type", type, kContactSensorNames, "ideal: the simulator's contact flag; threshold: the ground force with hysteresis");
+    v("on_threshold_N", on_threshold_N, config::between(0.0, 1e4), "threshold: contact on above this force");
+    v("off_threshold_N", off_threshold_N, config::between(0.0, 1e4), "threshold: contact off below this force");
+    v("force_noise_N", force_noise_N, config::between(0.0, 1e3), "threshold: std dev of the force noise per world axis");
+    v("rate_hz", sampling.rate_hz, config::between(0.0, 1e5), "samples per second; 0: every physics step");
+    v("latency_s", sampling.latency_s, config::between(0.0, 1.0), "a sample is delivered this much later");
   }
   bool ideal() const { return type == ContactSensorType::kIdeal && sampling.rate_hz == 0.0 && sampling.latency_s == 0.0; }
 };
@@ -103,9 +103,9 @@ struct SensorsConfig {
   EncoderConfig encoders;
   ContactSensorConfig contact;
   template <class V> void visit(V& v) {
-    v("imu", imu);
-    v("encoders", encoders);
-    v("contact", contact);
+    v("imu", imu, "the IMU at the base origin");
+    v("encoders", encoders, "every joint's encoder");
+    v("contact", contact, "the foot contact sensors");
   }
   // The leg sensors report the truth (the IMU feeds only the kalman estimator).
   bool legs_ideal() const { return encoders.ideal() && contact.ideal(); }
@@ -137,17 +137,17 @@ struct EstimatorConfig {
   bool flat_ground = true;                   // a stance foot's height is the start's ground height
   double foot_height_noise_m = 0.01;
   template <class V> void visit(V& v) {
-    v("type", type, kEstimatorNames);
-    v("attitude_gain_per_s", attitude_gain_per_s, config::between(0.0, 100.0));
-    v("attitude_accel_gate", attitude_accel_gate, config::between(0.0, 10.0));
-    v("process_noise_position_m_per_sqrt_s", process_noise_position_m_per_sqrt_s, config::between(1e-9, 100.0));
-    v("process_noise_velocity_mps_per_sqrt_s", process_noise_velocity_mps_per_sqrt_s, config::between(1e-9, 100.0));
-    v("process_noise_foot_m_per_sqrt_s", process_noise_foot_m_per_sqrt_s, config::between(1e-9, 100.0));
-    v("process_noise_swing_foot_m_per_sqrt_s", process_noise_swing_foot_m_per_sqrt_s, config::between(1e-9, 1e4));
-    v("kinematics_position_noise_m", kinematics_position_noise_m, config::between(1e-9, 10.0));
-    v("kinematics_velocity_noise_mps", kinematics_velocity_noise_mps, config::between(1e-9, 100.0));
-    v("flat_ground", flat_ground);
-    v("foot_height_noise_m", foot_height_noise_m, config::between(1e-9, 10.0));
+    v("type", type, kEstimatorNames, "truth, noisy_truth (truth plus the estimation section's noise) or kalman (docs/estimation.md)");
+    v("attitude_gain_per_s", attitude_gain_per_s, config::between(0.0, 100.0), "kalman: accelerometer correction of the gyro-integrated attitude");
+    v("attitude_accel_gate", attitude_accel_gate, config::between(0.0, 10.0), "kalman: correct only while | |f| - g | < gate g");
+    v("process_noise_position_m_per_sqrt_s", process_noise_position_m_per_sqrt_s, config::between(1e-9, 100.0), "kalman: process noise density of the base position");
+    v("process_noise_velocity_mps_per_sqrt_s", process_noise_velocity_mps_per_sqrt_s, config::between(1e-9, 100.0), "kalman: process noise density of the base velocity");
+    v("process_noise_foot_m_per_sqrt_s", process_noise_foot_m_per_sqrt_s, config::between(1e-9, 100.0), "kalman: process noise density of a stance foot (it may slip)");
+    v("process_noise_swing_foot_m_per_sqrt_s", process_noise_swing_foot_m_per_sqrt_s, config::between(1e-9, 1e4), "kalman: process noise density of a swing foot");
+    v("kinematics_position_noise_m", kinematics_position_noise_m, config::between(1e-9, 10.0), "kalman: std dev of a foot position from the leg kinematics");
+    v("kinematics_velocity_noise_mps", kinematics_velocity_noise_mps, config::between(1e-9, 100.0), "kalman: std dev of a foot velocity from the leg kinematics");
+    v("flat_ground", flat_ground, "kalman: a stance foot's height is the start's ground height");
+    v("foot_height_noise_m", foot_height_noise_m, config::between(1e-9, 10.0), "kalman: std dev of that foot height measurement");
   }
 };
 

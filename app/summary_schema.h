@@ -22,6 +22,7 @@ enum class SummaryType { kNumber, kBool, kString, kArray };
 struct SummaryKey {
   std::string_view path;
   SummaryType type;
+  std::string_view meaning;  // one line, for docs/reference/summary.md (app/schema_doc.h)
 };
 
 // Every key a summary of this kind may have.

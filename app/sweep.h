@@ -35,10 +35,10 @@ struct AxisRange {
   int count = 2;
   AxisScale scale = AxisScale::kLinear;
   template <class V> void visit(V& v) {
-    v("from", from);
-    v("to", to);
-    v("count", count, config::between(1, 100000));
-    v("scale", scale, kAxisScaleNames);
+    v("from", from, "first value");
+    v("to", to, "last value");
+    v("count", count, config::between(1, 100000), "number of values, both ends included");
+    v("scale", scale, kAxisScaleNames, "spacing of the values: linear or log");
   }
 };
 
@@ -49,9 +49,9 @@ struct SweepAxis {
   std::vector<config::YamlText> values;
   std::optional<AxisRange> range;
   template <class V> void visit(V& v) {
-    v("key", key);
-    v("values", values);
-    v("range", range);
+    v("key", key, "the --set key the axis varies (list indices allowed)");
+    v("values", values, "the axis's values, as YAML (or give range)");
+    v("range", range, "a numeric range instead of values");
   }
 };
 
@@ -72,18 +72,18 @@ struct SlurmOptions {
   int points_per_task = 0;      // points one array task runs, one after another; 0 = chosen (docs/slurm.md)
   int max_queued_tasks = 0;     // the site's per-user queue limit (MaxSubmitJobs); 0 = half of MaxJobCount
   template <class V> void visit(V& v) {
-    v("partition", partition);
-    v("time_min", time_min, config::between(1.0, 10080.0));
-    v("mem_mb", mem_mb, config::between(64, 1048576));
-    v("throttle", throttle, config::between(0, 100000));
-    v("points_per_task", points_per_task, config::between(0, 100000));
-    v("max_queued_tasks", max_queued_tasks, config::between(0, 100000000));
+    v("partition", partition, "partition; \"\": the cluster's default");
+    v("time_min", time_min, config::between(1.0, 10080.0), "time limit per array task");
+    v("mem_mb", mem_mb, config::between(64, 1048576), "memory per array task");
+    v("throttle", throttle, config::between(0, 100000), "at most this many tasks at once (%N); 0: no limit");
+    v("points_per_task", points_per_task, config::between(0, 100000), "points one array task runs in turn; 0: chosen (docs/slurm.md)");
+    v("max_queued_tasks", max_queued_tasks, config::between(0, 100000000), "the site's per-user queue limit; 0: half of MaxJobCount");
   }
 };
 
 struct SweepPlots {
   std::string metric;  // heat map and line plots: this summary key (default: the first of metrics)
-  template <class V> void visit(V& v) { v("metric", metric); }
+  template <class V> void visit(V& v) { v("metric", metric, "the summary key of the heat map and line plots (default: the first metric)"); }
 };
 
 // A plan of more points than this is refused before it is expanded (a typo's
@@ -109,20 +109,20 @@ struct SweepFile {
   SlurmOptions slurm;
   SweepPlots plots;
   template <class V> void visit(V& v) {
-    v("base", base);
-    v("set", set);
-    v("axes", axes);
-    v("combine", combine, kCombineNames);
-    v("samples", samples, config::between(0, 1000000));
-    v("sample_seed", sample_seed);
-    v("seeds", seeds);
-    v("metrics", metrics);
-    v("success", success);
-    v("timeout_s", timeout_s, config::between(1.0, 1e6));
-    v("max_points", max_points, config::between(1, kMaxMaxPoints));
-    v("report", report);
-    v("slurm", slurm);
-    v("plots", plots);
+    v("base", base, "the base scenario (relative to the sweep file)");
+    v("set", set, "fixed --set assignments for every point");
+    v("axes", axes, "the dimensions of the study");
+    v("combine", combine, kCombineNames, "grid: every combination; zip: i-th values together; random, latin_hypercube: samples points");
+    v("samples", samples, config::between(0, 1000000), "random, latin_hypercube: number of points drawn");
+    v("sample_seed", sample_seed, "random, latin_hypercube: seed of the draw");
+    v("seeds", seeds, "a count n (seeds 0..n-1) or a list of seeds per point; unset: the base's seed");
+    v("metrics", metrics, "summary keys for sweep.csv and the plots");
+    v("success", success, "success criterion (app/sweep_expr.h); \"\": the run exited 0");
+    v("timeout_s", timeout_s, config::between(1.0, 1e6), "wall-clock limit per point");
+    v("max_points", max_points, config::between(1, kMaxMaxPoints), "a larger plan is refused before it is expanded");
+    v("report", report, "write each point's report.html");
+    v("slurm", slurm, "what an array task asks Slurm for (--backend slurm)");
+    v("plots", plots, "the sweep's plots");
   }
 };
 

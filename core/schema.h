@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -57,5 +59,33 @@ struct Names {
     return "?";
   }
 };
+
+// Whether a visit argument is a key's doc string (a literal or a const char*).
+template <typename A>
+inline constexpr bool kIsDoc = std::is_convertible_v<const A&, const char*>;
+
+// The doc string of a visit call's arguments after the field ("" when there is none).
+template <typename... A>
+const char* doc_of(const A&... args) {
+  const char* doc = "";
+  ((doc = [&] {
+     if constexpr (kIsDoc<A>) return static_cast<const char*>(args);
+     else return doc;
+   }()),
+   ...);
+  return doc;
+}
+
+// Calls f with args less a trailing doc string: what a visitor that reads or
+// writes values passes on to its per-type overloads.
+template <typename F, typename... A>
+void without_doc(F&& f, const A&... args) {
+  if constexpr (sizeof...(A) > 0 && kIsDoc<typename decltype((std::type_identity<A>{}, ...))::type>) {
+    const auto all = std::forward_as_tuple(args...);
+    [&]<std::size_t... I>(std::index_sequence<I...>) { f(std::get<I>(all)...); }(std::make_index_sequence<sizeof...(A) - 1>());
+  } else {
+    f(args...);
+  }
+}
 
 }  // namespace quadsim::config

@@ -79,23 +79,23 @@ struct TerrainSpec {
   double friction = 1.0;
   template <class V> void visit(V& v) {
     using namespace config;
-    v("type", type, kTerrainNames);
-    v("amplitude_m", amplitude_m, between(0.0, 0.5));
-    v("spacing_m", spacing_m, between(0.02, 1.0));
-    v("size_m", size_m, between(1.0, 100.0));
-    v("flat_radius_m", flat_radius_m, between(0.0, 10.0));
-    v("ramp_m", ramp_m, between(0.0, 10.0));
-    v("wavelength_m", wavelength_m, between(0.05, 10.0));
-    v("step_x_m", step_x_m, between(-50.0, 50.0));
-    v("step_height_m", step_height_m, between(-0.3, 0.3));
-    v("slope_x_m", slope_x_m, between(-50.0, 50.0));
-    v("slope_angle_deg", slope_angle_deg, between(-30.0, 30.0));
-    v("slope_length_m", slope_length_m, between(0.1, 40.0));
-    v("stairs_x_m", stairs_x_m, between(-50.0, 50.0));
-    v("riser_m", riser_m, between(-0.3, 0.3));
-    v("tread_m", tread_m, between(0.05, 5.0));
-    v("stairs_count", stairs_count, between(1, 100));
-    v("friction", friction, between(0.0, 5.0));
+    v("type", type, kTerrainNames, "the ground's shape");
+    v("amplitude_m", amplitude_m, between(0.0, 0.5), "heightfield: peak-to-valley height");
+    v("spacing_m", spacing_m, between(0.02, 1.0), "heightfield: grid spacing");
+    v("size_m", size_m, between(1.0, 100.0), "heightfield: side of the square patch, centred on the start");
+    v("flat_radius_m", flat_radius_m, between(0.0, 10.0), "heightfield: flat disc where the robot starts");
+    v("ramp_m", ramp_m, between(0.0, 10.0), "heightfield: blend from the flat disc (and to the border) over this");
+    v("wavelength_m", wavelength_m, between(0.05, 10.0), "heightfield: shortest wavelength kept");
+    v("step_x_m", step_x_m, between(-50.0, 50.0), "step: x of its edge");
+    v("step_height_m", step_height_m, between(-0.3, 0.3), "step: its height, negative for a step down");
+    v("slope_x_m", slope_x_m, between(-50.0, 50.0), "slope: x where it starts (flat before)");
+    v("slope_angle_deg", slope_angle_deg, between(-30.0, 30.0), "slope: up along +x if > 0, down if < 0");
+    v("slope_length_m", slope_length_m, between(0.1, 40.0), "slope: its run along x (flat after)");
+    v("stairs_x_m", stairs_x_m, between(-50.0, 50.0), "stairs: x of the first riser");
+    v("riser_m", riser_m, between(-0.3, 0.3), "stairs: each stair's rise, negative for a flight down");
+    v("tread_m", tread_m, between(0.05, 5.0), "stairs: each stair's depth along x");
+    v("stairs_count", stairs_count, between(1, 100), "stairs: how many");
+    v("friction", friction, between(0.0, 5.0), "friction coefficient of the ground");
   }
 };
 

@@ -30,15 +30,15 @@ struct CameraConfig {
   Vec3 target_m = Vec3(0.0, 0.0, 0.3);
   double fov_deg = 40.0;          // vertical field of view
   template <class V> void visit(V& v) {
-    v("mode", mode, kCameraModeNames);
-    v("distance_m", distance_m, config::between(0.1, 100.0));
-    v("azimuth_deg", azimuth_deg, config::between(-360.0, 360.0));
-    v("elevation_deg", elevation_deg, config::between(-89.0, 89.0));
-    v("target_offset_m", target_offset_m);
-    v("orbit_rate_deg_per_s", orbit_rate_deg_per_s, config::between(-360.0, 360.0));
-    v("position_m", position_m);
-    v("target_m", target_m);
-    v("fov_deg", fov_deg, config::between(5.0, 120.0));
+    v("mode", mode, kCameraModeNames, "follow: looks at the base; orbit: follow, turning; fixed: from position_m to target_m");
+    v("distance_m", distance_m, config::between(0.1, 100.0), "follow, orbit: distance from the target");
+    v("azimuth_deg", azimuth_deg, config::between(-360.0, 360.0), "follow, orbit: angle around world z, from +x (-90: from the right side)");
+    v("elevation_deg", elevation_deg, config::between(-89.0, 89.0), "follow, orbit: angle above the horizon");
+    v("target_offset_m", target_offset_m, "follow, orbit: target is the base (x, y) plus this; its z is this, not the base z");
+    v("orbit_rate_deg_per_s", orbit_rate_deg_per_s, config::between(-360.0, 360.0), "orbit: how fast the azimuth turns");
+    v("position_m", position_m, "fixed: the camera position, world frame");
+    v("target_m", target_m, "fixed: where it looks, world frame");
+    v("fov_deg", fov_deg, config::between(5.0, 120.0), "vertical field of view");
   }
 };
 
@@ -54,13 +54,13 @@ struct OverlayConfig {
   double force_scale_m_per_N = 0.0015;
   double push_scale_m_per_N = 0.003;
   template <class V> void visit(V& v) {
-    v("forces", forces);
-    v("contacts", contacts);
-    v("footholds", footholds);
-    v("pushes", pushes);
-    v("text", text);
-    v("force_scale_m_per_N", force_scale_m_per_N, config::between(0.0, 1.0));
-    v("push_scale_m_per_N", push_scale_m_per_N, config::between(0.0, 1.0));
+    v("forces", forces, "draw the ground forces from the feet");
+    v("contacts", contacts, "mark the feet in contact");
+    v("footholds", footholds, "mark the planned footholds");
+    v("pushes", pushes, "draw pushes into the base origin");
+    v("text", text, "print time, gait and command");
+    v("force_scale_m_per_N", force_scale_m_per_N, config::between(0.0, 1.0), "arrow length per newton of ground force");
+    v("push_scale_m_per_N", push_scale_m_per_N, config::between(0.0, 1.0), "arrow length per newton of push");
   }
 };
 
@@ -82,18 +82,18 @@ struct VideoConfig {
   CameraConfig camera;
   OverlayConfig overlay;
   template <class V> void visit(V& v) {
-    v("enabled", enabled);
-    v("file", file);
-    v("width", width, config::between(16, 4096));
-    v("height", height, config::between(16, 4096));
-    v("fps", fps, config::between(1.0, 240.0));
-    v("frames_dir", frames_dir);
-    v("snapshot_times_s", snapshot_times_s, config::non_negative());
-    v("ffmpeg", ffmpeg);
-    v("shadows", shadows);
-    v("supersample", supersample, config::between(1, 4));
-    v("camera", camera);
-    v("overlay", overlay);
+    v("enabled", enabled, "write the video (also quadsim run --video FILE)");
+    v("file", file, "the MP4, relative to the out directory");
+    v("width", width, config::between(16, 4096), "frame width, pixels");
+    v("height", height, config::between(16, 4096), "frame height, pixels");
+    v("fps", fps, config::between(1.0, 240.0), "frames per simulated second");
+    v("frames_dir", frames_dir, "also write frame_00000.png... here; empty: no PNG frames");
+    v("snapshot_times_s", snapshot_times_s, config::non_negative(), "write snapshot_<t>s.png at each of these simulated times");
+    v("ffmpeg", ffmpeg, "the ffmpeg executable: a name looked up in PATH, or a path");
+    v("shadows", shadows, "draw shadows");
+    v("supersample", supersample, config::between(1, 4), "anti-aliasing: render this many times larger, average down");
+    v("camera", camera, "where the camera looks from");
+    v("overlay", overlay, "what the overlays show");
   }
   // Whether a run has anything to render.
   bool wanted() const { return enabled || !frames_dir.empty() || !snapshot_times_s.empty(); }

@@ -173,27 +173,27 @@ struct LocomotionParams {
 
   template <class V> void visit(V& v) {
     using namespace config;
-    v("swing_kp_per_s2", swing_gains.kp_per_s2, non_negative());
-    v("swing_kd_per_s", swing_gains.kd_per_s, non_negative());
-    v("swing_apex_m", swing_apex_m, between(0.0, 0.3));
-    v("foothold_velocity_gain_s", foothold.velocity_gain_s, between(0.0, 1.0));
-    v("foothold_max_step_m", foothold.max_step_m, between(0.0, 1.0));
-    v("early_contact_progress", early_contact_progress, between(0.0, 1.0));
-    v("lost_contact_grace_s", lost_contact_grace_s, between(0.0, 1.0));
-    v("touchdown_tolerance_s", touchdown_tolerance_s, between(0.0, 0.1));
-    v("lost_contact_depth_m", lost_contact_depth_m, between(0.001, 0.5));
-    v("touchdown_speed_mps", touchdown_speed_mps, between(0.0, 2.0));
-    v("foot_sinkage_m", foot_sinkage_m, between(0.0, 0.02));
-    v("command_accel_mps2", command_accel_mps2, between(0.0, 100.0));
-    v("command_yaw_accel_rps2", command_yaw_accel_rps2, between(0.0, 100.0));
-    v("max_heading_error_rad", max_heading_error_rad, between(0.0, 1.0));
-    v("max_velocity_error_mps", max_velocity_error_mps, between(0.01, 10.0));
-    v("search_speed_mps", search_speed_mps, between(0.01, 5.0));
-    v("search_depth_m", search_depth_m, between(0.0, 0.5));
-    v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative());
-    v("stance_leg_gravity_compensation", stance_leg_gravity_compensation);
+    v("swing_kp_per_s2", swing_gains.kp_per_s2, non_negative(), "swing law position gains per joint (law ii)");
+    v("swing_kd_per_s", swing_gains.kd_per_s, non_negative(), "swing law velocity gains per joint");
+    v("swing_apex_m", swing_apex_m, between(0.0, 0.3), "swing height above the higher end of the swing");
+    v("foothold_velocity_gain_s", foothold.velocity_gain_s, between(0.0, 1.0), "foothold shift per unit of velocity error (Raibert gain)");
+    v("foothold_max_step_m", foothold.max_step_m, between(0.0, 1.0), "largest foothold shift from the nominal");
+    v("early_contact_progress", early_contact_progress, between(0.0, 1.0), "a contact after this fraction of a swing counts as touch-down");
+    v("lost_contact_grace_s", lost_contact_grace_s, between(0.0, 1.0), "stance without contact this long is a lost contact");
+    v("touchdown_tolerance_s", touchdown_tolerance_s, between(0.0, 0.1), "a touch-down this close to its scheduled time is nominal");
+    v("lost_contact_depth_m", lost_contact_depth_m, between(0.001, 0.5), "a late foot searching this far below its foothold has lost the ground");
+    v("touchdown_speed_mps", touchdown_speed_mps, between(0.0, 2.0), "a swing foot lands moving down at this speed");
+    v("foot_sinkage_m", foot_sinkage_m, between(0.0, 0.02), "how far a loaded toe sinks into the ground");
+    v("command_accel_mps2", command_accel_mps2, between(0.0, 100.0), "the controller follows a velocity command change at most this fast; 0: at once");
+    v("command_yaw_accel_rps2", command_yaw_accel_rps2, between(0.0, 100.0), "the same for the yaw rate command");
+    v("max_heading_error_rad", max_heading_error_rad, between(0.0, 1.0), "the held heading stays within this of the yaw; 0: the current yaw");
+    v("max_velocity_error_mps", max_velocity_error_mps, between(0.01, 10.0), "the MPC's velocity reference stays within this of the present velocity");
+    v("search_speed_mps", search_speed_mps, between(0.01, 5.0), "how fast a searching foot descends");
+    v("search_depth_m", search_depth_m, between(0.0, 0.5), "how far below the expected ground it searches");
+    v("stance_kd_Nms_per_rad", stance_kd_Nms_per_rad, non_negative(), "joint damping in stance, per joint");
+    v("stance_leg_gravity_compensation", stance_leg_gravity_compensation, "add the stance leg's own gravity torque G(q)");
     MpcSection section{*this};
-    v("mpc", section);
+    v("mpc", section, "the MPC: its parameters, schedule and rigid body");
   }
 
  private:
@@ -203,17 +203,17 @@ struct LocomotionParams {
     LocomotionParams& p;
     template <class V> void visit(V& v) {
       using namespace config;
-      v("body_inertia", p.mpc_body_inertia, kMpcBodyInertiaNames);
-      v("mass_kg", p.mpc_mass_kg, positive());
-      v("inertia_kgm2", p.mpc_inertia_kgm2);
-      v("mu", p.mpc_mu, between(0.01, 2.0));
+      v("body_inertia", p.mpc_body_inertia, kMpcBodyInertiaNames, "the MPC body's inertia: trunk, or composite (the whole robot at its standing pose)");
+      v("mass_kg", p.mpc_mass_kg, positive(), "the MPC body's mass; unset: the robot's whole mass");
+      v("inertia_kgm2", p.mpc_inertia_kgm2, "the MPC body's inertia, body frame; unset: as body_inertia says");
+      v("mu", p.mpc_mu, between(0.01, 2.0), "the MPC's friction coefficient; unset: from the ground's friction");
       p.mpc.visit(v);
-      v("fz_min_weights", p.mpc_fz_min_weights, non_negative());
-      v("fz_max_weights", p.mpc_fz_max_weights, positive());
-      v("rate_hz", p.mpc_rate_hz, between(1.0, 1000.0));
-      v("async", p.mpc_async);
-      v("async_latency_s", p.mpc_async_latency_s, between(0.0, 1.0));
-      v("async_predict", p.mpc_async_predict);
+      v("fz_min_weights", p.mpc_fz_min_weights, non_negative(), "a stance foot's least normal force");
+      v("fz_max_weights", p.mpc_fz_max_weights, positive(), "a stance foot's largest normal force");
+      v("rate_hz", p.mpc_rate_hz, between(1.0, 1000.0), "MPC solves per simulated second");
+      v("async", p.mpc_async, "solve on a second thread, the plan applied async_latency_s later");
+      v("async_latency_s", p.mpc_async_latency_s, between(0.0, 1.0), "async: simulated latency of a solve");
+      v("async_predict", p.mpc_async_predict, "async: solve from the state extrapolated to the plan's instant");
     }
   };
 };

@@ -69,16 +69,16 @@ struct MpcParams {
   MpcSolverOptions solver;
   template <class V> void visit(V& v) {
     using namespace config;
-    v("horizon_steps", horizon_steps, between(1, 50));
-    v("dt_s", dt_s, between(0.001, 0.5));
-    v("state_weights", state_weights, non_negative());
-    v("force_weight", force_weight, positive());  // 0 would leave the forces unbounded in the cost (validate)
+    v("horizon_steps", horizon_steps, between(1, 50), "planning horizon N, in steps");
+    v("dt_s", dt_s, between(0.001, 0.5), "planning step");
+    v("state_weights", state_weights, non_negative(), "weights on the squared state error: roll, pitch, yaw, x, y, z, wx, wy, wz, vx, vy, vz, gravity");
+    v("force_weight", force_weight, positive(), "weight on the squared forces, 1/N^2");  // 0 would leave the forces unbounded in the cost (validate)
     // mu is the locomotion config's (it follows the ground unless set: LocomotionParams).
-    v("tol", solver.tol, between(1e-12, 1e-2));
-    v("max_iter", solver.max_iter, between(1, 10000));
-    v("wall_time_budget_s", solver.wall_time_budget_s, positive());
+    v("tol", solver.tol, between(1e-12, 1e-2), "Ipopt convergence tolerance");
+    v("max_iter", solver.max_iter, between(1, 10000), "Ipopt iteration limit per solve");
+    v("wall_time_budget_s", solver.wall_time_budget_s, positive(), "a solve longer than this is a budget overrun");
     v("linear_solver", solver.tuning.linear_solver,
-      Names<LinearSolver>{{{LinearSolver::kSparseLdl, "sparse_ldl"}, {LinearSolver::kMumps, "mumps"}}});
+      Names<LinearSolver>{{{LinearSolver::kSparseLdl, "sparse_ldl"}, {LinearSolver::kMumps, "mumps"}}}, "Ipopt's linear solver: sparse_ldl (ours) or mumps");
   }
 };
 

@@ -150,12 +150,13 @@ class BoundaryProbe {
  public:
   explicit BoundaryProbe(mpc::MpcParams& p) : p_(p) {}
 
-  void operator()(const char* key, double& x, config::Range r) { probe(key, x, r, [](double b) { return b; }); }
-  void operator()(const char* key, int& x, config::Range r) {
+  // The trailing doc string of each v(...) (core/schema.h) is nothing to the probe.
+  void operator()(const char* key, double& x, config::Range r, const char* = "") { probe(key, x, r, [](double b) { return b; }); }
+  void operator()(const char* key, int& x, config::Range r, const char* = "") {
     probe(key, x, r, [](double b) { return static_cast<int>(b); });
   }
   template <int R, int C>
-  void operator()(const char* key, Eigen::Matrix<double, R, C>& x, config::Range r) {
+  void operator()(const char* key, Eigen::Matrix<double, R, C>& x, config::Range r, const char* = "") {
     probe(key, x, r, [](double b) { return Eigen::Matrix<double, R, C>::Constant(b).eval(); });
   }
   // Fields without a numeric range (names): nothing to probe.
