@@ -67,9 +67,13 @@ target_include_directories(quadsim_app PUBLIC ${QUADSIM_SOURCE_DIR})
 # No source path is compiled in: data (robots, configs, plot scripts) is found at run time (app/data_dir.h).
 target_link_libraries(quadsim_app PUBLIC quadsim_render quadsim_sim quadsim_controllers quadsim_swing quadsim_locomotion yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
+# The generated reference (app/schema_doc.h): `quadsim schema`, docs/reference/*.md.
+add_library(quadsim_schema_doc STATIC schema_doc.cc schema_cli.cc)
+target_link_libraries(quadsim_schema_doc PUBLIC quadsim_app PRIVATE CLI11::CLI11)
+
 # The command line as a function (app/cli.h): the executable's main() and the Python module's `-m quadsim`.
 add_library(quadsim_cli STATIC cli.cc)
-target_link_libraries(quadsim_cli PUBLIC quadsim_app PRIVATE CLI11::CLI11)
+target_link_libraries(quadsim_cli PUBLIC quadsim_app quadsim_schema_doc PRIVATE CLI11::CLI11)
 target_compile_definitions(quadsim_cli PRIVATE QUADSIM_VERSION="${PROJECT_VERSION}")
 
 add_executable(quadsim main.cc)

@@ -27,6 +27,8 @@
 #include "app/run_common.h"
 #include "app/run_config.h"
 #include "app/scenario.h"
+#include "app/exit_codes.h"
+#include "app/schema_doc.h"
 #include "app/sweep.h"
 #include "app/sweep_run.h"
 #include "app/sweep_slurm.h"
@@ -468,11 +470,35 @@ int cli_main(int argc, char** argv) {
   CLI::App* report = cli.add_subcommand("report", "Rebuild a finished run's report.html from its out directory.");
   report->add_option("out_dir", report_dir, "A run's out directory")->required();
 
+  // quadsim schema TOPIC: a generated reference page, docs/reference/<topic>.md (app/schema_doc.h).
+  // The exit codes it lists are app/exit_codes.h's, which must be these.
+  static_assert(app::exit_code("ok") == ::kExitOk && app::exit_code("bad_input") == ::kExitBadInput &&
+                app::exit_code("diverged") == ::kExitDiverged && app::exit_code("fell") == ::kExitFell &&
+                app::exit_code("video_failed") == ::kExitVideoFailed && app::exit_code("output_failed") == ::kExitOutputFailed &&
+                app::exit_code("slurm_failed") == ::kExitSlurmFailed && app::exit_code("internal") == ::kExitInternal &&
+                app::exit_code("signal") == ::kExitSignalBase);
+  std::string schema_topic;
+  CLI::App* schema = cli.add_subcommand("schema", "Print a reference page as Markdown (the committed docs/reference/<topic>.md).");
+  schema->add_option("topic", schema_topic, "config (every key), summary (summary.json), log (log.csv) or cli (commands, exit codes)")
+      ->required()
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(app::kSchemaTopics), std::end(app::kSchemaTopics))));
+  const auto schema_command = [&]() -> int {
+    const std::string page = schema_topic == "config"    ? app::config_reference()
+                             : schema_topic == "summary" ? app::summary_reference()
+                             : schema_topic == "log"     ? app::log_reference()
+                                                         : app::cli_reference(cli);
+    if (std::fputs(page.c_str(), stdout) < 0 || std::fflush(stdout) != 0) {
+      std::fprintf(stderr, "quadsim: error: cannot write the page to stdout: %s\n", std::strerror(errno));
+      return kExitOutputFailed;
+    }
+    return kExitOk;
+  };
+
   // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
   try {
     // A first word that is no command: named, with the nearest command (CLI11 says only "not expected").
     std::vector<std::string> commands;
-    for (const CLI::App* sub : {run, validate, figures, bench, sweep, report}) commands.push_back(sub->get_name());
+    for (const CLI::App* sub : {run, validate, figures, bench, sweep, report, schema}) commands.push_back(sub->get_name());
     if (argc > 1 && argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end())
       throw CLI::ParseError("unknown command '" + std::string(argv[1]) + "'" + config::did_you_mean(argv[1], commands) +
                                 "; expected one of: " + joined(commands), 0);
@@ -483,7 +509,7 @@ int cli_main(int argc, char** argv) {
                                   "; expected a sweep file, or one of: aggregate, point", 0);
     cli.parse(argc, argv);
     // Checked here rather than by CLI11, which reports a missing argument before an unknown one.
-    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench, sweep or report", 0);
+    if (cli.get_subcommands().empty()) throw CLI::ParseError("expected a command: run, validate, render-figures, bench, sweep, report or schema", 0);
     for (const CLI::App* sub : {run, validate, figures})
       if (*sub && config_file.empty()) throw CLI::ParseError(sub->get_name() + ": expected a config file (scenario YAML)", 0);
     if (*sweep && !*sweep_aggregate && !*sweep_point && config_file.empty())
@@ -505,6 +531,7 @@ int cli_main(int argc, char** argv) {
     if (*figures) return render_figures_command(c);
     if (*bench) return bench_command(c);
     if (*sweep) return sweep_command(c, static_cast<bool>(*sweep_aggregate), static_cast<bool>(*sweep_point));
+    if (*schema) return schema_command();
     if (*report) {
       app::write_report_from_dir(report_dir);
       std::printf("%s\n", (std::filesystem::path(report_dir) / app::kReportFileName).string().c_str());

@@ -31,6 +31,8 @@ constexpr std::array<const char*, kJointsPerLeg> kJointLabels = {"abduction", "h
 // Beyond this rate the simulation has exploded, whatever the controller.
 constexpr double kMaxJointRate_rps = 1e3;
 
+}  // namespace
+
 std::vector<std::string> swing_channels() {
   std::vector<std::string> c = {"time_s"};
   for (const char* j : kJointLabels)
@@ -42,6 +44,8 @@ std::vector<std::string> swing_channels() {
     c.emplace_back(name);
   return c;
 }
+
+namespace {
 
 
 // Figs. 3.15 / 3.27: the leg in its final pose and the path its foot traced, seen

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/run_config.h"
 #include "controllers/leg/thesis_leg.h"
@@ -34,6 +35,9 @@ struct SwingSetup {
   swing::SwingParams law;
   std::string title;
 };
+
+// The swing_leg scenario's log.csv channels (app/scenario_swing_leg.cc).
+std::vector<std::string> swing_channels();
 
 // Throws InputError for a bad leg, URDF, circle out of reach or law parameter.
 SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path& config_file);

@@ -37,3 +37,9 @@ target_include_directories(sensing_tests PRIVATE ${QUADSIM_SOURCE_DIR}/tests/loc
 # The actuators and the joint faults (issue 26): the motor model, the command delay, the faults in the plant and in whole runs.
 quadsim_add_test(actuator_tests actuator_test.cc actuation_run_test.cc)
 target_link_libraries(actuator_tests PRIVATE quadsim_app)
+
+# The generated reference (issue 24.2): docs/reference/*.md against `quadsim schema`, and every key's meaning.
+quadsim_add_test(reference_tests reference_test.cc)
+target_link_libraries(reference_tests PRIVATE quadsim_schema_doc yaml-cpp)
+target_compile_definitions(reference_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
+add_dependencies(reference_tests quadsim)
