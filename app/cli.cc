@@ -46,54 +46,121 @@ constexpr int kExitSlurmFailed = 7;
 constexpr int kExitSignalBase = 128;
 constexpr int kExitInternal = 70;
 
+// --help: the top level lists the commands; each command's own help has its
+// examples, outputs and exit codes (tests/app/cli_parity_test.cc checks the codes against the code).
 constexpr const char* kFooter = R"(
 Examples:
-  quadsim run configs/trot.yaml                  stand 1 s, then trot at 0.5 m/s: log, plots, summary in out/trot/
+  quadsim run configs/trot.yaml                  stand 1 s, then trot at 0.5 m/s: log, plots, report in out/trot/
+  quadsim validate configs/trot.yaml             check a config without running it
+  quadsim sweep configs/sweeps/speed_gaits.yaml --jobs 2      a study of many runs
+  quadsim report out/trot                        rebuild a run's report.html
+  quadsim bench mpc                              MPC solve times, as JSON
+  quadsim render-figures configs/stand.yaml --times 0 0.5 1  a strip of frames (PNG)
+
+quadsim COMMAND --help says each command's options, outputs and exit codes; docs/guide.md says the rest.
+
+Exit codes: 0 ok, 2 bad input or command line (one line naming file, key, value, expectation; nothing
+            written), also an out directory a run cannot use (not writable, another run's, holding a
+            symbolic link), 3 simulation diverged, 4 robot fell, 5 the video failed,
+            6 an output could not be written once the run started (disk full, I/O error, a symbolic link
+            where a file outside --out goes, such as --strip), 7 sweep --backend slurm: sbatch or squeue
+            failed, 128 + signal: stopped by SIGHUP (129), SIGINT (130) or SIGTERM (143), outputs written,
+            70 internal error (a bug in quadsim; please report it).
+)";
+
+constexpr const char* kRunFooter = R"(
+Examples:
+  quadsim run configs/trot.yaml                  stand 1 s, then trot at 0.5 m/s, outputs in out/trot/
   quadsim run configs/trot.yaml --video trot.mp4 the same with a video (also pace, pronk, gallop, walk,
                                                  bound, turn, push, rough, step, thesis_schedule)
   quadsim run configs/trot.yaml --set locomotion.mpc.rate_hz=100 --set locomotion.mpc.async=true
-  quadsim run configs/trot.yaml --set locomotion.mpc.linear_solver=mumps   Ipopt with MUMPS instead of our LDL^T
-  quadsim run configs/stand.yaml                 stand for 10 s, outputs in out/stand/
   quadsim run configs/stand.yaml --out /tmp/s --duration 3 --set stand.kp_Nm_per_rad=[200,200,200]
-  quadsim validate configs/stand.yaml            check a config without running it
   quadsim run configs/swing_leg.yaml             thesis Sect. 3.2: one leg's foot on a 2.5 cm circle
-                                                 (Bullet plant; _analytic, _jt, _fast, _faster, _large vary it);
-                                                 log, summary with foot_error_max_m, PNG plots in out/swing_leg/
-  quadsim bench physics                          physics speed, as JSON
+  quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
+  quadsim run configs/trot.yaml --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["vx_mean_mps"])'
+
+Outputs (in --out, default out/<config name>/):
+  config.resolved.yaml  every value used, defaults included (a valid config itself)
+  log.csv               time series; the header names each channel with its unit suffix
+  report.html           the run on one page, offline: verdict, key figures, plots, video, events, 3D replay
+  summary.json          written last: every figure of the run (docs/guide.md)
+On stdout, one line: how the run ended, where report.html is, and the exit code
+(with --json: summary.json's text instead, and that line on stderr unless --quiet).
+
+Exit codes: 0 ok, 2 bad input or command line (one line on stderr; nothing written), also an --out
+            a run cannot use (not writable, another run's, holding a symbolic link), 3 simulation
+            diverged (summary says when and where), 4 robot fell, 5 the video failed (ffmpeg missing
+            or failing; the other outputs are written), 6 an output could not be written once the run
+            started (disk full, I/O error), 128 + signal: stopped by SIGHUP (129), SIGINT (130) or
+            SIGTERM (143) at the next step, outputs written and summary.json saying "interrupted": true,
+            70 internal error (a bug in quadsim; please report it).
+)";
+
+constexpr const char* kValidateFooter = R"(
+Examples:
+  quadsim validate configs/stand.yaml            every check a run makes; prints the scenario, writes nothing
+  quadsim validate configs/trot.yaml --set locomotion.commands[1].vx_mps=1.0
+
+Exit codes: 0 the run would start, 2 bad input or command line (the one line a run would print),
+            70 internal error (a bug in quadsim; please report it).
+)";
+
+constexpr const char* kRenderFiguresFooter = R"(
+Examples:
+  quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
+
+Exit codes: 0 ok (the strip's path on stdout), 2 bad input or command line, 6 the strip could not be
+            written (disk full, I/O error, a symbolic link at --strip), 70 internal error.
+)";
+
+constexpr const char* kBenchFooter = R"(
+Examples:
+  quadsim bench physics                          physics speed
   quadsim bench mpc [--robot robots/a1/a1.yaml]  MPC solve times (CPU and wall) on 300 seeded trot problems, vs MUMPS
   quadsim bench trot                             real-time factor of a 20 s trot and where the time goes
-  quadsim run configs/stand.yaml --video stand.mp4 --frames frames/   video and PNG frames
-  quadsim render-figures configs/stand.yaml --times 0 0.2 0.4 1       a strip of frames (PNG)
   quadsim bench render                           frame cost and real-time factor with video
   quadsim bench soak [--duration 3600]           memory (RSS) over a long trot, and with video: growth per hour
   quadsim bench sweep                            sweep throughput with 1 and 2 workers, per-point overhead,
                                                  Slurm submit-to-start latency when a controller answers
-  quadsim sweep configs/sweeps/speed_gaits.yaml --jobs 2      a study: every point its own run, then
+Each prints a JSON object of figures on stdout.
+
+Exit codes: 0 ok, 2 bad command line, 70 internal error (a bug in quadsim; please report it).
+)";
+
+constexpr const char* kSweepFooter = R"(
+Examples:
+  quadsim sweep configs/sweeps/speed_gaits.yaml --jobs 2      every point its own run, then
                                                  sweep.csv, sweep.json and plots in out/sweeps/speed_gaits/
   quadsim sweep configs/sweeps/terrain.yaml --dry-run         list the points without running them
   quadsim sweep configs/sweeps/push_recovery.yaml --backend slurm --partition short --wait
   quadsim sweep aggregate out/sweeps/speed_gaits             rebuild the table and plots from the points
 
-A sweep exits 0 when it ran, whatever its points did: a point that fell, diverged,
-crashed or timed out is a result (its status and reason are in sweep.csv).
-  quadsim report out/trot                        rebuild a run's report.html (3D replay, plots, timeline)
-
-Outputs of a run (in --out, default out/<config name>/):
-  config.resolved.yaml  every value used, defaults included (a valid config itself)
-  log.csv               time series; the header names each channel with its unit suffix
-  report.html           the run on one page, offline: summary, config, plots, video, events, 3D replay
-  summary.json          written last: sim/wall time, real-time factor, fell, diverged,
-                        base height statistics, tilt, git revision and config path
-
-Exit codes: 0 ok, 2 bad input or command line (one line naming file, key, value, expectation;
-            nothing written), 3 simulation diverged (summary says when and where), 4 robot fell,
-            5 the video failed (ffmpeg missing or failing; the other outputs are written),
-            6 an output could not be written (disk full, I/O error, a symbolic link in --out),
-            7 sweep --backend slurm: sbatch or squeue failed (not installed, no controller, bad partition),
-            128 + signal: stopped by SIGINT (130), SIGTERM (143) or SIGHUP (129) at the next step,
-            outputs written and summary.json saying "interrupted": true,
-            70 internal error (a bug in quadsim; please report it).
+Exit codes: 0 the sweep ran, whatever its points did (a point that fell, diverged, crashed or timed out
+            is a result: its status and reason are in sweep.csv), 2 bad input or command line (also an
+            --out a sweep cannot use), 6 an output could not be written, 7 --backend slurm: sbatch or
+            squeue failed (not installed, no controller, bad partition), 128 + signal: interrupted,
+            finished points kept (re-run to resume), 70 internal error.
 )";
+
+constexpr const char* kReportFooter = R"(
+Examples:
+  quadsim report out/trot                        rebuild a run's report.html (its path on stdout)
+
+Exit codes: 0 ok, 2 not a finished run's out directory, or a file of it that is bad input (one line),
+            6 the page could not be written, 70 internal error.
+)";
+
+// A positional quadsim checks itself (after CLI11, so an unknown option is named first) is marked
+// with this text; the usage line then shows it as required (CLI11 brackets every optional one).
+constexpr const char* kRequiredText = "TEXT REQUIRED";
+class Formatter : public CLI::Formatter {
+ public:
+  std::string make_option_usage(const CLI::Option* opt) const override {
+    const std::string usage = CLI::Formatter::make_option_usage(opt);
+    const bool ours = opt->get_option_text() == kRequiredText;
+    return ours && usage.size() > 2 && usage.front() == '[' ? usage.substr(1, usage.size() - 2) : usage;
+  }
+};
 
 // Set by app/CMakeLists.txt from project(VERSION).
 #ifndef QUADSIM_VERSION
@@ -162,6 +229,7 @@ struct CommandLine {
   std::string duration_text;
   std::vector<std::string> overrides;
   bool quiet = false;
+  bool json = false;    // run: summary.json's text on stdout instead of the closing line
   bool report = true;  // a sweep's point: its sweep file's report
   std::string video_file;
   std::string frames_dir;
@@ -186,6 +254,46 @@ struct CommandLine {
   double soak_duration_s = 3600.0;        // issue 13: a 1 h trot
   double soak_video_duration_s = 600.0;   // the video case: 10 min (frames cost 3x the physics)
 };
+
+// A summary number as the closing line shows it: %.*f, or "?" when it is null (a statistic of no samples).
+std::string fixed(const nlohmann::json& value, int digits) {
+  if (!value.is_number()) return "?";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, value.get<double>());
+  return buf;
+}
+
+// A run's last word on stdout: how it ended, where to look first, and the exit code it returns,
+// e.g. "quadsim: walked 10.0 s at 0.49 m/s (command 0.50), report out/trot/report.html (exit 0)".
+std::string closing_line(quadsim::app::ScenarioKind kind, const quadsim::app::Summary& s, const std::filesystem::path& out,
+                         bool report, int code) {
+  using quadsim::app::ScenarioKind;
+  constexpr int kTimeDigits = 1, kEventDigits = 3, kSpeedDigits = 2;
+  const std::string ran_s = fixed(s.value("sim_time_s", nlohmann::json()), kTimeDigits) + " s";
+  std::string what;
+  if (s.value("interrupted", false)) {
+    const nlohmann::json signal = s.value("signal", nlohmann::json());
+    what = "stopped by " + (signal.is_string() ? signal.get<std::string>() : std::string("interrupt()")) + " at t = " +
+           fixed(s.value("sim_time_s", nlohmann::json()), kEventDigits) + " s";
+  } else if (s.value("diverged", false)) {
+    what = "diverged at t = " + fixed(s.value("diverged_at_s", nlohmann::json()), kEventDigits) + " s (" + s.value("diverged_where", std::string()) + ")";
+  } else if (s.value("fell", false)) {
+    what = "fell at t = " + fixed(s.value("fell_at_s", nlohmann::json()), kEventDigits) + " s";
+  } else if (kind == ScenarioKind::kLocomotion) {
+    what = "walked " + ran_s + " at " + fixed(s.value("vx_mean_mps", nlohmann::json()), kSpeedDigits) + " m/s (command " +
+           fixed(s.value("vx_cmd_mps", nlohmann::json()), kSpeedDigits) + ")";
+  } else if (kind == ScenarioKind::kStand) {
+    what = "stood " + ran_s;
+  } else {
+    constexpr double kMmPerM = 1e3;
+    const nlohmann::json error_m = s.value("foot_error_max_m", nlohmann::json());
+    what = "traced the foot's circle for " + ran_s + ", foot error at most " +
+           fixed(error_m.is_number() ? nlohmann::json(kMmPerM * error_m.get<double>()) : error_m, kSpeedDigits) + " mm";
+  }
+  if (code == kExitVideoFailed) what += ", but the video failed (summary.json: video.error)";
+  const std::string where = report ? "report " + (out / quadsim::app::kReportFileName).string() : "outputs in " + out.string();
+  return "quadsim: " + what + ", " + where + " (exit " + std::to_string(code) + ")";
+}
 
 // run and validate: the same setup; validate stops before the loop.
 int run_command(CommandLine c, bool validate_only) {
@@ -229,35 +337,30 @@ int run_command(CommandLine c, bool validate_only) {
   quadsim::Simulation simulation = app::make_simulation(config, c.config_file, options, std::move(scenario));
   simulation.run_until(config.duration_s);
   const app::RunResult result = app::finish_run(simulation);
-  std::printf("%s\n", result.summary.dump(2).c_str());
-  // The summary on stdout is an output too (a pipe, a file on a full disk): checked.
+  const app::Summary& summary = result.summary;
+  // The summary decides: a signal after summary.json was composed is not the run's outcome (docs/reliability.md).
+  const bool interrupted = summary.value("interrupted", false);
+  const int code = interrupted         ? kExitSignalBase + app::stop_signal()
+                   : result.diverged   ? kExitDiverged
+                   : result.fell       ? kExitFell
+                   : result.video_failed ? kExitVideoFailed
+                                         : kExitOk;
+  if (interrupted)
+    std::fprintf(stderr, "quadsim: interrupted by %s at t = %.4g s; outputs written\n",
+                 app::signal_name(app::stop_signal()).c_str(), summary["sim_time_s"].get<double>());
+  if (result.diverged)
+    std::fprintf(stderr, "quadsim: simulation diverged at t = %.4f s: %s\n", summary["diverged_at_s"].get<double>(),
+                 summary["diverged_where"].get<std::string>().c_str());
+  const std::string closing = closing_line(config.scenario, summary, out, c.report, code);
+  std::printf("%s\n", c.json ? summary.dump(2).c_str() : closing.c_str());
+  // stdout is an output too (a pipe, a file on a full disk): checked.
   if (std::fflush(stdout) != 0) {
-    std::fprintf(stderr, "quadsim: error: cannot write the summary to stdout: %s\n", std::strerror(errno));
+    std::fprintf(stderr, "quadsim: error: cannot write the %s to stdout: %s\n", c.json ? "summary" : "closing line",
+                 std::strerror(errno));
     return kExitOutputFailed;
   }
-  if (!c.quiet) {
-    // Where to look: the page first (it shows everything), then the files.
-    std::error_code ec;
-    int plots = 0;
-    for (const auto& e : std::filesystem::directory_iterator(out, ec)) plots += e.path().extension() == ".png";
-    std::fprintf(stderr, "quadsim: outputs in %s: report.html (open it in a browser), summary.json, log.csv, "
-                         "config.resolved.yaml, %d PNG plot(s)%s\n",
-                 out.c_str(), plots, config.video.enabled ? (", " + config.video.file).c_str() : "");
-  }
-  // The summary decides: a signal after summary.json was composed is not the run's outcome (docs/reliability.md).
-  if (result.summary.value("interrupted", false)) {
-    const int signal = app::stop_signal();
-    std::fprintf(stderr, "quadsim: interrupted by %s at t = %.4g s; outputs written\n",
-                 app::signal_name(signal).c_str(), result.summary["sim_time_s"].get<double>());
-    return kExitSignalBase + signal;
-  }
-  if (result.diverged) {
-    std::fprintf(stderr, "quadsim: simulation diverged at t = %.4f s: %s\n",
-                 result.summary["diverged_at_s"].get<double>(), result.summary["diverged_where"].get<std::string>().c_str());
-    return kExitDiverged;
-  }
-  if (result.fell) return kExitFell;
-  return result.video_failed ? kExitVideoFailed : kExitOk;
+  if (c.json && !c.quiet) std::fprintf(stderr, "%s\n", closing.c_str());
+  return code;
 }
 
 int render_figures_command(const CommandLine& c) {
@@ -392,7 +495,7 @@ int cli_main(int argc, char** argv) {
   CLI::App cli{"quadsim: model-based quadruped locomotion in a headless Bullet world (1 kHz).\n"
                "Reproduces \"Control of a quadruped leg using an analytical approach\" (2021).",
                "quadsim"};
-  cli.footer(kFooter);
+  cli.formatter(std::make_shared<Formatter>());
   cli.set_version_flag("--version", std::string("quadsim ") + QUADSIM_VERSION + " (git " + app::git_revision() + ")");
 
   CommandLine c;
@@ -401,7 +504,7 @@ int cli_main(int argc, char** argv) {
   std::vector<std::string>& overrides = c.overrides;
   // validate is the run's setup, so it takes the run's command line and checks all of it.
   auto add_run_options = [&](CLI::App* sub) {
-    sub->add_option("config", config_file, "Scenario YAML (e.g. configs/stand.yaml)");
+    sub->add_option("config", config_file, "Scenario YAML (e.g. configs/stand.yaml)")->option_text(kRequiredText);
     sub->add_option("--out", out_dir, "Output directory (default out/<config name>)");
     sub->add_option("--duration", c.duration_text, "Simulated seconds; overrides duration_s");
     // One value per --set: `--set a=1 cfg.yaml` leaves cfg.yaml the config, not a second override.
@@ -410,13 +513,16 @@ int cli_main(int argc, char** argv) {
     sub->add_option("--video", c.video_file, "Write an MP4 (H.264) of the run to this file; sets video.enabled");
     sub->add_option("--frames", c.frames_dir, "Write every video frame as PNG into this directory (video.frames_dir)");
   };
-  CLI::App* run = cli.add_subcommand("run", "Run a scenario and write its log, plots and summary.");
+  CLI::App* run = cli.add_subcommand("run", "Run a scenario and write its log, plots, report and summary.");
   add_run_options(run);
+  run->add_flag("--json", c.json, "Print summary.json's text on stdout instead of the one closing line");
+  run->footer(kRunFooter);
 
   std::vector<double>& figure_times = c.figure_times;
   std::string& strip_file = c.strip_file;
   CLI::App* figures = cli.add_subcommand("render-figures", "Render a strip of frames of a scenario at given times (PNG).");
-  figures->add_option("config", config_file, "Scenario YAML");
+  figures->add_option("config", config_file, "Scenario YAML")->option_text(kRequiredText);
+  figures->footer(kRenderFiguresFooter);
   figures->add_option("--times", figure_times, "Simulated times of the frames, s")->required()->expected(1, -1);
   figures->add_option("--out", out_dir, "Output directory (default out/figures/<config name>)");
   figures->add_option("--strip", strip_file, "Strip PNG (default <out>/strip.png)");
@@ -425,10 +531,12 @@ int cli_main(int argc, char** argv) {
   CLI::App* validate = cli.add_subcommand(
       "validate", "Check a scenario (and its robot and URDF) and run's options without running it; writes nothing.");
   add_run_options(validate);
+  validate->footer(kValidateFooter);
 
   std::string& bench_what = c.bench_what;
   int& bench_steps = c.bench_steps;
   CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
+  bench->footer(kBenchFooter);
   bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render", "sweep", "soak"}));
   bench->add_option("--robot", c.bench_robot, "mpc: robot YAML the problems are made for (default: the Laikago), e.g. robots/a1/a1.yaml");
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
@@ -440,6 +548,7 @@ int cli_main(int argc, char** argv) {
 
   CLI::App* sweep = cli.add_subcommand("sweep", "Run a study: a base scenario over a grid or sample of parameters and seeds,\n"
                                                 "every point its own process, locally or as a Slurm job array.");
+  sweep->footer(kSweepFooter);
   sweep->add_option("sweep_file", config_file, "Sweep YAML (e.g. configs/sweeps/speed_gaits.yaml; docs/sweeps.md)");
   sweep->add_option("--out", out_dir, "Output directory (default out/sweeps/<sweep name>); re-running into it resumes");
   sweep->add_option("--jobs,-j", c.jobs, "Local worker processes (default: the number of cores)")->check(CLI::Range(1, 1024));
@@ -467,6 +576,9 @@ int cli_main(int argc, char** argv) {
   std::string report_dir;
   CLI::App* report = cli.add_subcommand("report", "Rebuild a finished run's report.html from its out directory.");
   report->add_option("out_dir", report_dir, "A run's out directory")->required();
+  report->footer(kReportFooter);
+  // Last: a subcommand copies its parent's footer when it is made, and each has its own.
+  cli.footer(kFooter);
 
   // Command-line syntax is bad input too: exit 2 with one line (CLI11 has its own codes).
   try {

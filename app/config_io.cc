@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <map>
@@ -22,6 +23,12 @@ std::string number_text(double x) {
   char buf[32];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general);  // shortest round-trip, %g style
   return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
+
+std::string yaml_number(double x) {
+  if (std::isnan(x)) return ".nan";
+  if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
+  return number_text(x);
 }
 
 namespace {

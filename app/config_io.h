@@ -166,6 +166,10 @@ class ConfigReader {
 // Whether key_path lies at or below one of the overridden key paths (see ConfigReader).
 bool overridden_by(const std::string& key_path, const std::vector<std::string>& overridden);
 
+// A double as YAML text: its shortest round-trip form (number_text: 0.3, not the emitter's
+// 0.29999999999999999), and .inf, -.inf, .nan as YAML spells them.
+std::string yaml_number(double x);
+
 class ConfigWriter {
  public:
   explicit ConfigWriter(YAML::Emitter& out) : out_(out) {}
@@ -184,7 +188,7 @@ class ConfigWriter {
   }
 
  private:
-  void write(double x) { out_ << x; }
+  void write(double x) { out_ << yaml_number(x); }
   void write(int x) { out_ << x; }
   void write(unsigned x) { out_ << x; }
   void write(bool x) { out_ << x; }
@@ -204,7 +208,7 @@ class ConfigWriter {
   void write(const Eigen::Matrix<double, R, C>& x) {
     out_ << YAML::Flow << YAML::BeginSeq;
     for (int i = 0; i < R; ++i)
-      for (int j = 0; j < C; ++j) out_ << x(i, j);
+      for (int j = 0; j < C; ++j) write(x(i, j));
     out_ << YAML::EndSeq;
   }
   template <typename T>
@@ -214,7 +218,7 @@ class ConfigWriter {
   }
   void write(const std::vector<double>& x) {
     out_ << YAML::Flow << YAML::BeginSeq;
-    for (double v : x) out_ << v;
+    for (double v : x) write(v);
     out_ << YAML::EndSeq;
   }
   void write(const std::vector<std::string>& x) {
@@ -361,7 +365,6 @@ void apply_override(YAML::Node& root, const std::filesystem::path& file, const s
 template <typename T>
 std::string to_yaml(const T& config) {
   YAML::Emitter out;
-  out.SetDoublePrecision(17);
   out << YAML::BeginMap;
   ConfigWriter w(out);
   const_cast<T&>(config).visit(w);

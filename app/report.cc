@@ -112,33 +112,223 @@ std::string json_cell(const nlohmann::json& v) {
   return html_escape(v.dump());
 }
 
-// The summary as rows; nested objects (video, per-segment figures) as their own small tables.
-std::string summary_table(const Summary& summary) {
-  std::string out = "<table class=\"summary\" id=\"summary\">\n";
-  for (const auto& [key, value] : summary.items()) {
-    out += "<tr><th>" + html_escape(key) + "</th><td>";
-    if (key == "segments" && value.is_array()) {
-      out += "<a href=\"#segments\">" + std::to_string(value.size()) + " command segments: see the per-segment table</a>";
-    } else if (value.is_object()) {
-      out += "<table class=\"nested\">";
-      for (const auto& [k, v] : value.items()) out += "<tr><th>" + html_escape(k) + "</th><td>" + json_cell(v) + "</td></tr>";
-      out += "</table>";
-    } else if (value.is_array() && !value.empty() &&
-               std::all_of(value.begin(), value.end(), [](const nlohmann::json& v) { return v.is_object(); })) {
-      // Per-segment figures: one row per segment, one column per key of the first.
-      out += "<table class=\"nested\"><tr>";
-      for (const auto& [k, v] : value.front().items()) out += "<th>" + html_escape(k) + "</th>";
+// One summary value as a cell; nested objects (video, wall_s_per_sim_s) and arrays of objects as small tables.
+std::string value_cell(const std::string& key, const nlohmann::json& value) {
+  std::string out;
+  if (key == "segments" && value.is_array()) {
+    out += "<a href=\"#segments\">" + std::to_string(value.size()) + " command segments: see the per-segment table</a>";
+  } else if (value.is_object()) {
+    out += "<table class=\"nested\">";
+    for (const auto& [k, v] : value.items()) out += "<tr><th>" + html_escape(k) + "</th><td>" + json_cell(v) + "</td></tr>";
+    out += "</table>";
+  } else if (value.is_array() && !value.empty() &&
+             std::all_of(value.begin(), value.end(), [](const nlohmann::json& v) { return v.is_object(); })) {
+    // Per-segment figures: one row per segment, one column per key of the first.
+    out += "<table class=\"nested\"><tr>";
+    for (const auto& [k, v] : value.front().items()) out += "<th>" + html_escape(k) + "</th>";
+    out += "</tr>";
+    for (const nlohmann::json& row : value) {
+      out += "<tr>";
+      for (const auto& [k, v] : value.front().items()) out += "<td>" + json_cell(row.value(k, nlohmann::json())) + "</td>";
       out += "</tr>";
-      for (const nlohmann::json& row : value) {
-        out += "<tr>";
-        for (const auto& [k, v] : value.front().items()) out += "<td>" + json_cell(row.value(k, nlohmann::json())) + "</td>";
-        out += "</tr>";
-      }
-      out += "</table>";
-    } else {
-      out += json_cell(value);
     }
-    out += "</td></tr>\n";
+    out += "</table>";
+  } else {
+    out += json_cell(value);
+  }
+  return out;
+}
+
+// The summary's keys by topic, in the order a reader looks (docs/report.md): a key goes to the
+// first group that names it or one of its prefixes; one no group names goes to "Other", so none is lost.
+struct SummaryGroup {
+  const char* id;
+  const char* title;
+  std::vector<std::string_view> keys;      // exact keys
+  std::vector<std::string_view> prefixes;  // keys starting so
+};
+
+const std::vector<SummaryGroup>& summary_groups() {
+  static const std::vector<SummaryGroup> groups = {
+      {"outcome", "Outcome",
+       {"fell", "fell_at_s", "diverged", "diverged_at_s", "diverged_where", "interrupted", "signal", "interrupted_at_s"}, {}},
+      {"tracking", "Tracking",
+       {"evaluation_from_s", "statistics_from_s", "segment_settle_s", "segments", "final_position_m", "joint_error_max_rad"},
+       {"vx_", "yaw_", "foot_error_"}},
+      {"body", "Body", {"height_ref_mean_m", "max_tilt_rad", "max_foot_slide_m"}, {"base_height_"}},
+      {"contacts", "Contacts and gait",
+       {"early_contacts", "lost_contacts", "touchdowns", "late_touchdowns", "swing_targets_out_of_reach", "gait_changes",
+        "ground_friction"},
+       {"touchdown_error_"}},
+      {"mpc", "MPC", {}, {"mpc_"}},
+      {"estimation", "State estimation", {"state_source"}, {"estimator"}},
+      {"actuation", "Actuators, torques and faults", {"actuators", "faults", "torque_max_nm", "saturated_steps", "near_singular_steps"},
+       {}},
+      {"timing", "Timing", {"sim_time_s", "wall_time_s", "cpu_time_s", "real_time_factor", "steps", "wall_s_per_sim_s", "report_wall_s"},
+       {}},
+      {"video", "Video", {"video"}, {}},
+      {"run", "The run: scenario, robot, controller, provenance",
+       {"scenario", "seed", "config_path", "git_revision", "slurm", "robot_path", "urdf_path", "terrain", "controller", "law",
+        "plant", "inertia", "controller_dynamics", "plots_error", "figure_error"},
+       {}},
+  };
+  return groups;
+}
+
+// The id of the group a key belongs to; "other" when none names it.
+const char* group_of(const std::string& key) {
+  for (const SummaryGroup& g : summary_groups()) {
+    if (std::find(g.keys.begin(), g.keys.end(), key) != g.keys.end()) return g.id;
+    for (std::string_view p : g.prefixes)
+      if (key.starts_with(p)) return g.id;
+  }
+  return "other";
+}
+
+// The whole summary, grouped by topic; each row carries its key (data-key) for the tests.
+std::string summary_sections(const Summary& summary) {
+  std::vector<std::pair<const char*, const char*>> order;
+  for (const SummaryGroup& g : summary_groups()) order.emplace_back(g.id, g.title);
+  order.emplace_back("other", "Other");
+  std::string out = "<div id=\"summary\">\n";
+  for (const auto& [id, title] : order) {
+    std::string rows;
+    for (const auto& [key, value] : summary.items())
+      if (std::string_view(group_of(key)) == id)
+        rows += "<tr data-key=\"" + html_escape(key) + "\"><th>" + html_escape(key) + "</th><td>" + value_cell(key, value) +
+                "</td></tr>\n";
+    if (rows.empty()) continue;
+    out += std::string("<section class=\"summary-group\" id=\"summary-") + id + "\"><h3>" + title +
+           "</h3>\n<table class=\"summary\">\n" + rows + "</table></section>\n";
+  }
+  return out + "</div>\n";
+}
+
+// A figure of the verdict or key-figures table: 4 significant digits (summary.json keeps every digit), "?" when null.
+std::string figure(const Summary& s, const char* key) {
+  const nlohmann::json v = s.value(key, nlohmann::json());
+  if (!v.is_number()) return "?";
+  if (v.is_number_integer()) return v.dump();  // counts whole, however large
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v.get<double>());
+  return buf;
+}
+
+// The sentence the page opens with: walked, stood or fell, and why; and whether it reads as good news.
+std::pair<std::string, bool> verdict(const RunConfig& config, const Summary& s) {
+  constexpr double kMmPerM = 1e3;
+  if (s.value("diverged", false))
+    return {"The simulation diverged at t = " + figure(s, "diverged_at_s") + " s: " + s.value("diverged_where", std::string()) +
+                " (a non-finite or exploding state; the run stopped there).",
+            false};
+  if (s.value("interrupted", false)) {
+    const nlohmann::json signal = s.value("signal", nlohmann::json());
+    return {"Interrupted by " + (signal.is_string() ? signal.get<std::string>() : std::string("interrupt()")) + " at t = " +
+                figure(s, "interrupted_at_s") + " s; everything up to then is written.",
+            false};
+  }
+  if (s.value("fell", false)) {
+    const EvaluationConfig& e = config.evaluation;
+    const nlohmann::json tilt = s.value("max_tilt_rad", nlohmann::json());
+    // With stop_on_fall the run ends at the fall, so a tilt past the bound is what made it fall.
+    const bool tilted = e.stop_on_fall && tilt.is_number() && tilt.get<double>() > e.max_tilt_rad;
+    const std::string why = tilted ? "the base tilted " + figure(s, "max_tilt_rad") + " rad, past evaluation.max_tilt_rad " +
+                                         number(e.max_tilt_rad) + " rad"
+                            : e.stop_on_fall ? "the base came lower than evaluation.min_base_height_m " +
+                                                   number(e.min_base_height_m) + " m above the ground"
+                                             : "the base came lower than evaluation.min_base_height_m " +
+                                                   number(e.min_base_height_m) + " m or tilted past evaluation.max_tilt_rad " +
+                                                   number(e.max_tilt_rad) + " rad";
+    return {"The robot fell at t = " + figure(s, "fell_at_s") + " s: " + why + ".", false};
+  }
+  const std::string ran = figure(s, "sim_time_s") + " s";
+  switch (config.scenario) {
+    case ScenarioKind::kLocomotion:
+      return {"Walked " + ran + " without a fall, at " + figure(s, "vx_mean_mps") + " m/s against " + figure(s, "vx_cmd_mps") +
+                  " m/s commanded.",
+              true};
+    case ScenarioKind::kStand: return {"Stood " + ran + " without a fall.", true};
+    case ScenarioKind::kSwingLeg: {
+      const nlohmann::json e = s.value("foot_error_max_m", nlohmann::json());
+      char mm[32] = "?";
+      if (e.is_number()) std::snprintf(mm, sizeof mm, "%.4g", kMmPerM * e.get<double>());
+      return {"Traced the foot's circle for " + ran + ", the foot at most " + mm + " mm off it.", true};
+    }
+  }
+  return {"The run finished.", true};
+}
+
+// The handful of figures a run is judged by, each naming the summary keys it shows.
+std::string key_figures(const RunConfig& config, const Summary& s) {
+  struct Row {
+    std::string label, value;
+    std::vector<const char*> keys;
+  };
+  std::vector<Row> rows;
+  const auto has = [&](std::initializer_list<const char*> keys) {
+    return std::all_of(keys.begin(), keys.end(), [&](const char* k) { return s.contains(k); });
+  };
+  if (config.scenario == ScenarioKind::kLocomotion) {
+    if (has({"vx_mean_mps", "vx_cmd_mps"}))
+      rows.push_back({"forward velocity", figure(s, "vx_mean_mps") + " m/s against " + figure(s, "vx_cmd_mps") + " m/s commanded",
+                      {"vx_mean_mps", "vx_cmd_mps"}});
+    if (has({"vx_rms_error_mps"}))
+      rows.push_back({"velocity tracking error", figure(s, "vx_rms_error_mps") + " m/s RMS", {"vx_rms_error_mps"}});
+    if (has({"yaw_rate_mean_rps", "yaw_rate_cmd_rps"}))
+      rows.push_back({"yaw rate", figure(s, "yaw_rate_mean_rps") + " rad/s against " + figure(s, "yaw_rate_cmd_rps") +
+                                      " rad/s commanded",
+                      {"yaw_rate_mean_rps", "yaw_rate_cmd_rps"}});
+    if (has({"base_height_mean_m", "base_height_std_m", "height_ref_mean_m"}))
+      rows.push_back({"body height", figure(s, "base_height_mean_m") + " m (std " + figure(s, "base_height_std_m") +
+                                         " m) against " + figure(s, "height_ref_mean_m") + " m commanded",
+                      {"base_height_mean_m", "base_height_std_m", "height_ref_mean_m"}});
+    if (has({"touchdowns", "late_touchdowns", "early_contacts", "lost_contacts"}))
+      rows.push_back({"contacts", figure(s, "touchdowns") + " touchdowns, " + figure(s, "late_touchdowns") + " late; " +
+                                      figure(s, "early_contacts") + " early and " + figure(s, "lost_contacts") + " lost contacts",
+                      {"touchdowns", "late_touchdowns", "early_contacts", "lost_contacts"}});
+    if (has({"touchdown_error_ms_mean", "touchdown_error_ms_max"}))
+      rows.push_back({"touchdown timing", figure(s, "touchdown_error_ms_mean") + " ms mean, " +
+                                              figure(s, "touchdown_error_ms_max") + " ms at most off the gait's plan",
+                      {"touchdown_error_ms_mean", "touchdown_error_ms_max"}});
+    if (s.contains("gait_changes") && s["gait_changes"].is_array()) {
+      std::string gaits;
+      for (const nlohmann::json& g : s["gait_changes"])
+        if (g.is_object() && g.contains("gait") && g["gait"].is_string()) gaits += (gaits.empty() ? "" : ", ") + g["gait"].get<std::string>();
+      rows.push_back({"gait changes", std::to_string(s["gait_changes"].size()) + (gaits.empty() ? "" : " (" + gaits + ")"),
+                      {"gait_changes"}});
+    }
+    if (has({"mpc_solves", "mpc_solve_ms_p50", "mpc_solve_ms_p99", "mpc_failures", "mpc_fallbacks", "mpc_budget_overruns"}))
+      rows.push_back({"MPC", figure(s, "mpc_solves") + " solves, " + figure(s, "mpc_solve_ms_p50") + " ms median, " +
+                                 figure(s, "mpc_solve_ms_p99") + " ms p99; " + figure(s, "mpc_failures") + " failures, " +
+                                 figure(s, "mpc_fallbacks") + " fallbacks, " + figure(s, "mpc_budget_overruns") +
+                                 " over budget",
+                      {"mpc_solves", "mpc_solve_ms_p50", "mpc_solve_ms_p99", "mpc_failures", "mpc_fallbacks",
+                       "mpc_budget_overruns"}});
+  } else if (config.scenario == ScenarioKind::kStand) {
+    if (has({"base_height_mean_m", "base_height_std_m"}))
+      rows.push_back({"body height", figure(s, "base_height_mean_m") + " m (std " + figure(s, "base_height_std_m") + " m)",
+                      {"base_height_mean_m", "base_height_std_m"}});
+    if (has({"max_foot_slide_m"})) rows.push_back({"foot slide", figure(s, "max_foot_slide_m") + " m at most", {"max_foot_slide_m"}});
+  } else {
+    if (has({"foot_error_max_m", "foot_error_rms_m"}))
+      rows.push_back({"foot error", figure(s, "foot_error_max_m") + " m at most, " + figure(s, "foot_error_rms_m") + " m RMS",
+                      {"foot_error_max_m", "foot_error_rms_m"}});
+    if (has({"torque_max_nm", "saturated_steps"}))
+      rows.push_back({"torque", figure(s, "torque_max_nm") + " Nm at most; " + figure(s, "saturated_steps") + " saturated steps",
+                      {"torque_max_nm", "saturated_steps"}});
+  }
+  if (config.scenario != ScenarioKind::kSwingLeg && has({"max_tilt_rad"}))
+    rows.push_back({"largest tilt", figure(s, "max_tilt_rad") + " rad", {"max_tilt_rad"}});
+  if (has({"sim_time_s", "wall_time_s", "real_time_factor", "cpu_time_s"}))
+    rows.push_back({"time", figure(s, "sim_time_s") + " s simulated in " + figure(s, "wall_time_s") + " s wall (" +
+                                figure(s, "real_time_factor") + "x real time), " + figure(s, "cpu_time_s") + " s CPU",
+                    {"sim_time_s", "wall_time_s", "real_time_factor", "cpu_time_s"}});
+  std::string out = "<table class=\"key-figures\" id=\"key-figures\">\n";
+  for (const Row& r : rows) {
+    std::string keys;
+    for (const char* k : r.keys) keys += (keys.empty() ? "" : ", ") + std::string(k);
+    out += "<tr><th>" + html_escape(r.label) + "</th><td>" + html_escape(r.value) + "</td><td class=\"note\">" +
+           html_escape(keys) + "</td></tr>\n";
   }
   return out + "</table>\n";
 }
@@ -197,7 +387,7 @@ std::string video_file(const fs::path& out_dir, const Summary& summary) {
   return rel.generic_string();
 }
 
-std::string page(const fs::path& out_dir, const Summary& summary, const Timeline& tl,
+std::string page(const fs::path& out_dir, const RunConfig& config, const Summary& summary, const Timeline& tl,
                  const std::string& config_text, bool replay) {
   const std::string title = fs::path(summary.value("config_path", std::string("run"))).filename().string() + " @ " +
                             summary.value("git_revision", std::string("?"));
@@ -206,9 +396,15 @@ std::string page(const fs::path& out_dir, const Summary& summary, const Timeline
   // First of all scripts: catches errors of every later one for the page's self-check.
   h += "<script src=\"report/errors.js\"></script>\n</head>\n<body>\n";
   h += "<header><h1>quadsim report</h1><p>" + html_escape(title) + "</p></header>\n<main>\n";
-  const bool fell = summary.value("fell", false), diverged = summary.value("diverged", false);
-  h += std::string("<p class=\"outcome ") + (fell || diverged ? "bad" : "ok") + "\" id=\"outcome\">" +
-       (diverged ? "The simulation diverged." : fell ? "The robot fell." : "The run finished without a fall.") + "</p>\n";
+  // First what a reader judges the run by: the verdict and its figures; the rest below, by topic.
+  const auto [sentence, good] = verdict(config, summary);
+  h += std::string("<section id=\"verdict\"><p class=\"outcome ") + (good ? "ok" : "bad") + "\" id=\"outcome\">" +
+       html_escape(sentence) + "</p>\n";
+  const nlohmann::json video_error = summary.contains("video") && summary["video"].is_object()
+                                         ? summary["video"].value("error", nlohmann::json()) : nlohmann::json();
+  if (video_error.is_string() && !video_error.get<std::string>().empty())
+    h += "<p class=\"outcome bad\">The video failed: " + html_escape(video_error.get<std::string>()) + "</p>\n";
+  h += key_figures(config, summary) + "</section>\n";
   if (replay) {
     h += R"(<section id="replay-section"><h2>3D replay</h2>
 <div id="viewport"></div>
@@ -231,7 +427,7 @@ std::string page(const fs::path& out_dir, const Summary& summary, const Timeline
     h += "<section id=\"replay-section\"><h2>3D replay</h2><p class=\"note\">No replay: this scenario's log carries no "
          "base pose (the single-leg experiment).</p></section>\n";
   }
-  h += "<section><h2>Summary</h2>\n" + summary_table(summary) + "</section>\n";
+  h += "<section id=\"summary-section\"><h2>Summary, by topic</h2>\n" + summary_sections(summary) + "</section>\n";
   h += segment_table(summary);
   h += "<section><h2>Events</h2>\n<table class=\"events\" id=\"timeline\"><tr><th>t, s</th><th>kind</th><th>event</th></tr>\n";
   for (const Event& e : tl.events)
@@ -276,7 +472,7 @@ void write_report_impl(const fs::path& out_dir, const RunConfig& config, const S
   const std::string log_data = replay ? report::log_js(log, config.log.rate_hz) : std::string();
   const fs::path resolved = out_dir / "config.resolved.yaml";
   const std::string config_text = fs::exists(resolved) ? read_file(resolved) : std::string();
-  const std::string html = page(out_dir, summary, tl, config_text, replay);
+  const std::string html = page(out_dir, config, summary, tl, config_text, replay);
   const fs::path assets = out_dir / kReportAssetsDir;
   write_report_assets(assets);
   if (replay) {

@@ -1,20 +1,31 @@
 #!/usr/bin/env bash
 # Installs the Debian packages quadsim needs (only the missing ones, quietly),
 # then configures and builds it in Release under build/.
-# Usage: scripts/setup.sh            (as root, or as a user with sudo: it elevates only to install)
+# Usage: scripts/setup.sh            everything: quadsim, the Python module, every test (scripts/test.sh)
+#        scripts/setup.sh --demo     only what scripts/demo.sh runs: the packages to build and run quadsim,
+#                                    and the quadsim executable (no tests, no Python module, no browser)
+# As root, or as a user with sudo: it elevates only to install.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+demo=0
+if [ "${1:-}" = "--demo" ]; then demo=1; fi
 
 packages=(
   build-essential cmake pkg-config git
   libbullet-dev libeigen3-dev coinor-libipopt-dev liburdfdom-dev libassimp-dev
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev catch2
   ffmpeg python3 python3-matplotlib python3-numpy
-  pybind11-dev python3-pybind11 python3-pytest   # the Python module (app/python/) and its tests (tests/python/)
-  libjs-three chromium   # the run report's 3D replay (three.js r111, copied beside report.html) and its browser tests
+  pybind11-dev python3-pybind11   # the Python module (app/python/): cmake configures it in every tree
+  libjs-three   # the run report's 3D replay (three.js r111, copied beside report.html)
+)
+# Only the tests need these (scripts/test.sh); the demo leaves them out.
+test_packages=(
+  python3-pytest   # the Python module's tests (tests/python/)
+  chromium   # the report's browser tests (tests/report/)
   clang libclang-rt-14-dev llvm   # the fuzzers (scripts/test.sh): Debian's clang, its libFuzzer, llvm-symbolizer
   slurmctld slurmd slurm-client munge   # the Slurm sweep backend's test: scripts/slurm_cluster.sh runs a private cluster
 )
+if [ "$demo" -eq 0 ]; then packages+=("${test_packages[@]}"); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -38,8 +49,11 @@ fi
 
 mkdir -p build
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build/configure.log 2>&1 || { cat build/configure.log >&2; exit 1; }
-if ! cmake --build build -j "$(nproc)" > build/build.log 2>&1; then
+# The demo builds the executable alone; the Python module and the tests are the rest (scripts/test.sh).
+targets=()
+if [ "$demo" -eq 1 ]; then targets=(--target quadsim); fi
+if ! cmake --build build -j "$(nproc)" "${targets[@]}" > build/build.log 2>&1; then
   grep -E "error|Error" -A3 build/build.log >&2 || tail -40 build/build.log >&2
   exit 1
 fi
-echo "setup: built build/app/quadsim" >&2
+echo "setup: built build/app/quadsim$([ "$demo" -eq 1 ] || echo ', the Python module and the tests')" >&2

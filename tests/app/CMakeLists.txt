@@ -1,6 +1,7 @@
 quadsim_add_test(app_tests
   bad_input_test.cc
   cli_parity_test.cc
+  cli_words_test.cc
   config_input_test.cc
   csv_log_test.cc
   divergence_test.cc

@@ -107,7 +107,7 @@ TEST_CASE("a full disk stops the run at once with exit 6, one message, whole log
   CHECK(temporaries(out).empty());
 }
 
-TEST_CASE("a summary printed to a full stdout is a failed write: exit 6", "[reliability][disk-full]") {
+TEST_CASE("what a run prints on a full stdout is a failed write: exit 6", "[reliability][disk-full]") {
   const auto root = test::scratch_dir("reliability_dev_full");
   QuadsimProcess run({"run", kStand, "--out", (root / "out").string(), "--quiet", "--duration", "0.05"}, root, "/dev/full");
   REQUIRE(run.started());

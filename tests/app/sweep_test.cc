@@ -645,13 +645,13 @@ TEST_CASE("sweep: no sbatch on PATH is one clear line, exit 7", "[sweep]") {
   CHECK_FALSE(fs::exists(dir / "out"));
 }
 
-// Issue 15.7, through the same binary: a run ends by saying where its outputs are, --quiet says
-// nothing on stderr, and render-figures writes only the strip it is asked for.
-TEST_CASE("a run names its outputs on stderr, --quiet is silent, render-figures writes only the strip", "[cli][outputs]") {
+// Issue 15.7, through the same binary: a run shows its progress on stderr, --quiet says nothing
+// there (the closing line naming report.html is stdout's: tests/app/cli_words_test.cc), and
+// render-figures writes only the strip it is asked for.
+TEST_CASE("a run's progress is on stderr, --quiet is silent, render-figures writes only the strip", "[cli][outputs]") {
   const fs::path dir = test::scratch_dir("run_outputs");
   std::string err;
   REQUIRE(run_quadsim({"run", kStand, "--duration", "0.5", "--out", (dir / "loud").string()}, dir, &err) == kExitOk);
-  CHECK(err.find("quadsim: outputs in " + (dir / "loud").string() + ": report.html") != std::string::npos);
   CHECK(err.find("writing report.html") != std::string::npos);
   REQUIRE(run_quadsim({"run", kStand, "--duration", "0.5", "--out", (dir / "quiet").string(), "--quiet"}, dir, &err) == kExitOk);
   CHECK(err.empty());

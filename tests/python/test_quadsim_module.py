@@ -303,7 +303,7 @@ def test_set_command_keeps_what_is_not_given_and_observers_stop():
 def test_python_m_quadsim_runs_the_command_line(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(pathlib.Path(quadsim.__file__).parents[1]))
     run = subprocess.run([sys.executable, "-m", "quadsim", "run", str(TROT), "--out", str(tmp_path / "m"), "--quiet",
-                          "--set", "duration_s=0.5", "--set", "locomotion.plots=false"],
+                          "--set", "duration_s=0.5", "--set", "locomotion.plots=false", "--json"],
                          capture_output=True, text=True, env=env)
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout)["steps"] == 500

@@ -269,8 +269,70 @@ TEST_CASE("report browser: a run that fell shows the fall in its timeline", "[re
   // The timeline's fall: a table row and a mark the page placed on the strip under the slider.
   CHECK(dom.find("data-kind=\"fall\"") != std::string::npos);
   CHECK(dom.find("mark event-fall") != std::string::npos);
-  CHECK(dom.find("The robot fell.") != std::string::npos);
+  CHECK(dom.find("The robot fell at t = ") != std::string::npos);
   screenshot(out, "", artifact("report_fall.png"), scratch);
+}
+
+// The position of needle in html; fails when it is absent.
+std::size_t position(const std::string& html, const std::string& needle) {
+  const std::size_t at = html.find(needle);
+  INFO("looking for " << needle);
+  REQUIRE(at != std::string::npos);
+  return at;
+}
+
+TEST_CASE("report: the page opens with the verdict and the figures a run is judged by, then the summary by topic",
+          "[report][layout]") {
+  const fs::path scratch = quadsim::test::scratch_dir("report_layout");
+  const fs::path out = scratch / "out";
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/trot.yaml").string(), "--out", out.string(),
+                       "--duration", "2", "--set", "locomotion.plots=false", "--quiet"},
+                      scratch) == 0);
+  const std::string html = read_text(out / "report.html");
+  const json summary = json::parse(read_text(out / "summary.json"));
+  // Verdict, its figures, then the replay, then the summary by topic.
+  const std::size_t verdict = position(html, "<section id=\"verdict\">");
+  const std::size_t figures = position(html, "<table class=\"key-figures\" id=\"key-figures\">");
+  CHECK(verdict < figures);
+  CHECK(figures < position(html, "id=\"replay-section\""));
+  CHECK(position(html, "id=\"replay-section\"") < position(html, "id=\"summary-section\""));
+  CHECK(std::regex_search(html, std::regex(R"(id="outcome">Walked 2 s without a fall, at -?[0-9.]+ m/s against [0-9.]+ m/s commanded\.</p>)")));
+  // The figures a trot is judged by, each with numbers (a "?" would be a key the page did not find).
+  const std::string table = html.substr(figures, html.find("</table>", figures) - figures);
+  for (const char* label : {"forward velocity", "velocity tracking error", "yaw rate", "body height", "contacts",
+                            "touchdown timing", "gait changes", "MPC", "largest tilt", "time"})
+    CHECK_THAT(table, Catch::Contains("<tr><th>" + std::string(label) + "</th>"));
+  CHECK_THAT(table, !Catch::Contains("?"));
+  CHECK_THAT(table, Catch::Contains("s CPU"));
+  // Every key of summary.json once, in a group by topic, the groups in the reader's order; none left to "Other".
+  std::size_t rows = 0;
+  for (const auto& [key, value] : summary.items()) {
+    INFO("key " << key);
+    const std::string row = "<tr data-key=\"" + key + "\">";
+    const std::size_t at = html.find(row);
+    CHECK(at != std::string::npos);
+    CHECK(html.find(row, at + 1) == std::string::npos);
+    ++rows;
+  }
+  CHECK(rows == summary.size());
+  CHECK(html.find("id=\"summary-other\"") == std::string::npos);
+  std::size_t last = 0;
+  for (const char* group : {"outcome", "tracking", "body", "contacts", "mpc", "estimation", "actuation", "timing", "run"}) {
+    const std::size_t at = position(html, std::string("id=\"summary-") + group + "\"");
+    CHECK(at > last);
+    last = at;
+  }
+  CHECK(html.find("<tr data-key=\"vx_mean_mps\">", position(html, "id=\"summary-tracking\"")) < position(html, "id=\"summary-body\""));
+  CHECK(html.find("<tr data-key=\"mpc_solve_ms_p99\">", position(html, "id=\"summary-mpc\"")) < position(html, "id=\"summary-estimation\""));
+
+  // A fall: the verdict says when and why (the bound the base crossed).
+  const fs::path fell = scratch / "fell";
+  REQUIRE(run_quadsim({"run", (quadsim::test::source_dir() / "configs/stand.yaml").string(), "--out", fell.string(),
+                       "--duration", "0.2", "--set", "evaluation.min_base_height_m=1.0", "--quiet"},
+                      scratch) == 4);
+  CHECK(std::regex_search(read_text(fell / "report.html"),
+                          std::regex(R"(id="outcome">The robot fell at t = [0-9.e-]+ s: the base came lower than )"
+                                     R"(evaluation\.min_base_height_m 1 m above the ground\.</p>)")));
 }
 
 TEST_CASE("report: quadsim report rebuilds a run's page, and a directory that is not a run's is exit 2 with one line",
