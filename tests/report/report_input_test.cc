@@ -211,6 +211,8 @@ TEST_CASE("quadsim report: a summary key the page only lists may hold any JSON, 
   INFO("stderr: " << r.err);
   REQUIRE(r.exit_code == kExitOk);
   const std::string html = read_text(dir / "report.html");
-  CHECK_THAT(html, Catch::Contains("<tr><th>mixed_list</th><td>[{&quot;a&quot;:1},5]</td></tr>"));
-  CHECK_THAT(html, Catch::Contains("<tr><th>strings</th><td>[&quot;x&quot;,&quot;y&quot;]</td></tr>"));
+  CHECK_THAT(html, Catch::Contains("<tr data-key=\"mixed_list\"><th>mixed_list</th><td>[{&quot;a&quot;:1},5]</td></tr>"));
+  CHECK_THAT(html, Catch::Contains("<tr data-key=\"strings\"><th>strings</th><td>[&quot;x&quot;,&quot;y&quot;]</td></tr>"));
+  // Keys no topic names are listed under Other, not dropped.
+  CHECK(html.find("id=\"summary-other\"") < html.find("<tr data-key=\"mixed_list\">"));
 }
