@@ -127,7 +127,7 @@ TEST_CASE("each command's --help is its own, and shows a required config as requ
   }
 }
 
-TEST_CASE("--help's exit codes are the code's: a symbolic link in --out is exit 2, not 6", "[cli][words][exit-codes]") {
+TEST_CASE("the exit codes in --help are the code's: a symbolic link in --out is exit 2, not 6", "[cli][words][exit-codes]") {
   const fs::path dir = quadsim::test::scratch_dir("cli_words_exit_codes");
   const fs::path out = dir / "out";
   fs::create_directories(out);
