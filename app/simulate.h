@@ -77,8 +77,9 @@ class Loop {
   std::optional<Stop> step() {
     using Clock = std::chrono::steady_clock;
     Clock::time_point t0 = Clock::now();
-    if (auto stop = check()) return stop;
+    // One read of the truth serves the divergence check and the step.
     const auto truth = plant_.state();
+    if (auto stop = check(truth)) return stop;
     const auto command = schedule_.at(truth.time_s);
     const auto seen = plant_.sense(truth);
     const auto output = controller_.compute(seen, command);
@@ -97,15 +98,16 @@ class Loop {
     return std::nullopt;
   }
   // The divergence check of the state reached (a run's last state is checked, not controlled).
-  std::optional<Stop> check() {
-    const auto truth = plant_.state();
+  std::optional<Stop> check() { return check(plant_.state()); }
+  const LoopResult& result() const { return result_; }
+
+ private:
+  template <class State>
+  std::optional<Stop> check(const State& truth) {
     result_.sim_time_s = truth.time_s;
     if (auto where = plant_.divergence(truth)) return result_.stop = Stop{Stop::Kind::kDiverged, *where};
     return std::nullopt;
   }
-  const LoopResult& result() const { return result_; }
-
- private:
   static double lap(std::chrono::steady_clock::time_point& t0) {
     const auto t1 = std::chrono::steady_clock::now();
     const double s = std::chrono::duration<double>(t1 - t0).count();

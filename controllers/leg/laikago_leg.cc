@@ -183,6 +183,22 @@ Vec3 LaikagoLeg::gravity_torque(const Vec3& q, const Vec3& g_H) const {
   return chain_gravity_torque(chain_, chain_frames(chain_, q), g_H);
 }
 
+LegTerms LaikagoLeg::terms(const Vec3& q, const Vec3& qd, const Vec3& g_H) const {
+  const ChainFrames f = chain_frames(chain_, q);
+  LegTerms t;
+  t.dynamics = {chain_mass_matrix(chain_, f), christoffel_coriolis(chain_mass_matrix_derivatives(chain_, f), qd),
+                chain_gravity_torque(chain_, f, g_H)};
+  t.J = chain_foot_jacobian(f);
+  t.J_dot = chain_foot_jacobian_dot(f, qd);
+  return t;
+}
+
+Mat3 LaikagoLeg::jacobian_and_gravity_torque(const Vec3& q, const Vec3& g_H, Vec3* G) const {
+  const ChainFrames f = chain_frames(chain_, q);
+  *G = chain_gravity_torque(chain_, f, g_H);
+  return chain_foot_jacobian(f);
+}
+
 ChainCom LaikagoLeg::center_of_mass(const Vec3& q) const { return chain_com(chain_, chain_frames(chain_, q)); }
 
 double LaikagoLeg::potential_energy(const Vec3& q, const Vec3& g_H) const {

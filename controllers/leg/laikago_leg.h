@@ -57,6 +57,10 @@ class LaikagoLeg final : public LegModel {
   Mat3 mass_matrix(const Vec3& q) const override;
   Mat3 coriolis(const Vec3& q, const Vec3& qd) const override;
   Vec3 gravity_torque(const Vec3& q, const Vec3& g_H) const override;
+  // From one evaluation of the chain's frames.
+  LegTerms terms(const Vec3& q, const Vec3& qd, const Vec3& g_H) const override;
+  // jacobian(q) and gravity_torque(q, g_H), from one evaluation of the frames.
+  Mat3 jacobian_and_gravity_torque(const Vec3& q, const Vec3& g_H, Vec3* G) const;
   // The leg's mass, centre of mass (frame H) and its Jacobian at q.
   ChainCom center_of_mass(const Vec3& q) const;
   double potential_energy(const Vec3& q, const Vec3& g_H) const override;

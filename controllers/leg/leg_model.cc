@@ -12,16 +12,20 @@ namespace {
 // it would give are dominated by rounding.
 constexpr double kMinJacobianRcond = 1e-9;
 
-Vec3 solve_jacobian(const Mat3& J, const Vec3& rhs, const Vec3& q) {
-  const Eigen::PartialPivLU<Mat3> lu(J);
-  if (!(lu.rcond() > kMinJacobianRcond)) {
+// J's factorisation; throws std::domain_error when J is singular.
+Eigen::PartialPivLU<Mat3> factor_jacobian(const Mat3& J, const Vec3& q) {
+  Eigen::PartialPivLU<Mat3> lu(J);
+  const double rcond = lu.rcond();
+  if (!(rcond > kMinJacobianRcond)) {
     std::ostringstream msg;
     msg << "leg Jacobian is singular at q = (" << q.x() << ", " << q.y() << ", " << q.z()
-        << ") rad (rcond " << lu.rcond() << " < " << kMinJacobianRcond << ")";
+        << ") rad (rcond " << rcond << " < " << kMinJacobianRcond << ")";
     throw std::domain_error(msg.str());
   }
-  return lu.solve(rhs);
+  return lu;
 }
+
+Vec3 solve_jacobian(const Mat3& J, const Vec3& rhs, const Vec3& q) { return factor_jacobian(J, q).solve(rhs); }
 
 }  // namespace
 
@@ -31,6 +35,10 @@ double LegModel::kinetic_energy(const Vec3& q, const Vec3& qd) const {
 
 LegDynamics LegModel::dynamics(const Vec3& q, const Vec3& qd, const Vec3& g_0) const {
   return {mass_matrix(q), coriolis(q, qd), gravity_torque(q, g_0)};
+}
+
+LegTerms LegModel::terms(const Vec3& q, const Vec3& qd, const Vec3& g_0) const {
+  return {dynamics(q, qd, g_0), jacobian(q), jacobian_dot(q, qd)};
 }
 
 Vec3 LegModel::forward_dynamics(const Vec3& q, const Vec3& qd, const Vec3& tau, const Vec3& g_0) const {
@@ -49,6 +57,14 @@ Vec3 LegModel::joint_rates_from_foot_velocity(const Vec3& q, const Vec3& v_0) co
 
 Vec3 LegModel::joint_accelerations(const Vec3& q, const Vec3& qd, const Vec3& a_0) const {
   return solve_jacobian(jacobian(q), a_0 - jacobian_dot(q, qd) * qd, q);
+}
+
+JointRates LegModel::joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const {
+  const Eigen::PartialPivLU<Mat3> lu = factor_jacobian(jacobian(q), q);
+  JointRates out;
+  out.qd = lu.solve(v_0);
+  out.qdd = lu.solve(a_0 - jacobian_dot(q, out.qd) * out.qd);
+  return out;
 }
 
 }  // namespace quadsim

@@ -38,6 +38,19 @@ struct LegDynamics {
   Vec3 G;  // gravity torque, N m
 };
 
+// A swing law's inputs at one (q, q'): the dynamics with the foot Jacobian and its rate.
+struct LegTerms {
+  LegDynamics dynamics;
+  Mat3 J;      // foot Jacobian, m/rad
+  Mat3 J_dot;  // dJ/dt along q', m/s per rad
+};
+
+// Joint rates and accelerations of a foot reference (see joint_rates_and_accelerations).
+struct JointRates {
+  Vec3 qd;   // rad/s
+  Vec3 qdd;  // rad/s^2
+};
+
 // Gravity as the thesis uses it: -z of frame 0, m/s^2.
 inline const Vec3 kThesisGravity_0{0.0, 0.0, -kGravity};
 
@@ -71,6 +84,9 @@ class LegModel {
   // 1/2 q'^T M q', J.
   double kinetic_energy(const Vec3& q, const Vec3& qd) const;
   LegDynamics dynamics(const Vec3& q, const Vec3& qd, const Vec3& g_0) const;
+  // dynamics, jacobian and jacobian_dot at once, the same numbers; a leg may
+  // override it to share its kinematics between them.
+  virtual LegTerms terms(const Vec3& q, const Vec3& qd, const Vec3& g_0) const;
   // q'' = M^-1 (tau - C q' - G), rad/s^2.
   Vec3 forward_dynamics(const Vec3& q, const Vec3& qd, const Vec3& tau, const Vec3& g_0) const;
   // tau = M q'' + C q' + G, N m.
@@ -81,6 +97,8 @@ class LegModel {
   // (m/s^2). Throws std::domain_error at a kinematic singularity.
   Vec3 joint_rates_from_foot_velocity(const Vec3& q, const Vec3& v_0) const;
   Vec3 joint_accelerations(const Vec3& q, const Vec3& qd, const Vec3& a_0) const;
+  // Both, with one Jacobian and one factorisation: the same numbers as the two calls.
+  JointRates joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const;
 };
 
 }  // namespace quadsim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "controllers/mpc/reference_trajectory.h"
 #include "controllers/mpc/srb_model.h"
@@ -323,9 +324,12 @@ Vec3 LocomotionController::stance_torque(Leg leg, const RobotState& state) const
   // The foot pushes on the ground with -f; the joints also hold up the leg's own links,
   // whose weight the single-rigid-body MPC counts in the body (tau = G(q) - J^T f, statics).
   const LaikagoLeg& model = legs_[index(leg)];
-  Vec3 tau = -model.jacobian(ls.q).transpose() * f_H - params_.stance_kd_Nms_per_rad.cwiseProduct(ls.qd);
-  if (params_.stance_leg_gravity_compensation)
-    tau += model.gravity_torque(ls.q, R.transpose() * Vec3(0.0, 0.0, -kGravity));
+  if (!params_.stance_leg_gravity_compensation)
+    return -model.jacobian(ls.q).transpose() * f_H - params_.stance_kd_Nms_per_rad.cwiseProduct(ls.qd);
+  Vec3 G;
+  const Mat3 J = model.jacobian_and_gravity_torque(ls.q, R.transpose() * Vec3(0.0, 0.0, -kGravity), &G);
+  Vec3 tau = -J.transpose() * f_H - params_.stance_kd_Nms_per_rad.cwiseProduct(ls.qd);
+  tau += G;
   return tau;
 }
 
@@ -342,7 +346,7 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
   foot.a_0 = R.transpose() * ref_W.a;
 
   swing::SwingReference ref;
-  const Vec3 pitch_origin = model.hip_pitch_position(ls.q);
+  std::optional<Vec3> pitch_origin;  // found only when a target is out of reach
   bool solved = false;
   for (int i = 0; i < kReachTries && !solved; ++i) {
     try {
@@ -350,7 +354,8 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
       solved = true;
     } catch (const std::exception&) {
       // Out of reach (or at full stretch): pull the target towards the hip, slow it down.
-      foot.p_0 = pitch_origin + kReachShrink * (foot.p_0 - pitch_origin);
+      if (!pitch_origin) pitch_origin = model.hip_pitch_position(ls.q);
+      foot.p_0 = *pitch_origin + kReachShrink * (foot.p_0 - *pitch_origin);
       foot.v_0 *= kReachShrink;
       foot.a_0 *= kReachShrink;
       ++diag_.swing_ik_clamped;

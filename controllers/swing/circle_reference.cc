@@ -32,8 +32,9 @@ SwingReference reference_from_foot(const LegModel& model, const FootReference& f
   SwingReference ref;
   ref.foot = foot;
   ref.joint.q = model.inverse_kinematics(foot.p_0, branch);
-  ref.joint.qd = model.joint_rates_from_foot_velocity(ref.joint.q, foot.v_0);
-  ref.joint.qdd = model.joint_accelerations(ref.joint.q, ref.joint.qd, foot.a_0);
+  const JointRates rates = model.joint_rates_and_accelerations(ref.joint.q, foot.v_0, foot.a_0);
+  ref.joint.qd = rates.qd;
+  ref.joint.qdd = rates.qdd;
   return ref;
 }
 

@@ -42,34 +42,44 @@ OperationalInertia operational_space_inertia(const Mat3& J, const Mat3& M, const
   return out;
 }
 
-SwingTorque swing_feedforward(const LegModel& model, const SwingInput& in, const SwingLawOptions& options) {
-  const LegDynamics d = model.dynamics(in.q, in.qd, in.g_0);
-  const Mat3 J = model.jacobian(in.q);
-  const OperationalInertia oi = operational_space_inertia(J, d.M, options);
+namespace {
+
+// FFT from the leg's terms at (q, q').
+SwingTorque feedforward_from(const LegTerms& t, const SwingInput& in, const SwingLawOptions& options) {
+  const LegDynamics& d = t.dynamics;
+  const OperationalInertia oi = operational_space_inertia(t.J, d.M, options);
   // ERRATA 9: the operational-space bias is J' q'; eq. 3.5 prints J q''.
-  const Vec3 bias = options.feedforward == Feedforward::kCorrected ? Vec3(model.jacobian_dot(in.q, in.qd) * in.qd)
-                                                                   : Vec3(J * in.qdd_measured);
+  const Vec3 bias = options.feedforward == Feedforward::kCorrected ? Vec3(t.J_dot * in.qd) : Vec3(t.J * in.qdd_measured);
   SwingTorque out;
-  out.tau_feedforward = J.transpose() * oi.Lambda * (in.ref.foot.a_0 - bias) + d.C * in.qd + d.G;
+  out.tau_feedforward = t.J.transpose() * oi.Lambda * (in.ref.foot.a_0 - bias) + d.C * in.qd + d.G;
   out.jacobian_sigma_min_m = oi.jacobian_sigma_min_m;
   out.near_singular = oi.near_singular;
   return out;
 }
 
+}  // namespace
+
+SwingTorque swing_feedforward(const LegModel& model, const SwingInput& in, const SwingLawOptions& options) {
+  return feedforward_from(model.terms(in.q, in.qd, in.g_0), in, options);
+}
+
 SwingTorque proposed_swing_torque(const LegModel& model, const SwingInput& in, const ProposedGains& gains,
                                   const SwingLawOptions& options) {
-  SwingTorque out = swing_feedforward(model, in, options);
+  // One evaluation of the leg's terms serves the feed-forward and the feedback's M.
+  const LegTerms t = model.terms(in.q, in.qd, in.g_0);
+  SwingTorque out = feedforward_from(t, in, options);
   const Vec3 e = in.ref.joint.q - in.q;
   const Vec3 ed = in.ref.joint.qd - in.qd;
   // ERRATA 8: eq. 3.4 prints M (-Kp e - Kd e'), positive feedback.
   const Vec3 pd = gains.kp_per_s2.cwiseProduct(e) + gains.kd_per_s.cwiseProduct(ed);
-  return finish(out, sign_of(options.feedback_sign) * (model.mass_matrix(in.q) * pd), options);
+  return finish(out, sign_of(options.feedback_sign) * (t.dynamics.M * pd), options);
 }
 
 SwingTorque jacobian_transpose_swing_torque(const LegModel& model, const SwingInput& in,
                                             const JacobianTransposeGains& gains, const SwingLawOptions& options) {
-  SwingTorque out = swing_feedforward(model, in, options);
-  const Mat3 J = model.jacobian(in.q);
+  const LegTerms t = model.terms(in.q, in.qd, in.g_0);
+  SwingTorque out = feedforward_from(t, in, options);
+  const Mat3& J = t.J;
   Vec3 force = Vec3::Zero();
   if (gains.error_space == ErrorSpace::kJoint) {
     // As the thesis applied it: joint errors mapped through J^T.

@@ -4,6 +4,7 @@ quadsim_add_test(app_tests
   config_input_test.cc
   csv_log_test.cc
   divergence_test.cc
+  loop_test.cc
   log_histogram_test.cc
   reliability_test.cc
   run_test.cc

@@ -3,5 +3,6 @@ quadsim_add_test(leg_tests
   dynamics_test.cc
   thesis_errata_test.cc
   urdf_test.cc
+  shared_terms_test.cc
 )
-target_link_libraries(leg_tests PRIVATE quadsim_legs)
+target_link_libraries(leg_tests PRIVATE quadsim_legs quadsim_swing)

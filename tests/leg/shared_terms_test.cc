@@ -1,0 +1,134 @@
+// The leg model's shared evaluations (issue 25): terms(), joint_rates_and_accelerations()
+// and the Laikago's jacobian_and_gravity_torque() give the separate calls' numbers bit
+// for bit, and the swing law and the reference evaluate each term once.
+#include <catch2/catch.hpp>
+
+#include <stdexcept>
+
+#include "controllers/swing/circle_reference.h"
+#include "controllers/swing/swing_controller.h"
+#include "tests/leg/leg_fixtures.h"
+
+namespace quadsim::test {
+namespace {
+
+// Random configurations per leg case; enough to cross both knee branches on every leg.
+constexpr int kSamples = 50;
+// Joint-rate and gravity magnitudes of the samples (rad/s, m/s^2): a brisk swing, tilted gravity.
+constexpr double kRate_rps = 5.0;
+constexpr double kGravityMagnitude_mps2 = 9.81;
+
+// A leg that counts the calls to its model's terms, delegating to a Laikago leg.
+class CountingLeg final : public LegModel {
+ public:
+  Vec3 foot_position(const Vec3& q) const override { return leg_.foot_position(q); }
+  Vec3 hip_pitch_position(const Vec3& q) const override { return leg_.hip_pitch_position(q); }
+  Vec3 knee_position(const Vec3& q) const override { return leg_.knee_position(q); }
+  Mat3 jacobian(const Vec3& q) const override {
+    ++jacobians;
+    return leg_.jacobian(q);
+  }
+  Mat3 jacobian_dot(const Vec3& q, const Vec3& qd) const override {
+    ++jacobian_dots;
+    return leg_.jacobian_dot(q, qd);
+  }
+  KneeBranch knee_branch(const Vec3& q) const override { return leg_.knee_branch(q); }
+  Vec3 inverse_kinematics(const Vec3& p, KneeBranch b) const override { return leg_.inverse_kinematics(p, b); }
+  Mat3 mass_matrix(const Vec3& q) const override {
+    ++mass_matrices;
+    return leg_.mass_matrix(q);
+  }
+  Mat3 coriolis(const Vec3& q, const Vec3& qd) const override {
+    ++coriolis_matrices;
+    return leg_.coriolis(q, qd);
+  }
+  Vec3 gravity_torque(const Vec3& q, const Vec3& g) const override { return leg_.gravity_torque(q, g); }
+  double potential_energy(const Vec3& q, const Vec3& g) const override { return leg_.potential_energy(q, g); }
+
+  mutable int jacobians = 0, jacobian_dots = 0, mass_matrices = 0, coriolis_matrices = 0;
+
+ private:
+  LaikagoLeg leg_{Leg::FL};
+};
+
+bool same(const Mat3& a, const Mat3& b) { return (a.array() == b.array()).all(); }
+bool same(const Vec3& a, const Vec3& b) { return (a.array() == b.array()).all(); }
+
+}  // namespace
+
+TEST_CASE("leg: terms() equals dynamics(), jacobian() and jacobian_dot() bit for bit", "[leg][terms]") {
+  std::mt19937 rng(25);
+  for (const LegCase& c : all_leg_cases()) {
+    for (int n = 0; n < kSamples; ++n) {
+      const Vec3 q = random_configuration(rng, c);
+      const Vec3 qd = random_vector(rng, kRate_rps);
+      const Vec3 g = kGravityMagnitude_mps2 * random_vector(rng, 1.0).normalized();
+      INFO(c.name << " q " << q.transpose() << " qd " << qd.transpose());
+      const LegTerms t = c.model->terms(q, qd, g);
+      const LegDynamics d = c.model->dynamics(q, qd, g);
+      CHECK(same(t.dynamics.M, d.M));
+      CHECK(same(t.dynamics.C, d.C));
+      CHECK(same(t.dynamics.G, d.G));
+      CHECK(same(t.J, c.model->jacobian(q)));
+      CHECK(same(t.J_dot, c.model->jacobian_dot(q, qd)));
+    }
+  }
+}
+
+TEST_CASE("leg: joint_rates_and_accelerations equals the two separate solves bit for bit", "[leg][terms]") {
+  std::mt19937 rng(26);
+  for (const LegCase& c : all_leg_cases()) {
+    for (int n = 0; n < kSamples; ++n) {
+      const Vec3 q = random_configuration(rng, c);
+      const Vec3 v = random_vector(rng, 1.0);
+      const Vec3 a = random_vector(rng, 20.0);
+      INFO(c.name << " q " << q.transpose());
+      const JointRates r = c.model->joint_rates_and_accelerations(q, v, a);
+      const Vec3 qd = c.model->joint_rates_from_foot_velocity(q, v);
+      CHECK(same(r.qd, qd));
+      CHECK(same(r.qdd, c.model->joint_accelerations(q, qd, a)));
+    }
+  }
+  // At full stretch J is singular: the same error as the separate calls.
+  const ThesisLeg leg;
+  CHECK_THROWS_AS(leg.joint_rates_and_accelerations(Vec3::Zero(), Vec3::UnitX(), Vec3::Zero()), std::domain_error);
+}
+
+TEST_CASE("leg: the Laikago's jacobian_and_gravity_torque equals jacobian() and gravity_torque() bit for bit",
+          "[leg][terms]") {
+  std::mt19937 rng(27);
+  for (Leg which : kAllLegs) {
+    const LaikagoLeg leg(which);
+    for (int n = 0; n < kSamples; ++n) {
+      const Vec3 q = random_vector(rng, 1.0);
+      const Vec3 g = kGravityMagnitude_mps2 * random_vector(rng, 1.0).normalized();
+      Vec3 G;
+      const Mat3 J = leg.jacobian_and_gravity_torque(q, g, &G);
+      CHECK(same(J, leg.jacobian(q)));
+      CHECK(same(G, leg.gravity_torque(q, g)));
+    }
+  }
+}
+
+TEST_CASE("leg: the swing reference and the proposed law evaluate each term of the leg once", "[leg][terms]") {
+  const CountingLeg leg;
+  const swing::FootReference foot{leg.foot_position(Vec3(0.1, 0.6, -1.2)), Vec3(0.2, 0.0, -0.1), Vec3(1.0, 0.0, 2.0)};
+  const swing::SwingReference ref = swing::reference_from_foot(leg, foot, KneeBranch::kBackward);
+  // Before issue 25: two Jacobians (one per solve) and two factorisations.
+  CHECK(leg.jacobians == 1);
+  CHECK(leg.jacobian_dots == 1);
+  leg.jacobians = leg.jacobian_dots = 0;
+  swing::SwingInput in;
+  in.q = ref.joint.q + Vec3(0.01, -0.02, 0.03);
+  in.qd = Vec3(0.5, -1.0, 2.0);
+  in.ref = ref;
+  const swing::SwingTorque out = swing::proposed_swing_torque(leg, in, swing::ProposedGains{});
+  CHECK(out.tau.allFinite());
+  // Before issue 25: M twice (the feed-forward's and the feedback's).
+  CHECK(leg.mass_matrices == 1);
+  CHECK(leg.coriolis_matrices == 1);
+  CHECK(leg.jacobians == 1);
+  CHECK(leg.jacobian_dots == 1);
+}
+
+}  // namespace quadsim::test
