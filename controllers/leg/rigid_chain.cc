@@ -87,6 +87,13 @@ Mat3 chain_mass_matrix(const ChainGeometry& geometry, const ChainFrames& f) {
 std::array<Mat3, kChainJoints> chain_mass_matrix_derivatives(const ChainGeometry& geometry,
                                                              const ChainFrames& f) {
   std::array<Mat3, kChainJoints> dM;
+  // Each link's Jacobians and world inertia, once: every k below reads the same ones.
+  std::array<LinkJacobians, kChainJoints> J;
+  std::array<Mat3, kChainJoints> W;
+  for (std::size_t i = 0; i < kChainJoints; ++i) {
+    J[i] = link_jacobians(f, i);
+    W[i] = world_inertia(geometry, f, i);
+  }
   for (std::size_t k = 0; k < kChainJoints; ++k) {
     dM[k].setZero();
     // Derivatives of the frame quantities w.r.t. q_k: joint k turns everything downstream of it.
@@ -95,7 +102,7 @@ std::array<Mat3, kChainJoints> chain_mass_matrix_derivatives(const ChainGeometry
       return k < j ? Vec3(f.z[k].cross(f.o[j] - f.o[k])) : Vec3::Zero();
     };
     for (std::size_t i = k; i < kChainJoints; ++i) {  // links upstream of joint k do not depend on q_k
-      const LinkJacobians Ji = link_jacobians(f, i);
+      const LinkJacobians& Ji = J[i];
       const Vec3 dc = f.z[k].cross(f.c[i] - f.o[k]);
       Mat3 dJv = Mat3::Zero();
       Mat3 dJw = Mat3::Zero();
@@ -103,11 +110,11 @@ std::array<Mat3, kChainJoints> chain_mass_matrix_derivatives(const ChainGeometry
         dJv.col(j) = dz(j).cross(f.c[i] - f.o[j]) + f.z[j].cross(dc - d_origin(j));
         dJw.col(j) = dz(j);
       }
-      const Mat3 W = world_inertia(geometry, f, i);
-      const Mat3 dW = skew(f.z[k]) * W - W * skew(f.z[k]);  // d(R I R^T)/dq_k with dR/dq_k = [z_k]x R
+      const Mat3& Wi = W[i];
+      const Mat3 dW = skew(f.z[k]) * Wi - Wi * skew(f.z[k]);  // d(R I R^T)/dq_k with dR/dq_k = [z_k]x R
       const double m = geometry.links[i].mass;
       const Mat3 dJvTJv = dJv.transpose() * Ji.Jv;
-      const Mat3 dJwTWJw = dJw.transpose() * W * Ji.Jw;
+      const Mat3 dJwTWJw = dJw.transpose() * Wi * Ji.Jw;
       dM[k] += m * (dJvTJv + dJvTJv.transpose()) + dJwTWJw + dJwTWJw.transpose() +
                Ji.Jw.transpose() * dW * Ji.Jw;
     }
