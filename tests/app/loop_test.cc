@@ -1,4 +1,4 @@
-// The simulation loop (app/simulate.h) on a counting plant: what it reads from
+// The simulation loop (app/plant/simulate.h) on a counting plant: what it reads from
 // the plant per step, and that a divergence found before a step stops it there.
 #include <catch2/catch.hpp>
 
@@ -6,7 +6,7 @@
 #include <span>
 #include <string>
 
-#include "app/simulate.h"
+#include "app/plant/simulate.h"
 
 using namespace quadsim;
 
