@@ -135,10 +135,26 @@ void condense(const MpcParams& p, const MpcInput& in, CondensedQp* out) {
   }
 
   // J = |M u + e|^2 + alpha |u|^2 = 0.5 u^T H u + g^T u + constant.
+  // M is block lower triangular (a force at step j moves the states from step
+  // j on), so the rows of H for the forces of step s (lower triangle: columns
+  // up to step s) sum over the state rows from step s only, about a third of
+  // the products of the full M^T M.
   out->H.setZero(n, n);
-  out->H.selfadjointView<Eigen::Lower>().rankUpdate(out->M.transpose(), 2.0);
+  out->g.resize(n);
+  const int rows_total = N * nw;
+  for (std::size_t begin = 0; begin < out->vars.size();) {
+    const int step = out->vars[begin].step;
+    std::size_t end = begin;
+    while (end < out->vars.size() && out->vars[end].step == step) ++end;
+    const int c0 = kForceDim * static_cast<int>(begin), width = kForceDim * static_cast<int>(end - begin);
+    const int r0 = step * nw, rows = rows_total - r0;
+    const auto M_rows = out->M.bottomRows(rows);
+    out->H.block(c0, 0, width, c0 + width).noalias() =
+        2.0 * M_rows.middleCols(c0, width).transpose() * M_rows.leftCols(c0 + width);
+    out->g.segment(c0, width).noalias() = 2.0 * M_rows.middleCols(c0, width).transpose() * out->e.tail(rows);
+    begin = end;
+  }
   out->H.diagonal().array() += 2.0 * p.force_weight;
-  out->g.noalias() = 2.0 * out->M.transpose() * out->e;
   out->constant = out->e.squaredNorm();
 }
 

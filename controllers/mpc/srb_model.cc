@@ -6,6 +6,13 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace quadsim::mpc {
+namespace {
+
+// discretise_flow sums the series of a nilpotent A up to this power (the SRB
+// model needs A^2); beyond it, the matrix exponential.
+constexpr int kMaxNilpotentOrder = 4;
+
+}  // namespace
 
 Mat3 rot_x(double a) {
   const double c = std::cos(a), s = std::sin(a);
@@ -89,6 +96,22 @@ DiscreteSystem discretise(const Matrix13& A_c, const InputMatrix& B_c, double dt
 }
 
 DiscreteFlow discretise_flow(const Matrix13& A_c, double dt_s) {
+  // A nilpotent A (the SRB model's: omega feeds the angles, g feeds v, v feeds
+  // p, so A^3 = 0) has a finite exponential series, exact and far cheaper
+  // than the 26 x 26 Pade exponential: A_d = sum (A dt)^k / k!, Gamma = dt
+  // sum (A dt)^k / (k+1)!. Powers are checked for exact zero, so any other A
+  // takes the general path.
+  const Matrix13 A = A_c * dt_s;
+  Matrix13 power = A;
+  DiscreteFlow flow{Matrix13::Identity() + A, dt_s * (Matrix13::Identity() + 0.5 * A)};
+  double factorial = 1.0;
+  for (int k = 2; k <= kMaxNilpotentOrder; ++k) {
+    power = (power * A).eval();
+    if ((power.array() == 0.0).all()) return flow;
+    factorial *= k;
+    flow.A_d += power / factorial;
+    flow.Gamma += dt_s * power / (factorial * (k + 1));
+  }
   constexpr int n = 2 * kStateDim;
   Eigen::Matrix<double, n, n> M = Eigen::Matrix<double, n, n>::Zero();
   M.topLeftCorner<kStateDim, kStateDim>() = A_c * dt_s;

@@ -84,7 +84,8 @@ DiscreteSystem discretise(const Matrix13& A_c, const InputMatrix& B_c, double dt
 
 // The same for many input matrices at once: exp([A I; 0 0] dt) = [A_d Gamma; 0 I]
 // with Gamma = int_0^dt exp(A s) ds, so that B_d = Gamma B_c for any B_c
-// held constant over the step.
+// held constant over the step. For a nilpotent A of low order (the SRB
+// model's A^3 = 0) the exponential series is summed in closed form.
 struct DiscreteFlow {
   Matrix13 A_d;
   Matrix13 Gamma;

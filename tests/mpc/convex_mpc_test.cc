@@ -235,6 +235,26 @@ TEST_CASE("MPC: the sparse LDL^T and MUMPS give the same plans along a trot", "[
   CHECK(worst_N < kSolverAgreementTol_N);
 }
 
+TEST_CASE("MPC: the condensed H and g equal 2 (M^T M + alpha I) and 2 M^T e along a trot", "[mpc][condense]") {
+  // condense() skips the zero blocks of M (a force moves only later states);
+  // the full products differ from it by rounding only.
+  constexpr double kRelativeRoundingTol = 1e-13;
+  const MpcParams params;
+  CondensedQp c;
+  for (const MpcInput& in : testing::trot_sequence(params, 12, 3)) {
+    condense(params, in, &c);
+    const int n = static_cast<int>(c.H.rows());
+    Eigen::MatrixXd H_full = 2.0 * c.M.transpose() * c.M;
+    H_full.diagonal().array() += 2.0 * params.force_weight;
+    const Eigen::MatrixXd H_lower = c.H.triangularView<Eigen::Lower>();
+    const Eigen::MatrixXd expected_lower = H_full.triangularView<Eigen::Lower>();
+    CHECK((H_lower - expected_lower).cwiseAbs().maxCoeff() <= kRelativeRoundingTol * H_full.cwiseAbs().maxCoeff());
+    const Eigen::VectorXd g_full = 2.0 * c.M.transpose() * c.e;
+    CHECK((c.g - g_full).cwiseAbs().maxCoeff() <= kRelativeRoundingTol * std::max(1.0, g_full.cwiseAbs().maxCoeff()));
+    CHECK(n == kForceDim * static_cast<int>(c.vars.size()));
+  }
+}
+
 TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
   const Vector13 x0 = make_state(Vec3(0.1, -0.1, 0.5), Vec3(1, 2, 0.4), Vec3(0.3, 0.2, 0.1), Vec3::Zero());
   SECTION("straight, heading frame") {

@@ -131,6 +131,32 @@ TEST_CASE("MPC: Exact discretisation agrees with a fine RK4 integration", "[mpc]
   }
 }
 
+TEST_CASE("MPC: discretise_flow of the SRB model is the finite series I + A dt + A^2 dt^2 / 2, exactly", "[mpc][model]") {
+  // The SRB model's A is nilpotent (A^3 = 0): its exponential is a finite
+  // series, summed in closed form instead of a Pade approximant (which agrees
+  // to rounding: the RK4 test above).
+  for (double yaw : {0.0, 0.7, -2.9}) {
+    for (double dt : {0.001, 0.025}) {
+      const Matrix13 A = continuous_A(yaw) * dt;
+      const Matrix13 A2 = A * A;
+      const DiscreteFlow flow = discretise_flow(continuous_A(yaw), dt);
+      CHECK(flow.A_d == Matrix13(Matrix13::Identity() + A + A2 / 2.0));
+      CHECK(flow.Gamma == Matrix13(dt * (Matrix13::Identity() + 0.5 * A) + dt * A2 / 6.0));
+    }
+  }
+}
+
+TEST_CASE("MPC: discretise_flow of an A that is not nilpotent is the matrix exponential", "[mpc][model]") {
+  Matrix13 A = continuous_A(0.4);
+  A(kVx, kVx) = -3.0;  // drag: no power of A vanishes
+  const double dt = 0.025;
+  const InputMatrix B = InputMatrix::Identity();  // picks Gamma's first kInputDim columns
+  const DiscreteSystem d = discretise(A, B, dt);
+  const DiscreteFlow flow = discretise_flow(A, dt);
+  CHECK((flow.A_d - d.A_d).cwiseAbs().maxCoeff() < kRoundingTol);
+  CHECK((flow.Gamma.leftCols<kInputDim>() - d.B_d).cwiseAbs().maxCoeff() < kRoundingTol);
+}
+
 TEST_CASE("MPC: State packing and gravity state", "[mpc][model]") {
   BaseState base;
   base.p_W = Vec3(1, 2, 0.4);
