@@ -1,7 +1,5 @@
 #include "app/bench.h"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -19,6 +17,7 @@
 #include "app/run.h"
 #include "app/run_common.h"
 #include "app/run_config.h"
+#include "controllers/mpc/cpu_affinity.h"
 #include "controllers/mpc/mpc_benchmark.h"
 #include "controllers/locomotion/locomotion_controller.h"
 #include "controllers/stand_controller.h"
@@ -248,17 +247,33 @@ double replay_physics(const std::filesystem::path& config, const std::filesystem
   return cpu_s / (static_cast<double>(steps) * c.physics.dt_s);
 }
 
+// Threads running or ready to run on the whole machine, this one included
+// (procs_running of /proc/stat); -1 if it cannot be read.
+long runnable_threads() {
+  std::ifstream stat("/proc/stat");
+  for (std::string key; stat >> key;) {
+    if (key == "procs_running") {
+      long n = -1;
+      stat >> n;
+      return n;
+    }
+  }
+  return -1;
+}
+
 // Rounds of the sync trot, the async trot and the replay, interleaved so that
 // the machine's drift falls on all three alike; medians.
 constexpr int kTrotRounds = 3;
 
 nlohmann::json trot_figures(const std::filesystem::path& config, const std::filesystem::path& robot,
                             double duration_s) {
-  std::vector<double> sync_cpu, async_cpu, physics_cpu, sync_wall, async_wall, startup_cpu, startup_wall;
+  std::vector<double> sync_cpu, async_cpu, physics_cpu, sync_wall, async_wall, startup_cpu, startup_wall,
+      runnable_before_async;
   TrotRound last_sync, last_async;
   bool replay_matches = true;
   for (int round = 0; round < kTrotRounds; ++round) {
     TrotRound sync = run_trot(config, robot, false, duration_s);
+    runnable_before_async.push_back(static_cast<double>(runnable_threads()));
     TrotRound async = run_trot(config, robot, true, duration_s);
     bool matches = false;
     physics_cpu.push_back(replay_physics(config, robot, *sync.recorder, matches));
@@ -300,6 +315,16 @@ nlohmann::json trot_figures(const std::filesystem::path& config, const std::file
       {"mpc_solve_ms_p99", last_sync.summary["mpc_solve_ms_p99"].as_number()},
       {"real_time_factor", 1.0 / percentile(sync_wall, 0.5)},
       {"real_time_factor_async", 1.0 / percentile(async_wall, 0.5)}};
+  // Which case the async figures are: a core free for the worker (besides this
+  // thread, nothing runnable) or not, from the machine's runnable threads
+  // sampled right before each async round (median).
+  const int cpus = mpc::usable_cpus();
+  const double runnable = percentile(runnable_before_async, 0.5);
+  const bool free_core = cpus >= 2 && runnable >= 0 && runnable < cpus;
+  j["async_case"] = {{"usable_cpus", cpus},
+                     {"runnable_threads_before_async_median", runnable},
+                     {"second_core_free", free_core},
+                     {"measured", free_core ? "a core free for the MPC worker" : "no core free: the worker competes"}};
   return j;
 }
 
@@ -310,28 +335,10 @@ nlohmann::json trot_figures(const std::filesystem::path& config, const std::file
 // whether a second core was free (runnable threads on the machine, from
 // /proc/stat, sampled before the runs, against the CPUs this process may use).
 static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config, double duration_s) {
-  cpu_set_t all;
-  CPU_ZERO(&all);
-  sched_getaffinity(0, sizeof all, &all);
-  long runnable = -1;
-  std::ifstream stat("/proc/stat");
-  for (std::string key; stat >> key;) {
-    if (key == "procs_running") {
-      stat >> runnable;
-      break;
-    }
-  }
-  const int cpus = CPU_COUNT(&all);
+  const long runnable = runnable_threads();
+  const int cpus = mpc::usable_cpus();
   nlohmann::json out = {{"usable_cpus", cpus}, {"runnable_threads_before", runnable},
                         {"second_core_free", cpus >= 2 && runnable >= 0 && runnable < cpus}};
-  cpu_set_t one;
-  CPU_ZERO(&one);
-  for (int c = 0; c < CPU_SETSIZE; ++c) {
-    if (CPU_ISSET(c, &all)) {
-      CPU_SET(c, &one);
-      break;
-    }
-  }
   for (const bool async : {false, true}) {
     RunOptions o;
     o.config_path = config;
@@ -340,9 +347,11 @@ static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config
     const RunConfig c = load_run_config(
         config, {"duration_s=" + std::to_string(duration_s), "locomotion.plots=false", "video.enabled=false",
                  std::string("locomotion.mpc.async=") + (async ? "true" : "false")});
-    sched_setaffinity(0, sizeof one, &one);  // threads started from here on inherit it
-    const RunResult r = run_scenario(c, o);
-    sched_setaffinity(0, sizeof all, &all);
+    RunResult r;
+    {
+      const mpc::ScopedSingleCpu one_cpu;  // threads started meanwhile inherit it
+      r = run_scenario(c, o);
+    }
     out[async ? "one_cpu_async_real_time_factor" : "one_cpu_sync_real_time_factor"] = r.summary["real_time_factor"];
     std::filesystem::remove_all(o.out_dir);
   }

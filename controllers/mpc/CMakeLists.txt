@@ -6,6 +6,7 @@ add_library(quadsim_mpc
   ipopt_qp.cc
   convex_mpc.cc
   async_mpc.cc
+  cpu_affinity.cc
   mpc_benchmark.cc
 )
 target_link_libraries(quadsim_mpc

@@ -1,19 +1,11 @@
 #include "controllers/mpc/async_mpc.h"
 
-#include <sched.h>
-
 #include <stdexcept>
+
+#include "controllers/mpc/cpu_affinity.h"
 
 namespace quadsim::mpc {
 namespace {
-
-// CPUs this process may run on (its affinity mask); 1 if it cannot be read.
-int usable_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
-  return CPU_COUNT(&set);
-}
 
 AsyncMpc::Where place(AsyncMpc::Placement p) {
   if (p == AsyncMpc::Placement::kWorker) return AsyncMpc::Where::kWorker;

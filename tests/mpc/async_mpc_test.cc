@@ -1,9 +1,8 @@
 // AsyncMpc gives bit-identical results to solving synchronously.
 #include <catch2/catch.hpp>
 
-#include <sched.h>
-
 #include "controllers/mpc/async_mpc.h"
+#include "controllers/mpc/cpu_affinity.h"
 #include "mpc_test_problems.h"
 
 using namespace quadsim;
@@ -51,24 +50,18 @@ TEST_CASE("MPC: AsyncMpc misuse is an error; destruction with a pending solve jo
 }
 
 TEST_CASE("MPC: AsyncMpc solves on the caller's thread when the process may use one CPU only", "[mpc][async]") {
-  cpu_set_t all;
-  REQUIRE(sched_getaffinity(0, sizeof all, &all) == 0);
-  cpu_set_t one;
-  CPU_ZERO(&one);
-  for (int c = 0; c < CPU_SETSIZE; ++c) {
-    if (CPU_ISSET(c, &all)) {
-      CPU_SET(c, &one);
-      break;
-    }
-  }
-  REQUIRE(sched_setaffinity(0, sizeof one, &one) == 0);
   const MpcParams params;
   AsyncMpc::Where pinned;
+  int cpus = 0;
   {
+    const ScopedSingleCpu one_cpu;
+    REQUIRE(one_cpu.pinned());
+    CHECK(usable_cpus() == 1);
+    cpus = one_cpu.cpus_before();
     AsyncMpc async(params);
     pinned = async.where();
   }
-  REQUIRE(sched_setaffinity(0, sizeof all, &all) == 0);
+  CHECK(usable_cpus() == cpus);  // the mask is restored
   CHECK(pinned == AsyncMpc::Where::kCaller);
-  if (CPU_COUNT(&all) >= 2) CHECK(AsyncMpc(params).where() == AsyncMpc::Where::kWorker);
+  if (cpus >= 2) CHECK(AsyncMpc(params).where() == AsyncMpc::Where::kWorker);
 }

@@ -1,0 +1,30 @@
+#include "controllers/mpc/cpu_affinity.h"
+
+namespace quadsim::mpc {
+
+int usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  return CPU_COUNT(&set);
+}
+
+ScopedSingleCpu::ScopedSingleCpu() {
+  CPU_ZERO(&all_);
+  if (sched_getaffinity(0, sizeof all_, &all_) != 0) return;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &all_)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  }
+  pinned_ = sched_setaffinity(0, sizeof one, &one) == 0;
+}
+
+ScopedSingleCpu::~ScopedSingleCpu() {
+  if (pinned_) sched_setaffinity(0, sizeof all_, &all_);
+}
+
+}  // namespace quadsim::mpc

@@ -1,0 +1,31 @@
+// The CPUs this process may run on, and pinning it to one of them for a
+// while: how AsyncMpc decides where to solve, and how its tests and
+// `quadsim bench trot` measure the one-CPU case.
+#pragma once
+
+#include <sched.h>
+
+namespace quadsim::mpc {
+
+// CPUs in this thread's affinity mask; 1 if it cannot be read.
+int usable_cpus();
+
+// Pins the calling thread (and the threads it starts meanwhile, which inherit
+// the mask) to the first CPU of its affinity mask; restores the mask when
+// destroyed. pinned() is false when the mask could not be read or set.
+class ScopedSingleCpu {
+ public:
+  ScopedSingleCpu();
+  ~ScopedSingleCpu();
+  ScopedSingleCpu(const ScopedSingleCpu&) = delete;
+  ScopedSingleCpu& operator=(const ScopedSingleCpu&) = delete;
+  bool pinned() const { return pinned_; }
+  // CPUs of the mask before pinning.
+  int cpus_before() const { return CPU_COUNT(&all_); }
+
+ private:
+  cpu_set_t all_;
+  bool pinned_ = false;
+};
+
+}  // namespace quadsim::mpc
