@@ -1,4 +1,4 @@
-# The installed quadsim (docs/architecture.md, "Installed layout"): the CLI,
+# The installed quadsim (docs/design/architecture.md, "Installed layout"): the CLI,
 # libquadsim.so with its public headers and CMake package, and the data a run
 # needs in share/quadsim, found at run time (app/config/data_dir.h). Nothing installed
 # names the source tree.

@@ -285,7 +285,7 @@ def render_push_guide(entry):
     return (f"**Push limit** (`configs/push.yaml`: trot at {data['vx_mps']:g} m/s, a lateral push of "
             f"{data['push_duration_s']:g} s): the robot survives, at every one of {len(lim['+y']['times_s'])} "
             f"push times across its {data['cycle_s']:g} s gait cycle, {parts[0]} and {parts[1]}: the worst "
-            f"case over the phase.{note} The worst phases and the whole grid are in `docs/locomotion.md` "
+            f"case over the phase.{note} The worst phases and the whole grid are in `docs/results/locomotion.md` "
             f"(`{data['command']}`, {stamp(entry)}; {regen('push_limit')}).")
 
 
@@ -456,9 +456,10 @@ def render_benchmarks(entry):
 
 # file -> block name -> (figure set, renderer)
 BLOCKS = {
-    "docs/guide.md": {"push_limit": ("push_limit", render_push_guide), "a1": ("a1", render_a1),
-                  "benchmarks": ("benchmarks", render_benchmarks)},
-    "docs/locomotion.md": {"push_limit": ("push_limit", render_push_docs), "tracking": ("tracking", render_tracking)},
+    "docs/guides/locomotion.md": {"push_limit": ("push_limit", render_push_guide)},
+    "docs/guides/robots.md": {"a1": ("a1", render_a1)},
+    "docs/results/benchmarks.md": {"benchmarks": ("benchmarks", render_benchmarks)},
+    "docs/results/locomotion.md": {"push_limit": ("push_limit", render_push_docs), "tracking": ("tracking", render_tracking)},
 }
 
 

@@ -3,7 +3,7 @@
 # the Release build and under AddressSanitizer + UBSan, then runs the libFuzzer
 # harnesses 60 s each. The sanitized suite and the fuzzers share one clang tree
 # (build-asan, also instrumented for libFuzzer): one build instead of two, and
-# clang compiles the sanitized code 25 % faster than g++. See docs/reliability.md.
+# clang compiles the sanitized code 25 % faster than g++. See docs/design/reliability.md.
 # Usage: scripts/test.sh             (as root on a fresh machine)
 #   QUADSIM_FUZZ_SECONDS=N    seconds per fuzzer (default 60; 0 skips fuzzing)
 set -euo pipefail

@@ -36,7 +36,7 @@
 
 namespace {
 
-// Exit codes, also listed in --help and in docs/guide.md's table (tests/app/cli_parity_test.cc checks each).
+// Exit codes, also listed in --help and in docs/guides/running.md's table (tests/app/cli_parity_test.cc checks each).
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
@@ -59,7 +59,7 @@ Examples:
   quadsim bench mpc                              MPC solve times, as JSON
   quadsim render-figures configs/stand.yaml --times 0 0.5 1  a strip of frames (PNG)
 
-quadsim COMMAND --help says each command's options, outputs and exit codes; docs/guide.md says the rest.
+quadsim COMMAND --help says each command's options, outputs and exit codes; docs/README.md maps the rest.
 
 Exit codes: 0 ok, 2 bad input or command line (one line naming file, key, value, expectation; nothing
             written), also an out directory a run cannot use (not writable, another run's, holding a
@@ -85,7 +85,7 @@ Outputs (in --out, default out/<config name>/):
   config.resolved.yaml  every value used, defaults included (a valid config itself)
   log.csv               time series; the header names each channel with its unit suffix
   report.html           the run on one page, offline: verdict, key figures, plots, video, events, 3D replay
-  summary.json          written last: every figure of the run (docs/guide.md)
+  summary.json          written last: every figure of the run (docs/reference/summary.md)
 On stdout, one line: how the run ended, where report.html is, and the exit code
 (with --json: summary.json's text instead, and that line on stderr unless --quiet).
 
@@ -340,7 +340,7 @@ int run_command(CommandLine c, bool validate_only) {
   simulation.run_until(config.duration_s);
   const app::RunResult result = app::finish_run(simulation);
   const app::Summary& summary = result.summary;
-  // The summary decides: a signal after summary.json was composed is not the run's outcome (docs/reliability.md).
+  // The summary decides: a signal after summary.json was composed is not the run's outcome (docs/design/reliability.md).
   const bool interrupted = summary.value("interrupted", false);
   const int code = interrupted         ? kExitSignalBase + app::stop_signal()
                    : result.diverged   ? kExitDiverged
@@ -551,7 +551,7 @@ int cli_main(int argc, char** argv) {
   CLI::App* sweep = cli.add_subcommand("sweep", "Run a study: a base scenario over a grid or sample of parameters and seeds,\n"
                                                 "every point its own process, locally or as a Slurm job array.");
   sweep->footer(kSweepFooter);
-  sweep->add_option("sweep_file", config_file, "Sweep YAML (e.g. configs/sweeps/speed_gaits.yaml; docs/sweeps.md)");
+  sweep->add_option("sweep_file", config_file, "Sweep YAML (e.g. configs/sweeps/speed_gaits.yaml; docs/guides/sweeps.md)");
   sweep->add_option("--out", out_dir, "Output directory (default out/sweeps/<sweep name>); re-running into it resumes");
   sweep->add_option("--jobs,-j", c.jobs, "Local worker processes (default: the number of cores)")->check(CLI::Range(1, 1024));
   sweep->add_option("--backend", c.backend, "Where the points run: local or slurm")->check(CLI::IsMember({"local", "slurm"}));

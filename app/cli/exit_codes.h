@@ -1,6 +1,6 @@
 // quadsim's exit codes with their meanings: what `quadsim schema cli` prints
 // (docs/reference/cli.md). app/cli/cli.cc's constants are checked against this
-// table at compile time (its `schema` block); docs/guide.md's table and
+// table at compile time (its `schema` block); docs/guides/running.md's table and
 // tests/app/cli_parity_test.cc produce each code from a real case.
 #pragma once
 

@@ -261,7 +261,7 @@ const ConfigFile kConfigFiles[] = {
     {"robot", "Robot YAML", "named by a scenario's `robot` (`robots/*/*.yaml`); `app/config/run_config.h` `RobotFile`.", walk<RobotFile>},
     {"gait", "Gait YAML", "named by `locomotion.gaits[].gait` (`configs/gaits/*.yaml`); `app/config/locomotion_config.h` `GaitFile`.",
      walk<GaitFile>},
-    {"sweep", "Sweep file", "`quadsim sweep` reads it (`configs/sweeps/*.yaml`, docs/sweeps.md); `app/sweep/sweep.h` `SweepFile`.",
+    {"sweep", "Sweep file", "`quadsim sweep` reads it (`configs/sweeps/*.yaml`, docs/guides/sweeps.md); `app/sweep/sweep.h` `SweepFile`.",
      walk<SweepFile>},
 };
 

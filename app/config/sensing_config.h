@@ -1,4 +1,4 @@
-// The scenario's `sensors` and `estimator` sections (docs/estimation.md): what
+// The scenario's `sensors` and `estimator` sections (docs/design/estimation.md): what
 // the robot's sensors report and what the controller is given from them.
 // Every default is an ideal sensor and the simulator's truth, so a scenario
 // without these sections runs as before.
@@ -115,7 +115,7 @@ struct SensorsConfig {
 // truth: the simulator's base state; noisy_truth (the default, as before):
 // that plus the `estimation` section's Gaussian noise (none unless set);
 // kalman: the IMU's attitude filter and the linear Kalman filter of
-// docs/estimation.md. The joints and contacts come from the sensors in all three.
+// docs/design/estimation.md. The joints and contacts come from the sensors in all three.
 enum class EstimatorType { kTruth, kNoisyTruth, kKalman };
 inline const config::Names<EstimatorType> kEstimatorNames{
     {{EstimatorType::kTruth, "truth"}, {EstimatorType::kNoisyTruth, "noisy_truth"}, {EstimatorType::kKalman, "kalman"}}};
@@ -123,7 +123,7 @@ inline const config::Names<EstimatorType> kEstimatorNames{
 // The kalman estimator's parameters: noise densities of the process
 // (per sqrt(s): the variance added per step is density^2 * dt) and standard
 // deviations of the measurements. Defaults: Cheetah-Software's
-// PositionVelocityEstimator figures, converted (docs/estimation.md).
+// PositionVelocityEstimator figures, converted (docs/design/estimation.md).
 struct EstimatorConfig {
   EstimatorType type = EstimatorType::kNoisyTruth;
   double attitude_gain_per_s = 0.5;          // accelerometer correction of the gyro-integrated attitude
@@ -137,7 +137,7 @@ struct EstimatorConfig {
   bool flat_ground = true;                   // a stance foot's height is the start's ground height
   double foot_height_noise_m = 0.01;
   template <class V> void visit(V& v) {
-    v("type", type, kEstimatorNames, "truth, noisy_truth (truth plus the estimation section's noise) or kalman (docs/estimation.md)");
+    v("type", type, kEstimatorNames, "truth, noisy_truth (truth plus the estimation section's noise) or kalman (docs/design/estimation.md)");
     v("attitude_gain_per_s", attitude_gain_per_s, config::between(0.0, 100.0), "kalman: accelerometer correction of the gyro-integrated attitude");
     v("attitude_accel_gate", attitude_accel_gate, config::between(0.0, 10.0), "kalman: correct only while | |f| - g | < gate g");
     v("process_noise_position_m_per_sqrt_s", process_noise_position_m_per_sqrt_s, config::between(1e-9, 100.0), "kalman: process noise density of the base position");

@@ -1,5 +1,5 @@
 // The `swing_leg` section of a scenario YAML: the single-leg swing experiment
-// of thesis Sect. 3.2 (see docs/swing_leg.md). Keys equal the fields.
+// of thesis Sect. 3.2 (see docs/design/swing_leg.md). Keys equal the fields.
 #pragma once
 
 #include <string>

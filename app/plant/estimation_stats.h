@@ -1,6 +1,6 @@
 // What the sensors reported and the estimator made of it: the log's sensing
 // channels beside the truth, and the estimation errors of the summary
-// (estimator_* keys, docs/estimation.md).
+// (estimator_* keys, docs/design/estimation.md).
 #pragma once
 
 #include <optional>

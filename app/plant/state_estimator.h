@@ -1,4 +1,4 @@
-// The kalman estimator (estimator.type: kalman; docs/estimation.md has the
+// The kalman estimator (estimator.type: kalman; docs/design/estimation.md has the
 // equations): an attitude filter on the IMU (gyro integration corrected by the
 // accelerometer's gravity direction) and a linear Kalman filter in the style
 // of Cheetah-Software's PositionVelocityEstimator and legged_control's

@@ -139,7 +139,7 @@ std::string value_cell(const std::string& key, const nlohmann::json& value) {
   return out;
 }
 
-// The summary's keys by topic, in the order a reader looks (docs/report.md): a key goes to the
+// The summary's keys by topic, in the order a reader looks (docs/guides/report.md): a key goes to the
 // first group that names it or one of its prefixes; one no group names goes to "Other", so none is lost.
 struct SummaryGroup {
   const char* id;

@@ -11,7 +11,7 @@
 //
 // The replay poses the URDF tree by forward kinematics from the logged base
 // pose and joint angles, interpolating between log rows: the log rate
-// (log.rate_hz, 100 Hz by default) bounds what it can show (docs/report.md).
+// (log.rate_hz, 100 Hz by default) bounds what it can show (docs/guides/report.md).
 //
 // The HTML is app/report/report.cc; the data files and the timeline app/report/report_data.cc.
 //

@@ -325,7 +325,7 @@ SweepPlan load_sweep(const std::filesystem::path& path, std::optional<int> max_p
       const std::string near = nearest_summary_key(kind, key);
       throw input_error(file, where, prefix + "'" + key + "' is not a key of a " + kScenarioNames(kind) +
                                          " summary" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
-                                         " (docs/sweeps.md, Metrics)");
+                                         " (docs/guides/sweeps.md, Metrics)");
     };
     for (const auto& key : spec.metrics) check(key, "metrics", "");
     if (!spec.plots.metric.empty()) check(spec.plots.metric, "plots.metric", "");

@@ -1,6 +1,6 @@
 // A sweep: one base scenario run at many points of a parameter space.
 //
-// A sweep file (configs/sweeps/*.yaml, docs/sweeps.md) names a base scenario,
+// A sweep file (configs/sweeps/*.yaml, docs/guides/sweeps.md) names a base scenario,
 // axes (a --set key with a list of values or a numeric range), how the axes
 // combine, seeds, the summary keys to tabulate and a success criterion.
 // load_sweep() expands it into points and checks every point against the
@@ -69,14 +69,14 @@ struct SlurmOptions {
   double time_min = 30.0;       // per task
   int mem_mb = 2048;            // per task
   int throttle = 0;             // at most this many tasks at once (%N); 0 = no limit
-  int points_per_task = 0;      // points one array task runs, one after another; 0 = chosen (docs/slurm.md)
+  int points_per_task = 0;      // points one array task runs, one after another; 0 = chosen (docs/guides/slurm.md)
   int max_queued_tasks = 0;     // the site's per-user queue limit (MaxSubmitJobs); 0 = half of MaxJobCount
   template <class V> void visit(V& v) {
     v("partition", partition, "partition; \"\": the cluster's default");
     v("time_min", time_min, config::between(1.0, 10080.0), "time limit per array task");
     v("mem_mb", mem_mb, config::between(64, 1048576), "memory per array task");
     v("throttle", throttle, config::between(0, 100000), "at most this many tasks at once (%N); 0: no limit");
-    v("points_per_task", points_per_task, config::between(0, 100000), "points one array task runs in turn; 0: chosen (docs/slurm.md)");
+    v("points_per_task", points_per_task, config::between(0, 100000), "points one array task runs in turn; 0: chosen (docs/guides/slurm.md)");
     v("max_queued_tasks", max_queued_tasks, config::between(0, 100000000), "the site's per-user queue limit; 0: half of MaxJobCount");
   }
 };

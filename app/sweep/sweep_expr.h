@@ -1,5 +1,5 @@
 // A sweep's success criterion: a small expression language of our own,
-// evaluated on one point's summary (docs/sweeps.md, "Success criteria").
+// evaluated on one point's summary (docs/guides/sweeps.md, "Success criteria").
 //
 //   fell == false and abs(vx_mean_mps - vx_cmd_mps) < 0.05
 //

@@ -1,6 +1,6 @@
 // The Slurm backend of a sweep: the points to run, in batches (an array task
 // runs points_per_task of them one after another), the tasks in as many job
-// arrays as the site's MaxArraySize needs (docs/slurm.md: the rule).
+// arrays as the site's MaxArraySize needs (docs/guides/slurm.md: the rule).
 //
 // Array <a> is OUT/slurm/sweep_<a>.sbatch and OUT/slurm/array_<a>.tasks, whose
 // line k lists the point indices of task k; the task runs `quadsim sweep
@@ -43,7 +43,7 @@ SlurmSiteLimits parse_slurm_limits(const std::string& scontrol_show_config);
 
 // Slurm's cost of one array task beyond its points (scheduling it, starting
 // slurmstepd and quadsim, reading the plan): 0.95 s measured on the test
-// cluster (docs/slurm.md); the default batch keeps it a small share of a task.
+// cluster (docs/guides/slurm.md); the default batch keeps it a small share of a task.
 inline constexpr double kSlurmTaskOverhead_s = 1.0;
 
 // How a plan's points to run become tasks and arrays.
@@ -52,7 +52,7 @@ struct SlurmBatches {
   std::vector<std::vector<std::vector<int>>> arrays;  // arrays[a][task] = point indices
   std::size_t tasks() const;
 };
-// points_per_task 0 (unset) is chosen (docs/slurm.md) from the per-task
+// points_per_task 0 (unset) is chosen (docs/guides/slurm.md) from the per-task
 // overhead, point_wall_s (an estimate of one point's wall time), the task's
 // time limit and the queue limit (max_queued_tasks, else half of MaxJobCount).
 // Throws InputError (naming slurm.points_per_task) when even one task per

@@ -4,7 +4,7 @@
 # synchronous, asynchronous with its prediction (locomotion.mpc.async_predict, default) and
 # asynchronous without it (async_predict does nothing to the synchronous MPC: those pairs agree).
 # Walks: no fall in the 10 s and the mean vx of the last 5 s within 5 % of 0.5 m/s.
-# docs/estimation.md's Latency section has the table.
+# docs/design/estimation.md's Latency section has the table.
 base: ../trot.yaml
 set:
   - locomotion.plots=false

@@ -1,4 +1,4 @@
-# The documented push limit (README, docs/locomotion.md): a 0.1 s lateral push on the trot
+# The documented push limit (README, docs/design/locomotion.md): a 0.1 s lateral push on the trot
 # at 0.5 m/s (configs/push.yaml), force 250-550 N in 25 N steps to either side (+ pushes to
 # the robot's left) x the push's start at 10 phases of the 0.5 s trot cycle (t = 5.00-5.45 s).
 # The limit per direction is the worst case over the phase: the largest force at which the

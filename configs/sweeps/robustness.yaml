@@ -6,7 +6,7 @@
 #   - the motors' torque limit (their current limit): the Laikago's data sheet
 #     (18.954 N m abduction, 40 N m hip and knee), then 75 %, 50 % and 35 % of it.
 # 10 s runs; walks: no fall and the mean vx of the last 5 s within 5 % of the command.
-# docs/estimation.md's "Robustness" section has the figures.
+# docs/design/estimation.md's "Robustness" section has the figures.
 base: ../realistic.yaml
 set:
   - duration_s=10

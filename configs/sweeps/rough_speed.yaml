@@ -1,7 +1,7 @@
 # Trot at 0.3-1.5 m/s for 12 s over rough.yaml's height field (3 cm peak to valley), 3 seeds:
 # the faster runs walk off the 12 m patch at x = 6 m onto the flat ground beyond it, which
 # before issue 22 was missing (every run at 1.2 m/s and above fell there).
-# quadsim sweep configs/sweeps/rough_speed.yaml   (docs/locomotion.md shows its figures)
+# quadsim sweep configs/sweeps/rough_speed.yaml   (docs/design/locomotion.md shows its figures)
 base: ../rough.yaml
 set:
   - duration_s=12

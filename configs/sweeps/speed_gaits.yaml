@@ -1,6 +1,6 @@
 # The six gaits x commanded forward speed 0.2-1.6 m/s x 3 seeds, with state-estimation
 # noise (the seed draws it): how well each gait tracks speed, and where it falls.
-# quadsim sweep configs/sweeps/speed_gaits.yaml   (docs/sweeps.md shows its figures)
+# quadsim sweep configs/sweeps/speed_gaits.yaml   (docs/guides/sweeps.md shows its figures)
 base: ../trot.yaml
 set:
   - duration_s=8                # stand 1 s, gait from 1 s; statistics over the last 5 s

@@ -1,4 +1,4 @@
-# The tracking table of docs/locomotion.md: each gait at 0.3-1.5 m/s, 15 s (stand 1 s,
+# The tracking table of docs/design/locomotion.md: each gait at 0.3-1.5 m/s, 15 s (stand 1 s,
 # then the gait), vx over the last 5 s and the touch-downs over the whole run
 # (scripts/regenerate_figures.py --only tracking runs this and writes the table).
 base: ../trot.yaml

@@ -33,7 +33,7 @@ namespace quadsim {
 
 // The MPC's defaults in the locomotion controller: the reference controller's
 // (mpc::MpcParams) except these, measured on the project's Laikago
-// (docs/locomotion.md): height weight 50 and vertical velocity weight 1
+// (docs/design/locomotion.md): height weight 50 and vertical velocity weight 1
 // (reference 10 and 0: 1.1 cm standing offset, 2.5 mm in trot), force weight
 // 1e-6 (reference 1e-5: 2-3 cm sag in trot; 1e-7 made Ipopt fail at times),
 // horizontal velocity weights 50 (reference 1: the MPC trades velocity error
@@ -71,7 +71,7 @@ inline double mpc_mu_for_ground(double mu_ground) { return std::min(kReferenceMp
 // whole robot's mass (gravity acts on all of it) and the trunk's inertia: in
 // stance the legs pivot about their feet rather than turn with the base, and
 // the rigid composite's roll inertia (0.63 vs the trunk's 0.22 kg m^2 on the
-// Laikago) made the standing MPC over-correct and tip over (docs/locomotion.md).
+// Laikago) made the standing MPC over-correct and tip over (docs/design/locomotion.md).
 struct LocomotionRobot {
   PerLeg<LaikagoLegParams> legs{};     // each leg's chain at q = 0, base axes
   double mass_kg = 0.0;                // the whole robot
@@ -146,13 +146,13 @@ struct LocomotionParams {
   // is sharp: at rest it would touch whenever a millimetre of height said so.
   double touchdown_speed_mps = 0.25;
   // How far a loaded toe sinks into the ground (Bullet's rigid contact lets
-  // it penetrate; measured 3.1 mm in a flat trot, docs/locomotion.md). The
+  // it penetrate; measured 3.1 mm in a flat trot, docs/design/locomotion.md). The
   // ground is estimated as the stance toes' lowest point plus this.
   double foot_sinkage_m = 0.003;
   // The controller follows a command change at most this fast (the MPC's
   // reference and the footholds): a step from 0 to 1.5 m/s taken at once
   // tripped the trot, and at 2 m/s^2 with velocity weights 50 a foot landed
-  // 11 ms early at the end of the ramp (docs/locomotion.md). 0: at once.
+  // 11 ms early at the end of the ramp (docs/design/locomotion.md). 0: at once.
   double command_accel_mps2 = 1.5;
   double command_yaw_accel_rps2 = 4.0;
   // The controller holds a heading, the yaw-rate command integrated, and the

@@ -211,7 +211,7 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   set_option(app, "tol", options.tol);
   set_option(app, "max_iter", options.max_iter);
   // Each figure: instructions per MPC solve without the option, against
-  // 7.01 M with all of them (callgrind over mpc_bench, docs/mpc.md).
+  // 7.01 M with all of them (callgrind over mpc_bench, docs/design/mpc.md).
   // Mehrotra: without it the warm-started solves hit max_iter (100) every time.
   if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");
   // Our sparse LDL^T behind Ipopt's ma27 hook; MUMPS: 28.4 M, same iterations.

@@ -50,9 +50,9 @@ struct QpSolveResult {
   QpPoint solution;
 };
 
-// Ipopt's tuning switches; the defaults are the measured best (docs/mpc.md).
+// Ipopt's tuning switches; the defaults are the measured best (docs/design/mpc.md).
 // Ipopt's linear solver: our sparse LDL^T (sparse_ldl.h, registered as ma27;
-// p50 about 2x faster, docs/mpc.md) or Debian's MUMPS.
+// p50 about 2x faster, docs/design/mpc.md) or Debian's MUMPS.
 enum class LinearSolver { kSparseLdl, kMumps };
 
 struct IpoptTuning {

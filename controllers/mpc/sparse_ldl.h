@@ -2,7 +2,7 @@
 // as its "ma27" linear solver through the HSL loader's LSL_setMA27 hook.
 //
 // Why: with MUMPS, 84 % of an MPC solve went into MUMPS's fixed per-call
-// costs (docs/mpc.md). Ipopt's KKT matrices for the condensed MPC QP are
+// costs (docs/design/mpc.md). Ipopt's KKT matrices for the condensed MPC QP are
 // quasi-definite once the slack rows are eliminated first, so a fill-reducing
 // ordering (Eigen's AMD) and 1x1 pivots in that order give an exact LDL^T and,
 // by Sylvester's law, the inertia Ipopt needs. Ipopt's interior-point

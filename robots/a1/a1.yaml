@@ -24,7 +24,7 @@ contact:
   friction: 1.0
   stiffness_N_per_m: 30000.0   # as the Laikago: 1 mm static sinkage per foot under the A1's 12.45 kg
   damping_Ns_per_m: 1000.0
-  spinning_friction: 0.0       # as robots/laikago/laikago.yaml (docs/locomotion.md)
+  spinning_friction: 0.0       # as robots/laikago/laikago.yaml (docs/design/locomotion.md)
 # Operating figures the robot model hands to the scenarios.
 nominal:
   body_height_m: 0.29       # base origin above the ground while walking (the MPC's height command)

@@ -18,7 +18,7 @@ contact:
   friction: 1.0
   stiffness_N_per_m: 30000.0
   damping_Ns_per_m: 1000.0
-  spinning_friction: 0.0     # Bullet's torsional friction (N m per N); PyBullet's 0.1, even 0.005, kept a trotting Laikago from turning (docs/locomotion.md)
+  spinning_friction: 0.0     # Bullet's torsional friction (N m per N); PyBullet's 0.1, even 0.005, kept a trotting Laikago from turning (docs/design/locomotion.md)
 # Operating figures the robot model hands to the scenarios.
 nominal:
   body_height_m: 0.42       # base origin above the ground while walking (the MPC's height command)

@@ -1,5 +1,5 @@
 // validate and run agree on every bad input (issue 11.2), and the exit codes
-// are the guide's (docs/guide.md; issue 13.3): each case goes through the real quadsim
+// are the guide's (docs/guides/running.md; issue 13.3): each case goes through the real quadsim
 // binary, as `validate` and as `run --out <fresh dir>`, and must exit 2 with
 // the same single line, writing nothing.
 #include <catch2/catch.hpp>
@@ -307,7 +307,7 @@ std::vector<std::string> substituted(std::vector<std::string> args, const std::f
 
 // The guide's exit-code table: rows "| <code> | ... |" after the "Exit code" heading.
 std::set<int> documented_exit_codes() {
-  std::istringstream readme(read(test::source_dir() / "docs/guide.md"));
+  std::istringstream readme(read(test::source_dir() / "docs/guides/running.md"));
   std::set<int> codes;
   bool in_table = false;
   const std::regex row(R"(^\| *(\d+) *\|)");

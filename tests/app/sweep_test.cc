@@ -545,7 +545,7 @@ TEST_CASE("slurm batches: the site's limits are read from scontrol, a plan is cu
     each_once(b, todo, 10);
   }
   {
-    // docs/slurm.md's study: 100,000 points of 0.45 s (a 5 s trot) on MaxArraySize 1001 and MaxJobCount
+    // docs/guides/slurm.md's study: 100,000 points of 0.45 s (a 5 s trot) on MaxArraySize 1001 and MaxJobCount
     // 10000: the 1 s task overhead within 5 % of a task: 45 points a task, 2223 tasks, 3 arrays.
     const app::SlurmSiteLimits real{1001, 10000};
     const auto todo = range(100000);

@@ -16,7 +16,7 @@ namespace {
 
 // combine() re-adds the toe to the calf: a few roundings of O(0.01) numbers (as tests/leg/urdf_test.cc).
 constexpr double kCombineTol = 1e-15;
-// PyBullet writes pi/2 as 1.57079 (2.7e-6 rad short, docs/legs.md): axes at q = 0 are off by
+// PyBullet writes pi/2 as 1.57079 (2.7e-6 rad short, docs/design/legs.md): axes at q = 0 are off by
 // sqrt(2) * 2.7e-6 = 3.8e-6 (two such turns); accept 1e-5 for that file only.
 constexpr double kPyBulletAxisTol = 1e-5;
 // The same turn moves 0.25 m offsets by 0.25 m * 2 * 3.8e-6 = 1.9e-6 m; bound at 3e-6 m.

@@ -17,7 +17,7 @@ contact:
   friction: 1.0
   stiffness_N_per_m: 30000.0
   damping_Ns_per_m: 1000.0
-  spinning_friction: 0.0   # PyBullet's 0.1 kept the trot from turning (0.014 rad/s for 0.8 commanded; docs/locomotion.md)
+  spinning_friction: 0.0   # PyBullet's 0.1 kept the trot from turning (0.014 rad/s for 0.8 commanded; docs/design/locomotion.md)
 nominal:
   body_height_m: 0.42       # base origin above the ground while walking (the MPC's height command)
   drop_height_m: 0.486      # base origin above the ground at the start of a run (0.48 put the toes 5.8 mm in)

@@ -151,7 +151,7 @@ State rk4_step(const LegModel& leg, const State& s, double dt, const Vec3& g) {
 TEST_CASE("leg: The unforced model conserves energy under RK4 at 1 kHz for 10 s", "[leg][dynamics]") {
   constexpr double kDt_s = 1e-3;
   constexpr int kSteps = 10000;
-  // Measured worst relative drift of any leg is below 1e-8 (docs/legs.md); bound with two decades of margin.
+  // Measured worst relative drift of any leg is below 1e-8 (docs/design/legs.md); bound with two decades of margin.
   constexpr double kMaxRelativeDrift = 1e-6;
   for (const LegCase& c : all_leg_cases()) {
     const bool laikago = dynamic_cast<const LaikagoLeg*>(c.model.get()) != nullptr;

@@ -1,5 +1,5 @@
 // Each misprint of the thesis that touches the leg model, caught by a test
-// (docs/legs.md and ../shared/seed/ERRATA.md), and the appendix model checked
+// (docs/design/legs.md and ../shared/seed/ERRATA.md), and the appendix model checked
 // against the general rigid-body formulation.
 #include <catch2/catch.hpp>
 

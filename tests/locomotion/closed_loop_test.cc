@@ -325,7 +325,7 @@ constexpr double kTurnFraction = 0.03;         // 0.8 rad/s in place
 constexpr double kHeightTolerance_m = 0.003;  // base origin above the terrain, vs the command
 // height_ref_m is the ground estimate plus the command: on flat ground the
 // estimate is the stance toes' sunk centres minus the radius plus the 3 mm
-// sinkage, right to the sinkage's spread (+-0.3 mm, docs/locomotion.md).
+// sinkage, right to the sinkage's spread (+-0.3 mm, docs/design/locomotion.md).
 constexpr double kHeightRefTolerance_m = 0.0005;
 constexpr double kLateralDrift_per_m = 0.001;  // straight trot: sideways metres per metre walked
 constexpr long kMaxNominalEvents = 2;          // early and lost contacts each, flat trot, 15 s

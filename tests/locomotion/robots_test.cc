@@ -63,7 +63,7 @@ void check_trot_and_turn(const std::filesystem::path& robot, const std::string& 
     CHECK(cmd == Approx(0.8));
     CHECK(std::abs(r.summary["yaw_rate_mean_rps"].get<double>() - cmd) <= kSpeedBand * cmd);
     // Not a drift: the A1's -2.75 cm/s of vx is its base origin circling a point 4 cm
-    // beside it (docs/locomotion.md); over 15 s it stays within 8 cm of the start.
+    // beside it (docs/design/locomotion.md); over 15 s it stays within 8 cm of the start.
     constexpr double kMaxWander_m = 0.10;
     const test::CsvTable log = test::read_csv(std::filesystem::path(QUADSIM_BINARY_DIR) / "test_scratch" / (name + "_turn") / "log.csv");
     const auto col = [&](const char* c) { return static_cast<std::size_t>(std::find(log.channels.begin(), log.channels.end(), c) - log.channels.begin()); };
@@ -104,7 +104,7 @@ TEST_CASE("the MPC's body comes from the robot model unless the config overrides
 TEST_CASE("the MPC's body inertia: the trunk's by default, the whole robot's at its standing pose on request",
           "[closed-loop][robots]") {
   // The A1's trunk is 10 % of its composite inertia about x (0.0159 against 0.149 kg m^2);
-  // the Laikago's 35 % (0.22 against 0.630). Both measured in docs/locomotion.md: the
+  // the Laikago's 35 % (0.22 against 0.630). Both measured in docs/design/locomotion.md: the
   // composite body is worse on both robots, so the trunk's stays the default.
   constexpr double kInertiaTol_kgm2 = 1e-4;
   const app::RunResult t = run("trot.yaml", a1(), "a1_inertia_trunk", {"duration_s=0.1"});

@@ -58,7 +58,7 @@ def entry(store, name):
 
 
 def sweep_point_run(sweep_file, values):
-    """The plain `quadsim run` of one sweep point (docs/sweeps.md: the same log as in the sweep)."""
+    """The plain `quadsim run` of one sweep point (docs/guides/sweeps.md: the same log as in the sweep)."""
     plan = yaml.safe_load((SRC / sweep_file).read_text())
     base = (SRC / sweep_file).parent / plan["base"]
     overrides = list(plan.get("set", [])) + [f"{k}={v}" for k, v in values.items()]
