@@ -16,3 +16,9 @@ foreach(mode_name IN ITEMS "blocks;figures_docs_blocks_match_figures_json"
                                 $<TARGET_FILE:quadsim> ${QUADSIM_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES LABELS figures TIMEOUT 300)
 endforeach()
+
+# The picture of app/'s rooms (scripts/plot_rooms.py, docs/design/architecture.md): no circle of rooms on
+# this tree, and a circle drawn as one when a copy of app/ gets an upward include.
+add_test(NAME plot_rooms_draws_the_rooms_and_their_circles COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rooms.py
+                                                              ${QUADSIM_SOURCE_DIR})
+set_tests_properties(plot_rooms_draws_the_rooms_and_their_circles PROPERTIES LABELS plots TIMEOUT 120)
