@@ -11,7 +11,9 @@
 #include <functional>
 #include <iostream>
 #include <optional>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -461,7 +463,8 @@ int sweep_command(const CommandLine& c, bool aggregate, bool point) {
   options.out_dir = c.out_dir.empty() ? std::filesystem::path("out/sweeps") / std::filesystem::path(c.config_file).stem()
                                       : std::filesystem::path(c.out_dir);
   check_writable_dir("--out", options.out_dir.string(), options.out_dir);
-  options.backend = c.backend == "slurm" ? app::SweepBackend::kSlurm : app::SweepBackend::kLocal;
+  for (const auto& [backend, name] : app::kSweepBackendNames)
+    if (c.backend == name) options.backend = backend;
   options.jobs = c.jobs;
   options.resume = c.resume;
   options.wait = c.wait;
@@ -554,7 +557,9 @@ int cli_main(int argc, char** argv) {
   sweep->add_option("sweep_file", config_file, "Sweep YAML (e.g. configs/sweeps/speed_gaits.yaml; docs/guides/sweeps.md)");
   sweep->add_option("--out", out_dir, "Output directory (default out/sweeps/<sweep name>); re-running into it resumes");
   sweep->add_option("--jobs,-j", c.jobs, "Local worker processes (default: the number of cores)")->check(CLI::Range(1, 1024));
-  sweep->add_option("--backend", c.backend, "Where the points run: local or slurm")->check(CLI::IsMember({"local", "slurm"}));
+  std::vector<std::string> backends;
+  for (const auto& [backend, name] : app::kSweepBackendNames) backends.push_back(name);
+  sweep->add_option("--backend", c.backend, "Where the points run: local or slurm")->check(CLI::IsMember(backends));
   sweep->add_flag("--resume", c.resume, "Run only the points not done yet (the default into an existing out dir; "
                                         "with this flag, an out dir with no earlier sweep is an error)");
   sweep->add_flag("--dry-run", c.dry_run, "Check the sweep file and print its points; run and write nothing");

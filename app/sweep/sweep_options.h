@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/sweep/sweep.h"
@@ -13,6 +14,9 @@
 namespace quadsim::app {
 
 enum class SweepBackend { kLocal, kSlurm };
+// Each backend's name, as `quadsim sweep --backend` takes it (app/sweep/point_backend.h: the backends).
+inline constexpr std::pair<SweepBackend, const char*> kSweepBackendNames[] = {{SweepBackend::kLocal, "local"},
+                                                                             {SweepBackend::kSlurm, "slurm"}};
 
 // Runs one point as `quadsim run BASE --out DIR --quiet --set ...` would, in
 // this process, and returns run's exit code (the CLI provides it, so a point
