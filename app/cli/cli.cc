@@ -38,17 +38,20 @@
 
 namespace {
 
-// Exit codes, also listed in --help and in docs/guides/running.md's table (tests/app/cli_parity_test.cc checks each).
-constexpr int kExitOk = 0;
-constexpr int kExitBadInput = 2;
-constexpr int kExitDiverged = 3;
-constexpr int kExitFell = 4;
-constexpr int kExitVideoFailed = 5;
-constexpr int kExitOutputFailed = 6;
-constexpr int kExitSlurmFailed = 7;
-// A run stopped by a signal exits like a shell reports a signal: 128 + its number.
-constexpr int kExitSignalBase = 128;
-constexpr int kExitInternal = 70;
+// Exit codes: app/cli/exit_codes.h's table (what `quadsim schema cli` lists), also in --help and
+// in docs/guides/running.md's table (tests/app/cli_parity_test.cc produces each from a real case).
+constexpr int kExitOk = quadsim::app::exit_code("ok");
+constexpr int kExitBadInput = quadsim::app::exit_code("bad_input");
+constexpr int kExitDiverged = quadsim::app::exit_code("diverged");
+constexpr int kExitFell = quadsim::app::exit_code("fell");
+constexpr int kExitVideoFailed = quadsim::app::exit_code("video_failed");
+constexpr int kExitOutputFailed = quadsim::app::exit_code("output_failed");
+constexpr int kExitSlurmFailed = quadsim::app::exit_code("slurm_failed");
+constexpr int kExitSignalBase = quadsim::app::kSignalExitBase;
+constexpr int kExitInternal = quadsim::app::exit_code("internal");
+static_assert(kExitOk == 0 && kExitBadInput > 0 && kExitDiverged > 0 && kExitFell > 0 && kExitVideoFailed > 0 &&
+                  kExitOutputFailed > 0 && kExitSlurmFailed > 0 && kExitInternal > 0,
+              "every exit code the CLI returns is a name of app::kExitCodes");
 
 // --help: the top level lists the commands; each command's own help has its
 // examples, outputs and exit codes (tests/app/cli_parity_test.cc checks the codes against the code).
@@ -152,6 +155,15 @@ Examples:
 
 Exit codes: 0 ok, 2 not a finished run's out directory, or a file of it that is bad input (one line),
             6 the page could not be written, 70 internal error.
+)";
+
+constexpr const char* kSchemaFooter = R"(
+Examples:
+  quadsim schema config                          every configuration key: type, unit, default, range, meaning
+  quadsim schema cli > docs/reference/cli.md     what scripts/regenerate_reference.sh writes, one page each
+
+Exit codes: 0 ok, 2 an unknown or missing topic (one line), 6 the page could not be written to stdout,
+            70 internal error (a bug in quadsim; please report it).
 )";
 
 // A positional quadsim checks itself (after CLI11, so an unknown option is named first) is marked
@@ -584,21 +596,16 @@ int cli_main(int argc, char** argv) {
   CLI::App* report = cli.add_subcommand("report", "Rebuild a finished run's report.html from its out directory.");
   report->add_option("out_dir", report_dir, "A run's out directory")->required();
   report->footer(kReportFooter);
-  // Last: a subcommand copies its parent's footer when it is made, and each has its own.
-  cli.footer(kFooter);
 
   // quadsim schema TOPIC: a generated reference page, docs/reference/<topic>.md (app/cli/schema_doc.h).
-  // The exit codes it lists are app/cli/exit_codes.h's, which must be these.
-  static_assert(app::exit_code("ok") == ::kExitOk && app::exit_code("bad_input") == ::kExitBadInput &&
-                app::exit_code("diverged") == ::kExitDiverged && app::exit_code("fell") == ::kExitFell &&
-                app::exit_code("video_failed") == ::kExitVideoFailed && app::exit_code("output_failed") == ::kExitOutputFailed &&
-                app::exit_code("slurm_failed") == ::kExitSlurmFailed && app::exit_code("internal") == ::kExitInternal &&
-                app::exit_code("signal") == ::kExitSignalBase);
   std::string schema_topic;
   CLI::App* schema = cli.add_subcommand("schema", "Print a reference page as Markdown (the committed docs/reference/<topic>.md).");
   schema->add_option("topic", schema_topic, "config (every key), summary (summary.json), log (log.csv) or cli (commands, exit codes)")
       ->required()
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(app::kSchemaTopics), std::end(app::kSchemaTopics))));
+  schema->footer(kSchemaFooter);
+  // Last: a subcommand copies its parent's footer when it is made, and each has its own.
+  cli.footer(kFooter);
   const auto schema_command = [&]() -> int {
     const std::string page = schema_topic == "config"    ? app::config_reference()
                              : schema_topic == "summary" ? app::summary_reference()

@@ -1,6 +1,6 @@
 // quadsim's exit codes with their meanings: what `quadsim schema cli` prints
-// (docs/reference/cli.md). app/cli/cli.cc's constants are checked against this
-// table at compile time (its `schema` block); docs/guides/running.md's table and
+// (docs/reference/cli.md). app/cli/cli.cc's constants are read from this
+// table by name; docs/guides/running.md's table and
 // tests/app/cli_parity_test.cc produce each code from a real case.
 #pragma once
 

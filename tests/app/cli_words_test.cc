@@ -106,6 +106,7 @@ TEST_CASE("each command's --help is its own, and shows a required config as requ
       {"bench", "quadsim bench soak"},
       {"sweep", "quadsim sweep configs/sweeps/terrain.yaml --dry-run"},
       {"report", "rebuild a run's report.html (its path on stdout)"},
+      {"schema", "quadsim schema cli > docs/reference/cli.md"},
   };
   for (const auto& [command, line] : own) {
     INFO("quadsim " << command << " --help");
