@@ -4,7 +4,7 @@
 Usage: scripts/regenerate_figures.py [--quadsim EXE] [--only NAME[,NAME...]] [--check] [--jobs N]
                                      [--allow-dirty] [--keep DIR]
 
-Each figure set (push_limit, a1, tracking, benchmarks) runs quadsim (run, sweep or bench, with the
+Each figure set (push_limit, a1, tracking, studies, benchmarks) runs quadsim (run, sweep or bench, with the
 built binary), stores what it measured in docs/figures/figures.json with the git revision and the
 exact commands, and rewrites the blocks between `<!-- figures:NAME begin -->` and
 `<!-- figures:NAME end -->` in docs/*.md from that data alone. Run it before a
@@ -20,6 +20,7 @@ that a rerun of the cheap, deterministic figures still gives the committed numbe
 Exit 0 done (or --check found nothing stale), 1 stale (--check), 2 bad input or a refused run.
 """
 import argparse
+import fractions
 import json
 import math
 import os
@@ -36,7 +37,7 @@ import yaml
 SRC = pathlib.Path(__file__).resolve().parent.parent
 DATA_FILE = "docs/figures/figures.json"
 DEFAULT_EXE = "build/app/quadsim"
-SETS = ("push_limit", "a1", "tracking", "benchmarks")
+SETS = ("push_limit", "a1", "tracking", "studies", "benchmarks")
 
 # The sims are deterministic (same config and seed: bit-identical logs), so a rerun of the same
 # revision on the same build repeats every figure exactly. The tolerances only absorb another
@@ -48,6 +49,14 @@ HEIGHT_TOL_M = 0.0005               # 0.5 mm on a mean height (docs print millim
 
 PUSH_SWEEP = "configs/sweeps/push_limit.yaml"
 TRACKING_SWEEP = "configs/sweeps/tracking.yaml"
+# The shipped studies of docs/guides/sweeps.md, and which of each sweep's plots the guide shows
+# (the sweep's sweep_<name>.png -> docs/figures/sweeps/<study>_<shown>.png).
+STUDIES = {
+    "speed_gaits": {"sweep_success_map": "success", "sweep_vx_rms_error_mps_map": "vx_rms_error"},
+    "push_recovery": {"sweep_success_map": "survival"},
+    "terrain": {"sweep_success": "success"},
+}
+STUDY_SPEED_TOL_MPS = 0.1           # speed_gaits' success: within 0.1 m/s of the command (its sweep file)
 A1_ROBOT = "../robots/a1/a1.yaml"   # relative to the config, as the guide's --set robot=... example
 A1_STAND_DURATION_S = 10           # as tests/locomotion/robots_test.cc
 BENCHES = ("physics", "mpc", "trot", "sweep", "render")
@@ -141,7 +150,8 @@ def source_revision(exe_revision, allow_dirty):
     if not head:
         raise Refused(f"{SRC}: not a git work tree; the figures need the revision they come from")
     status = git("status", "--porcelain", "--untracked-files=normal").stdout.splitlines()
-    written = {DATA_FILE} | {rel(p) for p in (SRC / "docs").glob("*.md")}
+    written = ({DATA_FILE} | set(BLOCKS) |
+               {f"docs/figures/sweeps/{study}_{shown}.png" for study, plots in STUDIES.items() for shown in plots.values()})
     others = [line[3:] for line in status if line[3:] not in written]
     dirty = exe_revision.endswith("-dirty") or bool(others)
     if exe_revision.removesuffix("-dirty") != head:
@@ -238,6 +248,28 @@ def measure_tracking(r):
             "rows": rows}
 
 
+def measure_studies(r):
+    out = {}
+    for study, plots in STUDIES.items():
+        load = os.getloadavg()[0]
+        sweep_file = f"configs/sweeps/{study}.yaml"
+        t0 = time.monotonic()
+        sweep, command = r.sweep(sweep_file, study)
+        wall_s = time.monotonic() - t0
+        plan = yaml.safe_load((SRC / sweep_file).read_text())
+        keys = [a["key"] for a in plan["axes"]]
+        points = [{"values": {k: sweep_value(p, k) for k in keys}, "seed": p.get("seed"), "status": p["status"],
+                   "success": bool(p["success"]), "metrics": p["metrics"]} for p in sweep["points"]]
+        for made, shown in plots.items():
+            src = r.work / study / f"{made}.png"
+            if not src.is_file():
+                raise Refused(f"{command}: wrote no {made}.png; expected the plot docs/guides/sweeps.md shows")
+            shutil.copyfile(src, SRC / "docs" / "figures" / "sweeps" / f"{study}_{shown}.png")
+        out[study] = {"load_average_1min_at_start": round(load, 2), "command": command, "sweep_file": sweep_file, "wall_s": round(wall_s, 1), "keys": keys,
+                      "points": points}
+    return out
+
+
 def measure_benchmarks(r):
     load = os.getloadavg()[0]
     out = {"date_utc": time.strftime("%Y-%m-%d", time.gmtime()), "cores": os.cpu_count(),
@@ -250,7 +282,7 @@ def measure_benchmarks(r):
 
 
 MEASURE = {"push_limit": measure_push_limit, "a1": measure_a1, "tracking": measure_tracking,
-           "benchmarks": measure_benchmarks}
+           "studies": measure_studies, "benchmarks": measure_benchmarks}
 
 
 # ---------------------------------------------------------------- rendering
@@ -438,6 +470,131 @@ def bench_figures(what, res):
 
 BENCH_TARGETS = {"physics": "30x", "mpc": "CPU p50 0.5 ms, p99 1.0 ms", "trot": "ratio 2.0 (Laikago), 2.5 (A1)",
                  "sweep": "efficiency 0.9, overhead 5 %", "render": "10 ms, 2x"}
+
+
+def group_values(values, fmt):
+    return ", ".join(fmt(v) for v in values)
+
+
+def cm(m):
+    return f"{m * 100:g}"
+
+
+def terrain_name(t):
+    if t["type"] == "heightfield":
+        return f"bumps {cm(t['amplitude_m'])} cm"
+    if t["type"] == "step":
+        return f"a {cm(t['step_height_m'])} cm step"
+    return t["type"]
+
+
+def render_speed_gaits(d):
+    speed_key, gait_key = d["keys"]
+    seeds = max(p["seed"] for p in d["points"]) + 1
+    gaits = list(dict.fromkeys(pathlib.Path(p["values"][gait_key]).stem for p in d["points"]))
+    speeds = sorted({float(p["values"][speed_key]) for p in d["points"]})
+    by = {}
+    for p in d["points"]:
+        by.setdefault((pathlib.Path(p["values"][gait_key]).stem, float(p["values"][speed_key])), []).append(p)
+    fell, missed = [], []
+    for g in gaits:
+        falls = [f"{v:g} ({sum(p['metrics']['fell'] for p in by[(g, v)])} of {seeds})" for v in speeds
+                 if any(p["metrics"]["fell"] for p in by[(g, v)])]
+        if falls:
+            fell.append(f"{g} at {', '.join(falls)} m/s")
+        for v in speeds:
+            off = [p["metrics"]["vx_mean_mps"] for p in by[(g, v)] if not p["metrics"]["fell"]
+                   and abs(p["metrics"]["vx_mean_mps"] - v) >= STUDY_SPEED_TOL_MPS]
+            if off:
+                missed.append(f"{g} at {v:g} ({min(off):.2f}-{max(off):.2f} m/s, {len(off)} of {seeds})")
+    n_ok = sum(p["success"] for p in d["points"])
+    n_fell = sum(bool(p["metrics"]["fell"]) for p in d["points"])
+    result = f"{n_ok} succeed; {n_fell} fall" + (f": {'; '.join(fell)}" if fell else "")
+    if missed:
+        result += (f"; {len(d['points']) - n_ok - n_fell} run but miss the speed by {STUDY_SPEED_TOL_MPS:g} m/s or "
+                   f"more: {'; '.join(missed)}")
+    what = f"{len(gaits)} gaits x {speeds[0]:g}-{speeds[-1]:g} m/s ({len(speeds)}) x {seeds} seeds, with state noise"
+    shown = [v for v in (0.4, 1.0, 1.6) if v in speeds]
+    lag = []
+    for g in gaits:
+        cells = []
+        for v in shown:
+            ran = [p["metrics"]["vx_mean_mps"] - v for p in by[(g, v)] if not p["metrics"]["fell"]]
+            cells.append(f"{sum(ran) / len(ran):+.3f}" if ran else "fell")
+        lag.append(f"| {g} | " + " | ".join(cells) + " |")
+    table = ["", f"Mean `vx_mean_mps - vx_cmd_mps` over the seeds (runs that did not fall), m/s:", "",
+             "| gait | " + " | ".join(f"{v:g} m/s" for v in shown) + " |", "| --- |" + " --- |" * len(shown), *lag]
+    return what, result, table
+
+
+def render_push_recovery(d):
+    force_key, time_key = d["keys"]
+    base = yaml.safe_load((SRC / "configs" / "push.yaml").read_text())
+    start = base["locomotion"]["gaits"][1]["t_s"]
+    cycle = gait_cycle_s(base["locomotion"]["gaits"][1]["gait"])
+    times = sorted({float(p["values"][time_key]) for p in d["points"]})
+    forces = sorted({abs(float(p["values"][force_key])) for p in d["points"]})
+    survived = {(float(p["values"][force_key]), float(p["values"][time_key])): p["success"] for p in d["points"]}
+
+    def phase(t):
+        return str(fractions.Fraction((t - start) / cycle).limit_denominator(16))
+
+    limits, partial, never = [], [], []
+    for sign, side in ((1, "left"), (-1, "right")):
+        below = [f for f in forces if all(survived[(sign * g, t)] for g in forces if g <= f for t in times)]
+        limits.append(f"{below[-1]:g} N to the {side}" if below else f"none to the {side}")
+        for f in forces:
+            ok = [t for t in times if survived[(sign * f, t)]]
+            if 0 < len(ok) < len(times):
+                partial.append(f"{f:g} N to the {side} only at phase{'s' if len(ok) > 1 else ''} "
+                               f"{', '.join(phase(t) for t in ok)}")
+            elif not ok:
+                never.append(f"{f:g}")
+    what = (f"a 0.1 s lateral push of {forces[0]:g}-{forces[-1]:g} N either way ({2 * len(forces)}) x phase in "
+            f"the {cycle:g} s trot cycle ({len(times)})")
+    result = f"survives every push up to {' and '.join(limits)} at every phase"
+    if partial:
+        result += f"; {'; '.join(partial)}"
+    if never:
+        result += f"; never: {', '.join(sorted(set(never), key=float))} N"
+    return what, result, []
+
+
+def render_terrain(d):
+    (key,) = d["keys"]
+    seeds = max(p["seed"] for p in d["points"]) + 1
+    names = list(dict.fromkeys(terrain_name(p["values"][key]) for p in d["points"]))
+    ok = {n: 0 for n in names}
+    for p in d["points"]:
+        ok[terrain_name(p["values"][key])] += p["success"]
+    every = [n for n in names if ok[n] == seeds]
+    some = [f"{n} ({ok[n]} of {seeds})" for n in names if 0 < ok[n] < seeds]
+    none = [n for n in names if ok[n] == 0]
+    what = f"{len(names)} terrains ({', '.join(names)}) x {seeds} seeds, trot at 0.3 m/s"
+    parts = [f"every seed walks {', '.join(every)}" if every else "no terrain walks on every seed"]
+    if some:
+        parts.append(f"some seeds: {', '.join(some)}")
+    if none:
+        parts.append(f"every seed falls on {', '.join(none)}")
+    return what, "; ".join(parts), []
+
+
+STUDY_RENDER = {"speed_gaits": render_speed_gaits, "push_recovery": render_push_recovery, "terrain": render_terrain}
+
+
+def render_studies(entry):
+    d = entry["data"]
+    first = d[next(iter(STUDIES))]
+    lines = [f"`quadsim sweep configs/sweeps/<name>.yaml --jobs 2` on this 2-core machine ({stamp(entry)}; "
+             f"{regen('studies')}; 1-minute load average {first['load_average_1min_at_start']:g} when they started); "
+             "wall times are the whole sweep, aggregate and plots included.", "",
+             "| study | points | wall time | result |", "| --- | --- | --- | --- |"]
+    extra = []
+    for study in STUDIES:
+        what, result, more = STUDY_RENDER[study](d[study])
+        lines.append(f"| `{study}.yaml`: {what} | {len(d[study]['points'])} | {d[study]['wall_s']:.0f} s | {result} |")
+        extra += more
+    return "\n".join(lines + extra)
 
 
 def render_benchmarks(entry):
