@@ -480,12 +480,21 @@ def cm(m):
     return f"{m * 100:g}"
 
 
-def terrain_name(t):
-    if t["type"] == "heightfield":
-        return f"bumps {cm(t['amplitude_m'])} cm"
-    if t["type"] == "step":
-        return f"a {cm(t['step_height_m'])} cm step"
-    return t["type"]
+TERRAIN_KINDS = {"heightfield": ("bumps", "amplitude_m"), "step": ("steps", "step_height_m")}
+
+
+def terrain_groups(terrains):
+    """[{type: heightfield, amplitude_m: 0.02}, ...] -> 'bumps of 2 and 4 cm, steps of 4 cm'."""
+    groups = {}
+    for t in terrains:
+        kind, key = TERRAIN_KINDS.get(t["type"], (t["type"], None))
+        groups.setdefault(kind, []).append(cm(t[key]) if key else None)
+    parts = []
+    for kind, sizes in groups.items():
+        sizes = [x for x in sizes if x is not None]
+        listed = ", ".join(sizes[:-1]) + (" and " if len(sizes) > 1 else "") + sizes[-1] if sizes else ""
+        parts.append(f"{kind} of {listed} cm" if sizes else kind)
+    return ", ".join(parts)
 
 
 def render_speed_gaits(d):
@@ -509,7 +518,7 @@ def render_speed_gaits(d):
                 missed.append(f"{g} at {v:g} ({min(off):.2f}-{max(off):.2f} m/s, {len(off)} of {seeds})")
     n_ok = sum(p["success"] for p in d["points"])
     n_fell = sum(bool(p["metrics"]["fell"]) for p in d["points"])
-    result = f"{n_ok} succeed; {n_fell} fall" + (f": {'; '.join(fell)}" if fell else "")
+    result = f"{n_ok} succeed; " + (f"{n_fell} fall: {'; '.join(fell)}" if fell else "none falls")
     if missed:
         result += (f"; {len(d['points']) - n_ok - n_fell} run but miss the speed by {STUDY_SPEED_TOL_MPS:g} m/s or "
                    f"more: {'; '.join(missed)}")
@@ -537,7 +546,7 @@ def render_push_recovery(d):
     survived = {(float(p["values"][force_key]), float(p["values"][time_key])): p["success"] for p in d["points"]}
 
     def phase(t):
-        return str(fractions.Fraction((t - start) / cycle).limit_denominator(16))
+        return str(fractions.Fraction(((t - start) / cycle) % 1.0).limit_denominator(16))
 
     limits, partial, never = [], [], []
     for sign, side in ((1, "left"), (-1, "right")):
@@ -563,19 +572,23 @@ def render_push_recovery(d):
 def render_terrain(d):
     (key,) = d["keys"]
     seeds = max(p["seed"] for p in d["points"]) + 1
-    names = list(dict.fromkeys(terrain_name(p["values"][key]) for p in d["points"]))
-    ok = {n: 0 for n in names}
+    terrains = list({json.dumps(p["values"][key], sort_keys=True): p["values"][key] for p in d["points"]}.values())
+    ok = {json.dumps(t, sort_keys=True): 0 for t in terrains}
     for p in d["points"]:
-        ok[terrain_name(p["values"][key])] += p["success"]
-    every = [n for n in names if ok[n] == seeds]
-    some = [f"{n} ({ok[n]} of {seeds})" for n in names if 0 < ok[n] < seeds]
-    none = [n for n in names if ok[n] == 0]
-    what = f"{len(names)} terrains ({', '.join(names)}) x {seeds} seeds, trot at 0.3 m/s"
-    parts = [f"every seed walks {', '.join(every)}" if every else "no terrain walks on every seed"]
+        ok[json.dumps(p["values"][key], sort_keys=True)] += p["success"]
+
+    def where(pred):
+        return [t for t in terrains if pred(ok[json.dumps(t, sort_keys=True)])]
+
+    every, some, none = where(lambda n: n == seeds), where(lambda n: 0 < n < seeds), where(lambda n: n == 0)
+    plan = yaml.safe_load((SRC / d["sweep_file"]).read_text())
+    base = yaml.safe_load(((SRC / d["sweep_file"]).parent / plan["base"]).read_text())
+    what = f"{terrain_groups(terrains)} x {seeds} seeds, trot at {base['locomotion']['commands'][1]['vx_mps']:g} m/s"
+    parts = [f"every seed walks {terrain_groups(every)}" if every else "no terrain walks on every seed"]
     if some:
-        parts.append(f"some seeds: {', '.join(some)}")
+        parts.append(f"some seeds fall on {terrain_groups(some)}")
     if none:
-        parts.append(f"every seed falls on {', '.join(none)}")
+        parts.append(f"every seed falls on {terrain_groups(none)}")
     return what, "; ".join(parts), []
 
 
@@ -615,6 +628,7 @@ def render_benchmarks(entry):
 BLOCKS = {
     "docs/guides/locomotion.md": {"push_limit": ("push_limit", render_push_guide)},
     "docs/guides/robots.md": {"a1": ("a1", render_a1)},
+    "docs/guides/sweeps.md": {"studies": ("studies", render_studies)},
     "docs/results/benchmarks.md": {"benchmarks": ("benchmarks", render_benchmarks)},
     "docs/results/locomotion.md": {"push_limit": ("push_limit", render_push_docs), "tracking": ("tracking", render_tracking)},
 }
@@ -717,6 +731,14 @@ def compare(figure_set, committed, fresh):
             if now.get((p["force_N"], p["t_s"])) != p["survived"]:
                 diffs.append(f"push_limit {p['force_N']:g} N at t = {p['t_s']:g} s: committed survived "
                              f"{p['survived']}, now {now.get((p['force_N'], p['t_s']))}")
+    elif figure_set == "studies":
+        for study, c in committed.items():
+            now = {json.dumps([p["values"], p["seed"]], sort_keys=True): p["success"] for p in fresh[study]["points"]}
+            for p in c["points"]:
+                got = now.get(json.dumps([p["values"], p["seed"]], sort_keys=True))
+                if got != p["success"]:
+                    diffs.append(f"studies {study} {p['values']} seed {p['seed']}: committed success {p['success']}, "
+                                 f"now {got}")
     return diffs
 
 
