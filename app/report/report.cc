@@ -9,15 +9,11 @@
 #include <vector>
 
 #include "app/outputs/output_file.h"
+#include "app/report/report_assets.h"
 #include "app/report/report_data.h"
 #include "core/input_error.h"
 
 namespace quadsim::app {
-
-// The page's own source files (app/report/), embedded by app/report/embed.cmake.
-extern const std::string_view kEmbeddedReplayJs;
-extern const std::string_view kEmbeddedReportCss;
-extern const std::string_view kEmbeddedErrorsJs;
 
 namespace {
 

@@ -5,13 +5,10 @@
 
 #include "app/outputs/output_file.h"
 #include "app/report/report.h"
+#include "app/report/report_assets.h"
 #include "app/run/run.h"
 
 namespace quadsim::app {
-
-extern const std::string_view kEmbeddedReportCss;
-extern const std::string_view kEmbeddedSweepJs;
-extern const std::string_view kEmbeddedErrorsJs;
 
 namespace {
 
