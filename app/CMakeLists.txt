@@ -27,6 +27,7 @@ add_library(quadsim_app
   # app/README.md: the rooms, bottom up.
   outputs/csv_log.cc outputs/log_histogram.cc
   config/config_io.cc config/run_config.cc config/locomotion_gaits.cc config/faults.cc config/data_dir.cc
+  config/swing_leg_config.cc
   report/report.cc report/report_data.cc
   plant/quadruped_plant.cc plant/sensors.cc plant/state_estimator.cc plant/estimation_stats.cc
   run/run.cc run/run_common.cc

@@ -3,7 +3,8 @@
 // A struct that is read from a file lists its fields once:
 //   template <class V> void visit(V& v) { v("dt_s", dt_s, between(1e-5, 0.01)); ... }
 // app/config/config_io.h reads and writes such structs; a controller's parameter
-// struct carries its own visit, so its defaults live in one place.
+// struct carries its own visit, so its defaults live in one place. The rules
+// across fields are a check() beside the visit, returning an optional Problem.
 #pragma once
 
 #include <filesystem>
@@ -58,6 +59,16 @@ struct Names {
       if (v == value) return n;
     return "?";
   }
+};
+
+// What a struct's check() finds wrong across its fields (the rules one
+// field's range cannot say): the key it blames, relative to the struct, and
+// the rest of the one-line message, the value and what was expected. The
+// reader that calls check() adds the file and the key's path (the command
+// line's, when --set wrote the key).
+struct Problem {
+  std::string key;
+  std::string text;
 };
 
 // Whether a visit argument is a key's doc string (a literal or a const char*).

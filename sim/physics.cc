@@ -215,9 +215,12 @@ struct PhysicsWorld::Impl {
         break;
       }
       case Terrain::Type::kHeightField: {
+        const int n = t.grid_points();
+        if (n < 2 || t.heights_m.size() != static_cast<std::size_t>(n) * n)
+          throw std::invalid_argument("PhysicsOptions::terrain: a height field not built (sim::build_terrain), or under 2 grid points a side");
         height_data = t.heights_m;
         const auto [lo, hi] = std::minmax_element(height_data.begin(), height_data.end());
-        auto shape = std::make_unique<btHeightfieldTerrainShape>(t.cols, t.rows, height_data.data(), *lo, *hi, 2, false);
+        auto shape = std::make_unique<btHeightfieldTerrainShape>(n, n, height_data.data(), *lo, *hi, 2, false);
         shape->setLocalScaling(btVector3(t.spacing_m, t.spacing_m, 1.0));
         // Bullet centres the field on its bounding box.
         btTransform pose = identity;
@@ -225,8 +228,8 @@ struct PhysicsWorld::Impl {
         add(own(std::move(shape)), pose);
         // Beyond the patch the ground is flat at its border's height, z = 0 (sim/terrain.h):
         // two slabs along +-x over every y, two along +-y between them.
-        const double half_x_m = (t.cols - 1) * t.spacing_m / 2.0;
-        const double half_y_m = (t.rows - 1) * t.spacing_m / 2.0;
+        const double half_x_m = (n - 1) * t.spacing_m / 2.0;
+        const double half_y_m = half_x_m;
         const double bottom_m = std::min(*lo, 0.0) - kSurroundDepth_m;
         auto add_box = [&](double x_lo_m, double x_hi_m, double y_lo_m, double y_hi_m) {
           btTransform box_pose = identity;

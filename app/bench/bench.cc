@@ -227,7 +227,7 @@ TrotRound run_trot(const std::filesystem::path& config, const std::filesystem::p
 double replay_physics(const std::filesystem::path& config, const std::filesystem::path& robot,
                       const TorqueRecorder& trot, bool& matches) {
   const RunConfig c = load_run_config(config, {"robot=" + robot.string()});
-  const std::unique_ptr<sim::Quadruped> quadruped = load_quadruped(c, sim::make_terrain(c.terrain, c.seed));
+  const std::unique_ptr<sim::Quadruped> quadruped = load_quadruped(c, sim::build_terrain(c.terrain, c.seed));
   reset_to_start(*quadruped, c, config.string());
   const std::size_t steps = trot.torques.size() - 1;
   std::vector<RobotCommand> commands(steps);

@@ -72,8 +72,7 @@ struct PushConfig {
   }
 };
 
-// The scenario's `terrain` section is sim::TerrainSpec (sim/terrain.h).
-using TerrainConfig = sim::TerrainSpec;
+// The scenario's `terrain` section is sim::Terrain (sim/terrain.h), read straight in.
 using sim::kTerrainNames;
 
 // The controller sees the simulator's true state, optionally with noise (std devs).

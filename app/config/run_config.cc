@@ -331,6 +331,12 @@ RunConfig read_run_config(YAML::Node root, const std::filesystem::path& file, co
   step_count(rc.duration_s, rc.physics.dt_s, blame("duration_s"), where("duration_s"));
   check_sensing(rc, blame, where);
   check_faults_and_actuators(rc, blame, where);
+  // The sections' own rules across their keys: each a check() beside its visit().
+  const auto refuse = [&](const std::string& section, const std::optional<config::Problem>& p) {
+    if (p) throw input_error(blame(section + "." + p->key), where(section + "." + p->key), p->text);
+  };
+  if (rc.scenario == ScenarioKind::kSwingLeg) refuse("swing_leg", rc.swing_leg.check());  // 3600 IK solves: only when it runs
+  refuse("terrain", rc.terrain.check());
   return rc;
 }
 

@@ -204,7 +204,7 @@ struct RunConfig {
   render::VideoConfig video;  // off unless enabled, --video, --frames or snapshot times
   SwingLegConfig swing_leg;  // scenario swing_leg only
   LocomotionConfig locomotion;  // scenario locomotion only
-  TerrainConfig terrain;        // scenario locomotion only
+  sim::Terrain terrain;         // scenario locomotion only
   EstimationConfig estimation;  // noisy_truth's noise (estimator.type); scenarios stand and locomotion
   SensorsConfig sensors;        // scenarios stand and locomotion
   EstimatorConfig estimator;    // scenarios stand and locomotion

@@ -125,7 +125,7 @@ nlohmann::json robot_json(const RobotDescription& robot, const sim::RobotConfig&
 
 // Heights on a grid around the base's path, from sim::terrain_height (as the video's renderer draws it).
 nlohmann::json terrain_json(const RunConfig& config, const Log& log) {
-  const sim::Terrain terrain = sim::make_terrain(config.terrain, config.seed);
+  const sim::Terrain terrain = sim::build_terrain(config.terrain, config.seed);
   if (terrain.type == sim::Terrain::Type::kFlat) return {{"type", "flat"}};
   double x_lo = 0.0, x_hi = 0.0, y_lo = 0.0, y_hi = 0.0;
   const int ix = log.find("base_x_m"), iy = log.find("base_y_m");

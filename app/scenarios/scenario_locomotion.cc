@@ -170,7 +170,7 @@ class LocomotionScenario final : public RobotScenario<LocomotionController, Loco
  private:
   // The gaits are loaded first: a bad gait file is reported before the robot is loaded.
   LocomotionScenario(const RunConfig& config, const std::filesystem::path& config_path, std::vector<GaitChange> gaits)
-      : RobotScenario(config, config_path, load_quadruped(config, sim::make_terrain(config.terrain, config.seed)),
+      : RobotScenario(config, config_path, load_quadruped(config, sim::build_terrain(config.terrain, config.seed)),
                       config.locomotion.pushes),
         gaits_(std::move(gaits)),
         controller_(checked(config.locomotion.controller, file_, ground_friction(*quadruped_, config)),

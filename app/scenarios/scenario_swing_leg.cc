@@ -160,7 +160,7 @@ using SwingStep = Step<SwingLegState, NoCommand, SwingLegOutput>;
 // Foot and joint errors after the first cycle, torques, singular and saturated steps.
 class SwingEvaluator final : public Observer<SwingStep> {
  public:
-  SwingEvaluator(const SwingLegConfig& c) : c_(c), stats_from_s(c.reference.period_s) {}
+  SwingEvaluator(const SwingLegConfig& c) : c_(c), stats_from_s(c.reference.circle.period_s) {}
   std::optional<Stop> on_step(const SwingStep& step) override {
     const SwingLegState& s = step.truth;
     const swing::SwingReference& ref = step.output.ref;
@@ -287,7 +287,7 @@ void SwingLegScenario::add_figures(Summary& s) const {
   const SwingEvaluator& eval = eval_;
   const long n = eval.n_stats;
   auto stat = [&](double v) { return n > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  s["controller"] = kLawNames(c.controller);
+  s["controller"] = swing::kSwingLawNames(c.law.law);
   s["law"] = law_name(c);
   s["plant"] = kSwingPlantNames(c.plant);
   s["foot_error_max_m"] = stat(eval.err_max);

@@ -1,7 +1,7 @@
 #include "app/scenarios/swing_leg_setup.h"
 
-#include <cmath>
-#include <sstream>
+#include <optional>
+#include <stdexcept>
 
 #include "app/config/config_io.h"
 #include "app/plant/quadruped_plant.h"
@@ -12,18 +12,6 @@
 
 namespace quadsim::app {
 namespace {
-
-// Circle samples checked for reach before the run: 0.1 deg apart.
-constexpr int kReachSamples = 3600;
-
-std::string vec_text(const Vec3& v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return s.str();
-}
-
-
 
 // M q'' + C q' + G = tau of the leg's exact rigid-body model, RK4 (eq. 3.3).
 class AnalyticPlant final : public SwingPlant {
@@ -86,84 +74,40 @@ int movable_joint_index(const RobotDescription& d, const std::string& name) {
   return -1;
 }
 
-ThesisLegParams leg_params(ThesisInertia inertia, ThesisDynamicsModel model) {
-  return inertia == ThesisInertia::kRod ? thesis_leg_params_rod(model) : thesis_leg_params_isotropic(model);
-}
-
-
-
-swing::SwingParams law_params(const SwingLegConfig& c) {
-  swing::SwingParams p;
-  p.law = c.controller;
-  p.proposed = {c.gains.kp_per_s2, c.gains.kd_per_s};
-  const SwingJacobianTransposeConfig& jt = c.jacobian_transpose;
-  p.jacobian_transpose = {jt.error_space,
-                          jt.kp_N_per_rad, jt.kd_Ns_per_rad, jt.kp_N_per_m, jt.kd_Ns_per_m};
-  p.options.feedback_sign = c.feedback_sign;
-  p.options.feedforward = c.feedforward;
-  p.options.singular_sigma_m = c.singular_sigma_m;
-  p.options.singular_damping = c.singular_damping;
-  p.options.torque_limit_Nm = c.torque_limit_Nm;
-  return p;
-}
-
 }  // namespace
 
 std::string law_name(const SwingLegConfig& c) {
-  std::string s = c.controller == swing::SwingLaw::kProposed
+  const swing::SwingParams& law = c.law;
+  std::string s = law.law == swing::SwingLaw::kProposed
                       ? "law (ii) proposed"
-                      : std::string("law (i) J^T, ") + kErrorSpaceNames(c.jacobian_transpose.error_space) + " errors";
-  if (c.feedback_sign == swing::FeedbackSign::kPrinted) s += ", printed sign";
-  if (c.feedforward == swing::Feedforward::kPrinted) s += ", printed J q''";
+                      : std::string("law (i) J^T, ") + swing::kErrorSpaceNames(law.jacobian_transpose.error_space) + " errors";
+  if (law.options.feedback_sign == swing::FeedbackSign::kPrinted) s += ", printed sign";
+  if (law.options.feedforward == swing::Feedforward::kPrinted) s += ", printed J q''";
   return s;
 }
-
-// Every point of the circle must be reachable and off the singularities.
-namespace {
-
-void check_reach(const SwingLegConfig& c, const SwingSetup& s, const std::string& file) {
-  for (int i = 0; i < kReachSamples; ++i) {
-    const double t = s.circle.period_s * i / kReachSamples;
-    const swing::FootReference f = swing::circle_foot_reference(s.circle, t);
-    try {
-      swing::reference_from_foot(*s.controller_model, f, s.branch);
-    } catch (const std::exception& e) {
-      throw input_error(file, "swing_leg.reference",
-                        "circle centre_m " + vec_text(c.reference.centre_m) + ", radius_m " +
-                            std::to_string(c.reference.radius_m) + " passes " + vec_text(f.p_0) +
-                            ", which the leg cannot follow (" + e.what() +
-                            "); expected a circle inside the reach, away from the straight knee");
-    }
-  }
-}
-
-}  // namespace
 
 SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path& config_file) {
   const SwingLegConfig& c = config.swing_leg;
   const std::string file = config_file.string();
   SwingSetup s;
-  s.controller_model = std::make_unique<ThesisLeg>(leg_params(c.inertia, c.controller_dynamics));
-  s.circle = {c.reference.centre_m, c.reference.radius_m, c.reference.period_s, c.reference.start_angle_rad};
+  // The section's own rules (SwingLegConfig::check) held when it was read: the URDF and
+  // joints named, the circle within reach. What is checked here needs the URDF.
+  if (const std::optional<config::Problem> p = c.check())
+    throw std::logic_error("load_swing_setup: swing_leg." + p->key + " was not checked when read: " + p->text);
+  s.controller_model = std::make_unique<ThesisLeg>(swing_leg_params(c.inertia, c.controller_dynamics));
+  s.circle = c.reference.circle;
   s.branch = c.reference.knee_branch;
-  s.law = law_params(c);
-  check_reach(c, s, file);
+  s.law = c.law;
 
   if (c.plant == SwingPlantKind::kAnalytic) {
     // The plant is the exact rigid-body model (equal to the appendix model for isotropic inertias).
-    s.plant = std::make_unique<AnalyticPlant>(leg_params(c.inertia, ThesisDynamicsModel::kExact), config.physics.dt_s);
+    s.plant = std::make_unique<AnalyticPlant>(swing_leg_params(c.inertia, ThesisDynamicsModel::kExact), config.physics.dt_s);
   } else {
-    if (c.urdf.path.empty())
-      throw input_error(file, "swing_leg.urdf", "missing; plant bullet needs the leg's URDF (e.g. "
-                                                "robots/thesis_leg/thesis_leg_isotropic.urdf)");
     const RobotDescription description = sim::load_urdf(c.urdf.path);
     sim::PhysicsOptions o = physics_options(config.physics);
     o.fixed_base = true;
     o.ground = false;
     o.gravity_W = kThesisGravity_0;
-    if (c.joints.size() != kJointsPerLeg)
-      throw input_error(file, "swing_leg.joints",
-                        "has " + std::to_string(c.joints.size()) + " names; expected 3 (abduction, hip, knee)");
     const int foot = description.find_link(c.foot_link);
     if (foot < 0)
       throw input_error(file, "swing_leg.foot_link", "value '" + c.foot_link + "' is not a link of " + c.urdf.path.string());
@@ -179,7 +123,7 @@ SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path
   char title[256];
   std::snprintf(title, sizeof title, "%s: %s, %s plant, %s inertia, r = %.1f cm, T = %.2f s",
                 std::filesystem::path(file).filename().c_str(), law_name(c).c_str(), kSwingPlantNames(c.plant),
-                kInertiaNames(c.inertia), 100.0 * c.reference.radius_m, c.reference.period_s);
+                kInertiaNames(c.inertia), 100.0 * c.reference.circle.radius_m, c.reference.circle.period_s);
   s.title = title;
   return s;
 }

@@ -39,7 +39,9 @@ struct SwingSetup {
 // The swing_leg scenario's log.csv channels (app/scenarios/scenario_swing_leg.cc).
 std::vector<std::string> swing_channels();
 
-// Throws InputError for a bad leg, URDF, circle out of reach or law parameter.
+// Throws InputError for a URDF without the named joints or foot; the section's
+// own rules (SwingLegConfig::check: a URDF named, the circle within reach) were
+// made when the config was read.
 SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path& config_file);
 // The law's name with its gains, for titles and the summary.
 std::string law_name(const SwingLegConfig& c);

@@ -15,6 +15,7 @@
 #include <numbers>
 
 #include "controllers/leg/leg_model.h"
+#include "core/schema.h"
 
 namespace quadsim::swing {
 
@@ -38,11 +39,19 @@ struct SwingReference {
   JointReference joint;
 };
 
+// A config reads it straight in (app's swing_leg.reference); the key of
+// centre_0 is centre_m.
 struct CircleParams {
-  Vec3 centre_0 = Vec3(0.0, 0.0, -0.40);  // m, frame 0
+  Vec3 centre_0 = Vec3(0.0, 0.0, -0.40);  // m, frame 0; knee bent 1.29 rad, far from singularities
   double radius_m = 0.025;                 // thesis: 2.5 cm
   double period_s = 1.0;                   // thesis: about 1 s per circle
   double start_angle_rad = -std::numbers::pi / 2.0;  // th0; -pi/2 starts at the bottom
+  template <class V> void visit(V& v) {
+    v("radius_m", radius_m, config::non_negative(), "radius of the foot's circle (thesis: 2.5 cm)");
+    v("period_s", period_s, config::between(0.01, 100.0), "time of one circle (thesis: about 1 s)");
+    v("centre_m", centre_0, "centre of the circle, frame 0");
+    v("start_angle_rad", start_angle_rad, config::between(-7.0, 7.0), "where on the circle the foot starts (-pi/2: the bottom)");
+  }
 };
 
 // Throws std::invalid_argument for a negative or non-finite radius or a

@@ -39,6 +39,7 @@
 
 #include "controllers/leg/leg_model.h"
 #include "controllers/swing/circle_reference.h"
+#include "core/schema.h"
 
 namespace quadsim::swing {
 
@@ -47,10 +48,20 @@ enum class FeedbackSign { kCorrected, kPrinted };
 enum class Feedforward { kCorrected, kPrinted };
 enum class ErrorSpace { kJoint, kCartesian };
 
+// Their YAML names (app's swing_leg section).
+inline const config::Names<SwingLaw> kSwingLawNames{{{SwingLaw::kProposed, "proposed"}, {SwingLaw::kJacobianTranspose, "jacobian_transpose"}}};
+inline const config::Names<FeedbackSign> kFeedbackSignNames{{{FeedbackSign::kCorrected, "corrected"}, {FeedbackSign::kPrinted, "printed"}}};
+inline const config::Names<Feedforward> kFeedforwardNames{{{Feedforward::kCorrected, "corrected"}, {Feedforward::kPrinted, "printed"}}};
+inline const config::Names<ErrorSpace> kErrorSpaceNames{{{ErrorSpace::kJoint, "joint"}, {ErrorSpace::kCartesian, "cartesian"}}};
+
 // Law (ii): Table 3.4 (horizontal hip, vertical hip, knee).
 struct ProposedGains {
   Vec3 kp_per_s2 = Vec3(400.0, 700.0, 350.0);
   Vec3 kd_per_s = Vec3(180.0, 190.0, 250.0);
+  template <class V> void visit(V& v) {
+    v("kp_per_s2", kp_per_s2, config::non_negative(), "law (ii) position gains per joint (Table 3.4)");
+    v("kd_per_s", kd_per_s, config::non_negative(), "law (ii) velocity gains per joint");
+  }
 };
 
 // Law (i). The thesis gives no gains for it; the joint-space defaults reuse
@@ -62,6 +73,13 @@ struct JacobianTransposeGains {
   Vec3 kd_Ns_per_rad = Vec3(180.0, 190.0, 250.0);
   Vec3 kp_N_per_m = Vec3::Constant(2000.0);
   Vec3 kd_Ns_per_m = Vec3::Constant(50.0);
+  template <class V> void visit(V& v) {
+    v("error_space", error_space, kErrorSpaceNames, "joint: errors in joint space (as the thesis); cartesian: foot errors (its ref. [6])");
+    v("kp_N_per_rad", kp_N_per_rad, config::non_negative(), "joint: position gains per joint");
+    v("kd_Ns_per_rad", kd_Ns_per_rad, config::non_negative(), "joint: velocity gains per joint");
+    v("kp_N_per_m", kp_N_per_m, config::non_negative(), "cartesian: position gains per axis");
+    v("kd_Ns_per_m", kd_Ns_per_m, config::non_negative(), "cartesian: velocity gains per axis");
+  }
 };
 
 struct SwingLawOptions {
@@ -72,11 +90,28 @@ struct SwingLawOptions {
   Vec3 torque_limit_Nm = Vec3::Constant(std::numeric_limits<double>::infinity());
 };
 
+// A config section reads its swing law straight into this, in two runs of
+// keys so that it can put its own between them (app's swing_leg puts its
+// reference there): the law and its variants, then its gains, limit and
+// guard. Two keys are not the fields' names: `controller` selects the law,
+// `gains` are law (ii)'s.
 struct SwingParams {
   SwingLaw law = SwingLaw::kProposed;
   ProposedGains proposed;
   JacobianTransposeGains jacobian_transpose;
   SwingLawOptions options;
+  template <class V> void visit_law(V& v) {
+    v("controller", law, kSwingLawNames, "the swing law: proposed (law ii) or jacobian_transpose (law i)");
+    v("feedback_sign", options.feedback_sign, kFeedbackSignNames, "corrected, or printed (eqs. 3.4 / Fig. 3.19: -Kp, -Kd)");
+    v("feedforward", options.feedforward, kFeedforwardNames, "corrected (J' q'), or printed (eq. 3.5: J q'')");
+  }
+  template <class V> void visit_gains(V& v) {
+    v("gains", proposed, "proposed: the law's gains");
+    v("jacobian_transpose", jacobian_transpose, "jacobian_transpose: the law's error space and gains");
+    v("torque_limit_Nm", options.torque_limit_Nm, config::positive(), "joint torque limit per joint");
+    v("singular_sigma_m", options.singular_sigma_m, config::non_negative(), "a step with the Jacobian's smallest singular value below this is near-singular");
+    v("singular_damping", options.singular_damping, config::between(1e-6, 1.0), "damping of the Lambda inverse there, relative to its largest eigenvalue");
+  }
 };
 
 // One leg's inputs at one control step.

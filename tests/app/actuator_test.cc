@@ -117,7 +117,7 @@ namespace {
 struct PlantFixture {
   explicit PlantFixture(const std::vector<std::string>& overrides)
       : config(app::load_run_config(test::source_dir() / "configs/stand.yaml", overrides)),
-        quadruped(app::load_quadruped(config, sim::make_terrain(config.terrain, config.seed))),
+        quadruped(app::load_quadruped(config, sim::build_terrain(config.terrain, config.seed))),
         plant(*quadruped, {}, config.estimation, config.seed, config.actuators, config.faults) {
     app::reset_to_start(*quadruped, config, "stand.yaml");
   }

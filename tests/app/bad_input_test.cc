@@ -190,6 +190,20 @@ TEST_CASE("locomotion: bad gait files and schedules", "[bad-input][locomotion]")
   CHECK_THAT(msg, Catch::Contains("terrain.type") && Catch::Contains("'lava'") && Catch::Contains("flat, heightfield, step"));
 }
 
+TEST_CASE("terrain: a height field its flat disc covers is refused when the config is read, with --set blamed",
+          "[bad-input][terrain]") {
+  // Before Terrain::check this config read and ran on flat ground: the 5 cm of relief never showed.
+  const auto dir = test::scratch_dir("bad_input_terrain_check");
+  const auto f = write(dir, "f.yaml", scenario("scenario: locomotion
+terrain: {type: heightfield, amplitude_m: 0.05, size_m: 1}
+"));
+  std::string msg = input_error_of([&] { app::load_run_config(f); });
+  CHECK_THAT(msg, Catch::StartsWith(f.string() + ": terrain.flat_radius_m: value 0.6 m leaves the height field flat"));
+  msg = input_error_of([&] { app::load_run_config(f, {"terrain.flat_radius_m=0.58"}); });
+  CHECK_THAT(msg, Catch::StartsWith("command line: --set terrain.flat_radius_m: value 0.58 m"));
+  CHECK_NOTHROW(app::load_run_config(f, {"terrain.flat_radius_m=0.5"}));
+}
+
 namespace {
 
 // The shipped Laikago's robot YAML, its URDF named absolutely, with each `from` (which must occur) replaced by `to`.

@@ -184,6 +184,24 @@ def test_a_bad_value_raises_value_error_with_the_cli_message():
     assert str(e.value) == run.stderr[len("quadsim: error: "):].rstrip("\n")
 
 
+def test_a_terrain_check_and_a_swing_leg_check_raise_the_validate_message():
+    # Terrain::check and SwingLegConfig::check run where every entry point reads the config:
+    # quadsim validate and the Python Simulation give the same line.
+    cases = [
+        (TROT, {"terrain.type": "heightfield", "terrain.amplitude_m": 0.05, "terrain.size_m": 1}, "terrain.flat_radius_m"),
+        (SRC / "configs" / "swing_leg_analytic.yaml", {"swing_leg.plant": "bullet"}, "swing_leg.urdf"),
+    ]
+    for config, overrides, key in cases:
+        args = [a for k, v in overrides.items() for a in ("--set", f"{k}={v}")]
+        run = cli("validate", config, *args)
+        assert run.returncode == 2, run.stdout
+        expected = run.stderr[len("quadsim: error: "):].rstrip("\n")
+        assert key in expected
+        with pytest.raises(ValueError) as e:
+            quadsim.Simulation(config, set=overrides)
+        assert str(e.value) == expected
+
+
 def test_sigint_interrupts_run_until_with_keyboard_interrupt():
     sim = quadsim.Simulation(TROT, set={"duration_s": 600, **NO_PLOTS})
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))

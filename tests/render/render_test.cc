@@ -174,10 +174,10 @@ TEST_CASE("ground, step and height field render, with overlays", "[render]") {
   step.step_height_m = 0.1;
   sim::Terrain field;
   field.type = sim::Terrain::Type::kHeightField;
-  field.rows = field.cols = 41;
+  field.size_m = 4.0;  // 41 grid points a side
   field.spacing_m = 0.1;
-  for (int r = 0; r < field.rows; ++r)
-    for (int c = 0; c < field.cols; ++c) field.heights_m.push_back(0.04 * std::sin(0.5 * r) * std::cos(0.4 * c));
+  for (int r = 0; r < field.grid_points(); ++r)
+    for (int c = 0; c < field.grid_points(); ++c) field.heights_m.push_back(0.04 * std::sin(0.5 * r) * std::cos(0.4 * c));
   render::Overlay overlay;
   overlay.text = {"overlay: forces, contacts, footholds"};
   for (const char* foot : {"FR_toe", "FL_toe", "RR_toe", "RL_toe"}) {
@@ -268,10 +268,10 @@ std::set<std::uint32_t> ground_colours(const Scene& scene, const sim::Terrain& t
 sim::Terrain bumpy_field(double amplitude_m) {
   sim::Terrain field;
   field.type = sim::Terrain::Type::kHeightField;
-  field.rows = field.cols = 61;
+  field.size_m = 6.0;  // 61 grid points a side
   field.spacing_m = 0.1;
-  for (int r = 0; r < field.rows; ++r)
-    for (int c = 0; c < field.cols; ++c) field.heights_m.push_back(amplitude_m * std::sin(0.5 * r) * std::cos(0.4 * c));
+  for (int r = 0; r < field.grid_points(); ++r)
+    for (int c = 0; c < field.grid_points(); ++c) field.heights_m.push_back(amplitude_m * std::sin(0.5 * r) * std::cos(0.4 * c));
   return field;
 }
 
@@ -306,9 +306,9 @@ TEST_CASE("level ground above or below zero is tinted apart from ground at zero"
     sim::Terrain terrain;
     if (level_m != 0.0) {
       terrain.type = sim::Terrain::Type::kHeightField;
-      terrain.rows = terrain.cols = 201;
+      terrain.size_m = 20.0;  // 201 grid points a side
       terrain.spacing_m = 0.1;
-      terrain.heights_m.assign(static_cast<std::size_t>(terrain.rows) * terrain.cols, level_m);
+      terrain.heights_m.assign(static_cast<std::size_t>(terrain.grid_points()) * terrain.grid_points(), level_m);
     }
     render::SceneOptions options;
     options.terrain = terrain;

@@ -1,4 +1,4 @@
-// The terrain types: what make_terrain generates (the height field's range,
+// The terrain types: what build_terrain generates (the height field's range,
 // roughness, flat start and ramp) and that Bullet's ground is where
 // terrain_height says it is (a ball dropped on it touches at that height).
 #include <catch2/catch.hpp>
@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <unistd.h>
@@ -58,14 +60,14 @@ void check_agrees(const sim::Terrain& terrain, double x_m, double y_m) {
   CHECK(std::abs(p.z() - expected) < kContactHeightTol_m);
 }
 
-sim::TerrainSpec field_spec(double amplitude_m) {
-  sim::TerrainSpec spec;
+sim::Terrain field_spec(double amplitude_m) {
+  sim::Terrain spec;
   spec.type = sim::Terrain::Type::kHeightField;
   spec.amplitude_m = amplitude_m;
   return spec;
 }
 
-double at(const sim::Terrain& t, int r, int c) { return t.heights_m[static_cast<std::size_t>(r) * t.cols + c]; }
+double at(const sim::Terrain& t, int r, int c) { return t.heights_m[static_cast<std::size_t>(r) * t.grid_points() + c]; }
 
 }  // namespace
 
@@ -83,12 +85,12 @@ TEST_CASE("a step down is a lower level after the edge, in terrain_height and in
 
 TEST_CASE("slopes up and down: flat run-up, the incline, flat after; Bullet's ground the same", "[terrain][slope]") {
   for (double angle_deg : {10.0, -10.0}) {
-    sim::TerrainSpec spec;
+    sim::Terrain spec;
     spec.type = sim::Terrain::Type::kSlope;
     spec.slope_x_m = 1.0;
     spec.slope_angle_deg = angle_deg;
     spec.slope_length_m = 2.0;
-    const sim::Terrain slope = sim::make_terrain(spec, 1);
+    const sim::Terrain slope = sim::build_terrain(spec, 1);
     const double rise_m = 2.0 * std::tan(angle_deg * M_PI / 180.0);
     constexpr double kExact_m = 1e-12;  // a plane's height, to rounding
     CHECK(sim::terrain_height(slope, 0.99, 0.0) == 0.0);
@@ -102,13 +104,13 @@ TEST_CASE("slopes up and down: flat run-up, the incline, flat after; Bullet's gr
 
 TEST_CASE("stairs up and down: each tread at its level, in terrain_height and in Bullet", "[terrain][stairs]") {
   for (double riser_m : {0.05, -0.05}) {
-    sim::TerrainSpec spec;
+    sim::Terrain spec;
     spec.type = sim::Terrain::Type::kStairs;
     spec.stairs_x_m = 1.0;
     spec.riser_m = riser_m;
     spec.tread_m = 0.3;
     spec.stairs_count = 4;
-    const sim::Terrain stairs = sim::make_terrain(spec, 1);
+    const sim::Terrain stairs = sim::build_terrain(spec, 1);
     INFO("riser " << riser_m << " m");
     CHECK(sim::terrain_height(stairs, 0.99, 0.0) == 0.0);
     for (int k = 1; k <= 4; ++k) {
@@ -131,9 +133,9 @@ TEST_CASE("height field: peak to valley is the amplitude, roughness in band, fla
   // default 0.6 m wavelength on a 12 m field: measured 0.136-0.147 over seeds 1-8; the band
   // fails both the old plateau (about 0.75) and unsmoothed uniform noise (about 0.29).
   constexpr double kMinRmsFraction = 0.10, kMaxRmsFraction = 0.20;
-  const sim::TerrainSpec spec = field_spec(kAmplitude_m);
+  const sim::Terrain spec = field_spec(kAmplitude_m);
   for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
-    const sim::Terrain t = sim::make_terrain(spec, seed);
+    const sim::Terrain t = sim::build_terrain(spec, seed);
     INFO("seed " << seed);
     const auto [lo, hi] = std::minmax_element(t.heights_m.begin(), t.heights_m.end());
     CHECK(std::abs((*hi - *lo) - kAmplitude_m) < kRangeTol_m);
@@ -141,9 +143,10 @@ TEST_CASE("height field: peak to valley is the amplitude, roughness in band, fla
     CHECK(*hi > 0.0);
     double sum_sq = 0.0;
     int n = 0;
-    const double centre = (t.cols - 1) / 2.0;
-    for (int r = 0; r < t.rows; ++r)
-      for (int c = 0; c < t.cols; ++c) {
+    const int side = t.grid_points();
+    const double centre = (side - 1) / 2.0;
+    for (int r = 0; r < side; ++r)
+      for (int c = 0; c < side; ++c) {
         const double radius_m = std::hypot((c - centre) * t.spacing_m, (r - centre) * t.spacing_m);
         if (radius_m < spec.flat_radius_m) CHECK(at(t, r, c) == 0.0);  // the start disc is flat
         if (radius_m >= spec.flat_radius_m + spec.ramp_m) {
@@ -176,26 +179,27 @@ TEST_CASE("height field: peak to valley is the amplitude, roughness in band, fla
     }
   }
   // Seeded: the same seed gives the same field, another seed another.
-  CHECK(sim::make_terrain(spec, 3).heights_m == sim::make_terrain(spec, 3).heights_m);
-  CHECK(sim::make_terrain(spec, 3).heights_m != sim::make_terrain(spec, 4).heights_m);
+  CHECK(sim::build_terrain(spec, 3).heights_m == sim::build_terrain(spec, 3).heights_m);
+  CHECK(sim::build_terrain(spec, 3).heights_m != sim::build_terrain(spec, 4).heights_m);
 }
 
 TEST_CASE("height field: Bullet's ground follows the grid", "[terrain][heightfield]") {
-  const sim::Terrain t = sim::make_terrain(field_spec(0.05), 1);
+  const sim::Terrain t = sim::build_terrain(field_spec(0.05), 1);
   for (double x : {-2.0, 1.3, 2.7}) check_agrees(t, x, 0.7);
 }
 
 TEST_CASE("height field: the ground goes on beyond the patch, flat at its border's height, in Bullet as logged",
           "[terrain][heightfield]") {
-  const sim::TerrainSpec spec = field_spec(0.05);
-  const sim::Terrain t = sim::make_terrain(spec, 1);
-  const double half_m = (t.cols - 1) * t.spacing_m / 2.0;  // 6 m: the patch is [-6, 6]^2
+  const sim::Terrain spec = field_spec(0.05);
+  const sim::Terrain t = sim::build_terrain(spec, 1);
+  const int side = t.grid_points();
+  const double half_m = (side - 1) * t.spacing_m / 2.0;  // 6 m: the patch is [-6, 6]^2
   // The border is at z = 0 all round, and the field fades to it over the ramp inside it.
-  for (int k = 0; k < t.cols; ++k) {
+  for (int k = 0; k < side; ++k) {
     CHECK(at(t, 0, k) == 0.0);
-    CHECK(at(t, t.rows - 1, k) == 0.0);
+    CHECK(at(t, side - 1, k) == 0.0);
     CHECK(at(t, k, 0) == 0.0);
-    CHECK(at(t, k, t.cols - 1) == 0.0);
+    CHECK(at(t, k, side - 1) == 0.0);
   }
   // Before issue 22 the patch simply ended: a ball dropped beyond it fell through, while
   // terrain_height (and so the log and the replay) held the edge's heights.
@@ -210,13 +214,64 @@ TEST_CASE("height field: the ground goes on beyond the patch, flat at its border
 }
 
 TEST_CASE("a step's levels reach sim::kGroundReach_m (2 km) each way, not 50 m", "[terrain][step]") {
-  sim::TerrainSpec spec;
+  sim::Terrain spec;
   spec.type = sim::Terrain::Type::kStep;
   spec.step_height_m = 0.05;
-  const sim::Terrain t = sim::make_terrain(spec, 1);
+  const sim::Terrain t = sim::build_terrain(spec, 1);
   // 200 m is 133 s at 1.5 m/s; the upper level's slab used to end at x = 101 m and y = +-50 m.
   for (const auto& [x, y] : {std::pair{200.0, 0.0}, {20.0, 120.0}, {-150.0, -80.0}, {1900.0, 1900.0}}) {
     INFO("at (" << x << ", " << y << ")");
     check_agrees(t, x, y);
   }
+}
+
+TEST_CASE("Terrain::check refuses a height field whose flat disc leaves no grid point free to rise", "[terrain][heightfield][check]") {
+  sim::Terrain t = field_spec(0.05);
+  CHECK_FALSE(t.check());  // the defaults: a 12 m patch around a 0.6 m disc
+  // A 1 m patch of 0.1 m spacing: the grid points off its border lie at most 0.566 m from the
+  // start, inside the 0.6 m disc, so every height is 0 and the 5 cm asked for never shows.
+  t.size_m = 1.0;
+  const std::optional<config::Problem> p = t.check();
+  REQUIRE(p);
+  CHECK(p->key == "flat_radius_m");
+  CHECK_THAT(p->text, Catch::Contains("value 0.6 m") && Catch::Contains("size_m 1") && Catch::Contains("spacing_m 0.1") &&
+                          Catch::Contains("amplitude_m 0.05") && Catch::Contains("expected flat_radius_m below 0.565685"));
+  // What check() refuses is what the generator makes of it: a flat field.
+  const sim::Terrain built = sim::build_terrain(t, 1);
+  CHECK(*std::max_element(built.heights_m.begin(), built.heights_m.end()) == 0.0);
+  CHECK(*std::min_element(built.heights_m.begin(), built.heights_m.end()) == 0.0);
+  // Just inside the reach the field rises, and check() lets it through.
+  t.flat_radius_m = 0.5;
+  CHECK_FALSE(t.check());
+  const sim::Terrain rising = sim::build_terrain(t, 1);
+  CHECK(*std::max_element(rising.heights_m.begin(), rising.heights_m.end()) > 0.0);
+  // A flat field asked for (amplitude 0), or another type, has nothing to refuse.
+  t.flat_radius_m = 0.6;
+  t.amplitude_m = 0.0;
+  CHECK_FALSE(t.check());
+  t.amplitude_m = 0.05;
+  t.type = sim::Terrain::Type::kStep;
+  CHECK_FALSE(t.check());
+}
+
+TEST_CASE("build_terrain fills only a height field's heights; the rest is the terrain as described", "[terrain][heightfield]") {
+  sim::Terrain step;
+  step.type = sim::Terrain::Type::kStep;
+  step.step_x_m = 0.7;
+  step.friction = 0.4;
+  const sim::Terrain built_step = sim::build_terrain(step, 1);
+  CHECK(built_step.heights_m.empty());
+  CHECK(built_step.step_x_m == 0.7);
+  CHECK(built_step.friction == 0.4);
+  const sim::Terrain field = sim::build_terrain(field_spec(0.05), 1);
+  CHECK(field.heights_m.size() == static_cast<std::size_t>(field.grid_points()) * field.grid_points());
+  CHECK(field.grid_points() == 121);  // 12 m at 0.1 m
+}
+
+TEST_CASE("a height field that was not built is refused, not read past its end", "[terrain][heightfield]") {
+  const sim::Terrain unbuilt = field_spec(0.05);
+  CHECK_THROWS_AS(sim::terrain_height(unbuilt, 0.0, 0.0), std::logic_error);
+  sim::PhysicsOptions o;
+  o.terrain = unbuilt;
+  CHECK_THROWS_AS(sim::PhysicsWorld(ball(), o), std::invalid_argument);
 }

@@ -87,3 +87,58 @@ TEST_CASE("swing: quadsim validate checks a swing config without running it", "[
   const std::string line = app::prepare(app::load_run_config(config), config)->describe();
   CHECK_THAT(line, Catch::Contains("law (ii)") && Catch::Contains("bullet plant"));
 }
+
+namespace {
+
+// The message of the InputError that reading the config alone throws ("" when it reads).
+std::string read_error_of(const std::filesystem::path& config, const std::vector<std::string>& overrides = {}) {
+  try {
+    app::load_run_config(config, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("swing: the section's rules across keys are refused when the config is read, before any scenario is built",
+          "[swing][bad-input][check]") {
+  // Before SwingLegConfig::check, only building the scenario found these: load_run_config read them.
+  const auto reach = write_config("read_reach", "  reference:\n    centre_m: [0.0, 0.0, -0.46]\n    radius_m: 0.14\n");
+  CHECK_THAT(read_error_of(reach), Catch::Contains(reach.string() + ": swing_leg.reference: circle centre_m (0, 0, -0.46)") &&
+                                       Catch::Contains("cannot follow"));
+  const auto no_urdf = write_config("read_no_urdf", "  plant: bullet\n");
+  CHECK_THAT(read_error_of(no_urdf), Catch::Contains(no_urdf.string() + ": swing_leg.urdf: missing"));
+  const std::string urdf = (test::source_dir() / "robots/thesis_leg/thesis_leg_isotropic.urdf").string();
+  const auto two = write_config("read_two_joints", "  plant: bullet\n  urdf: " + urdf + "\n  joints: [joint1, joint2]\n");
+  CHECK_THAT(read_error_of(two), Catch::Contains("swing_leg.joints: has 2 names; expected 3"));
+  // A key --set wrote is blamed on the command line.
+  const auto fine = write_config("read_fine", "");
+  CHECK(read_error_of(fine).empty());
+  CHECK_THAT(read_error_of(fine, {"swing_leg.reference=" + std::string("{centre_m: [0, 0, -0.46], radius_m: 0.14}")}),
+             Catch::StartsWith("command line: --set swing_leg.reference: circle"));
+}
+
+TEST_CASE("swing: the law's keys are swing::SwingParams' own: the controller's defaults, read straight in",
+          "[swing][config]") {
+  const app::SwingLegConfig defaults;
+  const swing::SwingParams law;
+  CHECK(defaults.law.law == law.law);
+  CHECK(defaults.law.proposed.kp_per_s2 == law.proposed.kp_per_s2);  // Table 3.4
+  CHECK(defaults.law.proposed.kd_per_s == law.proposed.kd_per_s);
+  CHECK(defaults.law.jacobian_transpose.kp_N_per_m == law.jacobian_transpose.kp_N_per_m);
+  CHECK(defaults.law.options.singular_sigma_m == law.options.singular_sigma_m);
+  CHECK(defaults.law.options.torque_limit_Nm == Vec3::Constant(app::kSwingLegTorqueLimit_Nm));  // the experiment's own
+  CHECK(defaults.reference.circle.centre_0 == swing::CircleParams{}.centre_0);
+  const auto f = write_config("law_keys", "  controller: jacobian_transpose\n  feedforward: printed\n"
+                                          "  gains: {kp_per_s2: [1, 2, 3]}\n  jacobian_transpose: {error_space: cartesian}\n"
+                                          "  torque_limit_Nm: [7, 8, 9]\n  reference: {centre_m: [0, 0, -0.41]}\n");
+  const app::SwingLegConfig c = app::load_run_config(f).swing_leg;
+  CHECK(c.law.law == swing::SwingLaw::kJacobianTranspose);
+  CHECK(c.law.options.feedforward == swing::Feedforward::kPrinted);
+  CHECK(c.law.proposed.kp_per_s2 == Vec3(1.0, 2.0, 3.0));
+  CHECK(c.law.jacobian_transpose.error_space == swing::ErrorSpace::kCartesian);
+  CHECK(c.law.options.torque_limit_Nm == Vec3(7.0, 8.0, 9.0));
+  CHECK(c.reference.circle.centre_0 == Vec3(0.0, 0.0, -0.41));
+}
