@@ -194,9 +194,7 @@ TEST_CASE("terrain: a height field its flat disc covers is refused when the conf
           "[bad-input][terrain]") {
   // Before Terrain::check this config read and ran on flat ground: the 5 cm of relief never showed.
   const auto dir = test::scratch_dir("bad_input_terrain_check");
-  const auto f = write(dir, "f.yaml", scenario("scenario: locomotion
-terrain: {type: heightfield, amplitude_m: 0.05, size_m: 1}
-"));
+  const auto f = write(dir, "f.yaml", scenario("scenario: locomotion\nterrain: {type: heightfield, amplitude_m: 0.05, size_m: 1}\n"));
   std::string msg = input_error_of([&] { app::load_run_config(f); });
   CHECK_THAT(msg, Catch::StartsWith(f.string() + ": terrain.flat_radius_m: value 0.6 m leaves the height field flat"));
   msg = input_error_of([&] { app::load_run_config(f, {"terrain.flat_radius_m=0.58"}); });
