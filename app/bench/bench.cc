@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -16,6 +15,7 @@
 #include "app/config/data_dir.h"
 #include "app/run/run.h"
 #include "app/run/run_common.h"
+#include "app/scenarios/mpc_recording.h"
 #include "app/config/run_config.h"
 #include "controllers/mpc/cpu_affinity.h"
 #include "controllers/mpc/mpc_benchmark.h"
@@ -113,45 +113,28 @@ static nlohmann::json to_json(const mpc::MpcBenchmarkReport& report) {
   return j;
 }
 
-// The MPC's parameters and the benchmark's geometry for a robot YAML, as the
-// trot scenario derives them (whole mass, trunk inertia, friction, fz bounds).
-static std::pair<mpc::MpcParams, mpc::MpcBenchmarkRobot> mpc_bench_robot(const std::filesystem::path& robot_yaml) {
-  RunConfig config;
-  config.robot.path = robot_yaml;
-  const std::unique_ptr<sim::Quadruped> quadruped = load_quadruped(config, sim::Terrain{});
-  const sim::RobotModel& model = quadruped->model();
-  const LocomotionParams locomotion;
-  mpc::MpcParams params;
-  params.mass_kg = model.body.mass_kg;
-  params.inertia_B = model.trunk.inertia;
-  params.mu = mpc_mu_for_ground(model.config.contact.friction * config.terrain.friction);
-  params.fz_min_N = locomotion.mpc_fz_min_weights * params.mass_kg * kGravity;
-  params.fz_max_N = locomotion.mpc_fz_max_weights * params.mass_kg * kGravity;
-  mpc::MpcBenchmarkRobot robot;
-  robot.name = robot_yaml.stem().string();
-  for (Leg leg : kAllLegs) {
-    // Under the hip, out by the thigh's lateral offset (LocomotionController::nominal_foot_W).
-    const LaikagoLegParams& p = model.legs[index(leg)];
-    Vec3 foot_B = p.p_BH;
-    foot_B.y() += p.p_hip_to_pitch.y() + p.p_pitch_to_knee.y();
-    foot_B.z() = 0.0;
-    robot.foot_nominal_B[index(leg)] = foot_B;
-  }
-  robot.com_height_m = model.config.nominal.body_height_m + model.body.com_B.z();
-  return {params, robot};
-}
+// The trot `bench mpc` records: configs/trot.yaml's stand, then its trot at
+// 0.5 m/s, on the robot given; the timed problems start with the trot.
+constexpr const char* kMpcBenchConfig = "configs/trot.yaml";
 
 nlohmann::json bench_mpc(int problems, const std::filesystem::path& robot_yaml) {
-  constexpr unsigned kSeed = 1;
-  mpc::MpcParams params;
-  mpc::MpcBenchmarkRobot robot;
-  if (!robot_yaml.empty()) std::tie(params, robot) = mpc_bench_robot(robot_yaml);
-  nlohmann::json out = to_json(mpc::run_mpc_benchmark(problems, kSeed, params, robot));
-  out["benchmark"] = "mpc: condensed convex MPC on Ipopt, seeded closed-loop trot problems on the SRB model";
+  const std::filesystem::path data = data_dir();
+  const std::filesystem::path config_path = data / kMpcBenchConfig;
+  const std::filesystem::path robot = robot_yaml.empty() ? data / "robots/laikago/laikago.yaml" : std::filesystem::absolute(robot_yaml);
+  // The run as `quadsim run` loads it, synchronous (the problems in the loop's order), long enough.
+  RunConfig config = load_run_config(config_path, {"robot=" + robot.string(), "locomotion.mpc.async=false"});
+  const double trot_from_s = config.locomotion.gaits.back().t_s;
+  config.duration_s = std::max(config.duration_s, trot_from_s + (problems + 1) / config.locomotion.controller.mpc_rate_hz);
+  const mpc::MpcRecording recording = record_mpc_problems(config, config_path, trot_from_s, problems);
+  nlohmann::json out = to_json(mpc::run_mpc_benchmark(recording, recording.params));
+  out["benchmark"] = "mpc: condensed convex MPC on Ipopt, the problems of " + std::string(kMpcBenchConfig) +
+                     "'s trot (locomotion loop, robot model), solved again in the loop's order";
+  out["config"] = kMpcBenchConfig;
+  out["robot_path"] = robot.string();
   // The same problems with Debian's MUMPS as Ipopt's linear solver, for the ratio.
-  mpc::MpcParams with_mumps = params;
+  mpc::MpcParams with_mumps = recording.params;
   with_mumps.solver.tuning.linear_solver = mpc::LinearSolver::kMumps;
-  const nlohmann::json mumps = to_json(mpc::run_mpc_benchmark(problems, kSeed, with_mumps, robot));
+  const nlohmann::json mumps = to_json(mpc::run_mpc_benchmark(recording, with_mumps));
   out["mumps"] = {{"solve_ms_p50", mumps["solve_ms_p50"]},
                   {"solve_ms_p99", mumps["solve_ms_p99"]},
                   {"iterations_mean", mumps["iterations_mean"]},

@@ -10,9 +10,10 @@ namespace quadsim::app {
 // ../shared is present), each with all collision shapes and with feet only.
 Summary bench_physics(int steps);
 
-// The MPC alone on a fixed, seeded sequence of trot problems (>= 300), for
-// the robot of robot_yaml (its mass, trunk inertia, friction, hips and
-// nominal height), or with no path for the Laikago of the MPC's defaults.
+// The MPC alone on the problems (>= 300) the locomotion loop solves in
+// configs/trot.yaml's trot on the robot of robot_yaml (no path: the Laikago),
+// recorded from a run (app/scenarios/mpc_recording.h) and solved again in the
+// loop's order, warm-started as there; with the sparse LDL^T and with MUMPS.
 Summary bench_mpc(int problems, const std::filesystem::path& robot_yaml = {});
 
 // A 20 s trot (configs/trot.yaml, no video, no plots): real-time factor and wall

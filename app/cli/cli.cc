@@ -123,7 +123,7 @@ Exit codes: 0 ok (the strip's path on stdout), 2 bad input or command line, 6 th
 constexpr const char* kBenchFooter = R"(
 Examples:
   quadsim bench physics                          physics speed
-  quadsim bench mpc [--robot robots/a1/a1.yaml]  MPC solve times (CPU and wall) on 300 seeded trot problems, vs MUMPS
+  quadsim bench mpc [--robot robots/a1/a1.yaml]  MPC solve times (CPU and wall) on the loop's 300 problems of a trot, vs MUMPS
   quadsim bench trot                             real-time factor of a 20 s trot and where the time goes
   quadsim bench render                           frame cost and real-time factor with video
   quadsim bench soak [--duration 3600]           memory (RSS) over a long trot, and with video: growth per hour
@@ -252,7 +252,7 @@ struct CommandLine {
   std::vector<double> figure_times;
   std::string strip_file;
   std::string bench_what;
-  std::string bench_robot;  // bench mpc: the robot YAML the problems are made for (empty: the Laikago)
+  std::string bench_robot;  // bench mpc: the robot YAML whose trot the problems come from (empty: the Laikago)
   // sweep
   std::string sweep_dir;
   std::vector<int> sweep_indices;
@@ -555,7 +555,7 @@ int cli_main(int argc, char** argv) {
   CLI::App* bench = cli.add_subcommand("bench", "Benchmarks; print a JSON object of figures.");
   bench->footer(kBenchFooter);
   bench->add_option("what", bench_what, "What to measure")->required()->check(CLI::IsMember({"physics", "mpc", "trot", "render", "sweep", "soak"}));
-  bench->add_option("--robot", c.bench_robot, "mpc: robot YAML the problems are made for (default: the Laikago), e.g. robots/a1/a1.yaml");
+  bench->add_option("--robot", c.bench_robot, "mpc: robot YAML whose trot the problems are recorded from (default: the Laikago), e.g. robots/a1/a1.yaml");
   bench->add_option("--steps", bench_steps, "Timed physics steps per case")->check(CLI::Range(100, 10000000));
   bench->add_option("--duration", c.soak_duration_s, "soak: simulated seconds of the trot without video (default 3600)")
       ->check(CLI::Range(10.0, 1e6));

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <memory>
 #include <deque>
+#include <optional>
 #include <random>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
@@ -14,6 +16,7 @@
 #include "app/plant/estimation_stats.h"
 #include "app/scenarios/locomotion_evaluator.h"
 #include "app/scenarios/locomotion_log.h"
+#include "app/scenarios/mpc_recording.h"
 #include "app/config/config_io.h"
 #include "app/scenarios/observers.h"
 #include "app/plant/quadruped_plant.h"
@@ -166,6 +169,9 @@ class LocomotionScenario final : public RobotScenario<LocomotionController, Loco
   bool finish_outputs(Summary& s, const RunOptions* outputs) override;
   quadsim::MotionCommand command() const override { return to_public(schedule_.at(quadruped_->time_s())); }
   void set_command(const quadsim::MotionCommand& c) override;
+  // Before start(): who sees each MPC problem (record_mpc_problems); its parameters in use.
+  void set_mpc_hook(LocomotionController::MpcHook hook) { controller_.set_mpc_hook(std::move(hook)); }
+  const mpc::MpcParams& mpc_params() const { return controller_.mpc_params(); }
 
  private:
   // The gaits are loaded first: a bad gait file is reported before the robot is loaded.
@@ -349,6 +355,37 @@ bool LocomotionScenario::finish_outputs(Summary& s, const RunOptions* outputs) {
 
 std::unique_ptr<Scenario> prepare_locomotion(const RunConfig& config, const std::filesystem::path& config_path) {
   return std::make_unique<LocomotionScenario>(config, config_path);
+}
+
+mpc::MpcRecording record_mpc_problems(const RunConfig& config, const std::filesystem::path& config_path, double from_s,
+                                      int problems, const UserParts& user) {
+  const std::string file = config_path.string();
+  if (config.scenario != ScenarioKind::kLocomotion)
+    throw input_error(file, "scenario", std::string(kScenarioNames(config.scenario)) + ": the MPC's problems need scenario locomotion");
+  if (config.locomotion.controller.mpc_async)
+    throw input_error(file, "locomotion.mpc.async", "true: the problems are recorded from the synchronous MPC; expected false");
+  LocomotionScenario scenario(config, config_path);
+  mpc::MpcRecording rec;
+  rec.robot = scenario.quadruped().config().source.stem().string();
+  rec.params = scenario.mpc_params();
+  rec.seed = config.seed;
+  int timed = 0;
+  scenario.set_mpc_hook([&](double t_s, const mpc::MpcInput& in, const mpc::MpcResult& result) {
+    if (t_s < from_s - kScheduleEpsilon_s) rec.first_timed = rec.inputs.size() + 1;
+    else ++timed;
+    rec.t_s.push_back(t_s);
+    rec.inputs.push_back(in);
+    rec.loop_results.push_back(result);
+  });
+  scenario.start(user, nullptr);
+  while (timed < problems) {
+    std::optional<Stop> stop = scenario.time_s() < config.duration_s ? scenario.step() : std::optional<Stop>(Stop{Stop::Kind::kInterrupted, "the end of duration_s"});
+    if (stop)
+      throw std::runtime_error("record_mpc_problems: " + file + " stopped at t " + config::number_text(scenario.time_s()) +
+                               " s (" + stop->where + ") after " + std::to_string(timed) + " of " +
+                               std::to_string(problems) + " problems from t " + config::number_text(from_s) + " s");
+  }
+  return rec;
 }
 
 }  // namespace quadsim::app

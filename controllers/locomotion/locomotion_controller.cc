@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
+#include <utility>
 
 #include "controllers/mpc/reference_trajectory.h"
 #include "controllers/mpc/srb_model.h"
@@ -26,12 +28,11 @@ Mat3 mpc_body_inertia(const LocomotionParams& params, const LocomotionRobot& rob
   return composite ? robot.composite_inertia_B : robot.inertia_B;
 }
 
-static mpc::MpcParams with_body(mpc::MpcParams m, const LocomotionParams& params, const LocomotionRobot& robot) {
-  m.mass_kg = params.mpc_mass_kg.value_or(robot.mass_kg);
-  m.inertia_B = params.mpc_inertia_kgm2.value_or(mpc_body_inertia(params, robot));
+mpc::MpcParams mpc_body_params(const LocomotionParams& params, const LocomotionRobot& robot) {
+  mpc::MpcParams m = mpc::with_robot_body(params.mpc, params.mpc_mass_kg.value_or(robot.mass_kg),
+                                          params.mpc_inertia_kgm2.value_or(mpc_body_inertia(params, robot)),
+                                          params.mpc_fz_min_weights, params.mpc_fz_max_weights);
   m.mu = params.mpc_mu.value_or(mpc_mu_for_ground(robot.ground_friction));
-  m.fz_min_N = params.mpc_fz_min_weights * m.mass_kg * kGravity;
-  m.fz_max_N = params.mpc_fz_max_weights * m.mass_kg * kGravity;
   return m;
 }
 
@@ -44,7 +45,7 @@ LocomotionController::LocomotionController(const LocomotionParams& params, const
             LaikagoLeg(robot.legs[3], "RL leg")},
       proposed_swing_(params.swing_gains, robot.torque_limit_Nm) {
   forces_W_.fill(Vec3::Zero());  // Eigen leaves vectors uninitialised; predict() reads these before the first plan
-  params_.mpc = with_body(params.mpc, params, robot);
+  params_.mpc = mpc_body_params(params, robot);
   mpc::validate(params_.mpc);
   if (params_.mpc_async)
     async_mpc_ = std::make_unique<mpc::AsyncMpc>(params_.mpc);
@@ -53,6 +54,11 @@ LocomotionController::LocomotionController(const LocomotionParams& params, const
 }
 
 LocomotionController::~LocomotionController() = default;
+
+void LocomotionController::set_mpc_hook(MpcHook hook) {
+  if (async_mpc_) throw std::logic_error("LocomotionController::set_mpc_hook: the asynchronous MPC solves on its worker; a hook needs mpc_async off");
+  mpc_hook_ = std::move(hook);
+}
 
 void LocomotionController::follow_gait(const Command& command, double t) {
   if (command.gait == nullptr || command.gait == gait_) return;
@@ -289,7 +295,9 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
       started_async_ = true;
     }
   } else {
-    apply(mpc_->solve(in), 0.0, t);
+    const mpc::MpcResult result = mpc_->solve(in);
+    if (mpc_hook_) mpc_hook_(t, in, result);
+    apply(result, 0.0, t);
   }
 }
 

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -222,6 +223,11 @@ struct LocomotionParams {
 // the robot's trunk or composite inertia, as params.mpc_body_inertia says.
 Mat3 mpc_body_inertia(const LocomotionParams& params, const LocomotionRobot& robot);
 
+// The MPC's parameters as the controller builds them: params.mpc with the
+// robot model's rigid body (or the config's overrides), the normal-force
+// bounds from its weight and the friction from the ground.
+mpc::MpcParams mpc_body_params(const LocomotionParams& params, const LocomotionRobot& robot);
+
 // Per-leg and whole-robot diagnostics of one compute(), for the observers.
 struct LegDiagnostics {
   LegPhase phase = LegPhase::kStance;           // actual
@@ -309,6 +315,13 @@ class LocomotionController {
   LocomotionOutput compute(const RobotState& state, const Command& command);
   // Puts `law` in place of the proposed swing law (nullptr: back to it); it outlives its use.
   void set_swing_law(SwingLaw* law) { swing_law_ = law; }
+  // Sees each problem the MPC solves and its result, in the loop's order, at
+  // the planning time t_s (`bench mpc` records a trot with it); empty: none.
+  // The synchronous MPC only: throws std::logic_error with mpc_async.
+  using MpcHook = std::function<void(double t_s, const mpc::MpcInput&, const mpc::MpcResult&)>;
+  void set_mpc_hook(MpcHook hook);
+  // The MPC's parameters in use: the robot's rigid body and bounds included (mpc_body_params).
+  const mpc::MpcParams& mpc_params() const { return params_.mpc; }
 
  private:
   // The contact state machine's per-leg value plus what the controller keeps beside it.
@@ -350,6 +363,7 @@ class LocomotionController {
   std::unique_ptr<mpc::ConvexMpc> mpc_;
   ProposedSwingLaw proposed_swing_;
   SwingLaw* swing_law_ = nullptr;  // the user's, else proposed_swing_
+  MpcHook mpc_hook_;
   std::unique_ptr<mpc::AsyncMpc> async_mpc_;
   PerLeg<Vec3> forces_W_{};
   double next_mpc_s_ = 0.0;

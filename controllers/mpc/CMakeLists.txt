@@ -13,6 +13,3 @@ target_link_libraries(quadsim_mpc
   PUBLIC quadsim_controllers Eigen3::Eigen Threads::Threads
   PRIVATE PkgConfig::IPOPT)
 
-# For measuring alternatives by hand; not installed.
-add_executable(mpc_bench mpc_bench_main.cc)
-target_link_libraries(mpc_bench PRIVATE quadsim_mpc)

@@ -43,6 +43,12 @@ int count_stance(const PerLeg<bool>& contact) {
 }  // namespace
 
 void validate(const MpcParams& p) {
+  // The robot's fields have no default (mpc_types.h): name the one left unset.
+  for (const auto& [field, unset] : {std::pair{"mass_kg", std::isnan(p.mass_kg)}, std::pair{"inertia_B", p.inertia_B.hasNaN()},
+                                     std::pair{"fz_min_N", std::isnan(p.fz_min_N)}, std::pair{"fz_max_N", std::isnan(p.fz_max_N)}})
+    if (unset)
+      throw std::invalid_argument(std::string("MpcParams.") + field +
+                                  " is unset: it is the robot's, set from its model by whoever builds the MPC (with_robot_body)");
   if (!(p.mass_kg > 0 && std::isfinite(p.mass_kg))) bad_param("mass_kg", p.mass_kg, "> 0");
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(p.inertia_B);
   if (!p.inertia_B.allFinite() || !p.inertia_B.isApprox(p.inertia_B.transpose()) || eig.eigenvalues().minCoeff() <= 0) {

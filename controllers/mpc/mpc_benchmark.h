@@ -1,33 +1,45 @@
-// A fixed, seeded sequence of realistic trot problems for timing the MPC.
+// Timing the MPC on the problems the locomotion loop really solves.
 //
-// The problems come from running the MPC in closed loop on the SRB model
-// itself (exact discretisation at 1 ms, MPC every 25 ms) under a trot
-// schedule (stance 0.3 s, duty 0.6, diagonal pairs), vx command 0.5 m/s,
-// small seeded state perturbations every MPC step, and feet placed by a
-// Raibert heuristic around the robot's hips (the Laikago's by default).
+// The problems are recorded from a run of the loop (app/scenarios/
+// mpc_recording.h: the locomotion scenario on a robot model, its own gait,
+// reference and contact code), with what the loop's MPC returned for each.
+// The benchmark solves them again in the same order on a fresh MPC, each
+// warm-started from the previous as in the loop, and times every solve.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "controllers/mpc/mpc_types.h"
 
 namespace quadsim::mpc {
 
-// The robot the problems are made for: where its feet stand, body frame,
-// and its COM height above the ground (MpcParams carry its mass and inertia).
-struct MpcBenchmarkRobot {
-  std::string name = "laikago";
-  // Laikago abduction joints (x front/rear, y), plus 5 cm lateral foot offset.
-  PerLeg<Vec3> foot_nominal_B = {Vec3(0.199095, -0.0817145 - 0.05, 0), Vec3(0.199095, 0.0817145 + 0.05, 0),
-                                 Vec3(-0.238195, -0.0817145 - 0.05, 0), Vec3(-0.238195, 0.0817145 + 0.05, 0)};
-  double com_height_m = 0.42;
+// A stretch of the loop's MPC problems, in its order.
+struct MpcRecording {
+  std::string robot;                 // the robot's name (its YAML's stem)
+  MpcParams params;                  // as the loop's controller built them from the robot model
+  std::vector<double> t_s;           // each problem's planning time, s
+  std::vector<MpcInput> inputs;
+  std::vector<MpcResult> loop_results;  // what the loop's MPC returned
+  // The problems before this one are solved untimed, so that the timed ones
+  // start from the warm start the loop had (e.g. the stand before a trot).
+  std::size_t first_timed = 0;
+  unsigned seed = 0;                 // the run's seed
 };
+
+// Solves `inputs` in order on one fresh MPC, each warm-started from the
+// previous solve as in the loop.
+std::vector<MpcResult> solve_in_sequence(const MpcParams& params, const std::vector<MpcInput>& inputs);
+
+// The same solution bit for bit: status, iterations, objective, every planned force.
+bool same_solution(const MpcResult& a, const MpcResult& b);
 
 // What one benchmark run measured. Times are in ms of wall clock (or thread
 // CPU); each problem's time is its median over the passes, so a scheduling
 // spike hits one pass, not the solver; the worst single pass is kept too.
 struct MpcBenchmarkReport {
-  int problems = 0;
+  int problems = 0;         // timed
+  int warmup_problems = 0;  // solved before them, untimed (MpcRecording::first_timed)
   unsigned seed = 0;
   int passes = 0;
   double solve_ms_p50 = 0, solve_ms_p99 = 0, solve_ms_max = 0, solve_ms_p99_worst_pass = 0;
@@ -35,31 +47,34 @@ struct MpcBenchmarkReport {
   double iterations_mean = 0, iterations_p99 = 0, iterations_max = 0;
   double variables_mean = 0;
   long fallbacks = 0, failures = 0, budget_overruns = 0, reoptimizations = 0;
-  std::string robot;          // MpcBenchmarkRobot::name
+  // Every solve of every pass returned what the loop's MPC returned, bit for bit.
+  bool matches_loop = false;
+  std::string robot;          // MpcRecording::robot
   std::string formulation;    // the QP and Ipopt settings, in words
   std::string linear_solver;  // sparse_ldl or mumps
-  double final_vx_mps = 0;        // closed-loop sanity of the problems:
-  double height_rms_error_m = 0;  // the SRB robot walks and keeps its height
+  double mass_kg = 0;         // the MPC body's, from the robot model
+  double sim_from_s = 0, sim_to_s = 0;  // the loop's times of the first and last timed problem
+  double final_vx_mps = 0;        // sanity of the problems: the robot walks
+  double height_rms_error_m = 0;  // and its COM keeps the MPC's reference height
   // Every field by name, for printing (app/bench/bench.cc writes JSON).
   template <class V> void visit(V& v) const {
-    v("problems", problems), v("seed", seed), v("passes", passes);
+    v("problems", problems), v("warmup_problems", warmup_problems), v("seed", seed), v("passes", passes);
     v("solve_ms_p50", solve_ms_p50), v("solve_ms_p99", solve_ms_p99), v("solve_ms_max", solve_ms_max);
     v("solve_ms_p99_worst_pass", solve_ms_p99_worst_pass);
     v("solve_cpu_ms_p50", solve_cpu_ms_p50), v("solve_cpu_ms_p99", solve_cpu_ms_p99);
     v("iterations_mean", iterations_mean), v("iterations_p99", iterations_p99), v("iterations_max", iterations_max);
     v("variables_mean", variables_mean);
     v("fallbacks", fallbacks), v("failures", failures), v("budget_overruns", budget_overruns);
-    v("reoptimizations", reoptimizations);
-    v("robot", robot), v("formulation", formulation), v("linear_solver", linear_solver);
+    v("reoptimizations", reoptimizations), v("matches_loop", matches_loop);
+    v("robot", robot), v("formulation", formulation), v("linear_solver", linear_solver), v("mass_kg", mass_kg);
+    v("sim_from_s", sim_from_s), v("sim_to_s", sim_to_s);
     v("final_vx_mps", final_vx_mps), v("height_rms_error_m", height_rms_error_m);
   }
 };
 
-// Runs the sequence `passes` times with a fresh MPC (the same solves each
-// time). Throws std::invalid_argument if problems < 1 or passes < 1.
-MpcBenchmarkReport run_mpc_benchmark(int problems, unsigned seed);
-MpcBenchmarkReport run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params, int passes = 3);
-MpcBenchmarkReport run_mpc_benchmark(int problems, unsigned seed, const MpcParams& params,
-                                     const MpcBenchmarkRobot& robot, int passes = 3);
+// Solves the recording `passes` times, each on a fresh MPC of `params` (the
+// recording's, or the same with other solver settings). Throws
+// std::invalid_argument if no problem is timed or passes < 1.
+MpcBenchmarkReport run_mpc_benchmark(const MpcRecording& recording, const MpcParams& params, int passes = 3);
 
 }  // namespace quadsim::mpc

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -50,22 +51,24 @@ struct MpcSolverOptions {
   IpoptTuning tuning;                 // Ipopt options, measured best by default
 };
 
-// Defaults are the reference controller's (motion_imitation convex MPC, Laikago).
+// Defaults are the reference controller's (motion_imitation convex MPC).
 // visit() lists the fields a config sets (core/schema.h), each range within what
-// validate() accepts (tests/mpc checks every field at its bounds); the rigid body's
-// mass and inertia and the normal-force bounds follow from the robot, and are
-// set by whoever builds the MPC.
+// validate() accepts (tests/mpc checks every field at its bounds). The rigid
+// body's mass and inertia and the normal-force bounds belong to the robot: they
+// are unset (NaN) here, validate() refuses them until whoever builds the MPC
+// sets them from its robot model (LocomotionController: mpc_body_params).
 struct MpcParams {
-  double mass_kg = 21.94;
-  Mat3 inertia_B = Eigen::Vector3d(0.07335, 0.25068, 0.25447).asDiagonal();  // kg m^2
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  double mass_kg = kUnset;
+  Mat3 inertia_B = Mat3::Constant(kUnset);  // about the COM, body axes, kg m^2
   int horizon_steps = 10;   // N (ERRATA item 10: 10 x 0.025 s, not 0.25 s)
   double dt_s = 0.025;      // planning step, s
   // Weights on the squared state error, in state order (roll..vz, gravity state).
   Vector13 state_weights = (Vector13() << 5, 5, 0.2, 0, 0, 10, 0, 0, 1, 1, 1, 0, 0).finished();
   double force_weight = 1e-5;  // weight on the squared forces, 1/N^2
   double mu = 0.45;            // friction coefficient of the four-sided pyramid
-  double fz_min_N = 0.1 * 21.94 * kGravity;   // normal force bounds of a stance foot
-  double fz_max_N = 10.0 * 21.94 * kGravity;
+  double fz_min_N = kUnset;  // normal force bounds of a stance foot, N (from the robot's weight)
+  double fz_max_N = kUnset;
   MpcSolverOptions solver;
   template <class V> void visit(V& v) {
     using namespace config;
@@ -82,8 +85,21 @@ struct MpcParams {
   }
 };
 
-// Throws std::invalid_argument naming the field and value if a parameter is out of range.
+// Throws std::invalid_argument naming the field and value if a parameter is out
+// of range, or naming the robot's field left unset.
 void validate(const MpcParams& params);
+
+// `params` with the robot's part set: its rigid body (mass, inertia about the
+// COM, body axes) and a stance foot's normal-force bounds as multiples of its
+// weight m g (the reference controller's are 0.1 and 10).
+inline MpcParams with_robot_body(MpcParams params, double mass_kg, const Mat3& inertia_B, double fz_min_weights,
+                                 double fz_max_weights) {
+  params.mass_kg = mass_kg;
+  params.inertia_B = inertia_B;
+  params.fz_min_N = fz_min_weights * mass_kg * kGravity;
+  params.fz_max_N = fz_max_weights * mass_kg * kGravity;
+  return params;
+}
 
 using ForcePlan = std::vector<PerLeg<Vec3>>;  // per horizon step, per leg, N
 

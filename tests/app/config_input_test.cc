@@ -195,7 +195,9 @@ class BoundaryProbe {
 
 // Issue 22.15: force_weight 0 passed the config and then mpc::validate, as an internal error.
 TEST_CASE("every MpcParams field at the bounds of its config range passes mpc::validate", "[config][mpc]") {
-  mpc::MpcParams p;
+  // A robot's body and bounds (any valid one: the probe is of the config's fields).
+  constexpr double kBodyMass_kg = 20.0, kBodyInertia_kgm2 = 0.2, kFzMinWeights = 0.1, kFzMaxWeights = 10.0;
+  mpc::MpcParams p = mpc::with_robot_body(mpc::MpcParams{}, kBodyMass_kg, kBodyInertia_kgm2 * Mat3::Identity(), kFzMinWeights, kFzMaxWeights);
   REQUIRE_NOTHROW(mpc::validate(p));
   BoundaryProbe probe(p);
   p.visit(probe);

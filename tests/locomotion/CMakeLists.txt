@@ -11,6 +11,7 @@ if(QUADSIM_WITH_SIM)
   quadsim_add_test(locomotion_tests
     closed_loop_test.cc
     golden_trot_test.cc
+    mpc_bench_problems_test.cc
     robots_test.cc
     terrain_walk_test.cc
   )

@@ -10,7 +10,7 @@ using namespace quadsim::mpc;
 
 TEST_CASE("MPC: AsyncMpc is bit-identical to ConvexMpc, on the worker and on the caller's thread", "[mpc][async]") {
   const AsyncMpc::Placement placement = GENERATE(AsyncMpc::Placement::kWorker, AsyncMpc::Placement::kCaller);
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   const auto seq = testing::trot_sequence(params, 20, 6);
   std::vector<MpcResult> sync;
   {
@@ -39,7 +39,7 @@ TEST_CASE("MPC: AsyncMpc is bit-identical to ConvexMpc, on the worker and on the
 }
 
 TEST_CASE("MPC: AsyncMpc misuse is an error; destruction with a pending solve joins", "[mpc][async]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   const auto seq = testing::trot_sequence(params, 2, 1);
   AsyncMpc async(params);
   CHECK_THROWS_AS(async.collect(), std::logic_error);
@@ -50,7 +50,7 @@ TEST_CASE("MPC: AsyncMpc misuse is an error; destruction with a pending solve jo
 }
 
 TEST_CASE("MPC: AsyncMpc solves on the caller's thread when the process may use one CPU only", "[mpc][async]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   AsyncMpc::Where pinned;
   int cpus = 0;
   {

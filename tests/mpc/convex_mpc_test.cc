@@ -58,7 +58,7 @@ TEST_CASE("MPC: Standing at rest: forces carry the weight with no moment", "[mpc
   // The force regularisation makes the robot settle slightly below the
   // desired height; once settled, it is at rest, so the forces must balance
   // gravity and have no moment about the COM.
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   const SrbModel model{params.mass_kg, params.inertia_B};
   MpcInput in = testing::standing_problem(params);
@@ -101,7 +101,7 @@ TEST_CASE("MPC: Standing at rest: forces carry the weight with no moment", "[mpc
 }
 
 TEST_CASE("MPC: Every solution satisfies its constraints (random batch)", "[mpc]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   std::mt19937 rng(11);
   int solved = 0;
@@ -122,7 +122,7 @@ TEST_CASE("MPC: Every solution satisfies its constraints (random batch)", "[mpc]
 
 TEST_CASE("MPC: Equality-only problem matches the closed-form solve of the condensed QP", "[mpc][optimality]") {
   // Standing with a small height and pitch change, loose bounds: no bound or pyramid row is active.
-  MpcParams params;
+  MpcParams params = testing::laikago_params();
   params.fz_min_N = 1.0;
   params.mu = 5.0;
   ConvexMpc mpc(params);
@@ -152,7 +152,7 @@ TEST_CASE("MPC: Equality-only problem matches the closed-form solve of the conde
 }
 
 TEST_CASE("MPC: KKT conditions hold with Ipopt's multipliers (re-optimised sequence)", "[mpc][optimality]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   int active_seen = 0;
   std::vector<MpcInput> problems = testing::trot_sequence(params, 15, 5);
@@ -194,7 +194,7 @@ TEST_CASE("MPC: KKT conditions hold with Ipopt's multipliers (re-optimised seque
 }
 
 TEST_CASE("MPC: Condensed and sparse (states as variables) formulations agree", "[mpc][optimality]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   std::mt19937 rng(21);
   for (int i = 0; i < 6; ++i) {
@@ -216,7 +216,7 @@ TEST_CASE("MPC: Condensed and sparse (states as variables) formulations agree", 
 TEST_CASE("MPC: the sparse LDL^T and MUMPS give the same plans along a trot", "[mpc][optimality][sparse_ldl]") {
   // Same Ipopt iterations on the same KKT systems; only the factorisation
   // differs, so plans agree far inside Ipopt's own tolerance.
-  MpcParams with_ldl, with_mumps;
+  MpcParams with_ldl = testing::laikago_params(), with_mumps = testing::laikago_params();
   with_mumps.solver.tuning.linear_solver = LinearSolver::kMumps;
   ConvexMpc a(with_ldl), b(with_mumps);
   double worst_N = 0.0;
@@ -239,7 +239,7 @@ TEST_CASE("MPC: the condensed H and g equal 2 (M^T M + alpha I) and 2 M^T e alon
   // condense() skips the zero blocks of M (a force moves only later states);
   // the full products differ from it by rounding only.
   constexpr double kRelativeRoundingTol = 1e-13;
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   CondensedQp c;
   for (const MpcInput& in : testing::trot_sequence(params, 12, 3)) {
     condense(params, in, &c);
@@ -332,13 +332,32 @@ TEST_CASE("MPC: Reference from a velocity command", "[mpc]") {
 }
 
 TEST_CASE("MPC: Parameters are validated with the field named", "[mpc]") {
-  MpcParams p;
+  MpcParams p = testing::laikago_params();
   p.mu = -1;
   CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("MpcParams.mu"));
-  p = MpcParams{};
+  p = testing::laikago_params();
   p.fz_max_N = p.fz_min_N;
   CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("fz_max_N"));
-  p = MpcParams{};
+  p = testing::laikago_params();
   p.inertia_B(0, 0) = -1;
   CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("inertia_B"));
+}
+
+TEST_CASE("MPC: the robot's mass, inertia and force bounds have no default, and validate names the one unset", "[mpc]") {
+  CHECK_THROWS_WITH(ConvexMpc(MpcParams{}), Catch::Contains("MpcParams.mass_kg is unset"));
+  const MpcParams robot = testing::laikago_params();
+  MpcParams p = robot;
+  p.inertia_B = MpcParams{}.inertia_B;
+  CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("MpcParams.inertia_B is unset"));
+  p = robot;
+  p.fz_min_N = MpcParams{}.fz_min_N;
+  CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("MpcParams.fz_min_N is unset"));
+  p = robot;
+  p.fz_max_N = MpcParams{}.fz_max_N;
+  CHECK_THROWS_WITH(ConvexMpc(p), Catch::Contains("MpcParams.fz_max_N is unset"));
+  // with_robot_body sets all four from the robot: the bounds as multiples of its weight.
+  const MpcParams set = with_robot_body(MpcParams{}, 12.5, Mat3::Identity(), 0.2, 5.0);
+  CHECK_NOTHROW(validate(set));
+  CHECK(set.fz_min_N == 0.2 * 12.5 * kGravity);
+  CHECK(set.fz_max_N == 5.0 * 12.5 * kGravity);
 }

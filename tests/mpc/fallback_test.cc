@@ -27,7 +27,7 @@ void check_safe(const MpcParams& params, const MpcInput& in, const MpcResult& r)
 }  // namespace
 
 TEST_CASE("MPC: Injected solver failure without a previous plan: static weight share", "[mpc][fallback]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   mpc.set_fault_injector([](long) { return InjectedFault::kSolverFailure; });
   MpcInput in = testing::standing_problem(params);
@@ -43,7 +43,7 @@ TEST_CASE("MPC: Injected solver failure without a previous plan: static weight s
 }
 
 TEST_CASE("MPC: Injected failure after good solves: previous plan shifted one step", "[mpc][fallback]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   const auto seq = testing::trot_sequence(params, 8, 2);
   mpc.set_fault_injector([](long i) { return i == 4 ? InjectedFault::kSolverFailure : InjectedFault::kNone; });
@@ -74,7 +74,7 @@ TEST_CASE("MPC: Injected failure after good solves: previous plan shifted one st
 }
 
 TEST_CASE("MPC: At 100 Hz (no shift) a fallback repeats the previous plan", "[mpc][fallback]") {
-  MpcParams params;
+  MpcParams params = testing::laikago_params();
   params.solver.shift_steps = 0;
   ConvexMpc mpc(params);
   const MpcInput in = testing::standing_problem(params);
@@ -89,7 +89,7 @@ TEST_CASE("MPC: At 100 Hz (no shift) a fallback repeats the previous plan", "[mp
 }
 
 TEST_CASE("MPC: Injected garbage (NaN) is caught and never reaches the forces", "[mpc][fallback]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   mpc.set_fault_injector([](long i) { return i % 2 == 1 ? InjectedFault::kGarbage : InjectedFault::kNone; });
   for (const MpcInput& in : testing::trot_sequence(params, 6, 3)) {
@@ -101,10 +101,10 @@ TEST_CASE("MPC: Injected garbage (NaN) is caught and never reaches the forces", 
 }
 
 TEST_CASE("MPC: Budget overruns: fall back in real-time mode, count only by default", "[mpc][fallback]") {
-  const auto seq = testing::trot_sequence(MpcParams{}, 4, 4);
+  const auto seq = testing::trot_sequence(testing::laikago_params(), 4, 4);
   const auto overrun_at_2 = [](long i) { return i == 2 ? InjectedFault::kBudgetOverrun : InjectedFault::kNone; };
   SECTION("kFallBack stops Ipopt at the budget") {
-    MpcParams params;
+    MpcParams params = testing::laikago_params();
     params.solver.budget_policy = BudgetPolicy::kFallBack;
     params.solver.wall_time_budget_s = 1.0;  // only the injected overrun, even on a loaded machine
     ConvexMpc mpc(params);
@@ -119,7 +119,7 @@ TEST_CASE("MPC: Budget overruns: fall back in real-time mode, count only by defa
     CHECK(mpc.stats().failures == 0);
   }
   SECTION("kCountOnly keeps the solution") {
-    MpcParams params;
+    MpcParams params = testing::laikago_params();
     params.solver.wall_time_budget_s = 1.0;
     ConvexMpc mpc(params);
     mpc.set_fault_injector(overrun_at_2);
@@ -130,7 +130,7 @@ TEST_CASE("MPC: Budget overruns: fall back in real-time mode, count only by defa
 }
 
 TEST_CASE("MPC: Malformed input falls back instead of throwing", "[mpc][fallback]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   MpcInput in = testing::standing_problem(params);
   in.x0[kPz] = std::numeric_limits<double>::quiet_NaN();
@@ -146,7 +146,7 @@ TEST_CASE("MPC: Malformed input falls back instead of throwing", "[mpc][fallback
 }
 
 TEST_CASE("MPC: Random faults over a long run: always finite and feasible", "[mpc][fallback]") {
-  MpcParams params;
+  MpcParams params = testing::laikago_params();
   params.solver.budget_policy = BudgetPolicy::kFallBack;
   params.solver.wall_time_budget_s = 1.0;  // only injected overruns, even on a loaded machine
   ConvexMpc mpc(params);
@@ -165,7 +165,7 @@ TEST_CASE("MPC: Random faults over a long run: always finite and feasible", "[mp
 }
 
 TEST_CASE("MPC: Flight phase (no stance foot): zero forces, no solve", "[mpc][fallback]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   MpcInput in = testing::standing_problem(params);
   in.contact.assign(params.horizon_steps, PerLeg<bool>{false, false, false, false});

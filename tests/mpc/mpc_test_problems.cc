@@ -4,6 +4,13 @@
 
 namespace quadsim::mpc::testing {
 
+MpcParams laikago_params() {
+  constexpr double kLaikagoMass_kg = 21.94;
+  const Mat3 kLaikagoTrunkInertia_kgm2 = Vec3(0.07335, 0.25068, 0.25447).asDiagonal();
+  constexpr double kFzMinWeights = 0.1, kFzMaxWeights = 10.0;
+  return with_robot_body(MpcParams{}, kLaikagoMass_kg, kLaikagoTrunkInertia_kgm2, kFzMinWeights, kFzMaxWeights);
+}
+
 PerLeg<Vec3> nominal_feet_W(double height_m) {
   return {Vec3(0.199, -0.13, -height_m), Vec3(0.199, 0.13, -height_m), Vec3(-0.238, -0.13, -height_m),
           Vec3(-0.238, 0.13, -height_m)};

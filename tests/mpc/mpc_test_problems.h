@@ -8,6 +8,10 @@
 
 namespace quadsim::mpc::testing {
 
+// The MPC these tests pin on purpose: the reference controller's on the
+// PyBullet Laikago (whole mass 21.94 kg, trunk inertia, fz in [0.1, 10] m g).
+MpcParams laikago_params();
+
 // Laikago-like foot positions relative to the COM, body = world axes, m.
 PerLeg<Vec3> nominal_feet_W(double height_m = 0.42);
 

@@ -35,7 +35,7 @@ extern "C" int getrusage(int who, struct rusage* usage) {
 }
 
 TEST_CASE("MPC: a solve makes no getrusage call (Ipopt's timers read no clock)", "[mpc][syscalls]") {
-  const MpcParams params;
+  const MpcParams params = testing::laikago_params();
   ConvexMpc mpc(params);
   // The interposer above is live: a direct call counts.
   rusage u{};
@@ -56,7 +56,7 @@ TEST_CASE("MPC: a solve makes no getrusage call (Ipopt's timers read no clock)",
 }
 
 TEST_CASE("MPC: the reused solver gives a fresh solver's solutions on a sequence of problems", "[mpc][reuse]") {
-  MpcParams params;
+  MpcParams params = testing::laikago_params();
   ConvexMpc reused(params);
   const std::vector<MpcInput> problems = testing::trot_sequence(params, kProblems, 4);
   long reoptimized = 0;
