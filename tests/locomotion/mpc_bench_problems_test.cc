@@ -3,6 +3,7 @@
 // they return what the loop's MPC returned, bit for bit.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
