@@ -185,12 +185,8 @@ Vec3 LaikagoLeg::gravity_torque(const Vec3& q, const Vec3& g_H) const {
 
 LegTerms LaikagoLeg::terms(const Vec3& q, const Vec3& qd, const Vec3& g_H) const {
   const ChainFrames f = chain_frames(chain_, q);
-  LegTerms t;
-  t.dynamics = {chain_mass_matrix(chain_, f), christoffel_coriolis(chain_mass_matrix_derivatives(chain_, f), qd),
-                chain_gravity_torque(chain_, f, g_H)};
-  t.J = chain_foot_jacobian(f);
-  t.J_dot = chain_foot_jacobian_dot(f, qd);
-  return t;
+  return {chain_mass_matrix(chain_, f), chain_coriolis_torque(chain_, f, qd), chain_gravity_torque(chain_, f, g_H),
+          chain_foot_jacobian(f), chain_foot_jacobian_dot(f, qd)};
 }
 
 Mat3 LaikagoLeg::jacobian_and_gravity_torque(const Vec3& q, const Vec3& g_H, Vec3* G) const {

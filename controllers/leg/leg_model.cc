@@ -38,7 +38,8 @@ LegDynamics LegModel::dynamics(const Vec3& q, const Vec3& qd, const Vec3& g_0) c
 }
 
 LegTerms LegModel::terms(const Vec3& q, const Vec3& qd, const Vec3& g_0) const {
-  return {dynamics(q, qd, g_0), jacobian(q), jacobian_dot(q, qd)};
+  const LegDynamics d = dynamics(q, qd, g_0);
+  return {d.M, d.C * qd, d.G, jacobian(q), jacobian_dot(q, qd)};
 }
 
 Vec3 LegModel::forward_dynamics(const Vec3& q, const Vec3& qd, const Vec3& tau, const Vec3& g_0) const {

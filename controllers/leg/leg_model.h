@@ -38,9 +38,12 @@ struct LegDynamics {
   Vec3 G;  // gravity torque, N m
 };
 
-// A swing law's inputs at one (q, q'): the dynamics with the foot Jacobian and its rate.
+// A swing law's inputs at one (q, q'): the dynamics with the foot Jacobian and its
+// rate. The law needs C only as C q', which costs a tenth of C.
 struct LegTerms {
-  LegDynamics dynamics;
+  Mat3 M;      // mass matrix, kg m^2
+  Vec3 C_qd;   // C(q, q') q', N m
+  Vec3 G;      // gravity torque, N m
   Mat3 J;      // foot Jacobian, m/rad
   Mat3 J_dot;  // dJ/dt along q', m/s per rad
 };
@@ -84,8 +87,8 @@ class LegModel {
   // 1/2 q'^T M q', J.
   double kinetic_energy(const Vec3& q, const Vec3& qd) const;
   LegDynamics dynamics(const Vec3& q, const Vec3& qd, const Vec3& g_0) const;
-  // dynamics, jacobian and jacobian_dot at once, the same numbers; a leg may
-  // override it to share its kinematics between them.
+  // dynamics (C q' for C), jacobian and jacobian_dot at once, the same numbers
+  // (C q' to rounding); a leg may override it to share its kinematics between them.
   virtual LegTerms terms(const Vec3& q, const Vec3& qd, const Vec3& g_0) const;
   // q'' = M^-1 (tau - C q' - G), rad/s^2.
   Vec3 forward_dynamics(const Vec3& q, const Vec3& qd, const Vec3& tau, const Vec3& g_0) const;

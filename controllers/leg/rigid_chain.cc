@@ -131,6 +131,40 @@ Mat3 christoffel_coriolis(const std::array<Mat3, kChainJoints>& dM, const Vec3& 
   return C;
 }
 
+Vec3 chain_coriolis_torque(const ChainGeometry& geometry, const ChainFrames& f, const Vec3& qd) {
+  // Outward: each link's angular velocity and acceleration and its centre of mass's
+  // acceleration, all in frame 0; joint 0's origin is fixed.
+  std::array<Vec3, kChainJoints> w, a_c;
+  std::array<Vec3, kChainJoints> alpha;
+  Vec3 w_parent = Vec3::Zero(), alpha_parent = Vec3::Zero(), a_origin = Vec3::Zero();
+  for (std::size_t i = 0; i < kChainJoints; ++i) {
+    if (i > 0) {
+      const Vec3 r = f.o[i] - f.o[i - 1];
+      a_origin += alpha_parent.cross(r) + w_parent.cross(w_parent.cross(r));
+    }
+    const Vec3 w_joint = f.z[i] * qd[i];
+    w[i] = w_parent + w_joint;
+    alpha[i] = alpha_parent + w_parent.cross(w_joint);
+    const Vec3 r_c = f.c[i] - f.o[i];
+    a_c[i] = a_origin + alpha[i].cross(r_c) + w[i].cross(w[i].cross(r_c));
+    w_parent = w[i];
+    alpha_parent = alpha[i];
+  }
+  // Inward: the force and the moment about joint i's origin that link i's joint
+  // carries, and their component on the joint's axis.
+  Vec3 tau, f_child = Vec3::Zero(), n_child = Vec3::Zero();
+  for (std::size_t k = kChainJoints; k-- > 0;) {
+    const Mat3 W = world_inertia(geometry, f, k);
+    const Vec3 F = geometry.links[k].mass * a_c[k];
+    Vec3 n = W * alpha[k] + w[k].cross(W * w[k]) + (f.c[k] - f.o[k]).cross(F) + n_child;
+    if (k + 1 < kChainJoints) n += (f.o[k + 1] - f.o[k]).cross(f_child);
+    f_child += F;
+    n_child = n;
+    tau[static_cast<int>(k)] = f.z[k].dot(n);
+  }
+  return tau;
+}
+
 ChainCom chain_com(const ChainGeometry& geometry, const ChainFrames& f) {
   ChainCom out;
   for (std::size_t i = 0; i < kChainJoints; ++i) {

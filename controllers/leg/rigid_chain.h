@@ -52,6 +52,10 @@ std::array<Mat3, kChainJoints> chain_mass_matrix_derivatives(const ChainGeometry
                                                              const ChainFrames& frames);
 // C with C_kj = sum_i Gamma_kji q'_i from the given dM/dq_i; M' - 2C is then skew.
 Mat3 christoffel_coriolis(const std::array<Mat3, kChainJoints>& dM_dq, const Vec3& qd);
+// C(q, q') q', N m, without C: the recursive Newton-Euler torques at q'' = 0 with
+// no gravity (the same product as christoffel_coriolis(...) * q' to rounding, about a
+// tenth of the work of dM/dq).
+Vec3 chain_coriolis_torque(const ChainGeometry& geometry, const ChainFrames& frames, const Vec3& qd);
 
 // Gravity g_0 (m/s^2, frame 0): G = dU/dq and U = -sum m_i g_0 . c_i (zero at the origin).
 // The chain's mass, its centre of mass in frame 0 and that point's Jacobian

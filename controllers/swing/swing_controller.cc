@@ -46,12 +46,11 @@ namespace {
 
 // FFT from the leg's terms at (q, q').
 SwingTorque feedforward_from(const LegTerms& t, const SwingInput& in, const SwingLawOptions& options) {
-  const LegDynamics& d = t.dynamics;
-  const OperationalInertia oi = operational_space_inertia(t.J, d.M, options);
+  const OperationalInertia oi = operational_space_inertia(t.J, t.M, options);
   // ERRATA 9: the operational-space bias is J' q'; eq. 3.5 prints J q''.
   const Vec3 bias = options.feedforward == Feedforward::kCorrected ? Vec3(t.J_dot * in.qd) : Vec3(t.J * in.qdd_measured);
   SwingTorque out;
-  out.tau_feedforward = t.J.transpose() * oi.Lambda * (in.ref.foot.a_0 - bias) + d.C * in.qd + d.G;
+  out.tau_feedforward = t.J.transpose() * oi.Lambda * (in.ref.foot.a_0 - bias) + t.C_qd + t.G;
   out.jacobian_sigma_min_m = oi.jacobian_sigma_min_m;
   out.near_singular = oi.near_singular;
   return out;
@@ -72,7 +71,7 @@ SwingTorque proposed_swing_torque(const LegModel& model, const SwingInput& in, c
   const Vec3 ed = in.ref.joint.qd - in.qd;
   // ERRATA 8: eq. 3.4 prints M (-Kp e - Kd e'), positive feedback.
   const Vec3 pd = gains.kp_per_s2.cwiseProduct(e) + gains.kd_per_s.cwiseProduct(ed);
-  return finish(out, sign_of(options.feedback_sign) * (t.dynamics.M * pd), options);
+  return finish(out, sign_of(options.feedback_sign) * (t.M * pd), options);
 }
 
 SwingTorque jacobian_transpose_swing_torque(const LegModel& model, const SwingInput& in,

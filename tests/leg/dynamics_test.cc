@@ -176,3 +176,49 @@ TEST_CASE("leg: The unforced model conserves energy under RK4 at 1 kHz for 10 s"
 
 }  // namespace
 }  // namespace quadsim::test
+
+namespace quadsim::test {
+namespace {
+
+// chain_coriolis_torque against the Christoffel C q': the same sums in another
+// order, so rounding of a few products of terms of the largest size.
+constexpr double kNewtonEulerRelTol = 1e-13;
+
+// A chain with full (non-diagonal) inertia tensors and offsets on every axis,
+// so that no term of C q' vanishes by symmetry.
+ChainGeometry skewed_chain(std::mt19937& rng) {
+  ChainGeometry g = LaikagoLeg(Leg::FR).chain();
+  for (RigidBody& b : g.links) {
+    const Mat3 R = Eigen::AngleAxisd(1.0, random_vector(rng, 1.0).normalized()).toRotationMatrix();
+    b.inertia = R * b.inertia * R.transpose();
+    b.com += random_vector(rng, 0.03);
+  }
+  for (Vec3& o : g.joint_origin) o += random_vector(rng, 0.02);
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("leg: Newton-Euler C q' equals the Christoffel C q' on every chain", "[leg][dynamics]") {
+  std::mt19937 rng(31);
+  std::vector<std::pair<std::string, ChainGeometry>> chains;
+  for (Leg leg : kAllLegs) chains.emplace_back("Laikago " + std::string(name(leg)), LaikagoLeg(leg).chain());
+  for (int n = 0; n < 3; ++n) chains.emplace_back("skewed " + std::to_string(n), skewed_chain(rng));
+  for (const auto& [chain_name, g] : chains) {
+    for (int n = 0; n < 50; ++n) {
+      const Vec3 q = random_vector(rng, std::numbers::pi);
+      const Vec3 qd = random_vector(rng, 10.0);
+      const ChainFrames f = chain_frames(g, q);
+      const Mat3 C = christoffel_coriolis(chain_mass_matrix_derivatives(g, f), qd);
+      const Vec3 expected = C * qd;
+      const Vec3 actual = chain_coriolis_torque(g, f, qd);
+      INFO(chain_name << " q " << q.transpose() << " qd " << qd.transpose() << " Christoffel " << expected.transpose()
+                      << " Newton-Euler " << actual.transpose());
+      const double scale = (C.cwiseAbs() * qd.cwiseAbs()).maxCoeff();
+      REQUIRE(scale > 0.0);
+      CHECK((actual - expected).cwiseAbs().maxCoeff() <= kNewtonEulerRelTol * scale);
+    }
+  }
+}
+
+}  // namespace quadsim::test

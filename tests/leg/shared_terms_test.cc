@@ -56,7 +56,13 @@ bool same(const Vec3& a, const Vec3& b) { return (a.array() == b.array()).all();
 
 }  // namespace
 
-TEST_CASE("leg: terms() equals dynamics(), jacobian() and jacobian_dot() bit for bit", "[leg][terms]") {
+// C q' from terms() against dynamics()'s C times q': the Laikago's Newton-Euler C q'
+// sums the same terms in another order, so its rounding is that of a few products
+// of 3x3 terms (N m, relative to the largest term of the product).
+constexpr double kCoriolisTorqueRelTol = 1e-13;
+
+TEST_CASE("leg: terms() equals dynamics(), jacobian() and jacobian_dot() bit for bit, C q' to rounding",
+          "[leg][terms]") {
   std::mt19937 rng(25);
   for (const LegCase& c : all_leg_cases()) {
     for (int n = 0; n < kSamples; ++n) {
@@ -66,9 +72,12 @@ TEST_CASE("leg: terms() equals dynamics(), jacobian() and jacobian_dot() bit for
       INFO(c.name << " q " << q.transpose() << " qd " << qd.transpose());
       const LegTerms t = c.model->terms(q, qd, g);
       const LegDynamics d = c.model->dynamics(q, qd, g);
-      CHECK(same(t.dynamics.M, d.M));
-      CHECK(same(t.dynamics.C, d.C));
-      CHECK(same(t.dynamics.G, d.G));
+      CHECK(same(t.M, d.M));
+      CHECK(same(t.G, d.G));
+      const Vec3 C_qd = d.C * qd;
+      const double scale = (d.C.cwiseAbs() * qd.cwiseAbs()).maxCoeff();
+      INFO("C q' " << C_qd.transpose() << " terms " << t.C_qd.transpose());
+      CHECK((t.C_qd - C_qd).cwiseAbs().maxCoeff() <= kCoriolisTorqueRelTol * scale);
       CHECK(same(t.J, c.model->jacobian(q)));
       CHECK(same(t.J_dot, c.model->jacobian_dot(q, qd)));
     }
