@@ -470,6 +470,7 @@ void PhysicsWorld::set_state(double time_s, const Eigen::Isometry3d& T_WB, const
 }
 
 void PhysicsWorld::set_joint_torques(const Eigen::VectorXd& tau) { impl_->tau = tau; }
+void PhysicsWorld::set_joint_torque(int joint, double tau) { impl_->tau[joint] = tau; }
 
 void PhysicsWorld::apply_external_force(int link, const Vec3& force_W, const Vec3& point_W) {
   Impl& m = *impl_;
@@ -520,8 +521,21 @@ Eigen::VectorXd PhysicsWorld::joint_velocities() const {
 
 Eigen::VectorXd PhysicsWorld::applied_torques() const { return impl_->last_tau; }
 
+double PhysicsWorld::joint_position(int joint) const { return impl_->body->getJointPos(impl_->joint_link(joint)); }
+double PhysicsWorld::joint_velocity(int joint) const { return impl_->body->getJointVel(impl_->joint_link(joint)); }
+double PhysicsWorld::applied_torque(int joint) const { return impl_->last_tau[joint]; }
+
 Eigen::Isometry3d PhysicsWorld::link_pose(int link) const {
   return impl_->bullet_frame_pose(link) * impl_->frames[link].T_LB.inverse();
+}
+
+Vec3 PhysicsWorld::link_position(int link) const {
+  const Impl& m = *impl_;
+  // A link whose frame origin is its Bullet frame's (a foot with its inertia at
+  // its origin) is where that frame is: no rotation needed, and R 0 + o = o exactly.
+  if (link != 0 && m.frames[link].T_LB.translation().isZero(0.0))
+    return eig(m.body->localPosToWorld(Impl::bullet_link(link), btVector3(0, 0, 0)));
+  return link_pose(link).translation();
 }
 
 GroundContact PhysicsWorld::ground_contact(int link) const {

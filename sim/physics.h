@@ -95,6 +95,7 @@ class PhysicsWorld {
 
   // Held for the next step only.
   void set_joint_torques(const Eigen::VectorXd& tau);
+  void set_joint_torque(int joint, double tau);
   void apply_external_force(int link, const Vec3& force_W, const Vec3& point_W);
   void step();
 
@@ -104,7 +105,12 @@ class PhysicsWorld {
   Eigen::VectorXd joint_positions() const;
   Eigen::VectorXd joint_velocities() const;
   Eigen::VectorXd applied_torques() const;  // as applied in the last step
+  // One joint's entry of the three above, without a vector per call (the loop reads them every step).
+  double joint_position(int joint) const;
+  double joint_velocity(int joint) const;
+  double applied_torque(int joint) const;
   Eigen::Isometry3d link_pose(int link) const;  // URDF link frame in world
+  Vec3 link_position(int link) const;           // link_pose(link).translation(), the same numbers
   GroundContact ground_contact(int link) const;  // from the last step
   double terrain_height(double x_m, double y_m) const;  // sim::terrain_height of options().terrain
 

@@ -101,14 +101,14 @@ void Quadruped::set_state(const RobotState& s) {
 
 PerLeg<Vec3> Quadruped::limited(const RobotCommand& command) const {
   PerLeg<Vec3> tau{};
-  const Eigen::VectorXd qd = physics_.joint_velocities();
   for (Leg leg : kAllLegs) {
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const int j = joints_[index(leg)][k];
       const double limit = model_.config.torque_limit_Nm[k];
       double t = std::clamp(command[index(leg)].tau[k], -limit, limit);
+      const double qd = physics_.joint_velocity(j);
       // A motor past its speed limit gives no torque that would speed it up further.
-      if (std::abs(qd[j]) > model_.config.velocity_limit_rps[k] && t * qd[j] > 0.0) t = 0.0;
+      if (std::abs(qd) > model_.config.velocity_limit_rps[k] && t * qd > 0.0) t = 0.0;
       tau[index(leg)][k] = t;
     }
   }
@@ -116,20 +116,17 @@ PerLeg<Vec3> Quadruped::limited(const RobotCommand& command) const {
 }
 
 void Quadruped::apply(const PerLeg<Vec3>& leg_tau) {
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(physics_.num_joints());
+  // Each step leaves the held torques zero, so setting the legs' joints sets all; no vector per step.
   for (Leg leg : kAllLegs)
-    for (std::size_t k = 0; k < kJointsPerLeg; ++k) tau[joints_[index(leg)][k]] = leg_tau[index(leg)][k];
-  physics_.set_joint_torques(tau);
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) physics_.set_joint_torque(joints_[index(leg)][k], leg_tau[index(leg)][k]);
   physics_.step();
 }
 
 void Quadruped::joint_states(PerLeg<Vec3>& q, PerLeg<Vec3>& qd) const {
-  const Eigen::VectorXd q_all = physics_.joint_positions();
-  const Eigen::VectorXd qd_all = physics_.joint_velocities();
   for (Leg leg : kAllLegs)
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
-      q[index(leg)][k] = q_all[joints_[index(leg)][k]];
-      qd[index(leg)][k] = qd_all[joints_[index(leg)][k]];
+      q[index(leg)][k] = physics_.joint_position(joints_[index(leg)][k]);
+      qd[index(leg)][k] = physics_.joint_velocity(joints_[index(leg)][k]);
     }
 }
 
@@ -146,22 +143,19 @@ RobotState Quadruped::state() const {
   s.base.R_WB = Quat(T_WB.linear());
   s.base.v_W = physics_.base_velocity_W();
   s.base.omega_W = physics_.base_omega_W();
-  const Eigen::VectorXd q = physics_.joint_positions();
-  const Eigen::VectorXd qd = physics_.joint_velocities();
-  const Eigen::VectorXd tau = physics_.applied_torques();
   for (Leg leg : kAllLegs) {
     LegState& ls = s.legs[index(leg)];
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const int j = joints_[index(leg)][k];
-      ls.q[k] = q[j];
-      ls.qd[k] = qd[j];
-      ls.tau[k] = tau[j];
+      ls.q[k] = physics_.joint_position(j);
+      ls.qd[k] = physics_.joint_velocity(j);
+      ls.tau[k] = physics_.applied_torque(j);
     }
     const GroundContact c = physics_.ground_contact(foot_links_[index(leg)]);
     ls.contact = c.touching;
     ls.f_contact_W = c.force_W;
     ls.p_contact_W = c.point_W;
-    ls.p_foot_W = physics_.link_pose(foot_links_[index(leg)]).translation();
+    ls.p_foot_W = physics_.link_position(foot_links_[index(leg)]);
   }
   return s;
 }

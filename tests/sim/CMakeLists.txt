@@ -6,5 +6,6 @@ quadsim_add_test(sim_tests
   a1_leg_crosscheck_test.cc
   terrain_test.cc
   restore_test.cc
+  state_read_test.cc
 )
 target_link_libraries(sim_tests PRIVATE quadsim_app quadsim_legs)
