@@ -186,9 +186,11 @@ class TorqueRecorder : public quadsim::Observer {
 };
 
 // One trot: its start-up, its loop (CPU of the process: the loop's thread
-// and, with async on, the MPC's worker) and the torques it applied.
+// and, with async on, the MPC's worker), its finish (summary and report.html,
+// after the loop) and the torques it applied.
 struct TrotRound {
   double startup_cpu_s = 0.0, startup_wall_s = 0.0, loop_cpu_s = 0.0, loop_wall_s = 0.0, sim_s = 0.0;
+  double finish_cpu_s = 0.0;
   quadsim::Value summary;
   std::shared_ptr<TorqueRecorder> recorder = std::make_shared<TorqueRecorder>();
 };
@@ -205,14 +207,17 @@ TrotRound run_trot(const std::filesystem::path& config, const std::filesystem::p
   quadsim::Simulation sim(config, o);
   sim.add_observer(r.recorder);
   const double cpu1 = process_cpu_s(), wall1 = wall_now_s();
-  sim.run();
-  r.loop_cpu_s = process_cpu_s() - cpu1;
+  // The loop alone: run() would also write the summary and report.html (finish).
+  sim.run_until(sim.duration());
+  const double cpu2 = process_cpu_s();
+  r.loop_cpu_s = cpu2 - cpu1;
   r.loop_wall_s = wall_now_s() - wall1;
   r.startup_cpu_s = cpu1 - cpu0;
   r.startup_wall_s = wall1 - wall0;
   r.sim_s = sim.time();
-  r.summary = sim.summary();
   sim.finish();
+  r.finish_cpu_s = process_cpu_s() - cpu2;
+  r.summary = sim.summary();
   std::filesystem::remove_all(o.out);
   return r;
 }
@@ -268,7 +273,7 @@ constexpr int kTrotRounds = 3;
 nlohmann::json trot_figures(const std::filesystem::path& config, const std::filesystem::path& robot,
                             double duration_s) {
   std::vector<double> sync_cpu, async_cpu, physics_cpu, sync_wall, async_wall, startup_cpu, startup_wall,
-      runnable_before_async;
+      finish_cpu, runnable_before_async;
   TrotRound last_sync, last_async;
   bool replay_matches = true;
   for (int round = 0; round < kTrotRounds; ++round) {
@@ -284,6 +289,7 @@ nlohmann::json trot_figures(const std::filesystem::path& config, const std::file
     async_wall.push_back(async.loop_wall_s / async.sim_s);
     startup_cpu.push_back(sync.startup_cpu_s);
     startup_wall.push_back(sync.startup_wall_s);
+    finish_cpu.push_back(sync.finish_cpu_s);
     last_sync = std::move(sync);
     last_async = std::move(async);
   }
@@ -311,6 +317,7 @@ nlohmann::json trot_figures(const std::filesystem::path& config, const std::file
         {"async_mpc_on_second_thread", ta["mpc"].as_number() * ms}}},
       {"startup_cpu_ms", percentile(startup_cpu, 0.5) * ms},
       {"startup_wall_ms", percentile(startup_wall, 0.5) * ms},
+      {"finish_cpu_ms", percentile(finish_cpu, 0.5) * ms},
       {"mpc_solve_ms_p50", last_sync.summary["mpc_solve_ms_p50"].as_number()},
       {"mpc_solve_ms_p99", last_sync.summary["mpc_solve_ms_p99"].as_number()},
       {"real_time_factor", 1.0 / percentile(sync_wall, 0.5)},
