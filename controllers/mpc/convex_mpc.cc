@@ -80,82 +80,97 @@ std::string_view to_string(MpcStatus status) {
 }
 
 void condense(const MpcParams& p, const MpcInput& in, CondensedQp* out) {
+  constexpr int kInputRows = CondensedQp::kInputRows;
+  using Response = CondensedQp::Response;
+  using Block6 = CondensedQp::Block6;
+  using FootInput = CondensedQp::FootInput;
   const int N = p.horizon_steps;
   const double yaw = in.x0[kYaw];
-  const SrbModel model{p.mass_kg, p.inertia_B};
   const DiscreteFlow flow = discretise_flow(continuous_A(yaw), p.dt_s);
-
-  // Only states with a non-zero weight enter the cost: drop the other rows.
-  std::array<int, kStateDim> rows{};
-  Vector13 sqrt_w = Vector13::Zero();
-  int nw = 0;
-  for (int i = 0; i < kStateDim; ++i) {
-    if (p.state_weights[i] > 0) {
-      rows[nw] = i;
-      sqrt_w[nw] = std::sqrt(p.state_weights[i]);
-      ++nw;
-    }
-  }
+  const Vector13& w = p.state_weights;
 
   out->vars.clear();
+  out->step_begin.assign(N + 1, 0);
   for (int k = 0; k < N; ++k) {
+    out->step_begin[k] = static_cast<int>(out->vars.size());
     for (Leg leg : kAllLegs) {
       if (in.contact[k][index(leg)]) out->vars.push_back({k, leg});
     }
   }
-  const int n = kForceDim * static_cast<int>(out->vars.size());
+  out->step_begin[N] = static_cast<int>(out->vars.size());
+  const int nf = static_cast<int>(out->vars.size());
+  const int n = kForceDim * nf;
 
-  // P[d] = A_d^d Gamma: the response of x_{k+1} to a unit input at step k - d.
-  std::vector<Matrix13>& P = out->powers;
+  // B_c of a foot is zero outside the omega and v rows, so only those six
+  // columns of the responses are needed: P[d] = (A_d^d Gamma)(:, omega v),
+  // the response of x_{k+1} to an omega/v input at step k - d; QP[d] = Q P[d].
+  std::vector<Response>& P = out->powers;
+  std::vector<Response>& QP = out->weighted_powers;
   P.resize(N);
-  P[0] = flow.Gamma;
-  for (int d = 1; d < N; ++d) P[d].noalias() = flow.A_d * P[d - 1];
+  QP.resize(N);
+  P[0] = flow.Gamma.middleCols<kInputRows>(kWx);
+  // lazyProduct: coefficient-wise and unrolled; Eigen sends products this size to its blocked GEMM.
+  for (int d = 1; d < N; ++d) P[d].noalias() = flow.A_d.lazyProduct(P[d - 1]);
+  for (int d = 0; d < N; ++d) QP[d] = w.asDiagonal() * P[d];
 
-  // Free response rows: e_k = sqrt(w) (A_d^{k+1} x0 - x_ref,k), weighted rows only.
-  out->e.resize(N * nw);
+  // Free response error err_k = A_d^{k+1} x0 - x_ref,k, and the constant term.
+  std::vector<Vector13>& err = out->free_error;
+  err.resize(N);
   Vector13 x_free = in.x0;
+  out->constant = 0.0;
   for (int k = 0; k < N; ++k) {
     x_free = flow.A_d * x_free;
-    const Vector13 err = x_free - in.x_ref[k];
-    for (int r = 0; r < nw; ++r) out->e[k * nw + r] = sqrt_w[r] * err[rows[r]];
+    err[k] = x_free - in.x_ref[k];
+    out->constant += err[k].dot(w.cwiseProduct(err[k]));
   }
 
-  // Forced response: block (k, var at step j) = sqrt(w) P[k - j] B_c,j. B_c is
-  // zero outside the omega and v rows, so only those six columns of P are used.
-  out->M.setZero(N * nw, n);
-  for (std::size_t i = 0; i < out->vars.size(); ++i) {
-    const ForceVariable& var = out->vars[i];
-    const Eigen::Matrix<double, kStateDim, kForceDim> Bc =
-        continuous_B_foot(model, in.r_foot_W[var.step][index(var.leg)], yaw);
-    for (int k = var.step; k < N; ++k) {
-      const Eigen::Matrix<double, kStateDim, kForceDim> G =
-          P[k - var.step].middleCols<6>(kWx) * Bc.middleRows<6>(kWx);
-      for (int r = 0; r < nw; ++r) out->M.block<1, kForceDim>(k * nw + r, kForceDim * i) = sqrt_w[r] * G.row(rows[r]);
+  // With X = Bqp U + e, J = sum_k |x_{k+1} - x_ref,k|^2_Q + alpha |u|^2 gives
+  // H(i, j) = 2 B_i^T S(a, b) B_j + 2 alpha I for forces at steps a >= b, where
+  // S(a, b) = sum_{k >= a} P[k - a]^T Q P[k - b] depends only on the two steps
+  // (a backward sum over k for each lag a - b), and g_i = 2 B_i^T r(a) with
+  // r(a) = sum_{k >= a} P[k - a]^T Q err_k. N^2 / 2 products of 6 x 13 x 6
+  // instead of the full M^T M over the 13 x 12 blocks of every foot pair.
+  std::vector<Block6>& S = out->step_pairs;
+  S.resize(static_cast<std::size_t>(N) * N);
+  for (int lag = 0; lag < N; ++lag) {
+    Block6 sum = Block6::Zero();
+    for (int t = 0; t + lag < N; ++t) {
+      sum.noalias() += P[t].transpose().lazyProduct(QP[t + lag]);
+      const int a = N - 1 - t;  // sum over k = a..N-1 of P[k - a]^T Q P[k - a + lag]
+      if (a - lag >= 0) S[a * N + (a - lag)] = sum;
     }
   }
+  std::vector<Eigen::Matrix<double, kInputRows, 1>>& r = out->step_gradients;
+  r.resize(N);
+  for (int a = 0; a < N; ++a) {
+    r[a].setZero();
+    for (int k = a; k < N; ++k) r[a].noalias() += QP[k - a].transpose() * err[k];
+  }
 
-  // J = |M u + e|^2 + alpha |u|^2 = 0.5 u^T H u + g^T u + constant.
-  // M is block lower triangular (a force at step j moves the states from step
-  // j on), so the rows of H for the forces of step s (lower triangle: columns
-  // up to step s) sum over the state rows from step s only, about a third of
-  // the products of the full M^T M.
-  out->H.setZero(n, n);
+  // B of each force, omega and v rows: [I_W^-1 [r_i]x; I / m] (as continuous_B_foot).
+  const SrbModel model{p.mass_kg, p.inertia_B};
+  std::vector<FootInput>& B = out->foot_inputs;
+  B.resize(nf);
+  for (int i = 0; i < nf; ++i) {
+    const ForceVariable& var = out->vars[i];
+    B[i] = continuous_B_foot(model, in.r_foot_W[var.step][index(var.leg)], yaw).middleRows<kInputRows>(kWx);
+  }
+
+  out->H.resize(n, n);
   out->g.resize(n);
-  const int rows_total = N * nw;
-  for (std::size_t begin = 0; begin < out->vars.size();) {
-    const int step = out->vars[begin].step;
-    std::size_t end = begin;
-    while (end < out->vars.size() && out->vars[end].step == step) ++end;
-    const int c0 = kForceDim * static_cast<int>(begin), width = kForceDim * static_cast<int>(end - begin);
-    const int r0 = step * nw, rows = rows_total - r0;
-    const auto M_rows = out->M.bottomRows(rows);
-    out->H.block(c0, 0, width, c0 + width).noalias() =
-        2.0 * M_rows.middleCols(c0, width).transpose() * M_rows.leftCols(c0 + width);
-    out->g.segment(c0, width).noalias() = 2.0 * M_rows.middleCols(c0, width).transpose() * out->e.tail(rows);
-    begin = end;
+  for (int i = 0; i < nf; ++i) {
+    const int a = out->vars[i].step;
+    out->g.segment<kForceDim>(kForceDim * i).noalias() = 2.0 * B[i].transpose() * r[a];
+    for (int b = 0; b <= a; ++b) {
+      const int j_end = b == a ? i + 1 : out->step_begin[b + 1];
+      if (out->step_begin[b] == j_end) continue;
+      const Eigen::Matrix<double, kForceDim, kInputRows> U = 2.0 * B[i].transpose() * S[a * N + b];
+      for (int j = out->step_begin[b]; j < j_end; ++j) {
+        out->H.block<kForceDim, kForceDim>(kForceDim * i, kForceDim * j).noalias() = U * B[j];
+      }
+    }
   }
   out->H.diagonal().array() += 2.0 * p.force_weight;
-  out->constant = out->e.squaredNorm();
 }
 
 int variables_per_foot(QpFormulation f) { return f == QpFormulation::kConeEdges ? 4 : kForceDim; }

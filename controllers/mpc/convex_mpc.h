@@ -35,14 +35,24 @@ struct ForceVariable {
 // The condensed QP: cost = 0.5 u^T H u + g^T u + constant, u = stacked
 // stance-foot forces in the order of `vars` (steps ascending, legs in order).
 struct CondensedQp {
+  // Rows of a foot's B_c that are not zero (omega, then v) and their blocks.
+  static constexpr int kInputRows = 6;
+  using Response = Eigen::Matrix<double, kStateDim, kInputRows>;
+  using Block6 = Eigen::Matrix<double, kInputRows, kInputRows>;
+  using FootInput = Eigen::Matrix<double, kInputRows, kForceDim>;
+
   std::vector<ForceVariable> vars;
-  Eigen::MatrixXd H;  // symmetric; only the lower triangle is guaranteed filled
+  Eigen::MatrixXd H;  // symmetric; only the lower triangle is filled
   Eigen::VectorXd g;
   double constant = 0.0;
   // Workspace kept between calls to avoid reallocation.
-  Eigen::MatrixXd M;  // weighted Bqp rows (zero-weight states dropped)
-  Eigen::VectorXd e;  // weighted Aqp x0 - X_ref rows
-  std::vector<Matrix13> powers;  // A_d^d Gamma, d = 0..N-1
+  std::vector<int> step_begin;              // vars of step k: [step_begin[k], step_begin[k + 1])
+  std::vector<Response> powers;             // (A_d^d Gamma)(:, omega v), d = 0..N-1
+  std::vector<Response> weighted_powers;    // Q times the above
+  std::vector<Vector13> free_error;         // A_d^{k+1} x0 - x_ref,k
+  std::vector<Block6> step_pairs;           // S(a, b), index a N + b, b <= a
+  std::vector<Eigen::Matrix<double, kInputRows, 1>> step_gradients;  // r(a)
+  std::vector<FootInput> foot_inputs;       // B_c(omega v rows) of each force
 };
 
 // Builds the condensed QP; out's storage is reused. Input must be valid.

@@ -235,23 +235,61 @@ TEST_CASE("MPC: the sparse LDL^T and MUMPS give the same plans along a trot", "[
   CHECK(worst_N < kSolverAgreementTol_N);
 }
 
-TEST_CASE("MPC: the condensed H and g equal 2 (M^T M + alpha I) and 2 M^T e along a trot", "[mpc][condense]") {
-  // condense() skips the zero blocks of M (a force moves only later states);
-  // the full products differ from it by rounding only.
-  constexpr double kRelativeRoundingTol = 1e-13;
+namespace {
+
+// The condensing from its definition: the weighted response rows M of the
+// states x_1..x_N to each force (simulated from x0 = 0, one unit force at a
+// time) and e of the free response, as in the thesis, dense.
+void condense_by_simulation(const MpcParams& p, const MpcInput& in, const std::vector<ForceVariable>& vars,
+                            Eigen::MatrixXd* M, Eigen::VectorXd* e) {
+  const int N = p.horizon_steps;
+  const double yaw = in.x0[kYaw];
+  const SrbModel model{p.mass_kg, p.inertia_B};
+  const DiscreteFlow flow = discretise_flow(continuous_A(yaw), p.dt_s);
+  const Vector13 sqrt_w = p.state_weights.cwiseSqrt();
+  const int n = kForceDim * static_cast<int>(vars.size());
+  M->setZero(N * kStateDim, n);
+  e->resize(N * kStateDim);
+  Vector13 x = in.x0;
+  for (int k = 0; k < N; ++k) {
+    x = flow.A_d * x;
+    e->segment<kStateDim>(k * kStateDim) = sqrt_w.cwiseProduct(x - in.x_ref[k]);
+  }
+  for (int c = 0; c < n; ++c) {
+    const ForceVariable& var = vars[c / kForceDim];
+    Vector13 xf = Vector13::Zero();
+    for (int k = 0; k < N; ++k) {
+      InputVector u = InputVector::Zero();
+      if (k == var.step) u[kForceDim * static_cast<int>(index(var.leg)) + c % kForceDim] = 1.0;
+      xf = flow.A_d * xf + flow.Gamma * (continuous_B(model, in.r_foot_W[k], yaw) * u);
+      M->col(c).segment<kStateDim>(k * kStateDim) = sqrt_w.cwiseProduct(xf);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("MPC: the condensed H, g and constant equal 2 (M^T M + alpha I), 2 M^T e and |e|^2 of the simulated responses along a trot", "[mpc][condense]") {
+  // condense() sums per pair of horizon steps in another order than the
+  // dense products; they differ by rounding only.
+  constexpr double kRelativeRoundingTol = 1e-12;
   const MpcParams params;
   CondensedQp c;
   for (const MpcInput& in : testing::trot_sequence(params, 12, 3)) {
     condense(params, in, &c);
     const int n = static_cast<int>(c.H.rows());
-    Eigen::MatrixXd H_full = 2.0 * c.M.transpose() * c.M;
+    REQUIRE(n == kForceDim * static_cast<int>(c.vars.size()));
+    Eigen::MatrixXd M;
+    Eigen::VectorXd e;
+    condense_by_simulation(params, in, c.vars, &M, &e);
+    Eigen::MatrixXd H_full = 2.0 * M.transpose() * M;
     H_full.diagonal().array() += 2.0 * params.force_weight;
     const Eigen::MatrixXd H_lower = c.H.triangularView<Eigen::Lower>();
     const Eigen::MatrixXd expected_lower = H_full.triangularView<Eigen::Lower>();
     CHECK((H_lower - expected_lower).cwiseAbs().maxCoeff() <= kRelativeRoundingTol * H_full.cwiseAbs().maxCoeff());
-    const Eigen::VectorXd g_full = 2.0 * c.M.transpose() * c.e;
+    const Eigen::VectorXd g_full = 2.0 * M.transpose() * e;
     CHECK((c.g - g_full).cwiseAbs().maxCoeff() <= kRelativeRoundingTol * std::max(1.0, g_full.cwiseAbs().maxCoeff()));
-    CHECK(n == kForceDim * static_cast<int>(c.vars.size()));
+    CHECK(std::abs(c.constant - e.squaredNorm()) <= kRelativeRoundingTol * std::max(1.0, e.squaredNorm()));
   }
 }
 
