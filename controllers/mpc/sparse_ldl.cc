@@ -161,55 +161,23 @@ const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* ic
   return a;
 }
 
-// Columns of the dense block eliminated together: the trailing columns are
-// updated once per panel (each entry loaded once for all its pivots) instead
-// of once per pivot.
-constexpr int kPanel = 4;
-
-// Right-looking LDL^T of the dense trailing block s (order m, lower triangle,
+// Left-looking LDL^T of the dense trailing block s (order m, lower triangle,
 // column-major; L overwrites the strict lower part) with 1x1 pivots in
-// order, by panels of kPanel columns. magnitude[j] carries the size of the
-// terms pivot j was already reduced by. Each entry is reduced by its pivots
-// in ascending order whatever the vector width, so the bits do not depend on
-// the machine. Returns the number of pivots computed.
-int dense_ldl(int m, double* s, double* d, double* magnitude) {
-  for (int j0 = 0; j0 < m; j0 += kPanel) {
-    const int j1 = std::min(j0 + kPanel, m), width = j1 - j0;
-    // The panel itself, one pivot at a time; its columns keep w = L d until scaled below.
-    for (int j = j0; j < j1; ++j) {
-      const double* wj = s + static_cast<std::ptrdiff_t>(j) * m;
-      const double dj = wj[j];
-      if (is_cancellation(dj, magnitude[j])) return j;
-      d[j] = dj;
-      for (int c = j + 1; c < j1; ++c) {
-        const double l = wj[c] / dj;
-        magnitude[c] += std::abs(l * wj[c]);
-        double* sc = s + static_cast<std::ptrdiff_t>(c) * m;
-        for (int r = c; r < m; ++r) sc[r] -= l * wj[r];
-      }
-    }
-    // The columns right of the panel, each by all the panel's pivots at once.
-    const double* w[kPanel];
-    for (int q = 0; q < width; ++q) w[q] = s + static_cast<std::ptrdiff_t>(j0 + q) * m;
-    for (int c = j1; c < m; ++c) {
-      double l[kPanel] = {0.0, 0.0, 0.0, 0.0};
-      for (int q = 0; q < width; ++q) {
-        l[q] = w[q][c] / d[j0 + q];
-        magnitude[c] += std::abs(l[q] * w[q][c]);
-      }
-      double* sc = s + static_cast<std::ptrdiff_t>(c) * m;
-      if (width == kPanel) {
-        for (int r = c; r < m; ++r) sc[r] = sc[r] - l[0] * w[0][r] - l[1] * w[1][r] - l[2] * w[2][r] - l[3] * w[3][r];
-      } else {
-        for (int q = 0; q < width; ++q) {
-          for (int r = c; r < m; ++r) sc[r] -= l[q] * w[q][r];
-        }
-      }
-    }
-    // L = w / d.
-    for (int j = j0; j < j1; ++j) {
-      double* wj = s + static_cast<std::ptrdiff_t>(j) * m;
-      for (int r = j + 1; r < m; ++r) wj[r] /= d[j];
+// order. magnitude[j] carries the size of the terms pivot j was already
+// reduced by. Returns the number of pivots computed.
+int dense_ldl(int m, double* s_data, double* d, double* magnitude, double* v_data) {
+  Eigen::Map<Eigen::MatrixXd> s(s_data, m, m);
+  Eigen::Map<Eigen::VectorXd> v(v_data, m);
+  for (int j = 0; j < m; ++j) {
+    v.head(j) = s.row(j).head(j).transpose().cwiseProduct(Eigen::Map<const Eigen::VectorXd>(d, j));
+    const double dj = s(j, j) - s.row(j).head(j).dot(v.head(j));
+    const double size = magnitude[j] + s.row(j).head(j).cwiseAbs().dot(v.head(j).cwiseAbs());
+    if (is_cancellation(dj, size)) return j;
+    d[j] = dj;
+    const int below = m - j - 1;
+    if (below > 0) {
+      s.col(j).tail(below).noalias() -= s.block(j + 1, 0, below, j) * v.head(j);
+      s.col(j).tail(below) /= dj;
     }
   }
   return m;
@@ -276,7 +244,7 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
     }
   }
   if (m == 0) return n;
-  const int dense_pivots = dense_ldl(m, dense, d + dense_begin, magnitude);
+  const int dense_pivots = dense_ldl(m, dense, d + dense_begin, magnitude, dense_work + m);
   if (dense_pivots < m) return dense_begin + dense_pivots;
   for (int j = 0; j < m; ++j) {
     const int column = dense_begin + j, base = l_ptr[column];
