@@ -195,8 +195,9 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
   const int* row_idx = a.row_idx.data();
   const int* l_ptr = a.l_ptr.data();
   const int* parent = a.parent.data();
+  // The dense block needs no clearing: every row writes its whole lower
+  // triangle below, and only the lower triangle is read.
   std::fill_n(y, n, 0.0);
-  std::fill_n(dense, m * m, 0.0);
   double* magnitude = dense_work;
   for (int k = 0; k < n; ++k) {
     int top = n;
