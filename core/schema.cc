@@ -1,9 +1,16 @@
 #include "core/schema.h"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
 namespace quadsim::config {
+
+std::string number_text(double x) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general);  // shortest round-trip, %g style
+  return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
 
 std::string Range::describe() const {
   std::ostringstream s;

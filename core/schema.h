@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/types.h"
+
 namespace quadsim::config {
 
 // Allowed closed/open interval for a number. Finite values only.
@@ -30,6 +32,9 @@ inline Range positive() { return {0.0, std::numeric_limits<double>::infinity(), 
 inline Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
 inline Range between(double lo, double hi) { return {lo, hi, false, false}; }
 inline Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+
+// A number in shortest round-trip form ("1e-09", "0.001", "1e+17"), for messages.
+std::string number_text(double x);
 
 // A string field restricted to a set of names.
 struct Choice {
@@ -57,6 +62,17 @@ struct Names {
     for (const auto& [v, n] : names)
       if (v == value) return n;
     return "?";
+  }
+};
+
+// A PerLeg<T> read and written as a mapping with one section per leg, keyed by
+// the legs' names: in a visit, `PerLegSections<T> s{legs}; v("legs", s, "...")`.
+template <typename T>
+struct PerLegSections {
+  PerLeg<T>& legs;
+  template <class V> void visit(V& v) {
+    static constexpr const char* kDocs[kNumLegs] = {"front right leg", "front left leg", "rear right leg", "rear left leg"};
+    for (Leg leg : kAllLegs) v(name(leg).data(), legs[index(leg)], kDocs[index(leg)]);
   }
 };
 

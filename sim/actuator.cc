@@ -3,7 +3,46 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/input_error.h"
+
 namespace quadsim::sim {
+namespace {
+
+// The accepted forms of a robot's motor section, for messages.
+constexpr const char* kMotorForms =
+    "motor: {stall_torque_Nm: [a, h, k], no_load_speed_rps: [a, h, k], torque_limit_Nm: [a, h, k]} or "
+    "motor: {torque_constant_Nm_per_A: kt, resistance_ohm: R, gear_ratio: [a, h, k], bus_voltage_V: V, current_limit_A: I} "
+    "(abduction, hip, knee; coulomb_friction_Nm and viscous_friction_Nms_per_rad optional with either)";
+
+}  // namespace
+
+void MotorSheet::check(const std::string& file) const {
+  const bool curve = stall_torque_Nm || no_load_speed_rps || torque_limit_Nm;
+  const bool electrical = torque_constant_Nm_per_A || resistance_ohm || gear_ratio || bus_voltage_V || current_limit_A;
+  const bool curve_complete = stall_torque_Nm && no_load_speed_rps && torque_limit_Nm;
+  const bool electrical_complete = torque_constant_Nm_per_A && resistance_ohm && gear_ratio && bus_voltage_V && current_limit_A;
+  if (curve == electrical || (curve && !curve_complete) || (electrical && !electrical_complete))
+    throw input_error(file, "motor", std::string(curve && electrical ? "mixes the two forms" : "is incomplete") +
+                                         "; expected " + kMotorForms);
+}
+
+std::array<MotorParams, kJointsPerLeg> MotorSheet::joint_motors() const {
+  std::array<MotorParams, kJointsPerLeg> out{};
+  for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+    const int i = static_cast<int>(k);
+    MotorParams& p = out[k];
+    if (stall_torque_Nm) {
+      p.stall_torque_Nm = (*stall_torque_Nm)[i];
+      p.no_load_speed_rps = (*no_load_speed_rps)[i];
+      p.torque_limit_Nm = (*torque_limit_Nm)[i];
+    } else {
+      p = motor_from_electrical(*torque_constant_Nm_per_A, *resistance_ohm, (*gear_ratio)[i], *bus_voltage_V, *current_limit_A);
+    }
+    p.coulomb_friction_Nm = coulomb_friction_Nm[i];
+    p.viscous_friction_Nms_per_rad = viscous_friction_Nms_per_rad[i];
+  }
+  return out;
+}
 
 MotorParams motor_from_electrical(double kt_Nm_per_A, double resistance_ohm, double gear_ratio, double bus_voltage_V,
                                   double current_limit_A) {

@@ -5,9 +5,13 @@
 // No Bullet here: the plant (app/plant/quadruped_plant.cc) feeds the torques to sim::Quadruped.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <deque>
+#include <optional>
+#include <string>
 
+#include "core/schema.h"
 #include "core/types.h"
 
 namespace quadsim::sim {
@@ -31,6 +35,43 @@ struct MotorParams {
 // speed V / (kt N), both at the joint.
 MotorParams motor_from_electrical(double torque_constant_Nm_per_A, double resistance_ohm, double gear_ratio,
                                   double bus_voltage_V, double current_limit_A);
+
+// The robot YAML's `motor` section: a data sheet in one of two forms, the
+// curve's ends (stall_torque_Nm, no_load_speed_rps, torque_limit_Nm) or the
+// electrical figures (torque_constant_Nm_per_A, resistance_ohm, gear_ratio,
+// bus_voltage_V, current_limit_A), which joint_motors() turns into each
+// joint's MotorParams (abduction, hip, knee). A sheet, not the model: the
+// electrical form has no per-joint curve until converted.
+struct MotorSheet {
+  std::optional<Vec3> stall_torque_Nm;
+  std::optional<Vec3> no_load_speed_rps;
+  std::optional<Vec3> torque_limit_Nm;  // the current limit at the joint; with the curve's ends
+  std::optional<double> torque_constant_Nm_per_A;
+  std::optional<double> resistance_ohm;
+  std::optional<Vec3> gear_ratio;
+  std::optional<double> bus_voltage_V;
+  std::optional<double> current_limit_A;
+  Vec3 coulomb_friction_Nm = Vec3::Zero();
+  Vec3 viscous_friction_Nms_per_rad = Vec3::Zero();
+  template <class V> void visit(V& v) {
+    using config::non_negative;
+    using config::positive;
+    v("stall_torque_Nm", stall_torque_Nm, positive(), "torque at zero speed, per joint (with no_load_speed_rps: the curve's ends)");
+    v("no_load_speed_rps", no_load_speed_rps, positive(), "joint speed at zero torque, per joint");
+    v("torque_limit_Nm", torque_limit_Nm, positive(), "the current limit as a joint torque, per joint (with the curve's ends)");
+    v("torque_constant_Nm_per_A", torque_constant_Nm_per_A, positive(), "motor torque per ampere (electrical figures)");
+    v("resistance_ohm", resistance_ohm, positive(), "winding resistance (electrical figures)");
+    v("gear_ratio", gear_ratio, positive(), "gearbox ratio, per joint (electrical figures)");
+    v("bus_voltage_V", bus_voltage_V, positive(), "supply voltage (electrical figures)");
+    v("current_limit_A", current_limit_A, positive(), "drive current limit (electrical figures)");
+    v("coulomb_friction_Nm", coulomb_friction_Nm, non_negative(), "gearbox Coulomb friction at the joint, per joint");
+    v("viscous_friction_Nms_per_rad", viscous_friction_Nms_per_rad, non_negative(), "gearbox viscous friction at the joint, per joint");
+  }
+  // Throws InputError "<file>: motor: ..." unless exactly one form is given, complete.
+  void check(const std::string& file) const;
+  // Each joint's motor (abduction, hip, knee); the sheet has passed check().
+  std::array<MotorParams, kJointsPerLeg> joint_motors() const;
+};
 
 // The windings' torque range at joint rate qd, before friction: [lower, upper].
 struct TorqueRange {

@@ -12,17 +12,25 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/schema.h"
 #include "core/types.h"
 #include "sim/terrain.h"
 #include "sim/urdf.h"
 
 namespace quadsim::sim {
 
+// The feet's contact with the ground: the robot YAML's `contact` section.
 struct ContactParams {
   double friction = 1.0;             // Coulomb coefficient (Bullet multiplies both bodies')
   double stiffness_N_per_m = 0.0;    // 0: Bullet's rigid contact (ERP/CFM defaults)
   double damping_Ns_per_m = 0.0;
   double spinning_friction = 0.0;
+  template <class V> void visit(V& v) {
+    v("friction", friction, config::non_negative(), "friction coefficient of the feet");
+    v("stiffness_N_per_m", stiffness_N_per_m, config::non_negative(), "contact stiffness of the feet; 0: rigid contact");
+    v("damping_Ns_per_m", damping_Ns_per_m, config::non_negative(), "contact damping of the feet (with a stiffness)");
+    v("spinning_friction", spinning_friction, config::non_negative(), "torsional friction of the feet");
+  }
 };
 
 // How far from the origin, in x and in y, every terrain's ground is modelled,
@@ -33,11 +41,26 @@ struct ContactParams {
 // stairs trot fall; 50 m to 5 km walk the stairs alike).
 inline constexpr double kGroundReach_m = 2000.0;
 
-struct PhysicsOptions {
+// What a run config's `physics:` section sets; PhysicsOptions adds what the
+// scenario fills in (gravity, ground, terrain, feet).
+struct PhysicsSettings {
   double dt_s = 0.001;
+  int solver_iterations = 30;        // the reference controller's Bullet setting
+  // Only the feet collide with the ground: the cheap setting for benchmarks.
+  bool feet_only_collision = false;
+  template <class V> void visit(V& v) {
+    v("dt_s", dt_s, config::between(1e-5, 0.01), "physics time step");
+    v("solver_iterations", solver_iterations, config::at_least(1), "Bullet constraint solver iterations per step");
+    v("feet_only_collision", feet_only_collision, "only the feet collide with the ground");
+  }
+};
+
+struct PhysicsOptions : PhysicsSettings {
+  PhysicsOptions() = default;
+  // A config's settings, the rest at their defaults for the scenario to fill in.
+  explicit PhysicsOptions(const PhysicsSettings& settings) : PhysicsSettings(settings) {}
   Vec3 gravity_W = Vec3(0.0, 0.0, -kGravity);
   bool fixed_base = false;
-  int solver_iterations = 30;        // the reference controller's Bullet setting
   // The solver stops iterating once the squared residual falls below this
   // (PyBullet's default solverResidualThreshold); 0 always runs every iteration.
   double solver_residual_threshold = 1e-7;
@@ -46,8 +69,6 @@ struct PhysicsOptions {
   std::vector<int> foot_links;       // description link indices that get foot_contact
   ContactParams foot_contact;
   double link_friction = 1.0;        // every other robot link
-  // Only the feet collide with the ground: the cheap setting for benchmarks.
-  bool feet_only_collision = false;
 };
 
 struct GroundContact {

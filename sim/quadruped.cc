@@ -2,11 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/input_error.h"
 
 namespace quadsim::sim {
 namespace {
+
+// The accepted form of a robot's nominal section, for messages (robots/laikago/laikago.yaml's values).
+constexpr const char* kNominalForm =
+    "nominal: {body_height_m: 0.42, drop_height_m: 0.48, stand_kp_Nm_per_rad: [220, 220, 220], "
+    "stand_kd_Nms_per_rad: [1, 2, 2]} (the base origin's height above the ground walking and at the drop, m; "
+    "the stand scenario's joint PD gains)";
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
 
 PhysicsOptions with_feet(PhysicsOptions options, const RobotDescription& description, const RobotConfig& config) {
   const PerLeg<int> feet = find_feet(description, config);
@@ -16,6 +29,55 @@ PhysicsOptions with_feet(PhysicsOptions options, const RobotDescription& descrip
 }
 
 }  // namespace
+
+void RobotConfig::check() const {
+  const std::string f = source.empty() ? std::string("(robot config)") : source.string();
+  const std::size_t n_limits = position_limits_rad.size();
+  if (n_limits != 0 && n_limits != 2 * kJointsPerLeg) {
+    std::vector<std::string> given;
+    for (double x : position_limits_rad) given.push_back(config::number_text(x));
+    throw input_error(f, "position_limits_rad", "value [" + joined(given) + "] (" + std::to_string(n_limits) +
+                                                    " numbers), expected " + kPositionLimitsForm);
+  }
+  // Each joint and each foot belongs to one leg: a name seen twice is a copy-paste slip.
+  std::map<std::string, std::string> owner;  // joint or foot name -> the key that named it first
+  const auto claim = [&](const std::string& what, const std::string& name_, const std::string& key) {
+    const auto [it, fresh] = owner.emplace(name_, key);
+    if (!fresh)
+      throw input_error(f, key, what + " '" + name_ + "' is also " + it->second + "; expected each leg's own joints and foot");
+  };
+  for (Leg leg : kAllLegs) {
+    const LegNames& ln = legs[index(leg)];
+    const std::string l(name(leg));
+    const std::string key = "legs." + l;
+    // The accepted form of this leg's entry, for messages.
+    const std::string form = l + ": {joints: [" + l + "_abduction, " + l + "_hip, " + l + "_knee], foot: " + l +
+                             "_toe} (the URDF's names)";
+    if (ln.joints.size() != kJointsPerLeg)
+      throw input_error(f, key + ".joints", "value [" + joined(ln.joints) + "] has " + std::to_string(ln.joints.size()) +
+                                                " names; expected 3, abduction, hip, knee: " + form);
+    if (ln.foot.empty()) throw input_error(f, key + ".foot", "missing; expected the foot link's name: " + form);
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) claim("joint", ln.joints[k], key + ".joints[" + std::to_string(k) + "]");
+    claim("foot link", ln.foot, key + ".foot");
+  }
+  if (has_position_limits())
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      const auto [lower, upper] = position_limit(k);
+      if (!(lower < upper))
+        throw input_error(f, "position_limits_rad[" + std::to_string(2 * k) + "]",
+                          "lower " + config::number_text(lower) + ", upper " + config::number_text(upper) +
+                              "; expected lower < upper (" + kPositionLimitsForm + ")");
+    }
+  // Every figure of nominal: another robot's would walk this one at the wrong height (issue 22).
+  std::string missing;
+  for (const auto& [key, given] : {std::pair{"body_height_m", nominal.body_height_m.has_value()},
+                                   std::pair{"drop_height_m", nominal.drop_height_m.has_value()},
+                                   std::pair{"stand_kp_Nm_per_rad", nominal.stand_kp_Nm_per_rad.has_value()},
+                                   std::pair{"stand_kd_Nms_per_rad", nominal.stand_kd_Nms_per_rad.has_value()}})
+    if (!given) missing += std::string(missing.empty() ? "" : ", ") + key;
+  if (!missing.empty()) throw input_error(f, "nominal", "missing " + missing + "; expected " + kNominalForm);
+  if (motor) motor->check(f);
+}
 
 PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& config) {
   PerLeg<int> feet{};
@@ -29,8 +91,18 @@ PerLeg<int> find_feet(const RobotDescription& description, const RobotConfig& co
   return feet;
 }
 
+namespace {
+
+// The config, checked before anything is built from it.
+const RobotConfig& checked(const RobotConfig& config) {
+  config.check();
+  return config;
+}
+
+}  // namespace
+
 Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& config, PhysicsOptions options)
-    : model_{config, {}, {}, {}}, physics_(description, with_feet(std::move(options), description, config)) {
+    : model_{checked(config), {}, {}, {}}, physics_(description, with_feet(std::move(options), description, config)) {
   foot_links_ = find_feet(description, config);
   // A foot that is the base would make the whole robot one "leg" (and its contact the chassis').
   for (Leg leg : kAllLegs)
@@ -47,9 +119,9 @@ Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& con
                           "joint '" + joint + "' is not a movable joint of " + description.source.string());
       joints_[index(leg)][k] = j;
       const JointDescription& jd = description.joints[description.find_joint(joint)];
-      if (config.position_limits_rad) {
-        const auto& lim = (*config.position_limits_rad)[k];
-        physics_.set_position_limits(j, lim[0], lim[1]);
+      if (config.has_position_limits()) {
+        const auto [lower, upper] = config.position_limit(k);
+        physics_.set_position_limits(j, lower, upper);
       } else if (!jd.has_position_limits) {
         throw input_error(config.source.string(), "position_limits_rad",
                           "missing, and joint '" + joint + "' (" + key + ") has no limits in " +
@@ -65,8 +137,8 @@ Quadruped::Quadruped(const RobotDescription& description, const RobotConfig& con
     const LegNames& names = config.legs[index(leg)];
     // The URDF's verdict on the chain, named by the robot YAML key that chose the names.
     try {
-      model_.legs[index(leg)] =
-          leg_chain_params(description, config.base_link, names.joints, names.foot, config.leg_axis_tolerance);
+      const std::array<std::string, kJointsPerLeg> joints = {names.joints[0], names.joints[1], names.joints[2]};
+      model_.legs[index(leg)] = leg_chain_params(description, config.base_link, joints, names.foot, config.leg_axis_tolerance);
     } catch (const InputError& e) {
       throw input_error(config.source.string(), "legs." + std::string(name(leg)), e.what());
     }

@@ -74,7 +74,7 @@ nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_
   const std::vector<double> step_us(timed.step_us.begin() + kWarmupSteps, timed.step_us.end());
   double total_us = 0.0;
   for (double us : step_us) total_us += us;
-  return {{"urdf", robot.urdf.string()},
+  return {{"urdf", robot.urdf.path.string()},
           {"collision", feet_only ? "feet only" : "all shapes"},
           {"steps", steps},
           {"step_us_median", percentile(step_us, 0.5)},
@@ -137,7 +137,7 @@ static std::pair<mpc::MpcParams, mpc::MpcBenchmarkRobot> mpc_bench_robot(const s
     foot_B.z() = 0.0;
     robot.foot_nominal_B[index(leg)] = foot_B;
   }
-  robot.com_height_m = model.config.nominal.body_height_m + model.body.com_B.z();
+  robot.com_height_m = *model.config.nominal.body_height_m + model.body.com_B.z();
   return {params, robot};
 }
 

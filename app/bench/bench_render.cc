@@ -30,7 +30,7 @@ double median(std::vector<double> v) {
 // Median milliseconds per frame (render + read-out + text) of a standing robot.
 double time_frames(const std::filesystem::path& robot_yaml, int width, int height, int supersample = 1) {
   const sim::RobotConfig robot = load_robot(robot_yaml);
-  const RobotDescription description = sim::load_urdf(robot.urdf);
+  const RobotDescription description = sim::load_urdf(robot.urdf.path);
   sim::Quadruped quadruped(description, robot, sim::PhysicsOptions{});
   StandController controller(robot.standing_pose_rad, StandGains{});
   quadruped.reset(Vec3(0, 0, 0.48), robot.standing_pose_rad);

@@ -258,7 +258,7 @@ struct ConfigFile {
 const ConfigFile kConfigFiles[] = {
     {"scenario", "Scenario (run config)", "`quadsim run`/`validate` read it (`configs/*.yaml`); `app/config/run_config.h` `RunConfig`.",
      walk<RunConfig>},
-    {"robot", "Robot YAML", "named by a scenario's `robot` (`robots/*/*.yaml`); `app/config/run_config.h` `RobotFile`.", walk<RobotFile>},
+    {"robot", "Robot YAML", "named by a scenario's `robot` (`robots/*/*.yaml`); `sim/quadruped.h` `sim::RobotConfig`.", walk<sim::RobotConfig>},
     {"gait", "Gait YAML", "named by `locomotion.gaits[].gait` (`configs/gaits/*.yaml`); `app/config/locomotion_config.h` `GaitFile`.",
      walk<GaitFile>},
     {"sweep", "Sweep file", "`quadsim sweep` reads it (`configs/sweeps/*.yaml`, docs/guides/sweeps.md); `app/sweep/sweep.h` `SweepFile`.",

@@ -19,12 +19,6 @@ std::string scalar_text(const YAML::Node& node) {
   return "(null)";
 }
 
-std::string number_text(double x) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general);  // shortest round-trip, %g style
-  return ec == std::errc() ? std::string(buf, end) : std::string("?");
-}
-
 std::string yaml_number(double x) {
   if (std::isnan(x)) return ".nan";
   if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";

@@ -31,9 +31,6 @@ namespace quadsim::config {
 
 std::string scalar_text(const YAML::Node& node);
 
-// A number in shortest round-trip form ("1e-09", "0.001", "1e+17"), for messages.
-std::string number_text(double x);
-
 // Empty when text is valid UTF-8; else what is wrong ("byte 0xff at offset 6").
 std::string utf8_problem(std::string_view text);
 // text with every byte that is not valid UTF-8 written as \xNN, for messages.

@@ -1,62 +1,13 @@
 #include "app/config/run_config.h"
 
 #include <cmath>
-#include <map>
 
 #include "app/config/config_io.h"
 #include "app/config/faults.h"
 
 namespace quadsim::app {
-namespace {
-
-// The accepted form of a robot's nominal section, for messages (robots/laikago/laikago.yaml's values).
-constexpr const char* kNominalForm =
-    "nominal: {body_height_m: 0.42, drop_height_m: 0.48, stand_kp_Nm_per_rad: [220, 220, 220], "
-    "stand_kd_Nms_per_rad: [1, 2, 2]} (the base origin's height above the ground walking and at the drop, m; "
-    "the stand scenario's joint PD gains)";
-// The accepted form of position_limits_rad, for messages.
-constexpr const char* kLimitsForm =
-    "[] (the URDF's limits) or one flat list of 6 numbers, lower and upper for abduction, hip, knee, rad: "
-    "position_limits_rad: [-0.87, 1.05, -1.3, 3.4, -2.16, 0.0]";
-
-// The accepted forms of a robot's motor section, for messages.
-constexpr const char* kMotorForms =
-    "motor: {stall_torque_Nm: [a, h, k], no_load_speed_rps: [a, h, k], torque_limit_Nm: [a, h, k]} or "
-    "motor: {torque_constant_Nm_per_A: kt, resistance_ohm: R, gear_ratio: [a, h, k], bus_voltage_V: V, current_limit_A: I} "
-    "(abduction, hip, knee; coulomb_friction_Nm and viscous_friction_Nms_per_rad optional with either)";
-
-// The motor section as each joint's sim::MotorParams: one complete form of the two, not a mix.
-std::array<sim::MotorParams, kJointsPerLeg> motor_params(const MotorFile& m, const std::string& f) {
-  const bool curve = m.stall_torque_Nm || m.no_load_speed_rps || m.torque_limit_Nm;
-  const bool electrical = m.torque_constant_Nm_per_A || m.resistance_ohm || m.gear_ratio || m.bus_voltage_V || m.current_limit_A;
-  const bool curve_complete = m.stall_torque_Nm && m.no_load_speed_rps && m.torque_limit_Nm;
-  const bool electrical_complete =
-      m.torque_constant_Nm_per_A && m.resistance_ohm && m.gear_ratio && m.bus_voltage_V && m.current_limit_A;
-  if (curve == electrical || (curve && !curve_complete) || (electrical && !electrical_complete))
-    throw input_error(f, "motor", std::string(curve && electrical ? "mixes the two forms" : "is incomplete") +
-                                      "; expected " + kMotorForms);
-  std::array<sim::MotorParams, kJointsPerLeg> out{};
-  for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
-    const int i = static_cast<int>(k);
-    sim::MotorParams& p = out[k];
-    if (curve) {
-      p.stall_torque_Nm = (*m.stall_torque_Nm)[i];
-      p.no_load_speed_rps = (*m.no_load_speed_rps)[i];
-      p.torque_limit_Nm = (*m.torque_limit_Nm)[i];
-    } else {
-      p = sim::motor_from_electrical(*m.torque_constant_Nm_per_A, *m.resistance_ohm, (*m.gear_ratio)[i], *m.bus_voltage_V,
-                                     *m.current_limit_A);
-    }
-    p.coulomb_friction_Nm = m.coulomb_friction_Nm[i];
-    p.viscous_friction_Nms_per_rad = m.viscous_friction_Nms_per_rad[i];
-  }
-  return out;
-}
-
-}  // namespace
 
 sim::RobotConfig load_robot(const std::filesystem::path& file) {
-  RobotFile rf;
   const std::string f = file.string();
   const YAML::Node root = config::load_yaml(file);
   // The nested form a reader might guess, refused with the accepted one (the generic message names a number).
@@ -64,81 +15,17 @@ sim::RobotConfig load_robot(const std::filesystem::path& file) {
     if (const YAML::Node lim = root["position_limits_rad"]; lim && lim.IsSequence())
       for (const YAML::Node& item : lim)
         if (!item.IsScalar())
-          throw input_error(f, "position_limits_rad", "value " + config::flow_text(lim) + ", expected " + kLimitsForm);
-  config::ConfigReader::read_file(file, rf, root);
-  if (rf.urdf.path.empty())
+          throw input_error(f, "position_limits_rad",
+                            "value " + config::flow_text(lim) + ", expected " + sim::kPositionLimitsForm);
+  sim::RobotConfig rc;
+  config::ConfigReader::read_file(file, rc, root);
+  rc.source = std::filesystem::absolute(file);
+  if (rc.urdf.path.empty())
     throw input_error(f, "urdf", "missing; expected the path of the robot's URDF, relative to this file: urdf: robot.urdf");
   std::error_code ec;  // a name too long for the file system is not found, not an exception
-  if (!std::filesystem::is_regular_file(rf.urdf.path, ec))
-    throw input_error(f, "urdf", "file '" + rf.urdf.path.string() + "' not found");
-  if (rf.position_limits_rad.size() != 0 && rf.position_limits_rad.size() != 2 * kJointsPerLeg)
-    throw input_error(f, "position_limits_rad", "value " + config::flow_text(root["position_limits_rad"]) + " (" +
-                                                    std::to_string(rf.position_limits_rad.size()) + " numbers), expected " +
-                                                    kLimitsForm);
-
-  sim::RobotConfig rc;
-  rc.source = std::filesystem::absolute(file);
-  rc.urdf = rf.urdf.path;
-  rc.base_link = rf.base_link;
-  const PerLeg<const LegNamesConfig*> legs = {&rf.legs.FR, &rf.legs.FL, &rf.legs.RR, &rf.legs.RL};
-  // Each joint and each foot belongs to one leg: a name seen twice is a copy-paste slip.
-  std::map<std::string, std::string> owner;  // joint or foot name -> the key that named it first
-  const auto claim = [&](const std::string& what, const std::string& name_, const std::string& key) {
-    const auto [it, fresh] = owner.emplace(name_, key);
-    if (!fresh)
-      throw input_error(f, key, what + " '" + name_ + "' is also " + it->second + "; expected each leg's own joints and foot");
-  };
-  for (Leg leg : kAllLegs) {
-    const LegNamesConfig& ln = *legs[index(leg)];
-    const std::string key = "legs." + std::string(name(leg));
-    // The accepted form of this leg's entry, for messages.
-    const std::string l(name(leg));
-    const std::string form = l + ": {joints: [" + l + "_abduction, " + l + "_hip, " + l + "_knee], foot: " + l +
-                             "_toe} (the URDF's names)";
-    if (ln.joints.size() != kJointsPerLeg) {
-      std::string given;
-      for (const std::string& j : ln.joints) given += (given.empty() ? "" : ", ") + j;
-      throw input_error(f, key + ".joints", "value [" + given + "] has " + std::to_string(ln.joints.size()) +
-                                                " names; expected 3, abduction, hip, knee: " + form);
-    }
-    if (ln.foot.empty()) throw input_error(f, key + ".foot", "missing; expected the foot link's name: " + form);
-    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
-      claim("joint", ln.joints[k], key + ".joints[" + std::to_string(k) + "]");
-      rc.legs[index(leg)].joints[k] = ln.joints[k];
-    }
-    claim("foot link", ln.foot, key + ".foot");
-    rc.legs[index(leg)].foot = ln.foot;
-  }
-  rc.standing_pose_rad = rf.standing_pose_rad;
-  rc.torque_limit_Nm = rf.torque_limit_Nm;
-  rc.velocity_limit_rps = rf.velocity_limit_rps;
-  if (!rf.position_limits_rad.empty()) {
-    std::array<std::array<double, 2>, kJointsPerLeg> lim{};
-    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
-      lim[k] = {rf.position_limits_rad[2 * k], rf.position_limits_rad[2 * k + 1]};
-      if (!(lim[k][0] < lim[k][1]))
-        throw input_error(f, "position_limits_rad[" + std::to_string(2 * k) + "]",
-                          "lower " + config::number_text(lim[k][0]) + ", upper " + config::number_text(lim[k][1]) +
-                              "; expected lower < upper (" + kLimitsForm + ")");
-    }
-    rc.position_limits_rad = lim;
-  }
-  rc.foot_radius_m = rf.foot_radius_m;
-  rc.leg_axis_tolerance = rf.leg_axis_tolerance;
-  // Every figure of nominal: another robot's would walk this one at the wrong height (issue 22).
-  const NominalFile& n = rf.nominal;
-  std::string missing;
-  for (const auto& [key, given] : {std::pair{"body_height_m", n.body_height_m.has_value()},
-                                   std::pair{"drop_height_m", n.drop_height_m.has_value()},
-                                   std::pair{"stand_kp_Nm_per_rad", n.stand_kp_Nm_per_rad.has_value()},
-                                   std::pair{"stand_kd_Nms_per_rad", n.stand_kd_Nms_per_rad.has_value()}})
-    if (!given) missing += std::string(missing.empty() ? "" : ", ") + key;
-  if (!missing.empty())
-    throw input_error(f, "nominal", "missing " + missing + "; expected " + kNominalForm);
-  rc.nominal = {*n.body_height_m, *n.drop_height_m, *n.stand_kp_Nm_per_rad, *n.stand_kd_Nms_per_rad};
-  rc.contact = {rf.contact.friction, rf.contact.stiffness_N_per_m, rf.contact.damping_Ns_per_m,
-                rf.contact.spinning_friction};
-  if (rf.motor) rc.motor = motor_params(*rf.motor, f);
+  if (!std::filesystem::is_regular_file(rc.urdf.path, ec))
+    throw input_error(f, "urdf", "file '" + rc.urdf.path.string() + "' not found");
+  rc.check();
   return rc;
 }
 
@@ -315,25 +202,32 @@ RunConfig read_run_config(YAML::Node root, const std::filesystem::path& file, co
   }
   RunConfig rc;
   config::ConfigReader::read_file(file, rc, root, &overridden);
-  // Cross-field problems name the command line when --set wrote the key.
-  const auto blame = [&](const std::string& key) {
-    return config::overridden_by(key, overridden) ? std::string(config::kCommandLine) : file.string();
-  };
-  const auto where = [&](const std::string& key) { return config::overridden_by(key, overridden) ? "--set " + key : key; };
-  // The single-leg swing experiment has no quadruped (its leg is in swing_leg).
-  if (rc.scenario != ScenarioKind::kSwingLeg && rc.robot.path.empty())
-    throw input_error(file.string(), "robot", "missing; expected the robot YAML's path");
-  if (rc.log.rate_hz * rc.physics.dt_s > 1.0 + 1e-12)
-    throw input_error(blame("log.rate_hz"), where("log.rate_hz"), "faster than the physics step; expected <= 1 / physics.dt_s");
-  for (const auto& [key, px] : {std::pair{"video.width", rc.video.width}, std::pair{"video.height", rc.video.height}})
-    if (px % 2 != 0)
-      throw input_error(blame(key), where(key), "value " + std::to_string(px) + " is odd; expected an even number (H.264 yuv420p)");
-  step_count(rc.duration_s, rc.physics.dt_s, blame("duration_s"), where("duration_s"));
-  check_sensing(rc, blame, where);
-  check_faults_and_actuators(rc, blame, where);
+  rc.source = file;
+  rc.overridden = std::move(overridden);
+  rc.check();
   return rc;
 }
 
 }  // namespace
+
+void RunConfig::check() const {
+  // Cross-field problems name the command line when --set wrote the key.
+  const auto blame = [&](const std::string& key) {
+    if (config::overridden_by(key, overridden)) return std::string(config::kCommandLine);
+    return source.empty() ? std::string("(run config)") : source.string();
+  };
+  const auto where = [&](const std::string& key) { return config::overridden_by(key, overridden) ? "--set " + key : key; };
+  // The single-leg swing experiment has no quadruped (its leg is in swing_leg).
+  if (scenario != ScenarioKind::kSwingLeg && robot.path.empty())
+    throw input_error(blame("robot"), where("robot"), "missing; expected the robot YAML's path");
+  if (log.rate_hz * physics.dt_s > 1.0 + 1e-12)
+    throw input_error(blame("log.rate_hz"), where("log.rate_hz"), "faster than the physics step; expected <= 1 / physics.dt_s");
+  for (const auto& [key, px] : {std::pair{"video.width", video.width}, std::pair{"video.height", video.height}})
+    if (px % 2 != 0)
+      throw input_error(blame(key), where(key), "value " + std::to_string(px) + " is odd; expected an even number (H.264 yuv420p)");
+  step_count(duration_s, physics.dt_s, blame("duration_s"), where("duration_s"));
+  check_sensing(*this, blame, where);
+  check_faults_and_actuators(*this, blame, where);
+}
 
 }  // namespace quadsim::app

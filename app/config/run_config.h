@@ -24,114 +24,8 @@ using config::non_negative;
 using config::positive;
 
 // ---- robot YAML ----
-// Beyond the fields' ranges, load_robot checks that no joint or foot link is
-// named by two legs (or twice by one); sim::Quadruped checks the names against the URDF.
-struct LegNamesConfig {
-  std::vector<std::string> joints;  // abduction, hip, knee
-  std::string foot;
-  template <class V> void visit(V& v) {
-    v("joints", joints, "the leg's URDF joints: abduction, hip, knee");
-    v("foot", foot, "the URDF link whose origin is the foot point");
-  }
-};
-
-struct LegsConfig {
-  LegNamesConfig FR, FL, RR, RL;
-  template <class V> void visit(V& v) {
-    v("FR", FR, "front right leg");
-    v("FL", FL, "front left leg");
-    v("RR", RR, "rear right leg");
-    v("RL", RL, "rear left leg");
-  }
-};
-
-struct ContactConfig {
-  double friction = 1.0;
-  double stiffness_N_per_m = 0.0;  // 0: rigid contact
-  double damping_Ns_per_m = 0.0;
-  double spinning_friction = 0.0;
-  template <class V> void visit(V& v) {
-    v("friction", friction, non_negative(), "friction coefficient of the feet");
-    v("stiffness_N_per_m", stiffness_N_per_m, non_negative(), "contact stiffness of the feet; 0: rigid contact");
-    v("damping_Ns_per_m", damping_Ns_per_m, non_negative(), "contact damping of the feet (with a stiffness)");
-    v("spinning_friction", spinning_friction, non_negative(), "torsional friction of the feet");
-  }
-};
-
-// The robot's motors (sim::MotorParams per joint: abduction, hip, knee), from
-// a data sheet: either the curve's ends (stall_torque_Nm, no_load_speed_rps)
-// or the electrical figures (torque_constant_Nm_per_A, resistance_ohm,
-// gear_ratio, bus_voltage_V, current_limit_A); load_robot refuses a mix.
-struct MotorFile {
-  std::optional<Vec3> stall_torque_Nm;
-  std::optional<Vec3> no_load_speed_rps;
-  std::optional<Vec3> torque_limit_Nm;  // the current limit at the joint; with the curve's ends
-  std::optional<double> torque_constant_Nm_per_A;
-  std::optional<double> resistance_ohm;
-  std::optional<Vec3> gear_ratio;
-  std::optional<double> bus_voltage_V;
-  std::optional<double> current_limit_A;
-  Vec3 coulomb_friction_Nm = Vec3::Zero();
-  Vec3 viscous_friction_Nms_per_rad = Vec3::Zero();
-  template <class V> void visit(V& v) {
-    v("stall_torque_Nm", stall_torque_Nm, positive(), "torque at zero speed, per joint (with no_load_speed_rps: the curve's ends)");
-    v("no_load_speed_rps", no_load_speed_rps, positive(), "joint speed at zero torque, per joint");
-    v("torque_limit_Nm", torque_limit_Nm, positive(), "the current limit as a joint torque, per joint (with the curve's ends)");
-    v("torque_constant_Nm_per_A", torque_constant_Nm_per_A, positive(), "motor torque per ampere (electrical figures)");
-    v("resistance_ohm", resistance_ohm, positive(), "winding resistance (electrical figures)");
-    v("gear_ratio", gear_ratio, positive(), "gearbox ratio, per joint (electrical figures)");
-    v("bus_voltage_V", bus_voltage_V, positive(), "supply voltage (electrical figures)");
-    v("current_limit_A", current_limit_A, positive(), "drive current limit (electrical figures)");
-    v("coulomb_friction_Nm", coulomb_friction_Nm, non_negative(), "gearbox Coulomb friction at the joint, per joint");
-    v("viscous_friction_Nms_per_rad", viscous_friction_Nms_per_rad, non_negative(), "gearbox viscous friction at the joint, per joint");
-  }
-};
-
-// The robot's operating figures (sim::RobotConfig::Nominal), all required:
-// load_robot names any that is missing rather than lend another robot's.
-struct NominalFile {
-  std::optional<double> body_height_m;
-  std::optional<double> drop_height_m;
-  std::optional<Vec3> stand_kp_Nm_per_rad;
-  std::optional<Vec3> stand_kd_Nms_per_rad;
-  template <class V> void visit(V& v) {
-    v("body_height_m", body_height_m, between(0.05, 2.0), "standing base height, the locomotion default (required)");
-    v("drop_height_m", drop_height_m, between(0.05, 5.0), "base height a run starts from (required)");
-    v("stand_kp_Nm_per_rad", stand_kp_Nm_per_rad, non_negative(), "stand controller stiffness per joint (required)");
-    v("stand_kd_Nms_per_rad", stand_kd_Nms_per_rad, non_negative(), "stand controller damping per joint (required)");
-  }
-};
-
-struct RobotFile {
-  FilePath urdf;
-  std::string base_link;
-  LegsConfig legs;
-  Vec3 standing_pose_rad = Vec3::Zero();
-  Vec3 torque_limit_Nm = Vec3::Constant(100.0);
-  Vec3 velocity_limit_rps = Vec3::Constant(100.0);
-  std::vector<double> position_limits_rad;  // empty, or lower/upper for abduction, hip, knee
-  double foot_radius_m = 0.0;
-  ContactConfig contact;
-  double leg_axis_tolerance = kLegAxisTolerance;
-  NominalFile nominal;
-  std::optional<MotorFile> motor;
-  template <class V> void visit(V& v) {
-    v("urdf", urdf, "the robot's URDF (required)");
-    v("base_link", base_link, "the URDF link of the base (trunk)");
-    v("legs", legs, "each leg's joints and foot link, named in the URDF");
-    v("standing_pose_rad", standing_pose_rad, "standing joint angles: abduction, hip, knee");
-    v("torque_limit_Nm", torque_limit_Nm, positive(), "joint torque limit per joint (ideal actuators)");
-    v("velocity_limit_rps", velocity_limit_rps, positive(), "joint speed limit per joint (ideal actuators)");
-    v("position_limits_rad", position_limits_rad, "empty, or lower and upper angle of abduction, hip, knee (6 numbers)");
-    v("foot_radius_m", foot_radius_m, non_negative(), "foot sphere radius, for the ground height of a foot");
-    v("contact", contact, "the feet's contact with the ground");
-    v("leg_axis_tolerance", leg_axis_tolerance, between(0.0, 1e-3), "how far the URDF's joint axes may be from the leg model's");
-    v("nominal", nominal, "the robot's operating figures");
-    v("motor", motor, "the motors' data sheet, for actuators.model motor; unset: none");
-  }
-};
-
-// Reads and checks a robot YAML (throws InputError).
+// Reads a robot YAML into sim::RobotConfig (its visit() lists the keys), checks
+// that the URDF exists and RobotConfig::check() (throws InputError).
 sim::RobotConfig load_robot(const std::filesystem::path& file);
 
 // ---- scenario YAML ----
@@ -139,17 +33,6 @@ sim::RobotConfig load_robot(const std::filesystem::path& file);
 enum class ScenarioKind { kStand, kLocomotion, kSwingLeg };
 inline const config::Names<ScenarioKind> kScenarioNames{
     {{ScenarioKind::kStand, "stand"}, {ScenarioKind::kLocomotion, "locomotion"}, {ScenarioKind::kSwingLeg, "swing_leg"}}};
-
-struct PhysicsConfig {
-  double dt_s = 0.001;
-  int solver_iterations = 30;
-  bool feet_only_collision = false;
-  template <class V> void visit(V& v) {
-    v("dt_s", dt_s, between(1e-5, 0.01), "physics time step");
-    v("solver_iterations", solver_iterations, config::at_least(1), "Bullet constraint solver iterations per step");
-    v("feet_only_collision", feet_only_collision, "only the feet collide with the ground");
-  }
-};
 
 struct InitialConfig {
   std::optional<double> base_height_m;  // drop height of the base origin; unset: the robot's nominal.drop_height_m
@@ -196,7 +79,7 @@ struct RunConfig {
   ScenarioKind scenario = ScenarioKind::kStand;
   double duration_s = 10.0;
   unsigned seed = 0;
-  PhysicsConfig physics;
+  sim::PhysicsSettings physics;
   InitialConfig initial;
   StandConfig stand;
   LogConfig log;
@@ -230,6 +113,20 @@ struct RunConfig {
     v("actuators", actuators, "stand, locomotion: between the command and the joints");
     v("faults", faults, "stand, locomotion: motor, encoder, IMU and contact faults over time");
   }
+
+  // Where the config came from, for messages (not keys): the file (or the label
+  // of YAML text), and the key paths --set wrote, whose problems name the command line.
+  std::filesystem::path source;
+  std::vector<std::string> overridden;
+
+  // Throws InputError, one line naming file, key, value and what was expected,
+  // unless the rules across fields hold: a robot unless swing_leg; log.rate_hz at
+  // most the physics rate; an even video size; duration_s at least one physics
+  // step; the estimation noise only with noisy_truth and the contact hysteresis
+  // in order; faults that fit their targets and the robot; actuators that fit
+  // the physics step and the robot (loading the robot YAML if a rule needs it).
+  // load_run_config and app::prepare (every run, validate and Simulation) call it.
+  void check() const;
 };
 
 // Throws InputError "<where>: <key>: ..." unless path, and its absolute form

@@ -25,7 +25,8 @@ bool active(const PushConfig& p, double t) { return t >= p.t_s - kTimeEpsilon_s 
 
 PerLeg<std::array<std::string, kJointsPerLeg>> joint_names(const sim::RobotConfig& robot) {
   PerLeg<std::array<std::string, kJointsPerLeg>> names;
-  for (Leg leg : kAllLegs) names[index(leg)] = robot.legs[index(leg)].joints;
+  for (Leg leg : kAllLegs)
+    std::copy_n(robot.legs[index(leg)].joints.begin(), kJointsPerLeg, names[index(leg)].begin());  // 3, by RobotConfig::check
   return names;
 }
 
@@ -50,7 +51,7 @@ QuadrupedPlant::QuadrupedPlant(sim::Quadruped& quadruped, std::vector<PushConfig
   if (actuators_.loop_rate_hz) loop_period_steps_ = std::max(1L, std::lround(1.0 / (*actuators_.loop_rate_hz * dt)));
   if (actuators_.model == ActuatorModel::kMotor) {
     // check_faults_and_actuators has made sure the robot has its motors' figures.
-    motors_ = *quadruped_.config().motor;
+    motors_ = quadruped_.config().motor->joint_motors();
     if (actuators_.torque_limit_Nm)
       for (std::size_t k = 0; k < kJointsPerLeg; ++k) motors_[k].torque_limit_Nm = (*actuators_.torque_limit_Nm)[static_cast<int>(k)];
   }
@@ -258,21 +259,13 @@ Summary QuadrupedPlant::actuators_summary() const {
           {"loop_period_steps", loop_period_steps_}};
 }
 
-sim::PhysicsOptions physics_options(const PhysicsConfig& physics) {
-  sim::PhysicsOptions o;
-  o.dt_s = physics.dt_s;
-  o.solver_iterations = physics.solver_iterations;
-  o.feet_only_collision = physics.feet_only_collision;
-  return o;
-}
-
 std::unique_ptr<sim::Quadruped> load_quadruped(const RunConfig& config, const sim::Terrain& terrain) {
   const sim::RobotConfig robot = load_robot(config.robot.path);
-  const RobotDescription description = sim::load_urdf(robot.urdf);
+  const RobotDescription description = sim::load_urdf(robot.urdf.path);
   if (description.find_link(robot.base_link) != 0)
     throw input_error(robot.source.string(), "base_link",
-                      "'" + robot.base_link + "' is not the root link of " + robot.urdf.string());
-  sim::PhysicsOptions options = physics_options(config.physics);
+                      "'" + robot.base_link + "' is not the root link of " + robot.urdf.path.string());
+  sim::PhysicsOptions options(config.physics);
   options.terrain = terrain;
   return std::make_unique<sim::Quadruped>(description, robot, options);
 }
@@ -282,7 +275,7 @@ void reset_to_start(sim::Quadruped& quadruped, const RunConfig& config, const st
   // controller did not ask for (the Laikago's 0.48 m put its toes 5.8 mm in).
   constexpr double kStartPenetrationTolerance_m = 1e-6;
   const sim::RobotConfig& robot = quadruped.config();
-  const double height_m = config.initial.base_height_m.value_or(robot.nominal.drop_height_m);
+  const double height_m = config.initial.base_height_m.value_or(*robot.nominal.drop_height_m);
   const Vec3 start_W(0.0, 0.0, quadruped.physics().terrain_height(0.0, 0.0) + height_m);
   quadruped.reset(start_W, robot.standing_pose_rad);
   double clearance_m = INFINITY;  // lowest toe point above the ground under it

@@ -115,8 +115,6 @@ class QuadrupedPlant {
   std::vector<std::optional<double>> locked_q_;        // the angle a locked fault holds, from its start
 };
 
-sim::PhysicsOptions physics_options(const PhysicsConfig& physics);
-
 // Loads the config's robot YAML and URDF (checking that base_link is the
 // URDF's root) into a simulated quadruped on the given terrain (throws InputError).
 std::unique_ptr<sim::Quadruped> load_quadruped(const RunConfig& config, const sim::Terrain& terrain);

@@ -322,7 +322,7 @@ Timeline timeline(const RunConfig& config, const Summary& summary, const Log& lo
 
 std::string scene_js(const RunConfig& config, const Log& log, const Timeline& tl) {
   const sim::RobotConfig robot = load_robot(config.robot.path);
-  nlohmann::json scene = {{"robot", robot_json(sim::load_urdf(robot.urdf), robot)},
+  nlohmann::json scene = {{"robot", robot_json(sim::load_urdf(robot.urdf.path), robot)},
                           {"terrain", terrain_json(config, log)},
                           {"log_rate_hz", config.log.rate_hz},
                           {"duration_s", config.duration_s}};

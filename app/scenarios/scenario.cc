@@ -5,6 +5,8 @@
 namespace quadsim::app {
 
 std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem::path& config_path) {
+  // The rules across fields, again: a config built or changed in code has not been through load_run_config.
+  config.check();
   for (const auto& [kind, prepare_kind] : kScenarioKinds)
     if (kind == config.scenario) return prepare_kind(config, config_path);
   throw std::logic_error("scenario kind without an entry in kScenarioKinds (app/scenarios/scenario.h)");

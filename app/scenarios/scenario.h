@@ -71,7 +71,7 @@ class Scenario {
   virtual const sim::Quadruped& quadruped() const;
 };
 
-// Throws InputError for any bad input; nothing is written.
+// Throws InputError for any bad input (RunConfig::check() first); nothing is written.
 std::unique_ptr<Scenario> prepare(const RunConfig& config, const std::filesystem::path& config_path);
 
 // The scenario kinds, each in app/scenario_<kind>.cc (app/CMakeLists.txt

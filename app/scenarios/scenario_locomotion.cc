@@ -185,7 +185,7 @@ class LocomotionScenario final : public RobotScenario<LocomotionController, Loco
     return command_segments(config_.locomotion.commands, gaits, config_.duration_s, default_body_height_m());
   }
   double default_body_height_m() const {
-    return config_.locomotion.body_height_m.value_or(quadruped_->config().nominal.body_height_m);
+    return config_.locomotion.body_height_m.value_or(*quadruped_->config().nominal.body_height_m);
   }
 
   std::vector<GaitChange> gaits_;

@@ -60,8 +60,8 @@ class StandScenario final : public RobotScenario<StandController, StandOutput, C
   StandScenario(const RunConfig& config, const std::filesystem::path& config_path)
       : RobotScenario(config, config_path, load_quadruped(config, sim::Terrain{}), {}),
         controller_(quadruped_->config().standing_pose_rad,
-                    StandGains{config.stand.kp_Nm_per_rad.value_or(quadruped_->config().nominal.stand_kp_Nm_per_rad),
-                               config.stand.kd_Nms_per_rad.value_or(quadruped_->config().nominal.stand_kd_Nms_per_rad)}) {
+                    StandGains{config.stand.kp_Nm_per_rad.value_or(*quadruped_->config().nominal.stand_kp_Nm_per_rad),
+                               config.stand.kd_Nms_per_rad.value_or(*quadruped_->config().nominal.stand_kd_Nms_per_rad)}) {
     reset_to_start(*quadruped_, config_, file_);
   }
 
@@ -95,7 +95,7 @@ class StandScenario final : public RobotScenario<StandController, StandOutput, C
     s["max_foot_slide_m"] = evaluator_.max_foot_slide_m;
     s["statistics_from_s"] = config_.evaluation.settle_s;
     s["robot_path"] = robot.source.string();
-    s["urdf_path"] = robot.urdf.string();
+    s["urdf_path"] = robot.urdf.path.string();
     s["state_source"] = plant_.state_source();
     s["controller"] = user_controller_ ? "the user's, for all four legs" : "built-in: joint PD to the standing pose";
     add_actuation(s);

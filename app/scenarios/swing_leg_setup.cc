@@ -157,7 +157,7 @@ SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path
       throw input_error(file, "swing_leg.urdf", "missing; plant bullet needs the leg's URDF (e.g. "
                                                 "robots/thesis_leg/thesis_leg_isotropic.urdf)");
     const RobotDescription description = sim::load_urdf(c.urdf.path);
-    sim::PhysicsOptions o = physics_options(config.physics);
+    sim::PhysicsOptions o(config.physics);
     o.fixed_base = true;
     o.ground = false;
     o.gravity_W = kThesisGravity_0;

@@ -54,8 +54,8 @@ Robot describe_robot(const sim::Quadruped& quadruped) {
       const std::string& joint = config.legs[l].joints[k];
       r.joint_names.push_back(joint);
       const JointDescription& jd = description.joints[description.find_joint(joint)];
-      r.q_min[j] = config.position_limits_rad ? (*config.position_limits_rad)[k][0] : jd.lower_rad;
-      r.q_max[j] = config.position_limits_rad ? (*config.position_limits_rad)[k][1] : jd.upper_rad;
+      r.q_min[j] = config.has_position_limits() ? config.position_limit(k)[0] : jd.lower_rad;
+      r.q_max[j] = config.has_position_limits() ? config.position_limit(k)[1] : jd.upper_rad;
       r.torque_limit[j] = config.torque_limit_Nm[static_cast<int>(k)];
       r.standing_q[j] = config.standing_pose_rad[static_cast<int>(k)];
     }

@@ -68,6 +68,7 @@ TEST_CASE("motor trot: every logged torque is within the motor's curve, and it w
   CHECK(r.summary["vx_mean_mps"].get<double>() == Approx(kCommandedVx_mps).epsilon(kMotorWalkTolerance));
   const sim::RobotConfig robot = app::load_robot(test::source_dir() / "robots/laikago/laikago.yaml");
   REQUIRE(robot.motor);
+  const auto motors = robot.motor->joint_motors();
   const auto log = columns(dir / "log.csv");
   // A 1 kHz log: row k's torque acted over the step from row k-1's state, at row k-1's joint rate.
   std::size_t rows = 0, at_the_curve = 0;
@@ -77,7 +78,7 @@ TEST_CASE("motor trot: every logged torque is within the motor's curve, and it w
       const std::string prefix = std::string(name(leg)) + "_" + joints[j];
       const std::vector<double>& tau = log.at(prefix + "_tau_Nm");
       const std::vector<double>& qd = log.at(prefix + "_qd_rps");
-      const sim::MotorParams& m = (*robot.motor)[j];
+      const sim::MotorParams& m = motors[j];
       for (std::size_t k = 1; k < tau.size(); ++k) {
         const sim::TorqueRange range = sim::winding_torque_range(m, qd[k - 1]);
         const double friction = sim::friction_torque(m, qd[k - 1]);

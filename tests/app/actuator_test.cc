@@ -155,8 +155,9 @@ TEST_CASE("joint faults: limp, locked and torque_factor switch on and off at the
                     " {t_s: 0.005, duration_s: 0.010, joint: FR_hip, type: torque_factor, value: 0.5},"
                     " {t_s: 0.020, duration_s: 0.010, joint: FL_knee, type: locked}]"});
     const bool motor = std::string(model) == "motor";
-    const sim::MotorParams& knee = (*f.quadruped->config().motor)[kKnee];
-    const sim::MotorParams& hip = (*f.quadruped->config().motor)[kHip];
+    const auto motors = f.quadruped->config().motor->joint_motors();
+    const sim::MotorParams& knee = motors[kKnee];
+    const sim::MotorParams& hip = motors[kHip];
     double lock_q = NAN;
     for (long k = 0; k < 40; ++k) {
       const double t = 1e-3 * static_cast<double>(k);

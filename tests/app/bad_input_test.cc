@@ -256,7 +256,7 @@ TEST_CASE("joint without limits: the message shows the flat position_limits_rad 
   const auto build = [&](const std::string& limits) {
     const auto robot = app::load_robot(write(dir, "robot.yaml", laikago_robot_with({{"urdf: " + kLaikagoUrdf, "urdf: " + urdf_file.string()},
                                                                                      {"position_limits_rad: []", limits}})));
-    sim::Quadruped(sim::load_urdf(robot.urdf), robot, sim::PhysicsOptions{});
+    sim::Quadruped(sim::load_urdf(robot.urdf.path), robot, sim::PhysicsOptions{});
   };
   auto msg = input_error_of([&] { build("position_limits_rad: []"); });
   CHECK_THAT(msg, Catch::Contains("position_limits_rad") && Catch::Contains("FR_abduction") &&
@@ -339,4 +339,82 @@ TEST_CASE("robot YAML leg entries: a wrong one is quoted with the accepted form"
                       Catch::Contains("FL: {joints: [FL_abduction, FL_hip, FL_knee], foot: FL_toe}"));
   msg = input_error_of([&] { app::load_robot(write(dir, "nofoot.yaml", laikago_robot_with({{", foot: RR_toe}", "}"}}))); });
   CHECK_THAT(msg, Catch::Contains("legs.RR.foot: missing") && Catch::Contains("RR: {joints: [RR_abduction, RR_hip, RR_knee], foot: RR_toe}"));
+}
+
+// Issue 24.6: the robot file's cross-field rules live in RobotConfig::check(), so a
+// RobotConfig built or changed in code is refused by the Quadruped as its YAML is by load_robot.
+TEST_CASE("a RobotConfig changed in code is refused by sim::Quadruped with load_robot's message", "[bad-input][robot]") {
+  const auto dir = test::scratch_dir("robot_check_in_constructor");
+  struct Case {
+    const char* what;
+    std::pair<std::string, std::string> yaml_edit;  // the same fault, written in the YAML
+    void (*edit)(sim::RobotConfig&);
+  };
+  const Case cases[] = {
+      {"a joint named by two legs", {"[FL_abduction, FL_hip", "[FR_abduction, FL_hip"},
+       [](sim::RobotConfig& r) { r.legs[index(Leg::FL)].joints[0] = "FR_abduction"; }},
+      {"two joint names", {"[RR_abduction, RR_hip, RR_knee]", "[RR_abduction, RR_hip]"},
+       [](sim::RobotConfig& r) { r.legs[index(Leg::RR)].joints.pop_back(); }},
+      {"limits lower above upper", {"position_limits_rad: []", "position_limits_rad: [-0.87, 1.05, 3.4, -1.3, -2.16, 0.0]"},
+       [](sim::RobotConfig& r) { r.position_limits_rad = {-0.87, 1.05, 3.4, -1.3, -2.16, 0.0}; }},
+      {"a missing nominal figure", {"  drop_height_m: 0.486", ""},
+       [](sim::RobotConfig& r) { r.nominal.drop_height_m.reset(); }},
+      {"the motor's two forms mixed", {"  coulomb_friction_Nm:", "  bus_voltage_V: 24.0\n  coulomb_friction_Nm:"},
+       [](sim::RobotConfig& r) { r.motor->bus_voltage_V = 24.0; }},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    const auto file = write(dir, "robot.yaml", laikago_robot_with({}));
+    sim::RobotConfig robot = app::load_robot(file);
+    const RobotDescription description = sim::load_urdf(robot.urdf.path);
+    c.edit(robot);
+    const std::string from_code = input_error_of([&] { sim::Quadruped(description, robot, sim::PhysicsOptions{}); });
+    write(dir, "robot.yaml", laikago_robot_with({c.yaml_edit}));
+    const std::string from_yaml = input_error_of([&] { app::load_robot(file); });
+    CHECK_THAT(from_yaml, Catch::StartsWith(file.string() + ": "));
+    CHECK(from_code == from_yaml);
+  }
+}
+
+// Issue 24.6: the run config's cross-field rules live in RunConfig::check(), which
+// app::prepare (validate, run, every Simulation) calls, not only the YAML loader.
+TEST_CASE("a RunConfig changed in code is refused by app::prepare with load_run_config's message", "[bad-input][config]") {
+  const auto dir = test::scratch_dir("run_check_in_prepare");
+  struct Case {
+    const char* what;
+    std::string yaml;  // the same fault, written in the YAML
+    void (*edit)(app::RunConfig&);
+  };
+  const Case cases[] = {
+      {"log faster than physics", "physics: {dt_s: 0.01}\nlog: {rate_hz: 200}\n",
+       [](app::RunConfig& c) {
+         c.physics.dt_s = 0.01;
+         c.log.rate_hz = 200.0;
+       }},
+      {"odd video width", "video: {width: 641}\n", [](app::RunConfig& c) { c.video.width = 641; }},
+      {"contact hysteresis reversed", "sensors: {contact: {on_threshold_N: 10, off_threshold_N: 20}}\n",
+       [](app::RunConfig& c) {
+         c.sensors.contact.on_threshold_N = 10.0;
+         c.sensors.contact.off_threshold_N = 20.0;
+       }},
+      {"a fault on a joint the robot lacks", "faults: [{t_s: 0, duration_s: 1, joint: FR_elbow, type: limp}]\n",
+       [](app::RunConfig& c) {
+         app::FaultConfig f;
+         f.duration_s = 1.0;
+         f.joint = "FR_elbow";
+         f.type = app::FaultType::kLimp;
+         c.faults.push_back(f);
+       }},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    const auto file = write(dir, "run.yaml", scenario("duration_s: 1\n"));
+    app::RunConfig config = app::load_run_config(file);
+    c.edit(config);
+    const std::string from_code = input_error_of([&] { app::prepare(config, file); });
+    write(dir, "run.yaml", scenario("duration_s: 1\n" + c.yaml));
+    const std::string from_yaml = input_error_of([&] { app::load_run_config(file); });
+    CHECK_THAT(from_yaml, Catch::StartsWith(file.string() + ": "));
+    CHECK(from_code == from_yaml);
+  }
 }

@@ -115,7 +115,7 @@ TEST_CASE("the config reference has every key config.resolved.yaml writes, with 
     return *it;
   };
   const app::ConfigKeyDoc dt = row("physics.dt_s");
-  CHECK(dt.default_value == config::number_text(app::PhysicsConfig{}.dt_s));
+  CHECK(dt.default_value == config::number_text(sim::PhysicsSettings{}.dt_s));
   CHECK(dt.allowed == "[1e-05, 0.01]");
   CHECK(dt.unit == "s");
   CHECK(dt.type == "number");

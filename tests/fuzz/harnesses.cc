@@ -104,10 +104,10 @@ int robot(const std::uint8_t* data, std::size_t size) {
   try {
     // As app/plant/quadruped_plant.cc's load_quadruped, with default physics.
     const sim::RobotConfig robot = app::load_robot(file);
-    const RobotDescription description = sim::load_urdf(robot.urdf);
+    const RobotDescription description = sim::load_urdf(robot.urdf.path);
     if (description.find_link(robot.base_link) != 0) return 0;  // load_quadruped's InputError
     sim::Quadruped quadruped(description, robot, sim::PhysicsOptions{});
-    quadruped.reset(Vec3(0.0, 0.0, robot.nominal.drop_height_m), robot.standing_pose_rad);
+    quadruped.reset(Vec3(0.0, 0.0, *robot.nominal.drop_height_m), robot.standing_pose_rad);
     for (int i = 0; i < kSteps; ++i) {
       quadruped.step(RobotCommand{});
       (void)quadruped.state();

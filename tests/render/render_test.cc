@@ -44,7 +44,7 @@ struct Scene {
   Scene() {
     setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
     const sim::RobotConfig robot = app::load_robot(test::source_dir() / "robots/laikago/laikago.yaml");
-    description = sim::load_urdf(robot.urdf);
+    description = sim::load_urdf(robot.urdf.path);
     sim::Quadruped q(description, robot, sim::PhysicsOptions{});
     q.reset(Vec3(0.0, 0.0, kStandHeight_m), robot.standing_pose_rad);
     poses = render::link_poses(q.physics());

@@ -50,7 +50,7 @@ struct Rig {
   bool limp;
   explicit Rig(bool limp_legs)
       : robot(app::load_robot(test::source_dir() / "robots/laikago/laikago.yaml")),
-        description(sim::load_urdf(robot.urdf)),
+        description(sim::load_urdf(robot.urdf.path)),
         quadruped(description, robot, sim::PhysicsOptions{}),
         controller(robot.standing_pose_rad, StandGains{}),
         limp(limp_legs) {

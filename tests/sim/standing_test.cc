@@ -30,7 +30,7 @@ struct Standing {
   StandController controller;
   explicit Standing(const std::filesystem::path& yaml)
       : robot(app::load_robot(yaml)),
-        description(sim::load_urdf(robot.urdf)),
+        description(sim::load_urdf(robot.urdf.path)),
         quadruped(description, robot, sim::PhysicsOptions{}),
         controller(robot.standing_pose_rad, StandGains{}) {
     quadruped.reset(Vec3(0, 0, kDropHeight_m), robot.standing_pose_rad);

@@ -84,7 +84,7 @@ TEST_CASE("robot YAML limits hold on both models", "[urdf][limits]") {
   for (const auto& yaml : robots) {
     INFO(yaml);
     const sim::RobotConfig robot = app::load_robot(yaml);
-    const auto d = sim::load_urdf(robot.urdf);
+    const auto d = sim::load_urdf(robot.urdf.path);
     sim::PhysicsOptions o;
     o.fixed_base = true;
     o.gravity_W.setZero();
@@ -101,7 +101,7 @@ TEST_CASE("robot YAML limits hold on both models", "[urdf][limits]") {
 TEST_CASE("robot YAML naming a joint the URDF lacks is refused", "[urdf][bad-input]") {
   sim::RobotConfig robot = app::load_robot(test::source_dir() / "robots/laikago/laikago.yaml");
   robot.legs[index(Leg::RL)].joints[2] = "RL_elbow";
-  const auto d = sim::load_urdf(robot.urdf);
+  const auto d = sim::load_urdf(robot.urdf.path);
   try {
     sim::Quadruped q(d, robot, sim::PhysicsOptions{});
     FAIL("expected an InputError");
