@@ -104,7 +104,7 @@ SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path
     s.plant = std::make_unique<AnalyticPlant>(swing_leg_params(c.inertia, ThesisDynamicsModel::kExact), config.physics.dt_s);
   } else {
     const RobotDescription description = sim::load_urdf(c.urdf.path);
-    sim::PhysicsOptions o = physics_options(config.physics);
+    sim::PhysicsOptions o(config.physics);
     o.fixed_base = true;
     o.ground = false;
     o.gravity_W = kThesisGravity_0;
