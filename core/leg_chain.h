@@ -36,8 +36,8 @@ inline RigidBody combine(const RigidBody& a, const RigidBody& b) {
 // One leg of three revolute joints (abduction, hip pitch, knee) at q = 0 in
 // product-of-exponentials form with body-aligned joint frames: every link
 // frame sits at its joint and is parallel to the body frame at q = 0, so every
-// vector below is in body axes. Used by LaikagoLeg (controllers/leg/laikago_leg.h).
-struct LaikagoLegParams {
+// vector below is in body axes. Used by ChainLeg (controllers/leg/chain_leg.h).
+struct LegChainParams {
   Vec3 p_BH = Vec3::Zero();            // abduction joint in the body frame, m
   double abduction_axis_sign = 1.0;    // abduction axis = sign * x (+1 or -1)
   double hip_pitch_axis_sign = 1.0;    // hip-pitch axis = sign * y (+1 or -1)

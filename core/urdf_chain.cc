@@ -89,7 +89,7 @@ double axis_sign(const RobotDescription& d, const std::string& joint, const Vec3
 
 }  // namespace
 
-LaikagoLegParams leg_chain_params(const RobotDescription& d, const std::string& base_link,
+LegChainParams leg_chain_params(const RobotDescription& d, const std::string& base_link,
                                   const std::array<std::string, 3>& joints, const std::string& foot_link,
                                   double axis_tolerance) {
   const int base = require_link(d, base_link);
@@ -128,7 +128,7 @@ LaikagoLegParams leg_chain_params(const RobotDescription& d, const std::string& 
   const std::optional<Isometry> T_L3F = fixed_path(d, above, foot);
   if (!T_L3F) throw error(d, quoted("link", foot_link), "not below " + quoted("joint", joints[2]) + " through fixed joints only");
 
-  LaikagoLegParams p;
+  LegChainParams p;
   p.p_BH = T_BL[0].translation();
   p.p_hip_to_pitch = offset_B[1];
   p.p_pitch_to_knee = offset_B[2];

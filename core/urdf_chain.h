@@ -1,5 +1,5 @@
 // Pure functions over a URDF as plain data (core/robot_description.h): one
-// leg's chain in the form LaikagoLeg takes, and the whole robot as one rigid
+// leg's chain in the form ChainLeg takes, and the whole robot as one rigid
 // body. Frame B is the given base link's frame; everything is in its axes.
 //
 // Both throw InputError "<urdf file>: <joint or link>: <problem>" for bad input.
@@ -16,7 +16,7 @@
 namespace quadsim {
 
 // Largest |a - s e| accepted between a joint axis a at q = 0 (base axes, unit)
-// and the axis s e (s = +-1, e = x or y) that LaikagoLeg can represent.
+// and the axis s e (s = +-1, e = x or y) that ChainLeg can represent.
 inline constexpr double kLegAxisTolerance = 1e-9;
 
 // One leg (abduction, hip pitch, knee joints by name; foot link by name) at
@@ -38,7 +38,7 @@ inline constexpr double kLegAxisTolerance = 1e-9;
 // knee through fixed joints; an axis is off +-x (abduction) or +-y (hip, knee)
 // by more than axis_tolerance; or a moving link (with its fixed children) has
 // no positive mass.
-LaikagoLegParams leg_chain_params(const RobotDescription& d, const std::string& base_link,
+LegChainParams leg_chain_params(const RobotDescription& d, const std::string& base_link,
                                   const std::array<std::string, 3>& joints, const std::string& foot_link,
                                   double axis_tolerance = kLegAxisTolerance);
 

@@ -103,7 +103,7 @@ struct RobotConfig {
 // whole robot as one rigid body. Nothing in it is typed but the YAML.
 struct RobotModel {
   RobotConfig config;
-  PerLeg<LaikagoLegParams> legs{};  // each leg's chain at q = 0, base axes (leg_chain_params)
+  PerLeg<LegChainParams> legs{};  // each leg's chain at q = 0, base axes (leg_chain_params)
   CompositeBody body;               // the whole robot at the standing pose, base frame (composite_body)
   RigidBody trunk;                  // the base link and what is fixed to it, base frame (trunk_body)
 };

@@ -30,7 +30,7 @@ Quat exp_map(const Vec3& phi) {
 Vec3 KalmanEstimator::rolling_velocity_W(Leg leg, const Vec3& q, const Vec3& qd, const Vec3& omega_W) const {
   // The calf's angular velocity: the base's, the abduction's about +-x, and the
   // hip pitch's and knee's about the y axis the abduction has turned.
-  const LaikagoLegParams& p = legs_[index(leg)].params();
+  const LegChainParams& p = legs_[index(leg)].params();
   const double abduction_rad = p.abduction_axis_sign * q.x();
   const Vec3 y_B = Eigen::AngleAxisd(abduction_rad, Vec3::UnitX()) * Vec3::UnitY();
   const Vec3 omega_calf_B = p.abduction_axis_sign * qd.x() * Vec3::UnitX() +
@@ -40,10 +40,10 @@ Vec3 KalmanEstimator::rolling_velocity_W(Leg leg, const Vec3& q, const Vec3& qd,
   return omega_calf_W.cross(Vec3(0.0, 0.0, foot_radius_m_));
 }
 
-KalmanEstimator::KalmanEstimator(const EstimatorConfig& config, const PerLeg<LaikagoLegParams>& legs, double foot_radius_m,
+KalmanEstimator::KalmanEstimator(const EstimatorConfig& config, const PerLeg<LegChainParams>& legs, double foot_radius_m,
                                  double dt_s)
     : config_(config),
-      legs_{LaikagoLeg(legs[0], "FR leg"), LaikagoLeg(legs[1], "FL leg"), LaikagoLeg(legs[2], "RR leg"), LaikagoLeg(legs[3], "RL leg")},
+      legs_{ChainLeg(legs[0], "FR leg"), ChainLeg(legs[1], "FL leg"), ChainLeg(legs[2], "RR leg"), ChainLeg(legs[3], "RL leg")},
       foot_radius_m_(foot_radius_m),
       dt_s_(dt_s) {}
 
@@ -59,7 +59,7 @@ void KalmanEstimator::reset(const RobotState& start, double ground_z_W) {
 }
 
 Vec3 KalmanEstimator::foot_W(Leg leg, const BaseState& base, const Vec3& q) const {
-  const LaikagoLeg& model = legs_[index(leg)];
+  const ChainLeg& model = legs_[index(leg)];
   return base.p_W + base.R_WB * (model.params().p_BH + model.foot_position(q));
 }
 
@@ -112,7 +112,7 @@ void KalmanEstimator::correct(const SensorReadings& r) {
   for (Leg leg : kAllLegs) {
     const LegReading& l = r.legs[index(leg)];
     if (!l.all_valid()) continue;  // an encoder out: this leg says nothing
-    const LaikagoLeg& model = legs_[index(leg)];
+    const ChainLeg& model = legs_[index(leg)];
     const Vec3 r_W = R * (model.params().p_BH + model.foot_position(l.q));
     const int f = foot_offset(leg);
     // The foot relative to the base, from the encoders: p_foot - p = R (p_BH + fk(q)).

@@ -12,7 +12,7 @@
 
 #include "app/config/sensing_config.h"
 #include "app/plant/sensors.h"
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "core/types.h"
 
 namespace quadsim::app {
@@ -25,7 +25,7 @@ class KalmanEstimator {
 
   // legs: each leg's chain (sim::RobotModel::legs); foot_radius_m: the toe
   // sphere's, whose centre the foot states are.
-  KalmanEstimator(const EstimatorConfig& config, const PerLeg<LaikagoLegParams>& legs, double foot_radius_m, double dt_s);
+  KalmanEstimator(const EstimatorConfig& config, const PerLeg<LegChainParams>& legs, double foot_radius_m, double dt_s);
 
   // Starts from a known state (the scenario's start: the base and feet where
   // the run puts them) on ground of height ground_z_W (the flat-ground measurement's).
@@ -39,7 +39,7 @@ class KalmanEstimator {
   Vec3 foot_W(Leg leg, const BaseState& base, const Vec3& q) const;
   const StateVector& x() const { return x_; }
   const StateMatrix& P() const { return P_; }
-  const LaikagoLeg& leg(Leg l) const { return legs_[index(l)]; }
+  const ChainLeg& leg(Leg l) const { return legs_[index(l)]; }
 
  private:
   // The velocity of a planted foot's toe centre as its sphere rolls without
@@ -50,7 +50,7 @@ class KalmanEstimator {
   void correct(const SensorReadings& r);
 
   EstimatorConfig config_;
-  PerLeg<LaikagoLeg> legs_;
+  PerLeg<ChainLeg> legs_;
   double foot_radius_m_;
   double dt_s_;
   double ground_z_W_ = 0.0;

@@ -131,7 +131,7 @@ class LocomotionSchedule {
 class UserSwingLaw final : public SwingLaw {
  public:
   explicit UserSwingLaw(quadsim::SwingController& user) : user_(user) {}
-  Vec3 torque(const LaikagoLeg&, const SwingLawInput& in, const RobotState& state) override {
+  Vec3 torque(const ChainLeg&, const SwingLawInput& in, const RobotState& state) override {
     quadsim::SwingReference r;
     r.position = in.ref.foot.p_0;
     r.velocity = in.ref.foot.v_0;

@@ -12,7 +12,7 @@
 #include "app/run/run_common.h"
 #include "app/scenarios/scenario.h"
 #include "app/simulation/simulation_impl.h"
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "core/input_error.h"
 #include "sim/quadruped.h"
 
@@ -23,7 +23,7 @@ Vector12 Controller::compute(const State&, const MotionCommand&) {
 }
 
 struct RobotLeg::Impl {
-  LaikagoLeg leg;
+  ChainLeg leg;
 };
 
 RobotLeg::RobotLeg(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -59,7 +59,7 @@ Robot describe_robot(const sim::Quadruped& quadruped) {
       r.torque_limit[j] = config.torque_limit_Nm[static_cast<int>(k)];
       r.standing_q[j] = config.standing_pose_rad[static_cast<int>(k)];
     }
-    r.legs.emplace_back(std::make_unique<RobotLeg::Impl>(RobotLeg::Impl{LaikagoLeg(model.legs[l], std::string(name(leg)) + " leg")}));
+    r.legs.emplace_back(std::make_unique<RobotLeg::Impl>(RobotLeg::Impl{ChainLeg(model.legs[l], std::string(name(leg)) + " leg")}));
   }
   r.total_mass = description.total_mass_kg();
   return r;

@@ -41,8 +41,8 @@ LocomotionController::LocomotionController(const LocomotionParams& params, const
     : params_(params),
       robot_(robot),
       scheduler_(initial_gait),
-      legs_{LaikagoLeg(robot.legs[0], "FR leg"), LaikagoLeg(robot.legs[1], "FL leg"), LaikagoLeg(robot.legs[2], "RR leg"),
-            LaikagoLeg(robot.legs[3], "RL leg")},
+      legs_{ChainLeg(robot.legs[0], "FR leg"), ChainLeg(robot.legs[1], "FL leg"), ChainLeg(robot.legs[2], "RR leg"),
+            ChainLeg(robot.legs[3], "RL leg")},
       proposed_swing_(params.swing_gains, robot.torque_limit_Nm) {
   forces_W_.fill(Vec3::Zero());  // Eigen leaves vectors uninitialised; predict() reads these before the first plan
   params_.mpc = mpc_body_params(params, robot);
@@ -104,7 +104,7 @@ BaseState LocomotionController::center_of_mass(const RobotState& state) const {
   Vec3 moment_B = robot_.trunk_com_B * robot_.trunk_mass_kg;
   Vec3 momentum_B = Vec3::Zero();
   for (Leg leg : kAllLegs) {
-    const LaikagoLeg& model = legs_[index(leg)];
+    const ChainLeg& model = legs_[index(leg)];
     const LegState& ls = state.legs[index(leg)];
     const ChainCom c = model.center_of_mass(ls.q);
     mass += c.mass_kg;
@@ -162,7 +162,7 @@ double LocomotionController::plan_lead_s() const {
 
 Vec3 LocomotionController::nominal_foot_W(Leg leg, const Vec3& p_com_W, double yaw) const {
   // Under the hip, out by the thigh's lateral offset.
-  const LaikagoLegParams& p = legs_[index(leg)].params();
+  const LegChainParams& p = legs_[index(leg)].params();
   Vec3 nominal_B = p.p_BH;
   nominal_B.y() += p.p_hip_to_pitch.y() + p.p_pitch_to_knee.y();
   nominal_B.z() = 0.0;
@@ -331,7 +331,7 @@ Vec3 LocomotionController::stance_torque(Leg leg, const RobotState& state) const
   const Vec3 f_H = R.transpose() * forces_W_[index(leg)];
   // The foot pushes on the ground with -f; the joints also hold up the leg's own links,
   // whose weight the single-rigid-body MPC counts in the body (tau = G(q) - J^T f, statics).
-  const LaikagoLeg& model = legs_[index(leg)];
+  const ChainLeg& model = legs_[index(leg)];
   if (!params_.stance_leg_gravity_compensation)
     return -model.jacobian(ls.q).transpose() * f_H - params_.stance_kd_Nms_per_rad.cwiseProduct(ls.qd);
   Vec3 G;
@@ -342,7 +342,7 @@ Vec3 LocomotionController::stance_torque(Leg leg, const RobotState& state) const
 }
 
 Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const FootSample& ref_W, double phase) {
-  const LaikagoLeg& model = legs_[index(leg)];
+  const ChainLeg& model = legs_[index(leg)];
   const LegState& ls = state.legs[index(leg)];
   const Mat3 R = state.base.R_WB.toRotationMatrix();
   const Vec3& w = state.base.omega_W;
@@ -394,7 +394,7 @@ Vec3 LocomotionController::swing_torque(Leg leg, const RobotState& state, const 
   return tau;
 }
 
-Vec3 ProposedSwingLaw::torque(const LaikagoLeg& model, const SwingLawInput& in, const RobotState& state) {
+Vec3 ProposedSwingLaw::torque(const ChainLeg& model, const SwingLawInput& in, const RobotState& state) {
   const LegState& ls = state.legs[index(in.leg)];
   swing::SwingInput law_in;
   law_in.q = ls.q;

@@ -1,7 +1,7 @@
 // The locomotion controller: a gait scheduler switches each leg between the
 // convex MPC in stance (forces mapped to torques through the leg Jacobian)
 // and the thesis's proposed swing law (eqs. 3.4-3.6, corrected) in swing, on
-// the analytic Laikago leg models. Early touch-down and lost contact are
+// the robot's analytic leg models. Early touch-down and lost contact are
 // handled and reported.
 //
 // Per leg, the actual phase follows the schedule except:
@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "controllers/controller.h"
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "controllers/locomotion/contact_phase.h"
 #include "controllers/locomotion/gait.h"
 #include "controllers/locomotion/swing_trajectory.h"
@@ -74,7 +74,7 @@ inline double mpc_mu_for_ground(double mu_ground) { return std::min(kReferenceMp
 // the rigid composite's roll inertia (0.63 vs the trunk's 0.22 kg m^2 on the
 // Laikago) made the standing MPC over-correct and tip over (docs/design/locomotion.md).
 struct LocomotionRobot {
-  PerLeg<LaikagoLegParams> legs{};     // each leg's chain at q = 0, base axes
+  PerLeg<LegChainParams> legs{};     // each leg's chain at q = 0, base axes
   double mass_kg = 0.0;                // the whole robot
   Vec3 com_B = Vec3::Zero();           // its centre of mass at the standing pose, base frame, m
   Mat3 inertia_B = Mat3::Zero();       // the trunk's, about its COM, base axes, kg m^2
@@ -288,14 +288,14 @@ struct SwingLawInput {
 class SwingLaw {
  public:
   virtual ~SwingLaw() = default;
-  virtual Vec3 torque(const LaikagoLeg& model, const SwingLawInput& in, const RobotState& state) = 0;
+  virtual Vec3 torque(const ChainLeg& model, const SwingLawInput& in, const RobotState& state) = 0;
 };
 
 // Eqs. 3.4-3.6 (corrected), with the controller's gains and torque limit.
 class ProposedSwingLaw final : public SwingLaw {
  public:
   ProposedSwingLaw(const swing::ProposedGains& gains, const Vec3& torque_limit_Nm) : gains_(gains), torque_limit_Nm_(torque_limit_Nm) {}
-  Vec3 torque(const LaikagoLeg& model, const SwingLawInput& in, const RobotState& state) override;
+  Vec3 torque(const ChainLeg& model, const SwingLawInput& in, const RobotState& state) override;
   bool near_singular = false;  // of the last torque()
 
  private:
@@ -358,7 +358,7 @@ class LocomotionController {
   LocomotionRobot robot_;
   GaitScheduler scheduler_;
   const Gait* gait_ = nullptr;  // the gait last commanded
-  PerLeg<LaikagoLeg> legs_;
+  PerLeg<ChainLeg> legs_;
   PerLeg<LegControl> control_;
   std::unique_ptr<mpc::ConvexMpc> mpc_;
   ProposedSwingLaw proposed_swing_;

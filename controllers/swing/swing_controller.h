@@ -1,5 +1,5 @@
 // Swing-leg torque laws of the thesis (Sect. 3.2), written once against
-// LegModel so that any leg (the thesis leg, a Laikago leg) can use them.
+// LegModel so that any leg (the thesis leg, a robot's chain leg) can use them.
 //
 // One call computes one leg's joint torques from its joint state, its
 // reference (joint and Cartesian, see circle_reference.h), its model and the

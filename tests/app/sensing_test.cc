@@ -17,11 +17,12 @@
 #include "app/plant/sensors.h"
 #include "app/plant/state_estimator.h"
 #include "closed_loop_run.h"
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "core/input_error.h"
 #include "core/rotation.h"
 #include "input_error_of.h"
 #include "test_paths.h"
+#include "laikago_figures.h"
 
 using namespace quadsim;
 
@@ -101,11 +102,11 @@ TEST_CASE("kalman filter: a constant-velocity body with planted feet and known I
   const Vec3 v_W(0.1, 0.05, 0.0);
   const Vec3 p0_W(0.0, 0.0, 0.42);
   const Vec3 q_stand(0.0, 0.07, -0.59);
-  PerLeg<LaikagoLegParams> params;
+  PerLeg<LegChainParams> params;
   PerLeg<Vec3> feet_W;
   for (Leg leg : kAllLegs) {
     params[index(leg)] = laikago_leg_params(leg);
-    feet_W[index(leg)] = p0_W + params[index(leg)].p_BH + LaikagoLeg(leg).foot_position(q_stand);
+    feet_W[index(leg)] = p0_W + params[index(leg)].p_BH + ChainLeg(laikago_leg_params(leg)).foot_position(q_stand);
   }
   const double ground_z_W = feet_W[0].z();  // foot radius 0: the toe centres are on the ground
   app::EstimatorConfig config;
@@ -117,7 +118,7 @@ TEST_CASE("kalman filter: a constant-velocity body with planted feet and known I
     s.base.p_W = p0_W + v_W * s.time_s;
     s.base.v_W = v_W;
     for (Leg leg : kAllLegs) {
-      const LaikagoLeg model(leg);
+      const ChainLeg model(laikago_leg_params(leg));
       LegState& ls = s.legs[index(leg)];
       ls.q = model.inverse_kinematics(feet_W[index(leg)] - s.base.p_W - model.params().p_BH, KneeBranch::kBackward);
       ls.qd = model.joint_rates_from_foot_velocity(ls.q, -v_W);
@@ -163,7 +164,7 @@ TEST_CASE("kalman filter: a constant-velocity body with planted feet and known I
 TEST_CASE("kalman filter: the attitude filter removes a tilt error at its gain's rate, yaw held by the gyro", "[estimator]") {
   app::EstimatorConfig config;
   config.attitude_gain_per_s = 2.0;
-  PerLeg<LaikagoLegParams> params;
+  PerLeg<LegChainParams> params;
   for (Leg leg : kAllLegs) params[index(leg)] = laikago_leg_params(leg);
   app::KalmanEstimator filter(config, params, 0.0, kDt_s);
   RobotState start;

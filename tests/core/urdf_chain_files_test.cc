@@ -5,11 +5,12 @@
 
 #include <numbers>
 
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "core/input_error.h"
 #include "core/urdf_chain.h"
 #include "sim/urdf.h"
 #include "test_paths.h"
+#include "laikago_figures.h"
 
 namespace quadsim {
 namespace {
@@ -25,7 +26,7 @@ constexpr double kPyBulletOffsetTol_m = 3e-6;
 constexpr double kPyBulletInertiaTol = 2e-7;
 // Masses are read, not computed; COMs move like the offsets (0.16 m lever): 1.2e-6 m.
 constexpr double kPyBulletComTol_m = 2e-6;
-// PyBullet's FR upper leg is diag(0.01, 0.015, 0.007), the model's diag(0.011, 0.016, 0.007) (laikago_leg.h).
+// PyBullet's FR upper leg is diag(0.01, 0.015, 0.007), the model's diag(0.011, 0.016, 0.007) (chain_leg.h).
 constexpr double kFrUpperLegInertiaDifference = 0.001;
 
 std::array<std::string, 3> project_joints(Leg leg) {
@@ -37,8 +38,8 @@ TEST_CASE("core: leg_chain_params of robots/laikago/laikago.urdf equals laikago_
   const RobotDescription d = sim::load_urdf(test::source_dir() / "robots/laikago/laikago.urdf");
   for (Leg leg : kAllLegs) {
     INFO(name(leg));
-    const LaikagoLegParams expected = laikago_leg_params(leg);
-    const LaikagoLegParams p = leg_chain_params(d, "chassis", project_joints(leg), std::string(name(leg)) + "_toe");
+    const LegChainParams expected = laikago_leg_params(leg);
+    const LegChainParams p = leg_chain_params(d, "chassis", project_joints(leg), std::string(name(leg)) + "_toe");
     CHECK(p.p_BH == expected.p_BH);
     CHECK(p.abduction_axis_sign == expected.abduction_axis_sign);
     CHECK(p.hip_pitch_axis_sign == expected.hip_pitch_axis_sign);
@@ -71,8 +72,8 @@ TEST_CASE("core: leg_chain_params of the PyBullet Laikago (rotated frames) gives
     } catch (const InputError& e) {
       CHECK_THAT(e.what(), Catch::Contains("joint '" + joints[0] + "': axis") && Catch::Contains("not +-x within 1e-09"));
     }
-    const LaikagoLegParams p = leg_chain_params(d, "chassis", joints, toes[index(leg)], kPyBulletAxisTol);
-    const LaikagoLegParams expected = laikago_leg_params(leg);
+    const LegChainParams p = leg_chain_params(d, "chassis", joints, toes[index(leg)], kPyBulletAxisTol);
+    const LegChainParams expected = laikago_leg_params(leg);
     CHECK(p.p_BH == expected.p_BH);  // the chassis joint's origin is not rotated
     CHECK(p.abduction_axis_sign == expected.abduction_axis_sign);
     CHECK(p.hip_pitch_axis_sign == expected.hip_pitch_axis_sign);

@@ -101,7 +101,7 @@ void check_same(const RigidBody& a, const RigidBody& b, double tol) {
 
 TEST_CASE("core: leg_chain_params reads a body-aligned leg as written", "[core][urdf_chain]") {
   const RobotDescription d = hand_leg();
-  const LaikagoLegParams p = leg_chain_params(d, "base", kJoints, "toe");
+  const LegChainParams p = leg_chain_params(d, "base", kJoints, "toe");
   CHECK(p.p_BH == Vec3(0.2, -0.08, -0.03));
   CHECK(p.abduction_axis_sign == -1.0);
   CHECK(p.hip_pitch_axis_sign == 1.0);
@@ -120,7 +120,7 @@ TEST_CASE("core: leg_chain_params reads a body-aligned leg as written", "[core][
 
 TEST_CASE("core: leg_chain_params is the same in rotated joint frames", "[core][urdf_chain]") {
   const RobotDescription d = hand_leg();
-  const LaikagoLegParams expected = leg_chain_params(d, "base", kJoints, "toe");
+  const LegChainParams expected = leg_chain_params(d, "base", kJoints, "toe");
   // PyBullet's Laikago turns its leg frames by rpy (pi/2, 0, pi/2); also try arbitrary turns.
   const Mat3 R_pybullet = (Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitZ()) *
                            Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitX())).toRotationMatrix();
@@ -129,7 +129,7 @@ TEST_CASE("core: leg_chain_params is the same in rotated joint frames", "[core][
   const Mat3 I = Mat3::Identity();
   for (const auto& R : {std::vector<Mat3>{I, R_pybullet, R_pybullet, R_pybullet, R_pybullet},
                         std::vector<Mat3>{I, R_a, R_b, R_a.transpose(), R_b}}) {
-    const LaikagoLegParams p = leg_chain_params(rotate_frames(d, R), "base", kJoints, "toe");
+    const LegChainParams p = leg_chain_params(rotate_frames(d, R), "base", kJoints, "toe");
     // Frame B itself stays; only the leg's frames turn.
     CHECK((p.p_BH - expected.p_BH).norm() <= kRotatedFrameTol);
     CHECK((p.p_hip_to_pitch - expected.p_hip_to_pitch).norm() <= kRotatedFrameTol);
@@ -152,7 +152,7 @@ TEST_CASE("core: leg_chain_params passes fixed links between the base and the ab
   JointDescription& abd = d.joints[d.find_joint("abd")];
   abd.parent_link = d.find_link("mount");
   abd.T_PJ = at(Vec3(0.15, -0.08, -0.03));
-  const LaikagoLegParams p = leg_chain_params(d, "base", kJoints, "toe");
+  const LegChainParams p = leg_chain_params(d, "base", kJoints, "toe");
   CHECK(p.p_BH == Vec3(0.2, -0.08, -0.03));
   // A movable mount breaks the rule.
   d.joints[d.find_joint("mount_joint")].type = Type::kRevolute;

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "tests/leg/leg_fixtures.h"
+#include "laikago_figures.h"
 
 namespace quadsim::test {
 namespace {
@@ -62,7 +63,7 @@ TEST_CASE("leg: M' - 2C is skew-symmetric along trajectories", "[leg][dynamics]"
 TEST_CASE("leg: Analytic dM/dq of the rigid chain matches finite differences", "[leg][dynamics]") {
   std::mt19937 rng(13);
   for (Leg leg : kAllLegs) {
-    const LaikagoLeg model(leg);
+    const ChainLeg model(laikago_leg_params(leg));
     for (int n = 0; n < 30; ++n) {
       const Vec3 q = random_vector(rng, std::numbers::pi);
       const auto dM = chain_mass_matrix_derivatives(model.chain(), chain_frames(model.chain(), q));
@@ -98,7 +99,7 @@ TEST_CASE("leg: The Laikago mass matrix holds the full rigid-body kinetic energy
   // Independent of the link Jacobians: velocities of the link poses by differencing.
   std::mt19937 rng(15);
   for (Leg leg : kAllLegs) {
-    const LaikagoLeg model(leg);
+    const ChainLeg model(laikago_leg_params(leg));
     const ChainGeometry& chain = model.chain();
     for (int n = 0; n < 30; ++n) {
       const Vec3 q = random_vector(rng, std::numbers::pi);
@@ -154,7 +155,7 @@ TEST_CASE("leg: The unforced model conserves energy under RK4 at 1 kHz for 10 s"
   // Measured worst relative drift of any leg is below 1e-8 (docs/design/legs.md); bound with two decades of margin.
   constexpr double kMaxRelativeDrift = 1e-6;
   for (const LegCase& c : all_leg_cases()) {
-    const bool laikago = dynamic_cast<const LaikagoLeg*>(c.model.get()) != nullptr;
+    const bool laikago = dynamic_cast<const ChainLeg*>(c.model.get()) != nullptr;
     State s{laikago ? Vec3(0.3, 0.4, -1.2) : Vec3(0.3, 0.5, 1.0), Vec3(2.0, -3.0, 4.0)};
     const auto energy = [&](const State& x) {
       return c.model->kinetic_energy(x.q, x.qd) + c.model->potential_energy(x.q, kThesisGravity_0);
@@ -187,7 +188,7 @@ constexpr double kNewtonEulerRelTol = 1e-13;
 // A chain with full (non-diagonal) inertia tensors and offsets on every axis,
 // so that no term of C q' vanishes by symmetry.
 ChainGeometry skewed_chain(std::mt19937& rng) {
-  ChainGeometry g = LaikagoLeg(Leg::FR).chain();
+  ChainGeometry g = ChainLeg(laikago_leg_params(Leg::FR)).chain();
   for (RigidBody& b : g.links) {
     const Mat3 R = Eigen::AngleAxisd(1.0, random_vector(rng, 1.0).normalized()).toRotationMatrix();
     b.inertia = R * b.inertia * R.transpose();
@@ -202,7 +203,7 @@ ChainGeometry skewed_chain(std::mt19937& rng) {
 TEST_CASE("leg: Newton-Euler C q' equals the Christoffel C q' on every chain", "[leg][dynamics]") {
   std::mt19937 rng(31);
   std::vector<std::pair<std::string, ChainGeometry>> chains;
-  for (Leg leg : kAllLegs) chains.emplace_back("Laikago " + std::string(name(leg)), LaikagoLeg(leg).chain());
+  for (Leg leg : kAllLegs) chains.emplace_back("Laikago " + std::string(name(leg)), ChainLeg(laikago_leg_params(leg)).chain());
   for (int n = 0; n < 3; ++n) chains.emplace_back("skewed " + std::to_string(n), skewed_chain(rng));
   for (const auto& [chain_name, g] : chains) {
     for (int n = 0; n < 50; ++n) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tests/leg/leg_fixtures.h"
+#include "laikago_figures.h"
 
 namespace quadsim::test {
 namespace {
@@ -33,7 +34,7 @@ bool knee_trails(const LegModel& leg, const Vec3& q, const Vec3& lateral_0) {
 // +q1 about +x for the thesis leg and the Laikago's left legs, -q1 for its right legs.
 Vec3 lateral_axis(const LegCase& c, const Vec3& q) {
   double sign = 1.0;
-  if (const auto* laikago = dynamic_cast<const LaikagoLeg*>(c.model.get()))
+  if (const auto* laikago = dynamic_cast<const ChainLeg*>(c.model.get()))
     sign = laikago->params().abduction_axis_sign;
   return Vec3(0.0, std::cos(sign * q[0]), std::sin(sign * q[0]));
 }
@@ -105,7 +106,7 @@ TEST_CASE("leg: IK throws UnreachableError naming the target and the reach", "[l
   }
   // The Laikago foot cannot come closer to the abduction axis than its lateral offset.
   for (Leg leg : kAllLegs) {
-    const LaikagoLeg model(leg);
+    const ChainLeg model(laikago_leg_params(leg));
     CHECK_THROWS_AS(model.inverse_kinematics(Vec3(0.0, 0.0, -0.02), KneeBranch::kBackward), UnreachableError);
   }
 }
@@ -171,14 +172,14 @@ TEST_CASE("leg: Thesis closed forms equal the general rigid chain", "[leg][kinem
 
 TEST_CASE("leg: Laikago geometry: zero pose, outward abduction, mirrored legs", "[leg][kinematics]") {
   // At q = 0: hip-pitch offset, then the knee offset, then the toe, all in body axes.
-  const LaikagoLeg fr(Leg::FR);
+  const ChainLeg fr(laikago_leg_params(Leg::FR));
   const Vec3 expected_fr(-0.1422 - 0.022, -0.053565 + 0.02069, -0.20833 - 0.25);
   CHECK((fr.foot_position(Vec3::Zero()) - expected_fr).norm() < kSameFormulaTol);
   CHECK((fr.params().p_BH - Vec3(0.199095, -0.0817145, -0.03)).norm() == 0.0);
-  CHECK((LaikagoLeg(Leg::RL).params().p_BH - Vec3(-0.238195, 0.0817145, -0.03)).norm() == 0.0);
+  CHECK((ChainLeg(laikago_leg_params(Leg::RL)).params().p_BH - Vec3(-0.238195, 0.0817145, -0.03)).norm() == 0.0);
 
   for (Leg leg : kAllLegs) {
-    const LaikagoLeg model(leg);
+    const ChainLeg model(laikago_leg_params(leg));
     const double outward = side_sign(leg);
     INFO(name(leg));
     CHECK(outward * (model.foot_position(Vec3(0.2, 0.0, -1.0)).y() - model.foot_position(Vec3(0.0, 0.0, -1.0)).y()) > 0.0);
@@ -191,11 +192,11 @@ TEST_CASE("leg: Laikago geometry: zero pose, outward abduction, mirrored legs", 
   std::mt19937 rng(6);
   for (Leg right : {Leg::FR, Leg::RR}) {
     const Leg left = right == Leg::FR ? Leg::FL : Leg::RL;
-    LaikagoLegParams p_left = laikago_leg_params(left);
-    const LaikagoLegParams p_right = laikago_leg_params(right);
+    LegChainParams p_left = laikago_leg_params(left);
+    const LegChainParams p_right = laikago_leg_params(right);
     p_left.p_hip_to_pitch.y() = -p_right.p_hip_to_pitch.y();
     p_left.upper_leg.inertia = p_right.upper_leg.inertia;
-    const LaikagoLeg model_left(p_left), model_right(p_right);
+    const ChainLeg model_left(p_left), model_right(p_right);
     const Mat3 mirror = Vec3(1.0, -1.0, 1.0).asDiagonal();
     for (int n = 0; n < 20; ++n) {
       const Vec3 q = random_vector(rng, 2.0);
@@ -206,12 +207,12 @@ TEST_CASE("leg: Laikago geometry: zero pose, outward abduction, mirrored legs", 
 }
 
 TEST_CASE("leg: Invalid leg parameters are rejected with the field and value", "[leg][kinematics]") {
-  LaikagoLegParams p = laikago_leg_params(Leg::FL);
+  LegChainParams p = laikago_leg_params(Leg::FL);
   p.knee_axis_sign = 0.5;
-  CHECK_THROWS_WITH(LaikagoLeg(p), Catch::Contains("knee_axis_sign = 0.5"));
+  CHECK_THROWS_WITH(ChainLeg(p), Catch::Contains("knee_axis_sign = 0.5"));
   p = laikago_leg_params(Leg::FL);
   p.upper_leg.mass = -1.0;
-  CHECK_THROWS_WITH(LaikagoLeg(p), Catch::Contains("upper_leg.mass = -1"));
+  CHECK_THROWS_WITH(ChainLeg(p), Catch::Contains("upper_leg.mass = -1"));
   ThesisLegParams t;
   t.L2 = 0.0;
   CHECK_THROWS_WITH(ThesisLeg(t), Catch::Contains("L2 = 0"));

@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "controllers/leg/thesis_leg.h"
+#include "laikago_figures.h"
 
 namespace quadsim::test {
 
@@ -37,14 +38,14 @@ inline std::vector<LegCase> all_leg_cases() {
                    thesis_q2, {0.2, 2.6}, {-2.6, -0.2}});
   for (Leg leg : kAllLegs) {
     // Backward branch: q3 in (-2.63, 0.51); the joint range is [-2.164, 0].
-    cases.push_back({"Laikago " + std::string(name(leg)), std::make_unique<LaikagoLeg>(leg), {-0.8, 0.9},
+    cases.push_back({"Laikago " + std::string(name(leg)), std::make_unique<ChainLeg>(laikago_leg_params(leg)), {-0.8, 0.9},
                      {-1.2, 2.0}, {-2.1, 0.3}, {0.8, 2.6}});
   }
   // Mirrored joint senses (a description with pitch and knee about -y): the same leg with q2, q3 negated.
-  LaikagoLegParams flipped = laikago_leg_params(Leg::FR);
+  LegChainParams flipped = laikago_leg_params(Leg::FR);
   flipped.hip_pitch_axis_sign = -1.0;
   flipped.knee_axis_sign = -1.0;
-  cases.push_back({"Laikago FR, pitch and knee about -y", std::make_unique<LaikagoLeg>(flipped), {-0.8, 0.9},
+  cases.push_back({"Laikago FR, pitch and knee about -y", std::make_unique<ChainLeg>(flipped), {-0.8, 0.9},
                    {-2.0, 1.2}, {-0.3, 2.1}, {-2.6, -0.8}});
   return cases;
 }

@@ -8,6 +8,7 @@
 #include "controllers/swing/circle_reference.h"
 #include "controllers/swing/swing_controller.h"
 #include "tests/leg/leg_fixtures.h"
+#include "laikago_figures.h"
 
 namespace quadsim::test {
 namespace {
@@ -48,7 +49,7 @@ class CountingLeg final : public LegModel {
   mutable int jacobians = 0, jacobian_dots = 0, mass_matrices = 0, coriolis_matrices = 0;
 
  private:
-  LaikagoLeg leg_{Leg::FL};
+  ChainLeg leg_{laikago_leg_params(Leg::FL)};
 };
 
 bool same(const Mat3& a, const Mat3& b) { return (a.array() == b.array()).all(); }
@@ -107,7 +108,7 @@ TEST_CASE("leg: the Laikago's jacobian_and_gravity_torque equals jacobian() and 
           "[leg][terms]") {
   std::mt19937 rng(27);
   for (Leg which : kAllLegs) {
-    const LaikagoLeg leg(which);
+    const ChainLeg leg(laikago_leg_params(which));
     for (int n = 0; n < kSamples; ++n) {
       const Vec3 q = random_vector(rng, 1.0);
       const Vec3 g = kGravityMagnitude_mps2 * random_vector(rng, 1.0).normalized();

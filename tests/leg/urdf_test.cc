@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "tests/leg/leg_fixtures.h"
+#include "laikago_figures.h"
 
 namespace quadsim::test {
 namespace {
@@ -135,7 +136,7 @@ TEST_CASE("leg: Laikago defaults equal robots/laikago/laikago.urdf", "[leg][urdf
   for (Leg leg : kAllLegs) {
     const std::string prefix(name(leg));
     INFO(prefix);
-    const LaikagoLegParams p = laikago_leg_params(leg);
+    const LegChainParams p = laikago_leg_params(leg);
     const std::string abduction = element(xml, "joint", prefix + "_abduction");
     const std::string hip = element(xml, "joint", prefix + "_hip");
     const std::string knee = element(xml, "joint", prefix + "_knee");

@@ -1,11 +1,11 @@
-// The Unitree A1 (robots/a1/a1.urdf) through the URDF reader: LaikagoLeg built
+// The Unitree A1 (robots/a1/a1.urdf) through the URDF reader: ChainLeg built
 // from leg_chain_params must put the foot where Bullet puts the toe link, and
 // have Bullet's mass matrix, on every leg at random joint angles (fixed base).
 #include <catch2/catch.hpp>
 
 #include <random>
 
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "core/urdf_chain.h"
 #include "sim/physics.h"
 #include "sim/urdf.h"
@@ -39,7 +39,7 @@ TEST_CASE("A1 legs from the URDF reader: foot and mass matrix equal Bullet's", "
     const std::string l(name(leg));
     INFO(l);
     const std::array<std::string, 3> names = {l + "_hip_joint", l + "_thigh_joint", l + "_calf_joint"};
-    const LaikagoLeg model(leg_chain_params(d, "trunk", names, l + "_toe"), "A1 " + l);
+    const ChainLeg model(leg_chain_params(d, "trunk", names, l + "_toe"), "A1 " + l);
     std::array<int, 3> joint{};
     std::array<double, 3> lo{}, hi{};
     for (std::size_t k = 0; k < 3; ++k) {

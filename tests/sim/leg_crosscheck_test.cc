@@ -4,11 +4,12 @@
 
 #include <random>
 
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "controllers/leg/thesis_leg.h"
 #include "sim/physics.h"
 #include "sim/urdf.h"
 #include "test_paths.h"
+#include "laikago_figures.h"
 
 using namespace quadsim;
 
@@ -127,7 +128,7 @@ TEST_CASE("Laikago legs: exact Lagrangian model equals Bullet", "[crosscheck][la
   const auto urdf = test::source_dir() / "robots/laikago/laikago.urdf";
   for (Leg leg : kAllLegs) {
     const std::string l(name(leg));
-    const LaikagoLeg model(leg);
+    const ChainLeg model(laikago_leg_params(leg));
     const Mismatch m = compare(model, urdf, {l + "_abduction", l + "_hip", l + "_knee"}, Vec3(-0.8, -1.2, -2.1),
                                Vec3(1.0, 3.0, -0.05));
     INFO(l << ": max |dM| " << m.M << " kg m^2, |d(Cq')| " << m.Cqd << " N m, |dG| " << m.G << " N m");

@@ -21,7 +21,7 @@ constexpr int kSteps = 400;             // 0.4 s at 1 ms: falling, landing, sett
 TEST_CASE("sim: per-joint reads and link_position equal the vector reads and link_pose bit for bit", "[sim]") {
   for (const char* robot_file : {"robots/laikago/laikago.yaml", "robots/a1/a1.yaml"}) {
     const sim::RobotConfig robot = app::load_robot(test::source_dir() / robot_file);
-    const RobotDescription description = sim::load_urdf(robot.urdf);
+    const RobotDescription description = sim::load_urdf(robot.urdf.path);
     sim::Quadruped quadruped(description, robot, sim::PhysicsOptions{});
     quadruped.reset(Vec3(0, 0, kDropHeight_m), robot.standing_pose_rad);
     const sim::PhysicsWorld& world = quadruped.physics();

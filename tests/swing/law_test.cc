@@ -6,10 +6,11 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "controllers/leg/thesis_leg.h"
 #include "controllers/swing/analytic_leg_plant.h"
 #include "controllers/swing/swing_controller.h"
+#include "laikago_figures.h"
 
 using namespace quadsim;
 using namespace quadsim::swing;
@@ -56,7 +57,7 @@ TEST_CASE("swing: on the reference, law (ii) is the inverse dynamics of q''_ref 
 }
 
 TEST_CASE("swing: law (ii) works on a Laikago leg too (the locomotion's swing torque)", "[swing][law]") {
-  const LaikagoLeg leg(Leg::RL);
+  const ChainLeg leg(laikago_leg_params(Leg::RL));
   const CircleParams c{leg.foot_position(Vec3(0.0, 0.07, -0.59)), 0.04, 0.5, 0.0};
   const Vec3 g_H(0.0, 0.0, -kGravity);
   // Closed loop on the exact model from the first reference point at rest.

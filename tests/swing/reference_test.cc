@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 #include "controllers/leg/thesis_leg.h"
 #include "controllers/swing/circle_reference.h"
+#include "laikago_figures.h"
 
 using namespace quadsim;
 using namespace quadsim::swing;
@@ -41,7 +42,7 @@ std::vector<Case> cases() {
   out.push_back({"thesis leg", std::make_unique<ThesisLeg>(thesis_leg_params_isotropic()), CircleParams{},
                  KneeBranch::kBackward});
   for (Leg leg : kAllLegs) {
-    auto model = std::make_unique<LaikagoLeg>(leg);
+    auto model = std::make_unique<ChainLeg>(laikago_leg_params(leg));
     // Around the standing foot position, 4 cm radius, 0.5 s.
     const CircleParams circle{model->foot_position(Vec3(0.0, 0.07, -0.59)), 0.04, 0.5, 0.3};
     out.push_back({"Laikago " + std::string(name(leg)), std::move(model), circle, KneeBranch::kBackward});

@@ -1,4 +1,4 @@
-#include "controllers/leg/laikago_leg.h"
+#include "controllers/leg/chain_leg.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -17,16 +17,6 @@ constexpr double kCosKneeSlack = 1e-12;
 // Inertia tensors may be asymmetric by this much (kg m^2) from rounding in a file.
 constexpr double kInertiaSymmetrySlack = 1e-12;
 
-// PyBullet Laikago numbers (laikago_toes_zup.urdf), in body axes.
-constexpr double kHipFrontX = 0.199095;
-constexpr double kHipRearX = -0.238195;
-constexpr double kHipLateralY = 0.0817145;
-constexpr double kHipZ = -0.03;
-constexpr double kHipToPitchLeft = 0.055855;
-constexpr double kHipToPitchRight = 0.053565;
-const Vec3 kPitchToKneeLeft{-0.1422, -0.02069, -0.20833};  // y flips sign for the right legs
-const Vec3 kKneeToToe{-0.022, 0.0, -0.25};
-
 std::string format(const Vec3& v) {
   std::ostringstream s;
   s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
@@ -36,14 +26,14 @@ std::string format(const Vec3& v) {
 void check_sign(double sign, const char* field) {
   if (sign != 1.0 && sign != -1.0) {
     std::ostringstream msg;
-    msg << "LaikagoLegParams." << field << " = " << sign << " must be +1 or -1";
+    msg << "LegChainParams." << field << " = " << sign << " must be +1 or -1";
     throw std::invalid_argument(msg.str());
   }
 }
 
 void check_body(const RigidBody& body, const char* field) {
   std::ostringstream msg;
-  msg << "LaikagoLegParams." << field;
+  msg << "LegChainParams." << field;
   if (!(body.mass > 0.0)) {
     msg << ".mass = " << body.mass << " kg must be > 0";
     throw std::invalid_argument(msg.str());
@@ -59,41 +49,8 @@ void check_body(const RigidBody& body, const char* field) {
 
 }  // namespace
 
-LaikagoLegParams laikago_leg_params(Leg leg) {
-  const double side = side_sign(leg);  // +1 left, -1 right
-  const bool left = side > 0.0;
-  LaikagoLegParams p;
-  p.p_BH = Vec3(front_sign(leg) > 0.0 ? kHipFrontX : kHipRearX, side * kHipLateralY, kHipZ);
-  p.abduction_axis_sign = side;  // PyBullet: -x for FR/RR, +x for FL/RL
-  p.hip_pitch_axis_sign = 1.0;
-  p.knee_axis_sign = 1.0;
-  p.p_hip_to_pitch = Vec3(0.0, side * (left ? kHipToPitchLeft : kHipToPitchRight), 0.0);
-  p.p_pitch_to_knee = Vec3(kPitchToKneeLeft.x(), side * kPitchToKneeLeft.y(), kPitchToKneeLeft.z());
-  p.p_knee_to_toe = kKneeToToe;
 
-  p.hip_motor.mass = 1.095;
-  p.hip_motor.com = Vec3(0.0, -side * 0.02, 0.0);  // inward
-  p.hip_motor.inertia = Vec3(0.001, 0.002, 0.002).asDiagonal();
-
-  p.upper_leg.mass = 1.527;
-  p.upper_leg.com = Vec3(-0.04, 0.0, -0.04);
-  p.upper_leg.inertia = Vec3(0.011, 0.016, 0.007).asDiagonal();
-
-  RigidBody calf;
-  calf.mass = 0.241;
-  calf.com = Vec3(-0.02, 0.0, -0.16);
-  calf.inertia = Vec3::Constant(0.002).asDiagonal();
-  RigidBody toe;
-  toe.mass = 0.1;
-  toe.com = kKneeToToe;
-  toe.inertia = Vec3::Constant(2.5e-5).asDiagonal();
-  p.lower_leg = combine(calf, toe);
-  return p;
-}
-
-LaikagoLeg::LaikagoLeg(Leg leg) : LaikagoLeg(laikago_leg_params(leg), std::string("Laikago ") + std::string(quadsim::name(leg))) {}
-
-LaikagoLeg::LaikagoLeg(const LaikagoLegParams& params, std::string name)
+ChainLeg::ChainLeg(const LegChainParams& params, std::string name)
     : params_(params), name_(std::move(name)) {
   check_sign(params_.abduction_axis_sign, "abduction_axis_sign");
   check_sign(params_.hip_pitch_axis_sign, "hip_pitch_axis_sign");
@@ -117,25 +74,25 @@ LaikagoLeg::LaikagoLeg(const LaikagoLegParams& params, std::string name)
   lateral_offset_ = params_.p_hip_to_pitch.y() + k.y() + t.y();
 }
 
-Vec3 LaikagoLeg::foot_position(const Vec3& q) const { return chain_frames(chain_, q).foot; }
-Vec3 LaikagoLeg::hip_pitch_position(const Vec3& q) const { return chain_frames(chain_, q).o[1]; }
-Vec3 LaikagoLeg::knee_position(const Vec3& q) const { return chain_frames(chain_, q).o[2]; }
-Mat3 LaikagoLeg::jacobian(const Vec3& q) const { return chain_foot_jacobian(chain_frames(chain_, q)); }
-Mat3 LaikagoLeg::jacobian_dot(const Vec3& q, const Vec3& qd) const {
+Vec3 ChainLeg::foot_position(const Vec3& q) const { return chain_frames(chain_, q).foot; }
+Vec3 ChainLeg::hip_pitch_position(const Vec3& q) const { return chain_frames(chain_, q).o[1]; }
+Vec3 ChainLeg::knee_position(const Vec3& q) const { return chain_frames(chain_, q).o[2]; }
+Mat3 ChainLeg::jacobian(const Vec3& q) const { return chain_foot_jacobian(chain_frames(chain_, q)); }
+Mat3 ChainLeg::jacobian_dot(const Vec3& q, const Vec3& qd) const {
   return chain_foot_jacobian_dot(chain_frames(chain_, q), qd);
 }
 
-double LaikagoLeg::knee_relative_angle(double q3) const {
+double ChainLeg::knee_relative_angle(double q3) const {
   // A rotation by theta about +y turns the (x, z)-plane angle atan2(z, x) by -theta.
   return calf_angle_ - params_.knee_axis_sign * q3 - thigh_angle_;
 }
 
-KneeBranch LaikagoLeg::knee_branch(const Vec3& q) const {
+KneeBranch ChainLeg::knee_branch(const Vec3& q) const {
   // ((foot - pitch) x (knee - pitch)) . y_1 = |thigh| |calf| sin(psi) in the hip-motor frame.
   return std::sin(knee_relative_angle(q[2])) >= 0.0 ? KneeBranch::kBackward : KneeBranch::kForward;
 }
 
-Vec3 LaikagoLeg::inverse_kinematics(const Vec3& p_H, KneeBranch branch) const {
+Vec3 ChainLeg::inverse_kinematics(const Vec3& p_H, KneeBranch branch) const {
   // Abduction: in the hip-motor frame the foot is at (x, w, z1) with the fixed
   // lateral offset w; take z1 <= 0 (foot below the abduction axis).
   const double w = lateral_offset_;
@@ -173,31 +130,31 @@ Vec3 LaikagoLeg::inverse_kinematics(const Vec3& p_H, KneeBranch branch) const {
   return {wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)};
 }
 
-Mat3 LaikagoLeg::mass_matrix(const Vec3& q) const { return chain_mass_matrix(chain_, chain_frames(chain_, q)); }
+Mat3 ChainLeg::mass_matrix(const Vec3& q) const { return chain_mass_matrix(chain_, chain_frames(chain_, q)); }
 
-Mat3 LaikagoLeg::coriolis(const Vec3& q, const Vec3& qd) const {
+Mat3 ChainLeg::coriolis(const Vec3& q, const Vec3& qd) const {
   return christoffel_coriolis(chain_mass_matrix_derivatives(chain_, chain_frames(chain_, q)), qd);
 }
 
-Vec3 LaikagoLeg::gravity_torque(const Vec3& q, const Vec3& g_H) const {
+Vec3 ChainLeg::gravity_torque(const Vec3& q, const Vec3& g_H) const {
   return chain_gravity_torque(chain_, chain_frames(chain_, q), g_H);
 }
 
-LegTerms LaikagoLeg::terms(const Vec3& q, const Vec3& qd, const Vec3& g_H) const {
+LegTerms ChainLeg::terms(const Vec3& q, const Vec3& qd, const Vec3& g_H) const {
   const ChainFrames f = chain_frames(chain_, q);
   return {chain_mass_matrix(chain_, f), chain_coriolis_torque(chain_, f, qd), chain_gravity_torque(chain_, f, g_H),
           chain_foot_jacobian(f), chain_foot_jacobian_dot(f, qd)};
 }
 
-Mat3 LaikagoLeg::jacobian_and_gravity_torque(const Vec3& q, const Vec3& g_H, Vec3* G) const {
+Mat3 ChainLeg::jacobian_and_gravity_torque(const Vec3& q, const Vec3& g_H, Vec3* G) const {
   const ChainFrames f = chain_frames(chain_, q);
   *G = chain_gravity_torque(chain_, f, g_H);
   return chain_foot_jacobian(f);
 }
 
-ChainCom LaikagoLeg::center_of_mass(const Vec3& q) const { return chain_com(chain_, chain_frames(chain_, q)); }
+ChainCom ChainLeg::center_of_mass(const Vec3& q) const { return chain_com(chain_, chain_frames(chain_, q)); }
 
-double LaikagoLeg::potential_energy(const Vec3& q, const Vec3& g_H) const {
+double ChainLeg::potential_energy(const Vec3& q, const Vec3& g_H) const {
   return chain_potential_energy(chain_, chain_frames(chain_, q), g_H);
 }
 

@@ -1,4 +1,6 @@
-// One Laikago leg with its hip fixed: exact kinematics and rigid-body dynamics.
+// One leg of three revolute joints (abduction, hip pitch, knee) with its hip
+// fixed, as any robot's URDF gives it (core/leg_chain.h: leg_chain_params):
+// exact kinematics and rigid-body dynamics. The comments' figures are the Laikago's.
 //
 // Frame H (the leg's frame 0): body axes (x forward, y left, z up), origin at
 // the abduction joint. Joint frames are body-aligned (no rotated joint
@@ -18,31 +20,17 @@
 
 #include "controllers/leg/leg_model.h"
 #include "controllers/leg/rigid_chain.h"
-#include "core/leg_chain.h"  // LaikagoLegParams
+#include "core/leg_chain.h"  // LegChainParams
 
 namespace quadsim {
 
-// Defaults from the PyBullet Laikago (laikago_toes_zup.urdf), rotated into body
-// axes; mirrored legs differ only by signs and the per-side numbers:
-//   p_BH = (0.199095 front / -0.238195 rear, +-0.0817145, -0.03);
-//   hip-pitch offset 0.055855 left / 0.053565 right, outward;
-//   knee (-0.1422, -+0.02069 inward, -0.20833); toe (-0.022, 0, -0.25);
-//   hip motor 1.095 kg, COM 0.02 inward, I = diag(0.001, 0.002, 0.002);
-//   upper leg 1.527 kg, COM (-0.04, 0, -0.04), I = diag(0.011, 0.016, 0.007) on all
-//     legs (PyBullet's FL/RR/RL value, as robots/laikago/laikago.urdf; its FR has
-//     diag(0.01, 0.015, 0.007));
-//   lower leg 0.241 kg, COM (-0.02, 0, -0.16), I = 0.002 * 1, plus the toe
-//     (0.1 kg sphere, I = 2.5e-5 * 1) at the foot point.
-LaikagoLegParams laikago_leg_params(Leg leg);
-
-class LaikagoLeg final : public LegModel {
+class ChainLeg final : public LegModel {
  public:
   // Throws std::invalid_argument for an axis sign other than +-1, a
   // non-positive mass or an inertia that is not symmetric positive semi-definite.
-  explicit LaikagoLeg(const LaikagoLegParams& params, std::string name = "Laikago leg");
-  explicit LaikagoLeg(Leg leg);
+  explicit ChainLeg(const LegChainParams& params, std::string name = "leg");
 
-  const LaikagoLegParams& params() const { return params_; }
+  const LegChainParams& params() const { return params_; }
   const ChainGeometry& chain() const { return chain_; }
   const std::string& name() const { return name_; }
 
@@ -70,7 +58,7 @@ class LaikagoLeg final : public LegModel {
   // vector (pitch -> knee) in the sagittal plane; sin > 0 on kBackward.
   double knee_relative_angle(double q3) const;
 
-  LaikagoLegParams params_;
+  LegChainParams params_;
   std::string name_;
   ChainGeometry chain_;
   // Sagittal-plane (x, z) lengths and angles atan2(z, x) of the thigh and calf vectors.
