@@ -430,7 +430,9 @@ def bench_figures(what, res):
         return text
     if what == "mpc":
         m = res["mumps"]
-        return (f"{res['problems']} seeded trot problems, each timed as the median of {res['passes']} passes: "
+        return (f"{res['problems']} MPC problems of the loop's trot on the {res['robot']} (after "
+                f"{res['warmup_problems']} of its stand, untimed), solved again in order, each timed as the median "
+                f"of {res['passes']} passes (the loop's results bit for bit: {str(res['matches_loop']).lower()}): "
                 f"CPU p50 {res['solve_cpu_ms_p50']:.2f} ms, p99 {res['solve_cpu_ms_p99']:.2f} ms, "
                 f"{res['iterations_mean']:.1f} iterations, {res['fallbacks']} fallbacks; with MUMPS p50 "
                 f"{m['solve_ms_p50']:.1f} ms, p99 {m['solve_ms_p99']:.1f} ms (p50 ratio "
