@@ -3,9 +3,10 @@
 //
 // World frame: z up, metres. A new terrain type is its name, parameters and
 // visit() lines here, its height (its generation, if any, and any rule across
-// its keys) in terrain.cc and its collision shape in physics.cc; the renderer
-// draws any type from terrain_height alone, and a config's `terrain` section
-// is read straight into Terrain.
+// its keys) in terrain.cc, its collision shape in physics.cc, and its name and
+// keys in tests/fuzz/scenario.dict; the renderer draws any type from
+// terrain_height alone, and a config's `terrain` section is read straight
+// into Terrain.
 #pragma once
 
 #include <optional>
