@@ -90,10 +90,8 @@ SwingSetup load_swing_setup(const RunConfig& config, const std::filesystem::path
   const SwingLegConfig& c = config.swing_leg;
   const std::string file = config_file.string();
   SwingSetup s;
-  // The section's own rules (SwingLegConfig::check) held when it was read: the URDF and
-  // joints named, the circle within reach. What is checked here needs the URDF.
-  if (const std::optional<config::Problem> p = c.check())
-    throw std::logic_error("load_swing_setup: swing_leg." + p->key + " was not checked when read: " + p->text);
+  // The section's own rules (SwingLegConfig::check: the URDF and joints named, the circle
+  // within reach) held in app::prepare, the one way here. What is checked here needs the URDF.
   s.controller_model = std::make_unique<ThesisLeg>(swing_leg_params(c.inertia, c.controller_dynamics));
   s.circle = c.reference.circle;
   s.branch = c.reference.knee_branch;
