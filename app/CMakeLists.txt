@@ -55,6 +55,20 @@ target_compile_definitions(quadsim_cli PRIVATE QUADSIM_VERSION="${PROJECT_VERSIO
 
 add_executable(quadsim main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_cli)
+# The executable's allocator is gperftools' tcmalloc: Ipopt makes about 6,000
+# allocations a solve, and tcmalloc's per-thread caches cut the MPC's CPU by
+# about 13 % (docs/results/performance.md). Only the executable's: the library
+# and the Python module leave malloc to their host, and the sanitizers bring
+# their own. Linked whole: nothing names it, it replaces malloc and new.
+option(QUADSIM_TCMALLOC "Link the quadsim executable with tcmalloc_minimal (Debian: libtcmalloc-minimal4)" ON)
+if(QUADSIM_TCMALLOC AND NOT QUADSIM_SANITIZE)
+  find_library(QUADSIM_TCMALLOC_LIBRARY NAMES tcmalloc_minimal libtcmalloc_minimal.so.4)
+  if(NOT QUADSIM_TCMALLOC_LIBRARY)
+    message(FATAL_ERROR "QUADSIM_TCMALLOC: libtcmalloc_minimal not found; install Debian's libtcmalloc-minimal4 "
+                        "(scripts/setup.sh does) or configure with -DQUADSIM_TCMALLOC=OFF")
+  endif()
+  target_link_libraries(quadsim PRIVATE "-Wl,--push-state,--no-as-needed" ${QUADSIM_TCMALLOC_LIBRARY} "-Wl,--pop-state")
+endif()
 set_target_properties(quadsim PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # libquadsim.so, the installed library (quadsim::quadsim): the whole app inside,

@@ -17,6 +17,7 @@ packages=(
   ffmpeg python3 python3-matplotlib python3-numpy
   pybind11-dev python3-pybind11   # the Python module (app/python/): cmake configures it in every tree
   libjs-three   # the run report's 3D replay (three.js r111, copied beside report.html)
+  libtcmalloc-minimal4   # the quadsim executable's allocator (app/CMakeLists.txt)
 )
 # Only the tests need these (scripts/test.sh); the demo leaves them out.
 test_packages=(

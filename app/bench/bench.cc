@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include "app/config/config_io.h"
@@ -84,6 +85,13 @@ nlohmann::json time_standing(const std::filesystem::path& robot_yaml, bool feet_
 }
 
 }  // namespace
+
+std::string malloc_library() {
+  Dl_info info{};
+  void* const symbol = dlsym(RTLD_DEFAULT, "malloc");
+  if (symbol == nullptr || dladdr(symbol, &info) == 0 || info.dli_fname == nullptr) return "unknown";
+  return std::filesystem::path(info.dli_fname).filename().string();
+}
 
 nlohmann::json bench_physics(int steps) {
   const std::filesystem::path data = data_dir();

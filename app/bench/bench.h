@@ -32,4 +32,9 @@ Summary bench_sweep(const PointRunner& runner);
 // resident set at start and end, its peak, and its growth per simulated hour.
 Summary bench_soak(double duration_s, double video_duration_s);
 
+// The file of the library whose malloc this process calls (its name only:
+// "libtcmalloc_minimal.so.4" for the quadsim executable, "libc.so.6" in a
+// host that keeps glibc's), which every benchmark reports beside its figures.
+std::string malloc_library();
+
 }  // namespace quadsim::app

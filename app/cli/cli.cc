@@ -401,12 +401,13 @@ int bench_command(const CommandLine& c) {
   using namespace quadsim;
   constexpr int kMpcProblems = 300;      // issue 5: at least 300 trot problems
   constexpr double kTrotDuration_s = 20.0;  // issue 6: a 20 s trot
-  const nlohmann::json figures_json = c.bench_what == "render" ? app::bench_render()
+  nlohmann::json figures_json = c.bench_what == "render" ? app::bench_render()
                                       : c.bench_what == "mpc"  ? app::bench_mpc(kMpcProblems, c.bench_robot)
                                       : c.bench_what == "trot" ? app::bench_trot(kTrotDuration_s)
                                       : c.bench_what == "sweep" ? app::bench_sweep(run_point_in_process)
                                       : c.bench_what == "soak"  ? app::bench_soak(c.soak_duration_s, c.soak_video_duration_s)
                                                              : app::bench_physics(c.bench_steps);
+  figures_json["malloc_library"] = app::malloc_library();  // the figures depend on it (app/CMakeLists.txt)
   std::printf("%s\n", figures_json.dump(2).c_str());
   return kExitOk;
 }

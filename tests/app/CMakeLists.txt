@@ -16,6 +16,12 @@ quadsim_add_test(app_tests
 target_link_libraries(app_tests PRIVATE quadsim_app)
 target_compile_definitions(app_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
 add_dependencies(app_tests quadsim)
+# The malloc the executable's figures are measured with (app/CMakeLists.txt links tcmalloc into it).
+if(QUADSIM_TCMALLOC AND NOT QUADSIM_SANITIZE)
+  target_compile_definitions(app_tests PRIVATE QUADSIM_EXE_TCMALLOC=1)
+else()
+  target_compile_definitions(app_tests PRIVATE QUADSIM_EXE_TCMALLOC=0)
+endif()
 
 # Per-segment figures of a locomotion run (app/scenarios/segment_stats.h): its own binary, Bullet runs included.
 quadsim_add_test(segment_tests segment_stats_test.cc)

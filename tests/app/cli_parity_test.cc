@@ -12,6 +12,8 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "quadsim_process.h"
 #include "test_paths.h"
 
@@ -402,6 +404,18 @@ TEST_CASE("quadsim --version prints the version and the git revision", "[cli]") 
   CHECK(o.err.empty());
   // "quadsim 0.1.0 (git 3cefea22caa3)", or "(git unknown)" outside a git checkout.
   CHECK(std::regex_match(o.out, std::regex(R"(quadsim \d+\.\d+\.\d+ \(git [0-9a-z-]+\)\n)")));
+}
+
+TEST_CASE("quadsim bench names the malloc its figures were measured with: tcmalloc's in the executable", "[cli][bench]") {
+  const auto dir = test::scratch_dir("cli_bench_malloc");
+  const Outcome o = run_quadsim({"bench", "physics", "--steps", "100"}, dir);
+  REQUIRE(o.exit_code == kExitOk);
+  const nlohmann::json figures = nlohmann::json::parse(o.out);
+  INFO(o.out);
+  REQUIRE(figures.contains("malloc_library"));
+  const std::string library = figures["malloc_library"].get<std::string>();
+  CHECK(!library.empty());
+  CHECK((library == "libtcmalloc_minimal.so.4") == static_cast<bool>(QUADSIM_EXE_TCMALLOC));
 }
 
 TEST_CASE("every exit code in the guide's table comes from a real case", "[cli][exit-codes]") {
