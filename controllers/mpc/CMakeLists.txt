@@ -4,6 +4,7 @@ add_library(quadsim_mpc
   reference_trajectory.cc
   sparse_ldl.cc
   ipopt_qp.cc
+  ipopt_options_memo.cc
   convex_mpc.cc
   async_mpc.cc
   cpu_affinity.cc
@@ -11,5 +12,5 @@ add_library(quadsim_mpc
 )
 target_link_libraries(quadsim_mpc
   PUBLIC quadsim_controllers Eigen3::Eigen Threads::Threads
-  PRIVATE PkgConfig::IPOPT)
+  PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 

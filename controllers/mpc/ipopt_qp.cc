@@ -1,10 +1,12 @@
 #include "controllers/mpc/ipopt_qp.h"
 
+#include "controllers/mpc/ipopt_options_memo.h"
 #include "controllers/mpc/sparse_ldl.h"
 
 #include <algorithm>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -196,6 +198,7 @@ struct IpoptQpSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<QpTnlp> tnlp;
   QpProblem last_pattern;  // pattern of the last solve (values unused)
+  OptionMemory option_memory;  // Ipopt's option look-ups, answered from the second solve on
   bool has_solved = false;
 };
 
@@ -279,6 +282,9 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   {
     std::lock_guard<std::mutex> lock(ipopt_mutex());
     try {
+      // Every (Re)OptimizeTNLP reads each option again, though none changes after the constructor.
+      std::optional<ScopedOptionMemory> remember;
+      if (impl_->options.tuning.remember_options) remember.emplace(impl_->option_memory);
       status = reuse ? impl_->app->ReOptimizeTNLP(impl_->tnlp) : impl_->app->OptimizeTNLP(impl_->tnlp);
     } catch (...) {
       status = Ipopt::Internal_Error;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "controllers/mpc/convex_mpc.h"
+#include "controllers/mpc/ipopt_options_memo.h"
 
 namespace quadsim::mpc {
 namespace {
@@ -100,7 +101,9 @@ MpcBenchmarkReport run_mpc_benchmark(const MpcRecording& recording, const MpcPar
   if (passes < 1) throw std::invalid_argument("run_mpc_benchmark: passes must be >= 1, got " + std::to_string(passes));
   const int problems = static_cast<int>(n - recording.first_timed);
   std::vector<Pass> runs;
+  const IpoptOptionsMemoCounts reads_before = ipopt_options_memo_counts();
   for (int r = 0; r < passes; ++r) runs.push_back(run_pass(recording, params));
+  const IpoptOptionsMemoCounts reads_after = ipopt_options_memo_counts();
   for (const Pass& p : runs) {
     // The passes solve the same problems; anything else would make the medians meaningless.
     if (p.iteration_counts != runs.front().iteration_counts)
@@ -117,6 +120,10 @@ MpcBenchmarkReport run_mpc_benchmark(const MpcRecording& recording, const MpcPar
   j.warmup_problems = static_cast<int>(recording.first_timed);
   j.seed = recording.seed;
   j.passes = passes;
+  // Over every solve of the passes, the untimed ones included.
+  const double solves = static_cast<double>(passes) * static_cast<double>(recording.inputs.size());
+  j.option_reads_from_memory_per_solve = (reads_after.answered_from_memory - reads_before.answered_from_memory) / solves;
+  j.option_reads_by_ipopt_per_solve = (reads_after.asked_ipopt - reads_before.asked_ipopt) / solves;
   j.solve_ms_p50 = percentile(solve_ms, 0.50);
   j.solve_ms_p99 = percentile(solve_ms, 0.99);
   j.solve_ms_max = percentile(solve_ms, 1.0);

@@ -54,6 +54,8 @@ struct MpcBenchmarkReport {
   std::string linear_solver;  // sparse_ldl or mumps
   double mass_kg = 0;         // the MPC body's, from the robot model
   double sim_from_s = 0, sim_to_s = 0;  // the loop's times of the first and last timed problem
+  // Ipopt's option look-ups per timed solve, answered from memory and by Ipopt (ipopt_options_memo.h).
+  double option_reads_from_memory_per_solve = 0, option_reads_by_ipopt_per_solve = 0;
   double final_vx_mps = 0;        // sanity of the problems: the robot walks
   double height_rms_error_m = 0;  // and its COM keeps the MPC's reference height
   // Every field by name, for printing (app/bench/bench.cc writes JSON).
@@ -68,6 +70,8 @@ struct MpcBenchmarkReport {
     v("reoptimizations", reoptimizations), v("matches_loop", matches_loop);
     v("robot", robot), v("formulation", formulation), v("linear_solver", linear_solver), v("mass_kg", mass_kg);
     v("sim_from_s", sim_from_s), v("sim_to_s", sim_to_s);
+    v("option_reads_from_memory_per_solve", option_reads_from_memory_per_solve);
+    v("option_reads_by_ipopt_per_solve", option_reads_by_ipopt_per_solve);
     v("final_vx_mps", final_vx_mps), v("height_rms_error_m", height_rms_error_m);
   }
 };

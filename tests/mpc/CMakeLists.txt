@@ -6,6 +6,7 @@ quadsim_add_test(mpc_tests
   benchmark_test.cc
   sparse_ldl_test.cc
   solver_reuse_test.cc
+  option_memory_test.cc
   mpc_test_problems.cc
 )
-target_link_libraries(mpc_tests PRIVATE quadsim_mpc)
+target_link_libraries(mpc_tests PRIVATE quadsim_mpc PkgConfig::IPOPT)

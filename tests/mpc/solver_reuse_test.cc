@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "controllers/mpc/convex_mpc.h"
+#include "controllers/mpc/ipopt_options_memo.h"
 #include "mpc_test_problems.h"
 
 using namespace quadsim;
@@ -79,4 +80,34 @@ TEST_CASE("MPC: the reused solver gives a fresh solver's solutions on a sequence
   }
   // The sequence did exercise the reuse (same pattern, ReOptimizeTNLP).
   CHECK(reoptimized > 0);
+}
+
+TEST_CASE("MPC: Ipopt's option look-ups are answered from memory from the second solve on, same solutions bit for bit",
+          "[mpc][reuse][options]") {
+  MpcParams remembering = testing::laikago_params();
+  MpcParams asking = remembering;
+  asking.solver.tuning.remember_options = false;
+  ConvexMpc with_memory(remembering), without(asking);
+  const std::vector<MpcInput> problems = testing::trot_sequence(remembering, kProblems, 5);
+  long memory_answers = 0;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
+    const MpcResult a = with_memory.solve(problems[i]);
+    const IpoptOptionsMemoCounts middle = ipopt_options_memo_counts();
+    const MpcResult b = without.solve(problems[i]);
+    const IpoptOptionsMemoCounts after = ipopt_options_memo_counts();
+    INFO("problem " << i);
+    REQUIRE(a.status == MpcStatus::kSolved);
+    REQUIRE(b.status == MpcStatus::kSolved);
+    CHECK(a.iterations == b.iterations);
+    for (int k = 0; k < remembering.horizon_steps; ++k) {
+      for (Leg leg : kAllLegs) CHECK(a.plan[k][index(leg)] == b.plan[k][index(leg)]);
+    }
+    // The solver that does not remember leaves the counts alone.
+    CHECK(after.answered_from_memory == middle.answered_from_memory);
+    CHECK(after.asked_ipopt == middle.asked_ipopt);
+    if (i > 0) memory_answers += middle.answered_from_memory - before.answered_from_memory;
+  }
+  // Each solve after the first reads its options (about 180 look-ups a solve) from memory.
+  CHECK(memory_answers > 100 * static_cast<long>(problems.size() - 1));
 }

@@ -1,0 +1,76 @@
+// The memory of Ipopt's option look-ups (controllers/mpc/ipopt_options_memo.h),
+// on a real IpoptApplication's list.
+#include <catch2/catch.hpp>
+
+#include <coin/IpIpoptApplication.hpp>
+
+#include "controllers/mpc/ipopt_options_memo.h"
+
+using namespace quadsim::mpc;
+
+TEST_CASE("option memory: a remembered Get is answered without Ipopt; a tag set while remembering is asked ever after",
+          "[mpc][options]") {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetNumericValue("tol", 1e-8);
+  REQUIRE(app->Initialize() == Ipopt::Solve_Succeeded);
+  Ipopt::OptionsList& options = *app->Options();
+  OptionMemory memory;
+  double value = 0.0;
+
+  SECTION("outside a ScopedOptionMemory nothing is remembered") {
+    const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
+    CHECK(options.GetNumericValue("tol", value, ""));
+    CHECK(options.GetNumericValue("tol", value, ""));
+    CHECK(value == 1e-8);
+    CHECK(ipopt_options_memo_counts().asked_ipopt == before.asked_ipopt);
+    CHECK(ipopt_options_memo_counts().answered_from_memory == before.answered_from_memory);
+    CHECK(memory.answers.empty());
+  }
+
+  SECTION("inside, the second Get comes from memory, with the found flag and the default alike") {
+    const ScopedOptionMemory remember(memory);
+    const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
+    CHECK(options.GetNumericValue("tol", value, ""));  // set by the user: true
+    CHECK(value == 1e-8);
+    double bound_push = 0.0;
+    CHECK_FALSE(options.GetNumericValue("bound_push", bound_push, ""));  // Ipopt's default: false
+    const IpoptOptionsMemoCounts asked = ipopt_options_memo_counts();
+    CHECK(asked.asked_ipopt == before.asked_ipopt + 2);
+    value = 0.0;
+    CHECK(options.GetNumericValue("tol", value, ""));
+    CHECK(value == 1e-8);
+    double again = 0.0;
+    CHECK_FALSE(options.GetNumericValue("bound_push", again, ""));
+    CHECK(again == bound_push);
+    const IpoptOptionsMemoCounts answered = ipopt_options_memo_counts();
+    CHECK(answered.asked_ipopt == asked.asked_ipopt);
+    CHECK(answered.answered_from_memory == asked.answered_from_memory + 2);
+  }
+
+  SECTION("a Set while remembering forgets that tag under every prefix, for good, and keeps the others") {
+    {
+      const ScopedOptionMemory remember(memory);
+      double max_iter_as_number = 0.0;
+      options.GetNumericValue("tol", value, "");
+      options.GetNumericValue("tol", value, "resto.");
+      options.GetNumericValue("bound_push", max_iter_as_number, "");
+      const long forgotten_before = ipopt_options_memo_counts().forgotten;
+      REQUIRE(options.SetNumericValue("tol", 1e-3));
+      CHECK(ipopt_options_memo_counts().forgotten == forgotten_before + 1);
+      CHECK(options.GetNumericValue("tol", value, ""));
+      CHECK(value == 1e-3);  // not the remembered 1e-8
+      CHECK(options.GetNumericValue("tol", value, "resto."));
+      CHECK(value == 1e-3);
+      const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
+      options.GetNumericValue("bound_push", max_iter_as_number, "");
+      CHECK(ipopt_options_memo_counts().answered_from_memory == before.answered_from_memory + 1);
+    }
+    // In a later solve "tol" still goes to Ipopt: a value set once may be set again.
+    REQUIRE(options.SetNumericValue("tol", 1e-5));  // outside: not seen, as the constructor's Sets
+    const ScopedOptionMemory remember(memory);
+    CHECK(options.GetNumericValue("tol", value, ""));
+    CHECK(value == 1e-5);
+    CHECK(memory.unremembered_tags.count("tol") == 1);
+  }
+}
