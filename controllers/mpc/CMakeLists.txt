@@ -13,3 +13,6 @@ target_link_libraries(quadsim_mpc
   PUBLIC quadsim_controllers Eigen3::Eigen Threads::Threads
   PRIVATE PkgConfig::IPOPT)
 
+# The dense LDL^T kernel must give the same bits in its baseline and AVX2
+# builds (sparse_ldl.h): no fused multiply-adds, even where a target has them.
+set_source_files_properties(sparse_ldl.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

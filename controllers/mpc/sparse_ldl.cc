@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <mutex>
 
 #include <Eigen/OrderingMethods>
@@ -36,9 +37,12 @@ constexpr int kFlagATooSmall = -4;
 // is all rounding: report it as singular so that Ipopt regularises.
 constexpr double kPivotCancellation = 1e-14;
 
+// Columns the dense kernel factorises together (its panel width).
+constexpr int kPanel = 4;
+
 // Integer work array IW: a header, then the arrays ma27bd fills for ma27cd.
 struct IntLayout {
-  static constexpr int kHeader = 3;  // n, nz, nnz(L)
+  static constexpr int kHeader = 4;  // n, nz, nnz(L), order of the dense block
   int n, nz, nnz_l;
   int order() const { return kHeader; }            // n: order[new] = old
   int l_ptr() const { return order() + n; }        // n+1
@@ -57,8 +61,8 @@ struct RealLayout {
   int work() const { return diag() + n; }                  // n
   int l_val() const { return work() + n; }                 // nnz(L)
   int dense() const { return l_val() + nnz_l; }            // n_dense^2, column-major
-  int dense_work() const { return dense() + n_dense * n_dense; }  // 2 n_dense
-  int size() const { return dense_work() + 2 * n_dense; }
+  int dense_work() const { return dense() + n_dense * n_dense; }  // n_dense magnitudes, then the kernel's
+  int size() const { return dense_work() + n_dense + kPanel * n_dense; }
 };
 
 // Below this order the trailing dense block is left to the sparse loop.
@@ -161,27 +165,160 @@ const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* ic
   return a;
 }
 
-// Left-looking LDL^T of the dense trailing block s (order m, lower triangle,
-// column-major; L overwrites the strict lower part) with 1x1 pivots in
-// order. magnitude[j] carries the size of the terms pivot j was already
-// reduced by. Returns the number of pivots computed.
-int dense_ldl(int m, double* s_data, double* d, double* magnitude, double* v_data) {
-  Eigen::Map<Eigen::MatrixXd> s(s_data, m, m);
-  Eigen::Map<Eigen::VectorXd> v(v_data, m);
-  for (int j = 0; j < m; ++j) {
-    v.head(j) = s.row(j).head(j).transpose().cwiseProduct(Eigen::Map<const Eigen::VectorXd>(d, j));
-    const double dj = s(j, j) - s.row(j).head(j).dot(v.head(j));
-    const double size = magnitude[j] + s.row(j).head(j).cwiseAbs().dot(v.head(j).cwiseAbs());
-    if (is_cancellation(dj, size)) return j;
-    d[j] = dj;
-    const int below = m - j - 1;
-    if (below > 0) {
-      s.col(j).tail(below).noalias() -= s.block(j + 1, 0, below, j) * v.head(j);
-      s.col(j).tail(below) /= dj;
+// The dense kernel below is one source compiled for two instruction sets.
+// Everything it calls is inlined into each, so that each is compiled whole
+// for its target; and each element of L and D is the same sequence of
+// multiplies and subtractions (terms in ascending column order) whatever the
+// vector width or tile shape, so the two give the same bits.
+#define QUADSIM_DENSE_INLINE [[gnu::always_inline]] inline
+
+// Four doubles, element by element: one ymm register with AVX2, two xmm
+// registers without.
+using Vec4 = double __attribute__((vector_size(4 * sizeof(double))));
+constexpr int kVecRows = 4;
+
+// out(r, c) -= l(r, k) v(k, c) for k = 0 .. depth-1 in turn (r < 4 kVecs,
+// c < kCols), in registers; l and out column-major (strides ldl, ldo), v by
+// k with kPanel entries each.
+template <int kVecs, int kCols>
+QUADSIM_DENSE_INLINE void update_tile(const double* l, int ldl, int depth, const double* v, double* out, int ldo) {
+  Vec4 acc[kCols][kVecs];
+  for (int c = 0; c < kCols; ++c) {
+    for (int q = 0; q < kVecs; ++q) std::memcpy(&acc[c][q], out + c * ldo + kVecRows * q, sizeof(Vec4));
+  }
+  for (int k = 0; k < depth; ++k) {
+    const double* lk = l + static_cast<std::ptrdiff_t>(k) * ldl;
+    Vec4 lv[kVecs];
+    for (int q = 0; q < kVecs; ++q) std::memcpy(&lv[q], lk + kVecRows * q, sizeof(Vec4));
+    for (int c = 0; c < kCols; ++c) {
+      const double vk = v[k * kPanel + c];
+      for (int q = 0; q < kVecs; ++q) acc[c][q] -= lv[q] * vk;
+    }
+  }
+  for (int c = 0; c < kCols; ++c) {
+    for (int q = 0; q < kVecs; ++q) std::memcpy(out + c * ldo + kVecRows * q, &acc[c][q], sizeof(Vec4));
+  }
+}
+
+// The same for the last rows < 4, one at a time.
+template <int kCols>
+QUADSIM_DENSE_INLINE void update_row(const double* l, int ldl, int depth, const double* v, double* out, int ldo) {
+  double acc[kCols];
+  for (int c = 0; c < kCols; ++c) acc[c] = out[c * ldo];
+  for (int k = 0; k < depth; ++k) {
+    const double lk = l[static_cast<std::ptrdiff_t>(k) * ldl];
+    for (int c = 0; c < kCols; ++c) acc[c] -= lk * v[k * kPanel + c];
+  }
+  for (int c = 0; c < kCols; ++c) out[c * ldo] = acc[c];
+}
+
+// update_tile over `rows` rows: tiles of 4 kVecs rows, then of 4, then rows.
+template <int kVecs, int kCols>
+QUADSIM_DENSE_INLINE void update_rows(const double* l, int ldl, int rows, int depth, const double* v, double* out,
+                                      int ldo) {
+  int r = 0;
+  for (; r + kVecRows * kVecs <= rows; r += kVecRows * kVecs) {
+    update_tile<kVecs, kCols>(l + r, ldl, depth, v, out + r, ldo);
+  }
+  if constexpr (kVecs > 1) {
+    for (; r + kVecRows <= rows; r += kVecRows) update_tile<1, kCols>(l + r, ldl, depth, v, out + r, ldo);
+  }
+  for (; r < rows; ++r) update_row<kCols>(l + r, ldl, depth, v, out + r, ldo);
+}
+
+template <int kVecs>
+QUADSIM_DENSE_INLINE void update_panel(int width, const double* l, int ldl, int rows, int depth, const double* v,
+                                       double* out, int ldo) {
+  static_assert(kPanel == 4);
+  switch (width) {
+    case 1: update_rows<kVecs, 1>(l, ldl, rows, depth, v, out, ldo); break;
+    case 2: update_rows<kVecs, 2>(l, ldl, rows, depth, v, out, ldo); break;
+    case 3: update_rows<kVecs, 3>(l, ldl, rows, depth, v, out, ldo); break;
+    default: update_rows<kVecs, kPanel>(l, ldl, rows, depth, v, out, ldo); break;
+  }
+}
+
+// Left-looking LDL^T by panels of kPanel columns (see dense_ldl in the
+// header). A panel's columns are first reduced by all finished columns at
+// once (update_tile), then by each other in turn. v(k, c) = v[k kPanel + c]
+// = L(j0 + c, k) d_k; terms[c] sums |L(j0 + c, k) v(k, c)| over k, the size
+// of what pivot j0 + c is reduced by.
+template <int kVecs>
+QUADSIM_DENSE_INLINE int dense_ldl_body(int m, double* s, double* d, const double* magnitude, double* v) {
+  const auto at = [m](int i, int j) { return i + static_cast<std::ptrdiff_t>(j) * m; };
+  for (int j0 = 0; j0 < m; j0 += kPanel) {
+    const int width = std::min(kPanel, m - j0);
+    double terms[kPanel] = {0.0, 0.0, 0.0, 0.0};
+    if (width == kPanel) {
+      Vec4 sum = {0.0, 0.0, 0.0, 0.0};
+      for (int k = 0; k < j0; ++k) {
+        Vec4 l_row;
+        std::memcpy(&l_row, s + at(j0, k), sizeof(Vec4));
+        const Vec4 v_row = l_row * d[k];
+        std::memcpy(v + k * kPanel, &v_row, sizeof(Vec4));
+        const Vec4 term = l_row * v_row;
+        sum += term < 0.0 ? -term : term;
+      }
+      std::memcpy(terms, &sum, sizeof(Vec4));
+    } else {
+      for (int k = 0; k < j0; ++k) {
+        for (int c = 0; c < width; ++c) {
+          const double l_jk = s[at(j0 + c, k)], v_kc = l_jk * d[k];
+          v[k * kPanel + c] = v_kc;
+          terms[c] += std::abs(l_jk * v_kc);
+        }
+      }
+    }
+    // The panel's diagonal triangle goes through a buffer with zeros above,
+    // so that no tile reads the upper part of s.
+    double triangle[kPanel * kPanel];
+    for (int c = 0; c < width; ++c) {
+      for (int r = 0; r < width; ++r) triangle[r + c * kPanel] = r >= c ? s[at(j0 + r, j0 + c)] : 0.0;
+    }
+    update_panel<1>(width, s + j0, m, width, j0, v, triangle, kPanel);
+    for (int c = 0; c < width; ++c) {
+      for (int r = c; r < width; ++r) s[at(j0 + r, j0 + c)] = triangle[r + c * kPanel];
+    }
+    const int below = j0 + width;
+    update_panel<kVecs>(width, s + below, m, m - below, j0, v, s + at(below, j0), m);
+
+    for (int c = 0; c < width; ++c) {
+      const int j = j0 + c;
+      double* col = s + at(0, j);
+      double size = terms[c];
+      for (int k = j0; k < j; ++k) size += std::abs(s[at(j, k)] * v[k * kPanel + c]);
+      const double dj = col[j];
+      if (is_cancellation(dj, magnitude[j] + size)) return j;
+      d[j] = dj;
+      for (int i = j + 1; i < m; ++i) col[i] /= dj;
+      for (int c2 = c + 1; c2 < width; ++c2) {
+        const int j2 = j0 + c2;
+        const double v2 = col[j2] * dj;
+        v[j * kPanel + c2] = v2;
+        double* col2 = s + at(0, j2);
+        for (int i = j2; i < m; ++i) col2[i] -= col[i] * v2;
+      }
     }
   }
   return m;
 }
+
+int dense_ldl_baseline(int m, double* s, double* d, const double* magnitude, double* v) {
+  return dense_ldl_body<1>(m, s, d, magnitude, v);  // 4 x 4 tiles: 8 of SSE2's 16 registers
+}
+
+#if defined(__x86_64__)
+[[gnu::target("avx2")]] int dense_ldl_avx2(int m, double* s, double* d, const double* magnitude, double* v) {
+  return dense_ldl_body<2>(m, s, d, magnitude, v);  // 8 x 4 tiles: 8 of the 16 ymm registers
+}
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+#endif
+
+#undef QUADSIM_DENSE_INLINE
 
 // Up-looking LDL^T, one row of L at a time (T. A. Davis's LDL), for the
 // columns before dense_begin; the rows from dense_begin on only collect their
@@ -244,20 +381,36 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
     }
   }
   if (m == 0) return n;
-  const int dense_pivots = dense_ldl(m, dense, d + dense_begin, magnitude, dense_work + m);
-  if (dense_pivots < m) return dense_begin + dense_pivots;
-  for (int j = 0; j < m; ++j) {
-    const int column = dense_begin + j, base = l_ptr[column];
-    for (int r = j + 1; r < m; ++r) {
-      l_idx[base + r - j - 1] = dense_begin + r;
-      l_val[base + r - j - 1] = dense[r + j * m];
-    }
-    l_count[column] = m - j - 1;
-  }
-  return n;
+  // L's dense columns stay in the block, where ma27cd reads them.
+  const int dense_pivots = dense_ldl(dense_kernel_in_use(), m, dense, d + dense_begin, magnitude, dense_work + m);
+  return dense_pivots < m ? dense_begin + dense_pivots : n;
 }
 
 }  // namespace
+
+bool dense_kernel_supported(DenseKernel kernel) {
+#if defined(__x86_64__)
+  static const bool avx2 = cpu_has_avx2();
+  return kernel == DenseKernel::kBaseline || avx2;
+#else
+  return kernel == DenseKernel::kBaseline;
+#endif
+}
+
+DenseKernel dense_kernel_in_use() {
+  static const DenseKernel kernel =
+      dense_kernel_supported(DenseKernel::kAvx2) ? DenseKernel::kAvx2 : DenseKernel::kBaseline;
+  return kernel;
+}
+
+int dense_ldl_work_size(int m) { return kPanel * m; }
+
+int dense_ldl(DenseKernel kernel, int m, double* s, double* d, const double* magnitude, double* work) {
+#if defined(__x86_64__)
+  if (kernel == DenseKernel::kAvx2) return dense_ldl_avx2(m, s, d, magnitude, work);
+#endif
+  return dense_ldl_baseline(m, s, d, magnitude, work);
+}
 
 std::vector<int> elimination_order(int n, const std::vector<int>& rows, const std::vector<int>& cols) {
   std::vector<bool> has_diag(n, false);
@@ -366,6 +519,7 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a_values, i
   iw[0] = size;
   iw[1] = count;
   iw[2] = a.nnz_l();
+  iw[3] = a.n_dense();
   std::copy(a.order.begin(), a.order.end(), iw + ints.order());
   std::copy(a.l_ptr.begin(), a.l_ptr.end(), iw + ints.l_ptr());
   double* csc_values = a_values + reals.values();
@@ -391,21 +545,23 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a_values, i
 void ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/, double* rhs,
             int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
   const IntLayout ints{iw[0], iw[1], iw[2]};
-  const RealLayout reals{iw[0], iw[1], iw[2], 0};
-  const int size = *n;
+  const RealLayout reals{iw[0], iw[1], iw[2], iw[3]};
+  const int size = *n, m = iw[3], dense_begin = size - m;
   const int* order = iw + ints.order();
   const int* l_ptr = iw + ints.l_ptr();
   const int* l_idx = iw + ints.l_idx();
   const double* l_val = a + reals.l_val();
   const double* d = a + reals.diag();
-  // Columns whose rows are consecutive (the dense block) take the contiguous
-  // loops, which the compiler vectorises.
+  const double* block = a + reals.dense();
+  double* w_dense = w + dense_begin;
+  // Sparse columns whose rows are consecutive take the contiguous loops,
+  // which the compiler vectorises; so do the dense block's columns.
   const auto consecutive = [&](int j) {
     const int begin = l_ptr[j], end = l_ptr[j + 1];
     return end > begin && l_idx[end - 1] - l_idx[begin] == end - 1 - begin;
   };
   for (int k = 0; k < size; ++k) w[k] = rhs[order[k]];
-  for (int j = 0; j < size; ++j) {
+  for (int j = 0; j < dense_begin; ++j) {
     const int begin = l_ptr[j], end = l_ptr[j + 1];
     const double wj = w[j];
     if (consecutive(j)) {
@@ -415,8 +571,37 @@ void ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, in
       for (int p = begin; p < end; ++p) w[l_idx[p]] -= l_val[p] * wj;
     }
   }
+  // Forward through the dense block four columns at a time (the triangle of
+  // the four first, then the rows below in one pass): each entry still
+  // takes its terms in column order.
+  const auto column = [&](int j) { return block + static_cast<std::ptrdiff_t>(j) * m; };
+  int j = 0;
+  for (; j + 4 <= m; j += 4) {
+    for (int c = 0; c < 3; ++c) {
+      for (int i = j + c + 1; i < j + 4; ++i) w_dense[i] -= column(j + c)[i] * w_dense[j + c];
+    }
+    const double *c0 = column(j), *c1 = column(j + 1), *c2 = column(j + 2), *c3 = column(j + 3);
+    const double w0 = w_dense[j], w1 = w_dense[j + 1], w2 = w_dense[j + 2], w3 = w_dense[j + 3];
+    for (int i = j + 4; i < m; ++i) w_dense[i] = (((w_dense[i] - c0[i] * w0) - c1[i] * w1) - c2[i] * w2) - c3[i] * w3;
+  }
+  for (; j < m; ++j) {
+    const double wj = w_dense[j];
+    for (int i = j + 1; i < m; ++i) w_dense[i] -= column(j)[i] * wj;
+  }
   for (int j = 0; j < size; ++j) w[j] /= d[j];
-  for (int j = size - 1; j >= 0; --j) {
+  for (int j = m - 1; j >= 0; --j) {
+    const double* column = block + static_cast<std::ptrdiff_t>(j) * m;
+    // Four fixed partial sums: vectorised, and the same bits at any width.
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = j + 1;
+    for (; i + 4 <= m; i += 4) {
+      for (int q = 0; q < 4; ++q) part[q] += column[i + q] * w_dense[i + q];
+    }
+    double sum = (part[0] + part[1]) + (part[2] + part[3]);
+    for (; i < m; ++i) sum += column[i] * w_dense[i];
+    w_dense[j] -= sum;
+  }
+  for (int j = dense_begin - 1; j >= 0; --j) {
     const int begin = l_ptr[j], end = l_ptr[j + 1];
     double sum = 0.0;
     if (consecutive(j)) {

@@ -44,5 +44,26 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la,
 void ma27cd(int* n, double* a, int* la, int* iw, int* liw, double* w, int* maxfrt, double* rhs, int* iw1,
             int* nsteps, int* icntl, double* cntl);
 
+// The dense trailing-block kernel, compiled twice from one source: for
+// baseline x86-64 (SSE2) and for AVX2 (without FMA). Every element is the
+// same sequence of multiplies and subtractions in both (no reassociated
+// sums), so the factors are bit-identical; the solver picks AVX2 once, at
+// its first factorisation, where the CPU has it.
+enum class DenseKernel { kBaseline, kAvx2 };
+bool dense_kernel_supported(DenseKernel kernel);
+DenseKernel dense_kernel_in_use();
+
+// Doubles of work space dense_ldl needs for a block of order m.
+int dense_ldl_work_size(int m);
+
+// LDL^T with 1x1 pivots in order of the symmetric m x m block s (column-major;
+// only its lower triangle is read or written): L's strict lower part
+// overwrites s's, D goes to d. magnitude[j] is
+// the size of the terms pivot j was already reduced by (0 for a plain matrix):
+// a pivot that is zero, not finite or at most 1e-14 of its terms is a
+// cancellation. Returns the number of pivots computed (m, or the index of the
+// cancelled one). kernel must be supported.
+int dense_ldl(DenseKernel kernel, int m, double* s, double* d, const double* magnitude, double* work);
+
 }  // namespace sparse_ldl
 }  // namespace quadsim::mpc
