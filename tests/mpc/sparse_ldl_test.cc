@@ -3,6 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -284,5 +287,199 @@ TEST_CASE("Sparse LDL: bad indices and short work arrays are reported", "[mpc][s
     const Ma27Run run = factor_and_solve(t, Eigen::Vector3d::Ones(), 0, 5);
     CHECK(run.flag == -3);
     CHECK(run.info2 > 5);
+  }
+}
+
+namespace {
+
+// A dense block as the solver hands it to its kernel: column-major, lower
+// triangle set, the upper triangle filled with a value the kernel must not read.
+struct DenseBlock {
+  int m = 0;
+  std::vector<double> s;
+  explicit DenseBlock(const Eigen::MatrixXd& k) : m(static_cast<int>(k.rows())), s(m * m, kUnread) {
+    for (int j = 0; j < m; ++j) {
+      for (int i = j; i < m; ++i) s[i + j * m] = k(i, j);
+    }
+  }
+  static constexpr double kUnread = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct DenseFactor {
+  int pivots = 0;
+  std::vector<double> s, d;
+};
+
+DenseFactor dense_factor(sparse_ldl::DenseKernel kernel, const Eigen::MatrixXd& k,
+                         const std::vector<double>& magnitude = {}) {
+  DenseBlock block(k);
+  DenseFactor f;
+  f.d.assign(block.m, 0.0);
+  std::vector<double> mag = magnitude.empty() ? std::vector<double>(block.m, 0.0) : magnitude;
+  std::vector<double> work(sparse_ldl::dense_ldl_work_size(block.m));
+  f.pivots = sparse_ldl::dense_ldl(kernel, block.m, block.s.data(), f.d.data(), mag.data(), work.data());
+  f.s = block.s;
+  return f;
+}
+
+// Textbook LDL^T in long double, the reference.
+void reference_ldl(const Eigen::MatrixXd& k, Eigen::MatrixXd& l, Eigen::VectorXd& d) {
+  const int m = static_cast<int>(k.rows());
+  std::vector<long double> a(m * m), dd(m);
+  for (int j = 0; j < m; ++j) {
+    for (int i = 0; i < m; ++i) a[i + j * m] = k(i, j);
+  }
+  for (int j = 0; j < m; ++j) {
+    long double dj = a[j + j * m];
+    for (int p = 0; p < j; ++p) dj -= a[j + p * m] * a[j + p * m] * dd[p];
+    dd[j] = dj;
+    for (int i = j + 1; i < m; ++i) {
+      long double t = a[i + j * m];
+      for (int p = 0; p < j; ++p) t -= a[i + p * m] * a[j + p * m] * dd[p];
+      a[i + j * m] = t / dj;
+    }
+  }
+  l = Eigen::MatrixXd::Identity(m, m);
+  d.resize(m);
+  for (int j = 0; j < m; ++j) {
+    d[j] = static_cast<double>(dd[j]);
+    for (int i = j + 1; i < m; ++i) l(i, j) = static_cast<double>(a[i + j * m]);
+  }
+}
+
+// Quasi-definite [A B; B^T -C] (A, C positive definite, the KKT shape after
+// the slacks) or, with `indefinite`, a dominant diagonal of mixed signs.
+Eigen::MatrixXd random_block(int m, bool indefinite, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::NullaryExpr(m, m, [&] { return u(rng); });
+  if (indefinite) {
+    Eigen::MatrixXd k = 0.5 * (r + r.transpose());
+    for (int i = 0; i < m; ++i) k(i, i) = (i % 3 == 1 ? -1.0 : 1.0) * (m + 2.0 * u(rng));
+    return k;
+  }
+  const int p = (2 * m + 2) / 3;
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(m, m);
+  const Eigen::MatrixXd ra = r.topLeftCorner(p, p);
+  k.topLeftCorner(p, p) = ra * ra.transpose() + Eigen::MatrixXd::Identity(p, p);
+  if (m > p) {
+    const Eigen::MatrixXd rc = r.bottomRightCorner(m - p, m - p);
+    k.bottomRightCorner(m - p, m - p) = -(rc * rc.transpose() + Eigen::MatrixXd::Identity(m - p, m - p));
+    k.topRightCorner(p, m - p) = r.topRightCorner(p, m - p);
+    k.bottomLeftCorner(m - p, p) = k.topRightCorner(p, m - p).transpose();
+  }
+  return k;
+}
+
+// Orders around every panel (4) and tile (8 and 4 rows) remainder, and the MPC's ~72.
+const std::vector<int> kDenseOrders = {1, 2, 3, 4, 5, 7, 8, 9, 12, 13, 16, 17, 31, 33, 47, 64, 72, 73, 75, 97};
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// The lower triangle of a factor (L and the diagonal slots), for comparison:
+// the upper one is never written.
+std::vector<double> lower(const DenseFactor& f, int m) {
+  std::vector<double> out;
+  for (int j = 0; j < m; ++j) {
+    for (int i = j; i < m; ++i) out.push_back(f.s[i + j * m]);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Dense LDL: the AVX2 and baseline kernels give bit-identical L and D", "[mpc][sparse_ldl]") {
+  using sparse_ldl::DenseKernel;
+  REQUIRE(sparse_ldl::dense_kernel_supported(DenseKernel::kBaseline));
+  if (!sparse_ldl::dense_kernel_supported(DenseKernel::kAvx2)) {
+    WARN("this CPU has no AVX2: only the baseline kernel runs here");
+    CHECK(sparse_ldl::dense_kernel_in_use() == DenseKernel::kBaseline);
+    return;
+  }
+  CHECK(sparse_ldl::dense_kernel_in_use() == DenseKernel::kAvx2);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> log_mag(-3.0, 3.0);
+  for (const int m : kDenseOrders) {
+    for (const bool indefinite : {false, true}) {
+      const Eigen::MatrixXd k = random_block(m, indefinite, rng);
+      std::vector<double> magnitude(m);
+      for (double& x : magnitude) x = std::pow(10.0, log_mag(rng));
+      const DenseFactor base = dense_factor(DenseKernel::kBaseline, k, magnitude);
+      const DenseFactor avx2 = dense_factor(DenseKernel::kAvx2, k, magnitude);
+      INFO("order " << m << (indefinite ? ", indefinite" : ", quasi-definite"));
+      REQUIRE(base.pivots == m);
+      CHECK(avx2.pivots == base.pivots);
+      CHECK(same_bits(base.d, avx2.d));
+      CHECK(same_bits(lower(base, m), lower(avx2, m)));
+    }
+  }
+}
+
+TEST_CASE("Dense LDL: L and D match a reference LDL^T on quasi-definite and indefinite blocks", "[mpc][sparse_ldl]") {
+  // These blocks have condition numbers below 1e4 and no pivot growth beyond
+  // the order, so L and D agree with a long-double LDL^T to this relative
+  // error (a few hundred roundings of 1.1e-16, times the growth).
+  constexpr double kFactorTol = 1e-11;
+  std::mt19937 rng(29);
+  for (const int m : kDenseOrders) {
+    for (const bool indefinite : {false, true}) {
+      const Eigen::MatrixXd k = random_block(m, indefinite, rng);
+      Eigen::MatrixXd l_ref;
+      Eigen::VectorXd d_ref;
+      reference_ldl(k, l_ref, d_ref);
+      const DenseFactor f = dense_factor(sparse_ldl::dense_kernel_in_use(), k);
+      INFO("order " << m << (indefinite ? ", indefinite" : ", quasi-definite"));
+      REQUIRE(f.pivots == m);
+      double l_err = 0.0, d_err = 0.0;
+      for (int j = 0; j < m; ++j) {
+        d_err = std::max(d_err, std::abs(f.d[j] - d_ref[j]) / std::abs(d_ref[j]));
+        for (int i = j + 1; i < m; ++i) l_err = std::max(l_err, std::abs(f.s[i + j * m] - l_ref(i, j)));
+      }
+      CHECK(l_err < kFactorTol * std::max(1.0, l_ref.cwiseAbs().maxCoeff()));
+      CHECK(d_err < kFactorTol);
+      const int negative = static_cast<int>(std::count_if(f.d.begin(), f.d.end(), [](double x) { return x < 0.0; }));
+      CHECK(negative == negative_eigenvalues(k));
+      for (int j = 0; j < m; ++j) {
+        for (int i = 0; i < j; ++i) CHECK(std::isnan(f.s[i + j * m]));  // the upper triangle untouched
+      }
+    }
+  }
+}
+
+TEST_CASE("Dense LDL: a cancelled pivot is reported at its index by every kernel", "[mpc][sparse_ldl]") {
+  using sparse_ldl::DenseKernel;
+  std::vector<DenseKernel> kernels = {DenseKernel::kBaseline};
+  if (sparse_ldl::dense_kernel_supported(DenseKernel::kAvx2)) kernels.push_back(DenseKernel::kAvx2);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> entry(-3, 3);
+  SECTION("rank r: pivot r is all rounding") {
+    const int m = 20, rank = 13;
+    const Eigen::MatrixXd b = Eigen::MatrixXd::NullaryExpr(m, rank, [&] { return double(entry(rng)); });
+    const Eigen::MatrixXd k = b * b.transpose();  // integers: exact
+    for (const DenseKernel kernel : kernels) CHECK(dense_factor(kernel, k).pivots == rank);
+  }
+  SECTION("a pivot below 1e-14 of the terms the sparse columns reduced it by") {
+    const int m = 12, small = 9;
+    Eigen::MatrixXd k = Eigen::MatrixXd::Identity(m, m);
+    k(small, small) = 1e-3;
+    std::vector<double> magnitude(m, 1.0);
+    magnitude[small] = 5e10;  // 1e-3 > 1e-14 * 5e10: kept
+    for (const DenseKernel kernel : kernels) CHECK(dense_factor(kernel, k, magnitude).pivots == m);
+    magnitude[small] = 2e11;  // 1e-3 <= 1e-14 * 2e11: cancelled
+    for (const DenseKernel kernel : kernels) CHECK(dense_factor(kernel, k, magnitude).pivots == small);
+  }
+  SECTION("through ma27bd: a rank-deficient full matrix is IFLAG 3 with its rank") {
+    const int m = 16, rank = 11;
+    const Eigen::MatrixXd b = Eigen::MatrixXd::NullaryExpr(m, rank, [&] { return double(entry(rng)); });
+    const Eigen::MatrixXd k = b * b.transpose();
+    Triplets t;
+    t.n = m;
+    for (int j = 0; j < m; ++j) {
+      for (int i = j; i < m; ++i) t.add(i, j, k(i, j));
+    }
+    const Ma27Run run = factor_and_solve(t, Eigen::VectorXd::Ones(m));
+    CHECK(run.flag == 3);
+    CHECK(run.info2 == rank);
   }
 }
