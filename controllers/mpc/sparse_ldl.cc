@@ -53,11 +53,11 @@ struct IntLayout {
   int size() const { return l_idx() + nnz_l; }
 };
 
-// Real work array A: Ipopt's values first, then ours.
+// Real work array A: Ipopt's values first (read in CSC order through
+// Analysis::source), then ours.
 struct RealLayout {
   int n, nz, nnz_l, n_dense;  // n_dense: order of the dense trailing block
-  int values() const { return nz; }                        // nz: permuted upper CSC
-  int diag() const { return 2 * nz; }                      // n: D
+  int diag() const { return nz; }                          // n: D
   int work() const { return diag() + n; }                  // n
   int l_val() const { return work() + n; }                 // nnz(L)
   int dense() const { return l_val() + nnz_l; }            // n_dense^2, column-major
@@ -87,9 +87,10 @@ struct Analysis {
   std::vector<int> irn, icn;          // the pattern itself: the memo's key
   std::vector<int> order;             // order[new] = old
   std::vector<int> col_ptr, row_idx;  // the permuted upper triangle (row <= column), CSC
-  std::vector<int> slot;              // slot[k]: position of triplet k in that CSC
+  std::vector<int> source;            // source[p]: the triplet at position p of that CSC
   std::vector<int> l_ptr, parent;     // column starts of L, elimination tree
   int dense_begin = 0;                // first column of the dense trailing block
+  double ops = 0.0;                   // MA27's operation estimate: sum of squared column counts
   int nnz_l() const { return l_ptr[n]; }
   int n_dense() const { return n - dense_begin; }
 };
@@ -116,11 +117,12 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
   for (int j = 0; j < n; ++j) a.col_ptr[j + 1] += a.col_ptr[j];
   std::vector<int> cursor(a.col_ptr.begin(), a.col_ptr.end() - 1);
   a.row_idx.resize(nz);
-  a.slot.resize(nz);
+  a.source.resize(nz);
   for (int k = 0; k < nz; ++k) {
     const int i = new_of_old[rows[k]], j = new_of_old[cols[k]];
-    a.slot[k] = cursor[std::max(i, j)]++;
-    a.row_idx[a.slot[k]] = std::min(i, j);
+    const int p = cursor[std::max(i, j)]++;
+    a.row_idx[p] = std::min(i, j);
+    a.source[p] = k;
   }
 
   // Elimination tree and column counts of L (T. A. Davis's LDL, symbolic part).
@@ -139,6 +141,7 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
   a.l_ptr.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) a.l_ptr[k + 1] = a.l_ptr[k] + l_count[k];
   a.dense_begin = dense_block_begin(n, l_count.data());
+  for (int k = 0; k < n; ++k) a.ops += std::pow(static_cast<double>(l_count[k]), 2);
   return a;
 }
 
@@ -146,15 +149,30 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
 // pattern several times a solve, while a gait cycles through a handful of KKT
 // patterns: the analysis, a pure function of the pattern, is remembered for
 // the last few patterns (per thread, so without locks).
-const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* icn) {
-  constexpr std::size_t kCapacity = 16;
-  thread_local std::vector<Analysis> memo;
-  thread_local std::size_t next_slot = 0;
-  for (const Analysis& a : memo) {
+struct Memo {
+  std::vector<Analysis> entries;
+  std::size_t next_slot = 0;
+};
+Memo& memo_of_this_thread() {
+  thread_local Memo memo;
+  return memo;
+}
+
+// The remembered analysis of this pattern, or null.
+const Analysis* find_analysis(int n, int nz, const int* irn, const int* icn) {
+  for (const Analysis& a : memo_of_this_thread().entries) {
     if (a.n == n && a.nz == nz && std::equal(a.irn.begin(), a.irn.end(), irn) &&
         std::equal(a.icn.begin(), a.icn.end(), icn))
-      return a;
+      return &a;
   }
+  return nullptr;
+}
+
+const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* icn) {
+  constexpr std::size_t kCapacity = 16;
+  if (const Analysis* found = find_analysis(n, nz, irn, icn)) return *found;
+  std::vector<Analysis>& memo = memo_of_this_thread().entries;
+  std::size_t& next_slot = memo_of_this_thread().next_slot;
   if (memo.size() < kCapacity) {
     memo.push_back(analyse(n, nz, irn, icn));
     return memo.back();
@@ -322,9 +340,10 @@ bool cpu_has_avx2() {
 
 // Up-looking LDL^T, one row of L at a time (T. A. Davis's LDL), for the
 // columns before dense_begin; the rows from dense_begin on only collect their
-// Schur complement into the dense block, which dense_ldl factorises and which
-// is then copied into L's columns. Returns the number of pivots computed;
-// fewer than n means pivot k was (numerically) zero.
+// Schur complement into the dense block, which dense_ldl factorises in place
+// (ma27cd reads L's dense columns there; their slots in l_val stay unused).
+// Returns the number of pivots computed; fewer than n means pivot k was
+// (numerically) zero.
 int numeric(const Analysis& a, const double* values, int* l_count, int* flag, int* pattern, int* l_idx,
             double* l_val, double* d, double* y, double* dense, double* dense_work) {
   const int n = a.n, dense_begin = a.dense_begin, m = a.n_dense();
@@ -332,6 +351,7 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
   const int* row_idx = a.row_idx.data();
   const int* l_ptr = a.l_ptr.data();
   const int* parent = a.parent.data();
+  const int* source = a.source.data();
   // The dense block needs no clearing: every row writes its whole lower
   // triangle below, and only the lower triangle is read.
   std::fill_n(y, n, 0.0);
@@ -342,7 +362,7 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
     l_count[k] = 0;
     for (int p = col_ptr[k]; p < col_ptr[k + 1]; ++p) {
       int i = row_idx[p];
-      y[i] += values[p];
+      y[i] += values[source[p]];
       int len = 0;
       for (; i < dense_begin && flag[i] != k; i = parent[i]) {
         pattern[len++] = i;
@@ -481,7 +501,9 @@ void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /
             int* nsteps, int* /*iflag*/, int* /*icntl*/, double* /*cntl*/, int* info, double* ops) {
   std::fill_n(info, kInfoSize, 0);
   const int size = *n, count = *nz;
-  for (int k = 0; k < count; ++k) {
+  // A remembered pattern was checked when it was first analysed.
+  const bool checked = find_analysis(size, count, irn, icn) != nullptr;
+  for (int k = 0; !checked && k < count; ++k) {
     if (irn[k] < 1 || irn[k] > size || icn[k] < 1 || icn[k] > size) {
       info[kInfoFlag] = kFlagBadIndex;
       info[kInfoError] = k + 1;
@@ -492,9 +514,7 @@ void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /
   std::copy(a.order.begin(), a.order.end(), ikeep);  // for the record: ma27bd looks the analysis up again
   info[kInfoRealsNeeded] = RealLayout{size, count, a.nnz_l(), a.n_dense()}.size();
   info[kInfoIntsNeeded] = IntLayout{size, count, a.nnz_l()}.size();
-  double flops = 0.0;
-  for (int k = 0; k < size; ++k) flops += std::pow(static_cast<double>(a.l_ptr[k + 1] - a.l_ptr[k]), 2);
-  *ops = flops;
+  *ops = a.ops;
   *nsteps = 1;
 }
 
@@ -522,9 +542,7 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a_values, i
   iw[3] = a.n_dense();
   std::copy(a.order.begin(), a.order.end(), iw + ints.order());
   std::copy(a.l_ptr.begin(), a.l_ptr.end(), iw + ints.l_ptr());
-  double* csc_values = a_values + reals.values();
-  for (int k = 0; k < count; ++k) csc_values[a.slot[k]] = a_values[k];
-  const int pivots = numeric(a, csc_values, iw + ints.l_count(), iw + ints.flag(), iw + ints.pattern(),
+  const int pivots = numeric(a, a_values, iw + ints.l_count(), iw + ints.flag(), iw + ints.pattern(),
                              iw + ints.l_idx(), a_values + reals.l_val(), a_values + reals.diag(),
                              a_values + reals.work(), a_values + reals.dense(), a_values + reals.dense_work());
   info[kInfoRealsUsed] = reals.size();

@@ -198,9 +198,9 @@ TEST_CASE("Sparse LDL: the elimination order reduces fill", "[mpc][sparse_ldl]")
   std::vector<int> sorted = order;
   std::sort(sorted.begin(), sorted.end());
   for (int i = 0; i < n; ++i) CHECK(sorted[i] == i);
-  // Needed reals: 2 nz values + D + work + L; L has n - 1 entries with the hub last.
+  // Needed reals: Ipopt's nz values + D + work + L; L has n - 1 entries with the hub last.
   const Ma27Run run = factor_and_solve(t, Eigen::VectorXd::Ones(n));
-  CHECK(run.reals_needed == 2 * static_cast<int>(t.val.size()) + 2 * n + (n - 1));
+  CHECK(run.reals_needed == static_cast<int>(t.val.size()) + 2 * n + (n - 1));
   const Eigen::VectorXd exact = t.dense().fullPivLu().solve(Eigen::VectorXd::Ones(n));  // indefinite: 4 - sqrt(39) < 0
   CHECK((run.x - exact).norm() < kSolutionTol * exact.norm());
 }
