@@ -190,35 +190,38 @@ const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* ic
 // vector width or tile shape, so the two give the same bits.
 #define QUADSIM_DENSE_INLINE [[gnu::always_inline]] inline
 
-// Four doubles, element by element: one ymm register with AVX2, two xmm
-// registers without.
+// Doubles element by element, as wide as the target's registers: two in an
+// SSE2 xmm, four in an AVX2 ymm.
+using Vec2 = double __attribute__((vector_size(2 * sizeof(double))));
 using Vec4 = double __attribute__((vector_size(4 * sizeof(double))));
-constexpr int kVecRows = 4;
+template <class Vec>
+constexpr int kLanes = sizeof(Vec) / sizeof(double);
 
-// out(r, c) -= l(r, k) v(k, c) for k = 0 .. depth-1 in turn (r < 4 kVecs,
-// c < kCols), in registers; l and out column-major (strides ldl, ldo), v by
-// k with kPanel entries each.
-template <int kVecs, int kCols>
+// out(r, c) -= l(r, k) v(k, c) for k = 0 .. depth-1 in turn (r < kVecs
+// vectors, c < kCols), in registers; l and out column-major (strides ldl,
+// ldo), v by k with kPanel entries each.
+template <class Vec, int kVecs, int kCols>
 QUADSIM_DENSE_INLINE void update_tile(const double* l, int ldl, int depth, const double* v, double* out, int ldo) {
-  Vec4 acc[kCols][kVecs];
+  constexpr int kW = kLanes<Vec>;
+  Vec acc[kCols][kVecs];
   for (int c = 0; c < kCols; ++c) {
-    for (int q = 0; q < kVecs; ++q) std::memcpy(&acc[c][q], out + c * ldo + kVecRows * q, sizeof(Vec4));
+    for (int q = 0; q < kVecs; ++q) std::memcpy(&acc[c][q], out + c * ldo + kW * q, sizeof(Vec));
   }
   for (int k = 0; k < depth; ++k) {
     const double* lk = l + static_cast<std::ptrdiff_t>(k) * ldl;
-    Vec4 lv[kVecs];
-    for (int q = 0; q < kVecs; ++q) std::memcpy(&lv[q], lk + kVecRows * q, sizeof(Vec4));
+    Vec lv[kVecs];
+    for (int q = 0; q < kVecs; ++q) std::memcpy(&lv[q], lk + kW * q, sizeof(Vec));
     for (int c = 0; c < kCols; ++c) {
       const double vk = v[k * kPanel + c];
       for (int q = 0; q < kVecs; ++q) acc[c][q] -= lv[q] * vk;
     }
   }
   for (int c = 0; c < kCols; ++c) {
-    for (int q = 0; q < kVecs; ++q) std::memcpy(out + c * ldo + kVecRows * q, &acc[c][q], sizeof(Vec4));
+    for (int q = 0; q < kVecs; ++q) std::memcpy(out + c * ldo + kW * q, &acc[c][q], sizeof(Vec));
   }
 }
 
-// The same for the last rows < 4, one at a time.
+// The same for the last rows, fewer than a vector, one at a time.
 template <int kCols>
 QUADSIM_DENSE_INLINE void update_row(const double* l, int ldl, int depth, const double* v, double* out, int ldo) {
   double acc[kCols];
@@ -230,54 +233,57 @@ QUADSIM_DENSE_INLINE void update_row(const double* l, int ldl, int depth, const 
   for (int c = 0; c < kCols; ++c) out[c * ldo] = acc[c];
 }
 
-// update_tile over `rows` rows: tiles of 4 kVecs rows, then of 4, then rows.
-template <int kVecs, int kCols>
+// update_tile over `rows` rows: tiles of kVecs vectors, then of one, then rows.
+template <class Vec, int kVecs, int kCols>
 QUADSIM_DENSE_INLINE void update_rows(const double* l, int ldl, int rows, int depth, const double* v, double* out,
                                       int ldo) {
+  constexpr int kW = kLanes<Vec>;
   int r = 0;
-  for (; r + kVecRows * kVecs <= rows; r += kVecRows * kVecs) {
-    update_tile<kVecs, kCols>(l + r, ldl, depth, v, out + r, ldo);
-  }
+  for (; r + kW * kVecs <= rows; r += kW * kVecs) update_tile<Vec, kVecs, kCols>(l + r, ldl, depth, v, out + r, ldo);
   if constexpr (kVecs > 1) {
-    for (; r + kVecRows <= rows; r += kVecRows) update_tile<1, kCols>(l + r, ldl, depth, v, out + r, ldo);
+    for (; r + kW <= rows; r += kW) update_tile<Vec, 1, kCols>(l + r, ldl, depth, v, out + r, ldo);
   }
   for (; r < rows; ++r) update_row<kCols>(l + r, ldl, depth, v, out + r, ldo);
 }
 
-template <int kVecs>
+template <class Vec, int kVecs>
 QUADSIM_DENSE_INLINE void update_panel(int width, const double* l, int ldl, int rows, int depth, const double* v,
                                        double* out, int ldo) {
   static_assert(kPanel == 4);
   switch (width) {
-    case 1: update_rows<kVecs, 1>(l, ldl, rows, depth, v, out, ldo); break;
-    case 2: update_rows<kVecs, 2>(l, ldl, rows, depth, v, out, ldo); break;
-    case 3: update_rows<kVecs, 3>(l, ldl, rows, depth, v, out, ldo); break;
-    default: update_rows<kVecs, kPanel>(l, ldl, rows, depth, v, out, ldo); break;
+    case 1: update_rows<Vec, kVecs, 1>(l, ldl, rows, depth, v, out, ldo); break;
+    case 2: update_rows<Vec, kVecs, 2>(l, ldl, rows, depth, v, out, ldo); break;
+    case 3: update_rows<Vec, kVecs, 3>(l, ldl, rows, depth, v, out, ldo); break;
+    default: update_rows<Vec, kVecs, kPanel>(l, ldl, rows, depth, v, out, ldo); break;
   }
 }
 
 // Left-looking LDL^T by panels of kPanel columns (see dense_ldl in the
 // header). A panel's columns are first reduced by all finished columns at
-// once (update_tile), then by each other in turn. v(k, c) = v[k kPanel + c]
-// = L(j0 + c, k) d_k; terms[c] sums |L(j0 + c, k) v(k, c)| over k, the size
-// of what pivot j0 + c is reduced by.
-template <int kVecs>
+// once (update_tile, kVecs vectors of rows a tile), then by each other in
+// turn. v(k, c) = v[k kPanel + c] = L(j0 + c, k) d_k; terms[c] sums
+// |L(j0 + c, k) v(k, c)| over k, the size of what pivot j0 + c is reduced by.
+template <class Vec, int kVecs>
 QUADSIM_DENSE_INLINE int dense_ldl_body(int m, double* s, double* d, const double* magnitude, double* v) {
+  constexpr int kW = kLanes<Vec>;
+  static_assert(kPanel % kW == 0);
   const auto at = [m](int i, int j) { return i + static_cast<std::ptrdiff_t>(j) * m; };
   for (int j0 = 0; j0 < m; j0 += kPanel) {
     const int width = std::min(kPanel, m - j0);
     double terms[kPanel] = {0.0, 0.0, 0.0, 0.0};
     if (width == kPanel) {
-      Vec4 sum = {0.0, 0.0, 0.0, 0.0};
+      Vec sum[kPanel / kW] = {};
       for (int k = 0; k < j0; ++k) {
-        Vec4 l_row;
-        std::memcpy(&l_row, s + at(j0, k), sizeof(Vec4));
-        const Vec4 v_row = l_row * d[k];
-        std::memcpy(v + k * kPanel, &v_row, sizeof(Vec4));
-        const Vec4 term = l_row * v_row;
-        sum += term < 0.0 ? -term : term;
+        for (int h = 0; h < kPanel / kW; ++h) {
+          Vec l_row;
+          std::memcpy(&l_row, s + at(j0 + kW * h, k), sizeof(Vec));
+          const Vec v_row = l_row * d[k];
+          std::memcpy(v + k * kPanel + kW * h, &v_row, sizeof(Vec));
+          const Vec term = l_row * v_row;
+          sum[h] += term < 0.0 ? -term : term;
+        }
       }
-      std::memcpy(terms, &sum, sizeof(Vec4));
+      std::memcpy(terms, sum, sizeof(sum));
     } else {
       for (int k = 0; k < j0; ++k) {
         for (int c = 0; c < width; ++c) {
@@ -293,12 +299,12 @@ QUADSIM_DENSE_INLINE int dense_ldl_body(int m, double* s, double* d, const doubl
     for (int c = 0; c < width; ++c) {
       for (int r = 0; r < width; ++r) triangle[r + c * kPanel] = r >= c ? s[at(j0 + r, j0 + c)] : 0.0;
     }
-    update_panel<1>(width, s + j0, m, width, j0, v, triangle, kPanel);
+    update_panel<Vec, kPanel / kW>(width, s + j0, m, width, j0, v, triangle, kPanel);
     for (int c = 0; c < width; ++c) {
       for (int r = c; r < width; ++r) s[at(j0 + r, j0 + c)] = triangle[r + c * kPanel];
     }
     const int below = j0 + width;
-    update_panel<kVecs>(width, s + below, m, m - below, j0, v, s + at(below, j0), m);
+    update_panel<Vec, kVecs>(width, s + below, m, m - below, j0, v, s + at(below, j0), m);
 
     for (int c = 0; c < width; ++c) {
       const int j = j0 + c;
@@ -322,12 +328,12 @@ QUADSIM_DENSE_INLINE int dense_ldl_body(int m, double* s, double* d, const doubl
 }
 
 int dense_ldl_baseline(int m, double* s, double* d, const double* magnitude, double* v) {
-  return dense_ldl_body<1>(m, s, d, magnitude, v);  // 4 x 4 tiles: 8 of SSE2's 16 registers
+  return dense_ldl_body<Vec2, 2>(m, s, d, magnitude, v);  // 4 x 4 tiles: 8 of SSE2's 16 xmm registers
 }
 
 #if defined(__x86_64__)
 [[gnu::target("avx2")]] int dense_ldl_avx2(int m, double* s, double* d, const double* magnitude, double* v) {
-  return dense_ldl_body<2>(m, s, d, magnitude, v);  // 8 x 4 tiles: 8 of the 16 ymm registers
+  return dense_ldl_body<Vec4, 2>(m, s, d, magnitude, v);  // 8 x 4 tiles: 8 of the 16 ymm registers
 }
 
 bool cpu_has_avx2() {
