@@ -88,6 +88,7 @@ struct Analysis {
   std::vector<int> order;             // order[new] = old
   std::vector<int> col_ptr, row_idx;  // the permuted upper triangle (row <= column), CSC
   std::vector<int> source;            // source[p]: the triplet at position p of that CSC
+  std::vector<int> dense_rows;        // dense_rows[k]: where column k's rows from dense_begin on start
   std::vector<int> l_ptr, parent;     // column starts of L, elimination tree
   int dense_begin = 0;                // first column of the dense trailing block
   double ops = 0.0;                   // MA27's operation estimate: sum of squared column counts
@@ -141,6 +142,22 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
   a.l_ptr.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) a.l_ptr[k + 1] = a.l_ptr[k] + l_count[k];
   a.dense_begin = dense_block_begin(n, l_count.data());
+  // Each column's rows in the dense block go last (a stable partition: the
+  // other rows, and each row's duplicates, keep their order), so that the
+  // factorisation scatters them without walking the elimination tree.
+  a.dense_rows.resize(n);
+  std::vector<std::pair<int, int>> entries;
+  for (int k = 0; k < n; ++k) {
+    entries.clear();
+    for (int p = a.col_ptr[k]; p < a.col_ptr[k + 1]; ++p) entries.emplace_back(a.row_idx[p], a.source[p]);
+    const auto split = std::stable_partition(entries.begin(), entries.end(),
+                                             [&](const std::pair<int, int>& e) { return e.first < a.dense_begin; });
+    a.dense_rows[k] = a.col_ptr[k] + static_cast<int>(split - entries.begin());
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      a.row_idx[a.col_ptr[k] + e] = entries[e].first;
+      a.source[a.col_ptr[k] + e] = entries[e].second;
+    }
+  }
   for (int k = 0; k < n; ++k) a.ops += std::pow(static_cast<double>(l_count[k]), 2);
   return a;
 }
@@ -358,6 +375,7 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
   const int* l_ptr = a.l_ptr.data();
   const int* parent = a.parent.data();
   const int* source = a.source.data();
+  const int* dense_rows = a.dense_rows.data();
   // The dense block needs no clearing: every row writes its whole lower
   // triangle below, and only the lower triangle is read.
   std::fill_n(y, n, 0.0);
@@ -366,7 +384,7 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
     int top = n;
     flag[k] = k;
     l_count[k] = 0;
-    for (int p = col_ptr[k]; p < col_ptr[k + 1]; ++p) {
+    for (int p = col_ptr[k]; p < dense_rows[k]; ++p) {
       int i = row_idx[p];
       y[i] += values[source[p]];
       int len = 0;
@@ -376,6 +394,7 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
       }
       while (len > 0) pattern[--top] = pattern[--len];
     }
+    for (int p = dense_rows[k]; p < col_ptr[k + 1]; ++p) y[row_idx[p]] += values[source[p]];
     double dk = y[k];
     double size = std::abs(dk);
     y[k] = 0.0;
