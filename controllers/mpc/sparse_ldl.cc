@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <mutex>
 
 #include <Eigen/OrderingMethods>
@@ -36,9 +37,12 @@ constexpr int kFlagATooSmall = -4;
 // is all rounding: report it as singular so that Ipopt regularises.
 constexpr double kPivotCancellation = 1e-14;
 
+// Columns the dense kernel factorises together (its panel width).
+constexpr int kPanel = 4;
+
 // Integer work array IW: a header, then the arrays ma27bd fills for ma27cd.
 struct IntLayout {
-  static constexpr int kHeader = 3;  // n, nz, nnz(L)
+  static constexpr int kHeader = 4;  // n, nz, nnz(L), order of the dense block
   int n, nz, nnz_l;
   int order() const { return kHeader; }            // n: order[new] = old
   int l_ptr() const { return order() + n; }        // n+1
@@ -49,16 +53,16 @@ struct IntLayout {
   int size() const { return l_idx() + nnz_l; }
 };
 
-// Real work array A: Ipopt's values first, then ours.
+// Real work array A: Ipopt's values first (read in CSC order through
+// Analysis::source), then ours.
 struct RealLayout {
   int n, nz, nnz_l, n_dense;  // n_dense: order of the dense trailing block
-  int values() const { return nz; }                        // nz: permuted upper CSC
-  int diag() const { return 2 * nz; }                      // n: D
+  int diag() const { return nz; }                          // n: D
   int work() const { return diag() + n; }                  // n
   int l_val() const { return work() + n; }                 // nnz(L)
   int dense() const { return l_val() + nnz_l; }            // n_dense^2, column-major
-  int dense_work() const { return dense() + n_dense * n_dense; }  // 2 n_dense
-  int size() const { return dense_work() + 2 * n_dense; }
+  int dense_work() const { return dense() + n_dense * n_dense; }  // n_dense magnitudes, then the kernel's
+  int size() const { return dense_work() + n_dense + kPanel * n_dense; }
 };
 
 // Below this order the trailing dense block is left to the sparse loop.
@@ -83,9 +87,11 @@ struct Analysis {
   std::vector<int> irn, icn;          // the pattern itself: the memo's key
   std::vector<int> order;             // order[new] = old
   std::vector<int> col_ptr, row_idx;  // the permuted upper triangle (row <= column), CSC
-  std::vector<int> slot;              // slot[k]: position of triplet k in that CSC
+  std::vector<int> source;            // source[p]: the triplet at position p of that CSC
+  std::vector<int> dense_rows;        // dense_rows[k]: where column k's rows from dense_begin on start
   std::vector<int> l_ptr, parent;     // column starts of L, elimination tree
   int dense_begin = 0;                // first column of the dense trailing block
+  double ops = 0.0;                   // MA27's operation estimate: sum of squared column counts
   int nnz_l() const { return l_ptr[n]; }
   int n_dense() const { return n - dense_begin; }
 };
@@ -112,11 +118,12 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
   for (int j = 0; j < n; ++j) a.col_ptr[j + 1] += a.col_ptr[j];
   std::vector<int> cursor(a.col_ptr.begin(), a.col_ptr.end() - 1);
   a.row_idx.resize(nz);
-  a.slot.resize(nz);
+  a.source.resize(nz);
   for (int k = 0; k < nz; ++k) {
     const int i = new_of_old[rows[k]], j = new_of_old[cols[k]];
-    a.slot[k] = cursor[std::max(i, j)]++;
-    a.row_idx[a.slot[k]] = std::min(i, j);
+    const int p = cursor[std::max(i, j)]++;
+    a.row_idx[p] = std::min(i, j);
+    a.source[p] = k;
   }
 
   // Elimination tree and column counts of L (T. A. Davis's LDL, symbolic part).
@@ -135,6 +142,23 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
   a.l_ptr.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) a.l_ptr[k + 1] = a.l_ptr[k] + l_count[k];
   a.dense_begin = dense_block_begin(n, l_count.data());
+  // Each column's rows in the dense block go last (a stable partition: the
+  // other rows, and each row's duplicates, keep their order), so that the
+  // factorisation scatters them without walking the elimination tree.
+  a.dense_rows.resize(n);
+  std::vector<std::pair<int, int>> entries;
+  for (int k = 0; k < n; ++k) {
+    entries.clear();
+    for (int p = a.col_ptr[k]; p < a.col_ptr[k + 1]; ++p) entries.emplace_back(a.row_idx[p], a.source[p]);
+    const auto split = std::stable_partition(entries.begin(), entries.end(),
+                                             [&](const std::pair<int, int>& e) { return e.first < a.dense_begin; });
+    a.dense_rows[k] = a.col_ptr[k] + static_cast<int>(split - entries.begin());
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      a.row_idx[a.col_ptr[k] + e] = entries[e].first;
+      a.source[a.col_ptr[k] + e] = entries[e].second;
+    }
+  }
+  for (int k = 0; k < n; ++k) a.ops += std::pow(static_cast<double>(l_count[k]), 2);
   return a;
 }
 
@@ -142,15 +166,30 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
 // pattern several times a solve, while a gait cycles through a handful of KKT
 // patterns: the analysis, a pure function of the pattern, is remembered for
 // the last few patterns (per thread, so without locks).
-const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* icn) {
-  constexpr std::size_t kCapacity = 16;
-  thread_local std::vector<Analysis> memo;
-  thread_local std::size_t next_slot = 0;
-  for (const Analysis& a : memo) {
+struct Memo {
+  std::vector<Analysis> entries;
+  std::size_t next_slot = 0;
+};
+Memo& memo_of_this_thread() {
+  thread_local Memo memo;
+  return memo;
+}
+
+// The remembered analysis of this pattern, or null.
+const Analysis* find_analysis(int n, int nz, const int* irn, const int* icn) {
+  for (const Analysis& a : memo_of_this_thread().entries) {
     if (a.n == n && a.nz == nz && std::equal(a.irn.begin(), a.irn.end(), irn) &&
         std::equal(a.icn.begin(), a.icn.end(), icn))
-      return a;
+      return &a;
   }
+  return nullptr;
+}
+
+const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* icn) {
+  constexpr std::size_t kCapacity = 16;
+  if (const Analysis* found = find_analysis(n, nz, irn, icn)) return *found;
+  std::vector<Analysis>& memo = memo_of_this_thread().entries;
+  std::size_t& next_slot = memo_of_this_thread().next_slot;
   if (memo.size() < kCapacity) {
     memo.push_back(analyse(n, nz, irn, icn));
     return memo.back();
@@ -161,33 +200,173 @@ const Analysis& remembered_analysis(int n, int nz, const int* irn, const int* ic
   return a;
 }
 
-// Left-looking LDL^T of the dense trailing block s (order m, lower triangle,
-// column-major; L overwrites the strict lower part) with 1x1 pivots in
-// order. magnitude[j] carries the size of the terms pivot j was already
-// reduced by. Returns the number of pivots computed.
-int dense_ldl(int m, double* s_data, double* d, double* magnitude, double* v_data) {
-  Eigen::Map<Eigen::MatrixXd> s(s_data, m, m);
-  Eigen::Map<Eigen::VectorXd> v(v_data, m);
-  for (int j = 0; j < m; ++j) {
-    v.head(j) = s.row(j).head(j).transpose().cwiseProduct(Eigen::Map<const Eigen::VectorXd>(d, j));
-    const double dj = s(j, j) - s.row(j).head(j).dot(v.head(j));
-    const double size = magnitude[j] + s.row(j).head(j).cwiseAbs().dot(v.head(j).cwiseAbs());
-    if (is_cancellation(dj, size)) return j;
-    d[j] = dj;
-    const int below = m - j - 1;
-    if (below > 0) {
-      s.col(j).tail(below).noalias() -= s.block(j + 1, 0, below, j) * v.head(j);
-      s.col(j).tail(below) /= dj;
+// The dense kernel below is one source compiled for two instruction sets.
+// Everything it calls is inlined into each, so that each is compiled whole
+// for its target; and each element of L and D is the same sequence of
+// multiplies and subtractions (terms in ascending column order) whatever the
+// vector width or tile shape, so the two give the same bits.
+#define QUADSIM_DENSE_INLINE [[gnu::always_inline]] inline
+
+// Doubles element by element, as wide as the target's registers: two in an
+// SSE2 xmm, four in an AVX2 ymm.
+using Vec2 = double __attribute__((vector_size(2 * sizeof(double))));
+using Vec4 = double __attribute__((vector_size(4 * sizeof(double))));
+template <class Vec>
+constexpr int kLanes = sizeof(Vec) / sizeof(double);
+
+// out(r, c) -= l(r, k) v(k, c) for k = 0 .. depth-1 in turn (r < kVecs
+// vectors, c < kCols), in registers; l and out column-major (strides ldl,
+// ldo), v by k with kPanel entries each.
+template <class Vec, int kVecs, int kCols>
+QUADSIM_DENSE_INLINE void update_tile(const double* l, int ldl, int depth, const double* v, double* out, int ldo) {
+  constexpr int kW = kLanes<Vec>;
+  Vec acc[kCols][kVecs];
+  for (int c = 0; c < kCols; ++c) {
+    for (int q = 0; q < kVecs; ++q) std::memcpy(&acc[c][q], out + c * ldo + kW * q, sizeof(Vec));
+  }
+  for (int k = 0; k < depth; ++k) {
+    const double* lk = l + static_cast<std::ptrdiff_t>(k) * ldl;
+    Vec lv[kVecs];
+    for (int q = 0; q < kVecs; ++q) std::memcpy(&lv[q], lk + kW * q, sizeof(Vec));
+    for (int c = 0; c < kCols; ++c) {
+      const double vk = v[k * kPanel + c];
+      for (int q = 0; q < kVecs; ++q) acc[c][q] -= lv[q] * vk;
+    }
+  }
+  for (int c = 0; c < kCols; ++c) {
+    for (int q = 0; q < kVecs; ++q) std::memcpy(out + c * ldo + kW * q, &acc[c][q], sizeof(Vec));
+  }
+}
+
+// The same for the last rows, fewer than a vector, one at a time.
+template <int kCols>
+QUADSIM_DENSE_INLINE void update_row(const double* l, int ldl, int depth, const double* v, double* out, int ldo) {
+  double acc[kCols];
+  for (int c = 0; c < kCols; ++c) acc[c] = out[c * ldo];
+  for (int k = 0; k < depth; ++k) {
+    const double lk = l[static_cast<std::ptrdiff_t>(k) * ldl];
+    for (int c = 0; c < kCols; ++c) acc[c] -= lk * v[k * kPanel + c];
+  }
+  for (int c = 0; c < kCols; ++c) out[c * ldo] = acc[c];
+}
+
+// update_tile over `rows` rows: tiles of kVecs vectors, then of one, then rows.
+template <class Vec, int kVecs, int kCols>
+QUADSIM_DENSE_INLINE void update_rows(const double* l, int ldl, int rows, int depth, const double* v, double* out,
+                                      int ldo) {
+  constexpr int kW = kLanes<Vec>;
+  int r = 0;
+  for (; r + kW * kVecs <= rows; r += kW * kVecs) update_tile<Vec, kVecs, kCols>(l + r, ldl, depth, v, out + r, ldo);
+  if constexpr (kVecs > 1) {
+    for (; r + kW <= rows; r += kW) update_tile<Vec, 1, kCols>(l + r, ldl, depth, v, out + r, ldo);
+  }
+  for (; r < rows; ++r) update_row<kCols>(l + r, ldl, depth, v, out + r, ldo);
+}
+
+template <class Vec, int kVecs>
+QUADSIM_DENSE_INLINE void update_panel(int width, const double* l, int ldl, int rows, int depth, const double* v,
+                                       double* out, int ldo) {
+  static_assert(kPanel == 4);
+  switch (width) {
+    case 1: update_rows<Vec, kVecs, 1>(l, ldl, rows, depth, v, out, ldo); break;
+    case 2: update_rows<Vec, kVecs, 2>(l, ldl, rows, depth, v, out, ldo); break;
+    case 3: update_rows<Vec, kVecs, 3>(l, ldl, rows, depth, v, out, ldo); break;
+    default: update_rows<Vec, kVecs, kPanel>(l, ldl, rows, depth, v, out, ldo); break;
+  }
+}
+
+// Left-looking LDL^T by panels of kPanel columns (see dense_ldl in the
+// header). A panel's columns are first reduced by all finished columns at
+// once (update_tile, kVecs vectors of rows a tile), then by each other in
+// turn. v(k, c) = v[k kPanel + c] = L(j0 + c, k) d_k; terms[c] sums
+// |L(j0 + c, k) v(k, c)| over k, the size of what pivot j0 + c is reduced by.
+template <class Vec, int kVecs>
+QUADSIM_DENSE_INLINE int dense_ldl_body(int m, double* s, double* d, const double* magnitude, double* v) {
+  constexpr int kW = kLanes<Vec>;
+  static_assert(kPanel % kW == 0);
+  const auto at = [m](int i, int j) { return i + static_cast<std::ptrdiff_t>(j) * m; };
+  for (int j0 = 0; j0 < m; j0 += kPanel) {
+    const int width = std::min(kPanel, m - j0);
+    double terms[kPanel] = {0.0, 0.0, 0.0, 0.0};
+    if (width == kPanel) {
+      Vec sum[kPanel / kW] = {};
+      for (int k = 0; k < j0; ++k) {
+        for (int h = 0; h < kPanel / kW; ++h) {
+          Vec l_row;
+          std::memcpy(&l_row, s + at(j0 + kW * h, k), sizeof(Vec));
+          const Vec v_row = l_row * d[k];
+          std::memcpy(v + k * kPanel + kW * h, &v_row, sizeof(Vec));
+          const Vec term = l_row * v_row;
+          sum[h] += term < 0.0 ? -term : term;
+        }
+      }
+      std::memcpy(terms, sum, sizeof(sum));
+    } else {
+      for (int k = 0; k < j0; ++k) {
+        for (int c = 0; c < width; ++c) {
+          const double l_jk = s[at(j0 + c, k)], v_kc = l_jk * d[k];
+          v[k * kPanel + c] = v_kc;
+          terms[c] += std::abs(l_jk * v_kc);
+        }
+      }
+    }
+    // The panel's diagonal triangle goes through a buffer with zeros above,
+    // so that no tile reads the upper part of s.
+    double triangle[kPanel * kPanel];
+    for (int c = 0; c < width; ++c) {
+      for (int r = 0; r < width; ++r) triangle[r + c * kPanel] = r >= c ? s[at(j0 + r, j0 + c)] : 0.0;
+    }
+    update_panel<Vec, kPanel / kW>(width, s + j0, m, width, j0, v, triangle, kPanel);
+    for (int c = 0; c < width; ++c) {
+      for (int r = c; r < width; ++r) s[at(j0 + r, j0 + c)] = triangle[r + c * kPanel];
+    }
+    const int below = j0 + width;
+    update_panel<Vec, kVecs>(width, s + below, m, m - below, j0, v, s + at(below, j0), m);
+
+    for (int c = 0; c < width; ++c) {
+      const int j = j0 + c;
+      double* col = s + at(0, j);
+      double size = terms[c];
+      for (int k = j0; k < j; ++k) size += std::abs(s[at(j, k)] * v[k * kPanel + c]);
+      const double dj = col[j];
+      if (is_cancellation(dj, magnitude[j] + size)) return j;
+      d[j] = dj;
+      for (int i = j + 1; i < m; ++i) col[i] /= dj;
+      for (int c2 = c + 1; c2 < width; ++c2) {
+        const int j2 = j0 + c2;
+        const double v2 = col[j2] * dj;
+        v[j * kPanel + c2] = v2;
+        double* col2 = s + at(0, j2);
+        for (int i = j2; i < m; ++i) col2[i] -= col[i] * v2;
+      }
     }
   }
   return m;
 }
 
+int dense_ldl_baseline(int m, double* s, double* d, const double* magnitude, double* v) {
+  return dense_ldl_body<Vec2, 2>(m, s, d, magnitude, v);  // 4 x 4 tiles: 8 of SSE2's 16 xmm registers
+}
+
+#if defined(__x86_64__)
+[[gnu::target("avx2")]] int dense_ldl_avx2(int m, double* s, double* d, const double* magnitude, double* v) {
+  return dense_ldl_body<Vec4, 2>(m, s, d, magnitude, v);  // 8 x 4 tiles: 8 of the 16 ymm registers
+}
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+#endif
+
+#undef QUADSIM_DENSE_INLINE
+
 // Up-looking LDL^T, one row of L at a time (T. A. Davis's LDL), for the
 // columns before dense_begin; the rows from dense_begin on only collect their
-// Schur complement into the dense block, which dense_ldl factorises and which
-// is then copied into L's columns. Returns the number of pivots computed;
-// fewer than n means pivot k was (numerically) zero.
+// Schur complement into the dense block, which dense_ldl factorises in place
+// (ma27cd reads L's dense columns there; their slots in l_val stay unused).
+// Returns the number of pivots computed; fewer than n means pivot k was
+// (numerically) zero.
 int numeric(const Analysis& a, const double* values, int* l_count, int* flag, int* pattern, int* l_idx,
             double* l_val, double* d, double* y, double* dense, double* dense_work) {
   const int n = a.n, dense_begin = a.dense_begin, m = a.n_dense();
@@ -195,6 +374,8 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
   const int* row_idx = a.row_idx.data();
   const int* l_ptr = a.l_ptr.data();
   const int* parent = a.parent.data();
+  const int* source = a.source.data();
+  const int* dense_rows = a.dense_rows.data();
   // The dense block needs no clearing: every row writes its whole lower
   // triangle below, and only the lower triangle is read.
   std::fill_n(y, n, 0.0);
@@ -203,9 +384,9 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
     int top = n;
     flag[k] = k;
     l_count[k] = 0;
-    for (int p = col_ptr[k]; p < col_ptr[k + 1]; ++p) {
+    for (int p = col_ptr[k]; p < dense_rows[k]; ++p) {
       int i = row_idx[p];
-      y[i] += values[p];
+      y[i] += values[source[p]];
       int len = 0;
       for (; i < dense_begin && flag[i] != k; i = parent[i]) {
         pattern[len++] = i;
@@ -213,6 +394,7 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
       }
       while (len > 0) pattern[--top] = pattern[--len];
     }
+    for (int p = dense_rows[k]; p < col_ptr[k + 1]; ++p) y[row_idx[p]] += values[source[p]];
     double dk = y[k];
     double size = std::abs(dk);
     y[k] = 0.0;
@@ -244,20 +426,36 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
     }
   }
   if (m == 0) return n;
-  const int dense_pivots = dense_ldl(m, dense, d + dense_begin, magnitude, dense_work + m);
-  if (dense_pivots < m) return dense_begin + dense_pivots;
-  for (int j = 0; j < m; ++j) {
-    const int column = dense_begin + j, base = l_ptr[column];
-    for (int r = j + 1; r < m; ++r) {
-      l_idx[base + r - j - 1] = dense_begin + r;
-      l_val[base + r - j - 1] = dense[r + j * m];
-    }
-    l_count[column] = m - j - 1;
-  }
-  return n;
+  // L's dense columns stay in the block, where ma27cd reads them.
+  const int dense_pivots = dense_ldl(dense_kernel_in_use(), m, dense, d + dense_begin, magnitude, dense_work + m);
+  return dense_pivots < m ? dense_begin + dense_pivots : n;
 }
 
 }  // namespace
+
+bool dense_kernel_supported(DenseKernel kernel) {
+#if defined(__x86_64__)
+  static const bool avx2 = cpu_has_avx2();
+  return kernel == DenseKernel::kBaseline || avx2;
+#else
+  return kernel == DenseKernel::kBaseline;
+#endif
+}
+
+DenseKernel dense_kernel_in_use() {
+  static const DenseKernel kernel =
+      dense_kernel_supported(DenseKernel::kAvx2) ? DenseKernel::kAvx2 : DenseKernel::kBaseline;
+  return kernel;
+}
+
+int dense_ldl_work_size(int m) { return kPanel * m; }
+
+int dense_ldl(DenseKernel kernel, int m, double* s, double* d, const double* magnitude, double* work) {
+#if defined(__x86_64__)
+  if (kernel == DenseKernel::kAvx2) return dense_ldl_avx2(m, s, d, magnitude, work);
+#endif
+  return dense_ldl_baseline(m, s, d, magnitude, work);
+}
 
 std::vector<int> elimination_order(int n, const std::vector<int>& rows, const std::vector<int>& cols) {
   std::vector<bool> has_diag(n, false);
@@ -328,7 +526,9 @@ void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /
             int* nsteps, int* /*iflag*/, int* /*icntl*/, double* /*cntl*/, int* info, double* ops) {
   std::fill_n(info, kInfoSize, 0);
   const int size = *n, count = *nz;
-  for (int k = 0; k < count; ++k) {
+  // A remembered pattern was checked when it was first analysed.
+  const bool checked = find_analysis(size, count, irn, icn) != nullptr;
+  for (int k = 0; !checked && k < count; ++k) {
     if (irn[k] < 1 || irn[k] > size || icn[k] < 1 || icn[k] > size) {
       info[kInfoFlag] = kFlagBadIndex;
       info[kInfoError] = k + 1;
@@ -339,9 +539,7 @@ void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* /*iw*/, int* /
   std::copy(a.order.begin(), a.order.end(), ikeep);  // for the record: ma27bd looks the analysis up again
   info[kInfoRealsNeeded] = RealLayout{size, count, a.nnz_l(), a.n_dense()}.size();
   info[kInfoIntsNeeded] = IntLayout{size, count, a.nnz_l()}.size();
-  double flops = 0.0;
-  for (int k = 0; k < size; ++k) flops += std::pow(static_cast<double>(a.l_ptr[k + 1] - a.l_ptr[k]), 2);
-  *ops = flops;
+  *ops = a.ops;
   *nsteps = 1;
 }
 
@@ -366,11 +564,10 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a_values, i
   iw[0] = size;
   iw[1] = count;
   iw[2] = a.nnz_l();
+  iw[3] = a.n_dense();
   std::copy(a.order.begin(), a.order.end(), iw + ints.order());
   std::copy(a.l_ptr.begin(), a.l_ptr.end(), iw + ints.l_ptr());
-  double* csc_values = a_values + reals.values();
-  for (int k = 0; k < count; ++k) csc_values[a.slot[k]] = a_values[k];
-  const int pivots = numeric(a, csc_values, iw + ints.l_count(), iw + ints.flag(), iw + ints.pattern(),
+  const int pivots = numeric(a, a_values, iw + ints.l_count(), iw + ints.flag(), iw + ints.pattern(),
                              iw + ints.l_idx(), a_values + reals.l_val(), a_values + reals.diag(),
                              a_values + reals.work(), a_values + reals.dense(), a_values + reals.dense_work());
   info[kInfoRealsUsed] = reals.size();
@@ -391,21 +588,23 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a_values, i
 void ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/, double* rhs,
             int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
   const IntLayout ints{iw[0], iw[1], iw[2]};
-  const RealLayout reals{iw[0], iw[1], iw[2], 0};
-  const int size = *n;
+  const RealLayout reals{iw[0], iw[1], iw[2], iw[3]};
+  const int size = *n, m = iw[3], dense_begin = size - m;
   const int* order = iw + ints.order();
   const int* l_ptr = iw + ints.l_ptr();
   const int* l_idx = iw + ints.l_idx();
   const double* l_val = a + reals.l_val();
   const double* d = a + reals.diag();
-  // Columns whose rows are consecutive (the dense block) take the contiguous
-  // loops, which the compiler vectorises.
+  const double* block = a + reals.dense();
+  double* w_dense = w + dense_begin;
+  // Sparse columns whose rows are consecutive take the contiguous loops,
+  // which the compiler vectorises; so do the dense block's columns.
   const auto consecutive = [&](int j) {
     const int begin = l_ptr[j], end = l_ptr[j + 1];
     return end > begin && l_idx[end - 1] - l_idx[begin] == end - 1 - begin;
   };
   for (int k = 0; k < size; ++k) w[k] = rhs[order[k]];
-  for (int j = 0; j < size; ++j) {
+  for (int j = 0; j < dense_begin; ++j) {
     const int begin = l_ptr[j], end = l_ptr[j + 1];
     const double wj = w[j];
     if (consecutive(j)) {
@@ -415,8 +614,37 @@ void ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, in
       for (int p = begin; p < end; ++p) w[l_idx[p]] -= l_val[p] * wj;
     }
   }
+  // Forward through the dense block four columns at a time (the triangle of
+  // the four first, then the rows below in one pass): each entry still
+  // takes its terms in column order.
+  const auto column = [&](int j) { return block + static_cast<std::ptrdiff_t>(j) * m; };
+  int j = 0;
+  for (; j + 4 <= m; j += 4) {
+    for (int c = 0; c < 3; ++c) {
+      for (int i = j + c + 1; i < j + 4; ++i) w_dense[i] -= column(j + c)[i] * w_dense[j + c];
+    }
+    const double *c0 = column(j), *c1 = column(j + 1), *c2 = column(j + 2), *c3 = column(j + 3);
+    const double w0 = w_dense[j], w1 = w_dense[j + 1], w2 = w_dense[j + 2], w3 = w_dense[j + 3];
+    for (int i = j + 4; i < m; ++i) w_dense[i] = (((w_dense[i] - c0[i] * w0) - c1[i] * w1) - c2[i] * w2) - c3[i] * w3;
+  }
+  for (; j < m; ++j) {
+    const double wj = w_dense[j];
+    for (int i = j + 1; i < m; ++i) w_dense[i] -= column(j)[i] * wj;
+  }
   for (int j = 0; j < size; ++j) w[j] /= d[j];
-  for (int j = size - 1; j >= 0; --j) {
+  for (int j = m - 1; j >= 0; --j) {
+    const double* column = block + static_cast<std::ptrdiff_t>(j) * m;
+    // Four fixed partial sums: vectorised, and the same bits at any width.
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = j + 1;
+    for (; i + 4 <= m; i += 4) {
+      for (int q = 0; q < 4; ++q) part[q] += column[i + q] * w_dense[i + q];
+    }
+    double sum = (part[0] + part[1]) + (part[2] + part[3]);
+    for (; i < m; ++i) sum += column[i] * w_dense[i];
+    w_dense[j] -= sum;
+  }
+  for (int j = dense_begin - 1; j >= 0; --j) {
     const int begin = l_ptr[j], end = l_ptr[j + 1];
     double sum = 0.0;
     if (consecutive(j)) {
