@@ -3,10 +3,10 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
-#include <atomic>
 #include <iterator>
 #include <string>
 
@@ -46,8 +46,20 @@ template <class Function> Function ipopt_member(const char* mangled) {
 // Counts over all threads (relaxed: they order nothing).
 std::atomic<long> answered_from_memory{0}, asked_ipopt{0}, forgotten{0};
 
-// The memory of the application being solved on this thread, if any.
+// The memory of the application being solved on this thread, if any, and
+// whether this thread is inside a solve at all (remembering or not).
 thread_local OptionMemory* remembering_for = nullptr;
+thread_local bool in_solve = false;
+
+// Sets and reads of any list outside a solve (an application's constructor,
+// a caller between solves): each one makes every memory start afresh.
+std::atomic<long> changes_outside_solves{0};
+
+// Only what Ipopt itself asks: lower-case tags without a prefix of their own
+// (a Set's tag is matched by its lower-cased last component).
+bool rememberable(const std::string& tag) {
+  return std::none_of(tag.begin(), tag.end(), [](unsigned char c) { return std::isupper(c) || c == '.'; });
+}
 
 // The key of a Get (OptionMemory::Key) in `buffer`.
 std::string_view key_of(char kind, const std::string& tag, const std::string& prefix, std::string& buffer) {
@@ -61,7 +73,8 @@ std::string_view key_of(char kind, const std::string& tag, const std::string& pr
 template <class T, class Ask>
 bool answer(char kind, const std::string& tag, const std::string& prefix, T& value, const Ask& ask_ipopt) {
   OptionMemory* const memory = remembering_for;
-  if (memory == nullptr || !memory->remembering || memory->unremembered_tags.count(std::string_view(tag)) > 0)
+  if (memory == nullptr || !memory->remembering || !rememberable(tag) ||
+      memory->unremembered_tags.count(std::string_view(tag)) > 0)
     return ask_ipopt(value);
   thread_local std::string buffer;  // no allocation per look-up once it has grown
   const auto known = memory->answers.find(key_of(kind, tag, prefix, buffer));
@@ -86,6 +99,7 @@ bool answer(char kind, const std::string& tag, const std::string& prefix, T& val
 // the prefix; the other tags' answers stay what they were.
 void forget(const std::string& tag) {
   OptionMemory* const memory = remembering_for;
+  if (!in_solve) changes_outside_solves.fetch_add(1, std::memory_order_relaxed);
   if (memory == nullptr || !memory->remembering) return;
   std::string name = tag.substr(tag.rfind('.') + 1);  // "resto.bound_push" sets bound_push under a prefix
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -103,6 +117,7 @@ void forget(const std::string& tag) {
 // A read of a whole options stream while remembering: nothing is remembered again.
 void forget_all() {
   OptionMemory* const memory = remembering_for;
+  if (!in_solve) changes_outside_solves.fetch_add(1, std::memory_order_relaxed);
   if (memory == nullptr || !memory->remembering) return;
   memory->answers.clear();
   memory->remembering = false;
@@ -111,9 +126,23 @@ void forget_all() {
 
 }  // namespace
 
-ScopedOptionMemory::ScopedOptionMemory(OptionMemory& memory) { remembering_for = &memory; }
+ScopedOptionMemory::ScopedOptionMemory(OptionMemory& memory) {
+  // A list changed since this memory learnt its answers: learn them again.
+  const long changes = changes_outside_solves.load(std::memory_order_relaxed);
+  if (memory.changes_seen != changes) {
+    memory.answers.clear();
+    memory.changes_seen = changes;
+  }
+  remembering_for = &memory;
+  in_solve = true;
+}
 
-ScopedOptionMemory::~ScopedOptionMemory() { remembering_for = nullptr; }
+ScopedOptionMemory::ScopedOptionMemory() { in_solve = true; }
+
+ScopedOptionMemory::~ScopedOptionMemory() {
+  remembering_for = nullptr;
+  in_solve = false;
+}
 
 IpoptOptionsMemoCounts ipopt_options_memo_counts() {
   return {answered_from_memory.load(std::memory_order_relaxed), asked_ipopt.load(std::memory_order_relaxed),

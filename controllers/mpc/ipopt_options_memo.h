@@ -19,7 +19,10 @@
 // Ipopt itself sets a few options inside OptimizeTNLP (those that
 // mehrotra_algorithm and the warm start imply, on its copy): a tag set while
 // remembering is never remembered again, under any prefix. A ReadFromStream
-// while remembering stops remembering altogether.
+// while remembering stops remembering altogether. A Set or read of any list
+// outside a solve (as a constructor's) makes every memory start afresh at its
+// next solve. Only lower-case tags without a prefix of their own, as Ipopt
+// asks, are remembered.
 // Where the definitions are not bound (a Python module, loaded with
 // RTLD_LOCAL), nothing is remembered and Ipopt answers as always.
 #pragma once
@@ -50,12 +53,16 @@ class OptionMemory {
   std::unordered_map<Key, Answer, KeyHash, std::equal_to<>> answers;
   std::set<std::string, std::less<>> unremembered_tags;  // set while remembering: always asked
   bool remembering = true;  // false for good once an options stream was read while remembering
+  long changes_seen = -1;   // Sets outside solves when the answers were learnt (none yet)
 };
 
-// Remembers on this thread while alive (one solve); not nested.
+// Remembers on this thread while alive (one solve); not nested. Every solve
+// is in one, those that remember nothing too (the default constructor): Ipopt's
+// own Sets inside a solve are not changes from outside.
 class ScopedOptionMemory {
  public:
   explicit ScopedOptionMemory(OptionMemory& memory);
+  ScopedOptionMemory();
   ~ScopedOptionMemory();
   ScopedOptionMemory(const ScopedOptionMemory&) = delete;
   ScopedOptionMemory& operator=(const ScopedOptionMemory&) = delete;

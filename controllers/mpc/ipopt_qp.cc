@@ -284,7 +284,11 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
     try {
       // Every (Re)OptimizeTNLP reads each option again, though none changes after the constructor.
       std::optional<ScopedOptionMemory> remember;
-      if (impl_->options.tuning.remember_options) remember.emplace(impl_->option_memory);
+      if (impl_->options.tuning.remember_options) {
+        remember.emplace(impl_->option_memory);
+      } else {
+        remember.emplace();
+      }
       status = reuse ? impl_->app->ReOptimizeTNLP(impl_->tnlp) : impl_->app->OptimizeTNLP(impl_->tnlp);
     } catch (...) {
       status = Ipopt::Internal_Error;

@@ -74,3 +74,40 @@ TEST_CASE("option memory: a remembered Get is answered without Ipopt; a tag set 
     CHECK(memory.unremembered_tags.count("tol") == 1);
   }
 }
+
+TEST_CASE("option memory: a Set between solves makes the memory learn its answers again", "[mpc][options]") {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("sb", "yes");
+  REQUIRE(app->Initialize() == Ipopt::Solve_Succeeded);
+  Ipopt::OptionsList& options = *app->Options();
+  OptionMemory memory;
+  double bound_push = 0.0;
+  {
+    const ScopedOptionMemory remember(memory);
+    CHECK_FALSE(options.GetNumericValue("bound_push", bound_push, ""));
+    CHECK_FALSE(options.GetNumericValue("bound_push", bound_push, ""));  // from memory now
+  }
+  REQUIRE(bound_push != 0.5);
+  REQUIRE(options.SetNumericValue("bound_push", 0.5));  // between solves
+  const ScopedOptionMemory remember(memory);
+  const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
+  double now = 0.0;
+  CHECK(options.GetNumericValue("bound_push", now, ""));  // set by the user now: true
+  CHECK(now == 0.5);
+  CHECK(ipopt_options_memo_counts().asked_ipopt == before.asked_ipopt + 1);
+  CHECK(memory.unremembered_tags.count("bound_push") == 0);  // still remembered, with its new answer
+  CHECK(options.GetNumericValue("bound_push", now, ""));
+  CHECK(ipopt_options_memo_counts().answered_from_memory == before.answered_from_memory + 1);
+}
+
+TEST_CASE("option memory: an unknown option's Get throws as Ipopt's does, and nothing is remembered", "[mpc][options]") {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("sb", "yes");
+  REQUIRE(app->Initialize() == Ipopt::Solve_Succeeded);
+  OptionMemory memory;
+  const ScopedOptionMemory remember(memory);
+  double value = 0.0;
+  CHECK_THROWS(app->Options()->GetNumericValue("no_such_option", value, ""));
+  CHECK_THROWS(app->Options()->GetNumericValue("Tol", value, ""));  // Ipopt's registered names are lower-case
+  CHECK(memory.answers.empty());
+}
