@@ -23,8 +23,10 @@
 // outside a solve (as a constructor's) makes every memory start afresh at its
 // next solve. Only lower-case tags without a prefix of their own, as Ipopt
 // asks, are remembered.
-// Where the definitions are not bound (a Python module, loaded with
-// RTLD_LOCAL), nothing is remembered and Ipopt answers as always.
+// They are bound in the quadsim executable, in programs linking libquadsim
+// and in the Python module (LD_DEBUG=bindings shows libipopt's vtable bound
+// to them there too); where they are not (a host that loaded its own Ipopt
+// first), nothing is remembered and Ipopt answers as always.
 #pragma once
 
 #include <functional>
