@@ -124,20 +124,27 @@ void forget_all() {
   forgotten.fetch_add(1, std::memory_order_relaxed);
 }
 
-}  // namespace
-
-ScopedOptionMemory::ScopedOptionMemory(OptionMemory& memory) {
-  // A list changed since this memory learnt its answers: learn them again.
-  const long changes = changes_outside_solves.load(std::memory_order_relaxed);
-  if (memory.changes_seen != changes) {
-    memory.answers.clear();
-    memory.changes_seen = changes;
-  }
-  remembering_for = &memory;
-  in_solve = true;
+// A Set passed to Ipopt, then forgotten while remembering.
+template <class Set, class Value>
+bool set_then_forget(Set ipopt, OptionsList* list, const std::string& tag, const Value& value, bool allow_clobber,
+                     bool dont_print) {
+  const bool set = ipopt(list, tag, value, allow_clobber, dont_print);
+  forget(tag);
+  return set;
 }
 
-ScopedOptionMemory::ScopedOptionMemory() { in_solve = true; }
+}  // namespace
+
+ScopedOptionMemory::ScopedOptionMemory(OptionMemory* memory) {
+  // A list changed since this memory learnt its answers: learn them again.
+  const long changes = changes_outside_solves.load(std::memory_order_relaxed);
+  if (memory != nullptr && memory->changes_seen != changes) {
+    memory->answers.clear();
+    memory->changes_seen = changes;
+  }
+  remembering_for = memory;
+  in_solve = true;
+}
 
 ScopedOptionMemory::~ScopedOptionMemory() {
   remembering_for = nullptr;
@@ -161,6 +168,7 @@ using quadsim::mpc::answer;
 using quadsim::mpc::forget;
 using quadsim::mpc::forget_all;
 using quadsim::mpc::ipopt_member;
+using quadsim::mpc::set_then_forget;
 
 __attribute__((visibility("default"))) bool OptionsList::GetStringValue(const std::string& tag, std::string& value,
                                                                         const std::string& prefix) const {
@@ -207,9 +215,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetStringValue(const st
   using Set = bool (*)(OptionsList*, const std::string&, const std::string&, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList14SetStringValueERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEES8_bb");
-  const bool set = ipopt(this, tag, value, allow_clobber, dont_print);
-  forget(tag);
-  return set;
+  return set_then_forget(ipopt, this, tag, value, allow_clobber, dont_print);
 }
 
 __attribute__((visibility("default"))) bool OptionsList::SetNumericValue(const std::string& tag, Number value,
@@ -217,9 +223,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetNumericValue(const s
   using Set = bool (*)(OptionsList*, const std::string&, Number, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList15SetNumericValueERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEdbb");
-  const bool set = ipopt(this, tag, value, allow_clobber, dont_print);
-  forget(tag);
-  return set;
+  return set_then_forget(ipopt, this, tag, value, allow_clobber, dont_print);
 }
 
 __attribute__((visibility("default"))) bool OptionsList::SetIntegerValue(const std::string& tag, Index value,
@@ -227,9 +231,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetIntegerValue(const s
   using Set = bool (*)(OptionsList*, const std::string&, Index, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList15SetIntegerValueERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEibb");
-  const bool set = ipopt(this, tag, value, allow_clobber, dont_print);
-  forget(tag);
-  return set;
+  return set_then_forget(ipopt, this, tag, value, allow_clobber, dont_print);
 }
 
 __attribute__((visibility("default"))) bool OptionsList::SetStringValueIfUnset(const std::string& tag,
@@ -238,9 +240,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetStringValueIfUnset(c
   using Set = bool (*)(OptionsList*, const std::string&, const std::string&, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList21SetStringValueIfUnsetERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEES8_bb");
-  const bool set = ipopt(this, tag, value, allow_clobber, dont_print);
-  forget(tag);
-  return set;
+  return set_then_forget(ipopt, this, tag, value, allow_clobber, dont_print);
 }
 
 __attribute__((visibility("default"))) bool OptionsList::SetNumericValueIfUnset(const std::string& tag, Number value,
@@ -248,9 +248,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetNumericValueIfUnset(
   using Set = bool (*)(OptionsList*, const std::string&, Number, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList22SetNumericValueIfUnsetERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEdbb");
-  const bool set = ipopt(this, tag, value, allow_clobber, dont_print);
-  forget(tag);
-  return set;
+  return set_then_forget(ipopt, this, tag, value, allow_clobber, dont_print);
 }
 
 __attribute__((visibility("default"))) bool OptionsList::SetIntegerValueIfUnset(const std::string& tag, Index value,
@@ -258,9 +256,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetIntegerValueIfUnset(
   using Set = bool (*)(OptionsList*, const std::string&, Index, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList22SetIntegerValueIfUnsetERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEibb");
-  const bool set = ipopt(this, tag, value, allow_clobber, dont_print);
-  forget(tag);
-  return set;
+  return set_then_forget(ipopt, this, tag, value, allow_clobber, dont_print);
 }
 
 __attribute__((visibility("default"))) bool OptionsList::ReadFromStream(const Journalist& jnlst, std::istream& is) {

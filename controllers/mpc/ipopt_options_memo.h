@@ -58,13 +58,12 @@ class OptionMemory {
   long changes_seen = -1;   // Sets outside solves when the answers were learnt (none yet)
 };
 
-// Remembers on this thread while alive (one solve); not nested. Every solve
-// is in one, those that remember nothing too (the default constructor): Ipopt's
-// own Sets inside a solve are not changes from outside.
+// Remembers into `memory` on this thread while alive (one solve); not nested.
+// Every solve is in one, those that remember nothing too (a null memory):
+// Ipopt's own Sets inside a solve are not changes from outside.
 class ScopedOptionMemory {
  public:
-  explicit ScopedOptionMemory(OptionMemory& memory);
-  ScopedOptionMemory();
+  explicit ScopedOptionMemory(OptionMemory* memory);
   ~ScopedOptionMemory();
   ScopedOptionMemory(const ScopedOptionMemory&) = delete;
   ScopedOptionMemory& operator=(const ScopedOptionMemory&) = delete;

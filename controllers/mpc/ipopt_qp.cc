@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <mutex>
-#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -283,12 +282,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
     std::lock_guard<std::mutex> lock(ipopt_mutex());
     try {
       // Every (Re)OptimizeTNLP reads each option again, though none changes after the constructor.
-      std::optional<ScopedOptionMemory> remember;
-      if (impl_->options.tuning.remember_options) {
-        remember.emplace(impl_->option_memory);
-      } else {
-        remember.emplace();
-      }
+      const ScopedOptionMemory remember(impl_->options.tuning.remember_options ? &impl_->option_memory : nullptr);
       status = reuse ? impl_->app->ReOptimizeTNLP(impl_->tnlp) : impl_->app->OptimizeTNLP(impl_->tnlp);
     } catch (...) {
       status = Ipopt::Internal_Error;

@@ -29,7 +29,7 @@ TEST_CASE("option memory: a remembered Get is answered without Ipopt; a tag set 
   }
 
   SECTION("inside, the second Get comes from memory, with the found flag and the default alike") {
-    const ScopedOptionMemory remember(memory);
+    const ScopedOptionMemory remember(&memory);
     const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
     CHECK(options.GetNumericValue("tol", value, ""));  // set by the user: true
     CHECK(value == 1e-8);
@@ -50,7 +50,7 @@ TEST_CASE("option memory: a remembered Get is answered without Ipopt; a tag set 
 
   SECTION("a Set while remembering forgets that tag under every prefix, for good, and keeps the others") {
     {
-      const ScopedOptionMemory remember(memory);
+      const ScopedOptionMemory remember(&memory);
       double max_iter_as_number = 0.0;
       options.GetNumericValue("tol", value, "");
       options.GetNumericValue("tol", value, "resto.");
@@ -68,7 +68,7 @@ TEST_CASE("option memory: a remembered Get is answered without Ipopt; a tag set 
     }
     // In a later solve "tol" still goes to Ipopt: a value set once may be set again.
     REQUIRE(options.SetNumericValue("tol", 1e-5));  // outside: not seen, as the constructor's Sets
-    const ScopedOptionMemory remember(memory);
+    const ScopedOptionMemory remember(&memory);
     CHECK(options.GetNumericValue("tol", value, ""));
     CHECK(value == 1e-5);
     CHECK(memory.unremembered_tags.count("tol") == 1);
@@ -83,13 +83,13 @@ TEST_CASE("option memory: a Set between solves makes the memory learn its answer
   OptionMemory memory;
   double bound_push = 0.0;
   {
-    const ScopedOptionMemory remember(memory);
+    const ScopedOptionMemory remember(&memory);
     CHECK_FALSE(options.GetNumericValue("bound_push", bound_push, ""));
     CHECK_FALSE(options.GetNumericValue("bound_push", bound_push, ""));  // from memory now
   }
   REQUIRE(bound_push != 0.5);
   REQUIRE(options.SetNumericValue("bound_push", 0.5));  // between solves
-  const ScopedOptionMemory remember(memory);
+  const ScopedOptionMemory remember(&memory);
   const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
   double now = 0.0;
   CHECK(options.GetNumericValue("bound_push", now, ""));  // set by the user now: true
@@ -105,7 +105,7 @@ TEST_CASE("option memory: an unknown option's Get throws as Ipopt's does, and no
   app->Options()->SetStringValue("sb", "yes");
   REQUIRE(app->Initialize() == Ipopt::Solve_Succeeded);
   OptionMemory memory;
-  const ScopedOptionMemory remember(memory);
+  const ScopedOptionMemory remember(&memory);
   double value = 0.0;
   CHECK_THROWS(app->Options()->GetNumericValue("no_such_option", value, ""));
   CHECK_THROWS(app->Options()->GetNumericValue("Tol", value, ""));  // Ipopt's registered names are lower-case
