@@ -54,7 +54,8 @@ struct MpcBenchmarkReport {
   std::string linear_solver;  // sparse_ldl or mumps
   double mass_kg = 0;         // the MPC body's, from the robot model
   double sim_from_s = 0, sim_to_s = 0;  // the loop's times of the first and last timed problem
-  // Ipopt's option look-ups per timed solve, answered from memory and by Ipopt (ipopt_options_memo.h).
+  // Ipopt's option look-ups per solve of the passes (the untimed ones included), answered from
+  // memory and by Ipopt (ipopt_options_memo.h).
   double option_reads_from_memory_per_solve = 0, option_reads_by_ipopt_per_solve = 0;
   double final_vx_mps = 0;        // sanity of the problems: the robot walks
   double height_rms_error_m = 0;  // and its COM keeps the MPC's reference height
