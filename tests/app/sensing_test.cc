@@ -106,7 +106,7 @@ TEST_CASE("kalman filter: a constant-velocity body with planted feet and known I
   PerLeg<Vec3> feet_W;
   for (Leg leg : kAllLegs) {
     params[index(leg)] = laikago_leg_params(leg);
-    feet_W[index(leg)] = p0_W + params[index(leg)].p_BH + ChainLeg(laikago_leg_params(leg)).foot_position(q_stand);
+    feet_W[index(leg)] = p0_W + params[index(leg)].p_BH + ChainLeg(params[index(leg)]).foot_position(q_stand);
   }
   const double ground_z_W = feet_W[0].z();  // foot radius 0: the toe centres are on the ground
   app::EstimatorConfig config;
@@ -118,7 +118,7 @@ TEST_CASE("kalman filter: a constant-velocity body with planted feet and known I
     s.base.p_W = p0_W + v_W * s.time_s;
     s.base.v_W = v_W;
     for (Leg leg : kAllLegs) {
-      const ChainLeg model(laikago_leg_params(leg));
+      const ChainLeg model(params[index(leg)]);
       LegState& ls = s.legs[index(leg)];
       ls.q = model.inverse_kinematics(feet_W[index(leg)] - s.base.p_W - model.params().p_BH, KneeBranch::kBackward);
       ls.qd = model.joint_rates_from_foot_velocity(ls.q, -v_W);
