@@ -142,11 +142,15 @@ Summary bench_sweep(const PointRunner& runner) {
   result["per_point_overhead_s_median"] = percentile(overhead_s, 0.5);
   result["per_point_overhead_fraction_median"] = percentile(overhead_fraction, 0.5);
   result["per_point_overhead_fraction_max"] = percentile(overhead_fraction, 1.0);
+  // The mean counts each worker's first point, which also pays for the fork (the max, usually).
+  double fraction_sum = 0.0;
+  for (const double f : overhead_fraction) fraction_sum += f;
+  result["per_point_overhead_fraction_mean"] = overhead_fraction.empty() ? 0.0 : fraction_sum / static_cast<double>(overhead_fraction.size());
   result["per_point_cpu_overhead_fraction_median"] = percentile(cpu_overhead_fraction, 0.5);
   result["per_point_report_s_median"] = percentile(report_s, 0.5);
-  result["overhead_is"] = "a point's wall time (fork to exit, as its supervisor measures it) minus its simulation loop's, "
+  result["overhead_is"] = "a point's wall time (sent to its worker to reported back, as its supervisor measures it) minus its simulation loop's, "
                           "as a fraction of the point's: config, robot and URDF load, controller set-up, writing outputs "
-                          "(report.html only with report: true); cpu: the point process's user + system time (wait4) "
+                          "(report.html only with report: true); a worker's first point also pays for its fork (mean and max); cpu: the point process's user + system time (wait4) "
                           "beyond the loop's wall time; pool overhead: a 1-worker round's wall beyond its points' own; "
                           "supervisor cpu: the sweep process's own CPU per point (polling, point.json, the aggregate)";
   result["slurm"] = slurm_latency(dir);

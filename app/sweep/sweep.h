@@ -8,8 +8,8 @@
 // plus --set assignments, so a sweep can only ask for what `quadsim run
 // --set` accepts.
 //
-// Each point runs as its own process (forked by the local pool, or by `quadsim
-// sweep point OUT INDEX...` in a Slurm array task) into OUT/points/<id>/, where
+// Each point runs in a worker process (forked by the local pool, or by `quadsim
+// sweep point OUT INDEX...` in a Slurm array task; app/sweep/sweep_run.cc) into OUT/points/<id>/, where
 // id = 4-digit index + '-' + 8 hex digits of the point's resolved config:
 // the same point has the same directory whatever the backend or order, and a
 // changed point a new one.

@@ -34,7 +34,7 @@ struct SweepOptions {
   bool quiet = false;
   SlurmOptions slurm;            // the sweep file's, with the command line's overrides applied
   std::filesystem::path quadsim; // the executable Slurm's array tasks run (absolute)
-  PointRunner runner;            // how a local point runs (in a forked child)
+  PointRunner runner;            // how a point runs (in a worker, a forked child of the supervisor)
 };
 
 }  // namespace quadsim::app

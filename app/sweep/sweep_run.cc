@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,7 +18,9 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <poll.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -227,9 +230,9 @@ PointRead read_point(const fs::path& out_dir, const Json& plan_point) {
 
 namespace {
 
-// How often the pool looks at its workers and prints progress.
-// Short: a point's wall time, as its supervisor measures it, includes this latency.
-constexpr auto kPoolPoll = std::chrono::milliseconds(2);
+// How long the pool waits for a point to end before it looks at timeouts,
+// the stop signal and progress again (a point's end wakes it at once).
+constexpr auto kPoolPoll = std::chrono::milliseconds(50);
 constexpr double kProgressPeriod_s = 1.0;
 constexpr double kProgressQuiet_s = 30.0;
 // A worker asked to stop gets this long to record its point before it is killed.
@@ -315,59 +318,17 @@ std::string hms(double s) {
   return buffer;
 }
 
-// A point's run in flight: a forked child of the supervisor (the sweep's
-// process locally, `sweep point` under Slurm) running `quadsim run` in-process.
+// A point in flight: sent to a worker (below), not yet reported back.
 struct PointProcess {
   int index = -1;
-  int pid = -1;
+  int pid = -1;  // the worker's
   std::chrono::steady_clock::time_point started;
-  bool timed_out = false;    // killed past the sweep's timeout_s
+  bool timed_out = false;    // its worker was killed past the sweep's timeout_s
   bool interrupted = false;  // stopped because the sweep was
 };
 
 fs::path point_dir(const fs::path& out_dir, const Json& plan, int index) {
   return out_dir / kPointsDir / plan["points"][index]["id"].get<std::string>();
-}
-
-// Forks the point's run. The child (its own process group, so a terminal's
-// Ctrl-C reaches the supervisor only) writes stdout to /dev/null and stderr to
-// run.stderr, runs the point as `quadsim run` would and exits with run's code.
-// A fork, not an exec: the supervisor has already paid for loading quadsim's
-// libraries, which is most of a short point's overhead.
-PointProcess start_point(const fs::path& out_dir, const Json& plan, int index, const PointRunner& runner) {
-  const Json& point = plan["points"][index];
-  const fs::path dir = point_dir(out_dir, plan, index);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw OutputError("cannot create " + dir.string() + ": " + ec.message());
-  // A stale record or summary from an interrupted attempt must not describe this one.
-  fs::remove(dir / kPointFile, ec);
-  fs::remove(dir / "summary.json", ec);
-  const std::string base = plan["base"];
-  const std::vector<std::string> overrides = point["overrides"];
-  const bool report = plan.value("report", true);
-  const fs::path err_file = dir / "run.stderr";
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t supervisor = ::getpid();
-  const int pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    // Dies with its supervisor (kill -9 of the sweep): an orphan would run on
-    // unsupervised, holding the sweep's lock (inherited across the fork).
-    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != supervisor) ::_exit(kExitPointSetup);
-    const int out = ::open("/dev/null", O_WRONLY);
-    const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
-    if (out < 0 || err < 0 || ::dup2(out, STDOUT_FILENO) < 0 || ::dup2(err, STDERR_FILENO) < 0) ::_exit(kExitPointSetup);
-    ::close(out);
-    ::close(err);
-    const int code = runner(base, dir, overrides, report);
-    std::fflush(stdout);
-    std::fflush(stderr);
-    ::_exit(code);  // not exit(): the supervisor's atexit handlers and buffers are not the child's
-  }
-  return {index, pid, std::chrono::steady_clock::now()};
 }
 
 // How a point ended, as its point.json records it.
@@ -403,6 +364,7 @@ PointEnd finish_point(const fs::path& out_dir, const Json& plan, const PointProc
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);
   record["host"] = host;
+  record["pid"] = p.pid;  // the worker that ran it: points of one pid ran one after another in one process
   record["quadsim_revision"] = git_revision();
   const std::string job = env_or_empty("SLURM_ARRAY_JOB_ID").empty() ? env_or_empty("SLURM_JOB_ID")
                                                                        : env_or_empty("SLURM_ARRAY_JOB_ID");
@@ -464,20 +426,129 @@ PointEnd finish_point(const fs::path& out_dir, const Json& plan, const PointProc
   return {p.index, exit_code, wall_s, cpu_s};
 }
 
-// Supervises running points until all have ended: past timeout_s a point is
-// killed (its process group); on a stop signal each gets SIGTERM (its run
-// stops at the next step and writes an interrupted summary) and, past
-// kStopGrace_s, SIGKILL. Calls on_end for each that ended (after point.json).
+// What a worker sends back for each point it ran: one SOCK_SEQPACKET message.
+struct WorkerReport {
+  std::int32_t index = -1;
+  std::int32_t exit_code = -1;  // run's exit code
+  double cpu_s = 0.0;           // the worker's user + system time over the point, its reaped children's included
+};
+
+// User + system time of this process and of its children it has waited for (what wait4 reports for a child).
+double own_and_children_cpu_s() {
+  struct rusage self {}, children {};
+  ::getrusage(RUSAGE_SELF, &self);
+  ::getrusage(RUSAGE_CHILDREN, &children);
+  return cpu_seconds(self) + cpu_seconds(children);
+}
+
+// One point in a worker: stderr to the point's run.stderr, then the run, as `quadsim run` would do it.
+int run_point_in_worker(const fs::path& out_dir, const Json& plan, int index, const PointRunner& runner) {
+  const Json& point = plan["points"][index];
+  const fs::path dir = point_dir(out_dir, plan, index);
+  const int err = ::open((dir / "run.stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (err < 0 || ::dup2(err, STDERR_FILENO) < 0) {
+    if (err >= 0) ::close(err);
+    return kExitPointSetup;
+  }
+  ::close(err);
+  const std::vector<std::string> overrides = point["overrides"];
+  const int code = runner(plan["base"].get<std::string>(), dir, overrides, plan.value("report", true));
+  std::fflush(stdout);
+  std::fflush(stderr);
+  return code;
+}
+
+// A worker's life: runs each point index it is sent, one after another, and
+// answers each with a WorkerReport; ends when its supervisor closes the
+// socket or after a stop signal. Never returns.
+[[noreturn]] void serve_points(int socket, const fs::path& out_dir, const Json& plan, const PointRunner& runner) {
+  for (;;) {
+    std::int32_t index = -1;
+    const ssize_t got = ::recv(socket, &index, sizeof index, 0);
+    if (got == 0) ::_exit(0);  // the supervisor has no more points for this worker
+    if (got != static_cast<ssize_t>(sizeof index) || index < 0 ||
+        index >= static_cast<std::int32_t>(plan["points"].size()))
+      ::_exit(kExitPointSetup);
+    const double cpu0 = own_and_children_cpu_s();
+    WorkerReport report;
+    report.index = index;
+    report.exit_code = run_point_in_worker(out_dir, plan, index, runner);
+    report.cpu_s = own_and_children_cpu_s() - cpu0;
+    if (::send(socket, &report, sizeof report, MSG_NOSIGNAL) != static_cast<ssize_t>(sizeof report)) ::_exit(kExitPointSetup);
+    if (stop_signal() != 0) ::_exit(0);
+  }
+}
+
+// A worker: a forked child of the supervisor (the sweep's process locally,
+// `sweep point` under Slurm) that runs the points it is sent one after
+// another, each exactly as `quadsim run` would. A fork, not an exec: the
+// supervisor has already paid for loading quadsim's libraries. A worker, not
+// a fork per point: a fresh process pays again for every page it touches
+// (about 25 ms a point on this machine's VM), a worker once. Each point
+// still starts from nothing (its config, robot, world and controller are
+// built afresh; nothing of quadsim's carries from one point to the next), so
+// a point's outputs are the same bits whichever worker ran it after whatever
+// (tests/app/sweep_test.cc checks it against plain runs).
+struct PointWorker {
+  int pid = -1;
+  int socket = -1;  // the supervisor's end
+  int served = 0;   // points sent to it
+  bool busy = false;
+  double cpu_reported_s = 0.0;  // what its reports summed, so that a crash's point is charged only its own time
+};
+
+// A worker serves at most this many points, then a fresh one takes over: a
+// leak in one point's code (memory, a file descriptor) cannot grow without bound.
+constexpr int kPointsPerWorker = 64;
+
+// Supervises running points until all have ended, each in one of its workers:
+// past timeout_s a point's worker is killed (its process group); on a stop
+// signal each busy worker gets SIGTERM (its run stops at the next step and
+// writes an interrupted summary) and, past kStopGrace_s, SIGKILL.
 class PointSupervisor {
  public:
-  PointSupervisor(const fs::path& out_dir, const Json& plan) : out_dir_(out_dir), plan_(plan) {
+  PointSupervisor(const fs::path& out_dir, const Json& plan, const PointRunner& runner)
+      : out_dir_(out_dir), plan_(plan), runner_(runner) {
     timeout_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(plan.value("timeout_s", 600.0)));
   }
-  void add(PointProcess p) { running_.push_back(p); }
+  PointSupervisor(const PointSupervisor&) = delete;
+  PointSupervisor& operator=(const PointSupervisor&) = delete;
+  // Idle workers end when their socket closes; a busy one (a throw mid-sweep) is killed.
+  ~PointSupervisor() {
+    for (PointWorker& w : workers_) {
+      if (w.busy) ::kill(-w.pid, SIGKILL);
+      retire(w);
+    }
+  }
+  // Starts point `index` on an idle worker, forking one if none is idle.
+  void start(int index) {
+    const fs::path dir = point_dir(out_dir_, plan_, index);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw OutputError("cannot create " + dir.string() + ": " + ec.message());
+    // A stale record or summary from an interrupted attempt must not describe this one.
+    fs::remove(dir / kPointFile, ec);
+    fs::remove(dir / "summary.json", ec);
+    for (int attempt = 0;; ++attempt) {
+      PointWorker& w = idle_worker();
+      const std::int32_t message = index;
+      if (::send(w.socket, &message, sizeof message, MSG_NOSIGNAL) == static_cast<ssize_t>(sizeof message)) {
+        w.busy = true;
+        ++w.served;
+        running_.push_back({index, w.pid, std::chrono::steady_clock::now()});
+        return;
+      }
+      // An idle worker that is gone (killed from outside): reap it and fork another, once.
+      const int error = errno;
+      retire(w);
+      std::erase_if(workers_, [](const PointWorker& x) { return x.pid < 0; });
+      if (attempt > 0) throw std::runtime_error(std::string("cannot send a point to a sweep worker: ") + std::strerror(error));
+    }
+  }
   std::size_t running() const { return running_.size(); }
-  // One look at every point; returns those that ended (their point.json written).
-  std::vector<PointEnd> poll() {
+  // Waits up to `wait` for a point to end; returns those that ended (their point.json written).
+  std::vector<PointEnd> poll(std::chrono::milliseconds wait) {
     const auto now = std::chrono::steady_clock::now();
     if (stop_signal() != 0 && !stopping_) {
       stopping_ = true;
@@ -488,41 +559,119 @@ class PointSupervisor {
         ::kill(-p.pid, SIGTERM);
       }
     }
-    std::vector<PointEnd> ended;
-    for (std::size_t i = 0; i < running_.size();) {
-      PointProcess& p = running_[i];
+    std::vector<pollfd> fds;
+    for (PointProcess& p : running_) {
       if (!p.timed_out && !p.interrupted && now - p.started > timeout_) {
         p.timed_out = true;
         ::kill(-p.pid, SIGKILL);
       }
       if (stopping_ && now > stop_deadline_) ::kill(-p.pid, SIGKILL);
-      int status = 0;
-      struct rusage usage {};
-      const int r = ::wait4(p.pid, &status, WNOHANG, &usage);
-      if (r == p.pid) {
-        ended.push_back(finish_point(out_dir_, plan_, p, status, cpu_seconds(usage)));
-        running_.erase(running_.begin() + static_cast<long>(i));
-      } else {
+      fds.push_back({worker_of(p).socket, POLLIN, 0});
+    }
+    // A signal ends the wait early (EINTR), which is what a stop wants.
+    if (::poll(fds.data(), fds.size(), static_cast<int>(wait.count())) <= 0) return {};
+    std::vector<PointEnd> ended;
+    for (std::size_t i = 0, f = 0; i < running_.size(); ++f) {
+      if (fds[f].revents == 0) {
         ++i;
+        continue;
+      }
+      const PointProcess p = running_[i];
+      running_.erase(running_.begin() + static_cast<long>(i));
+      PointWorker& w = worker_of(p);
+      w.busy = false;
+      WorkerReport report;
+      const ssize_t got = ::recv(w.socket, &report, sizeof report, 0);
+      if (got == static_cast<ssize_t>(sizeof report) && report.index == p.index) {
+        w.cpu_reported_s += report.cpu_s;
+        ended.push_back(finish_point(out_dir_, plan_, p, W_EXITCODE(report.exit_code, 0), report.cpu_s));
+        if (w.served >= kPointsPerWorker || stopping_) retire(w);
+      } else {
+        // No report: the worker died with the point (a crash, or killed past its timeout or the stop's grace).
+        int status = 0;
+        struct rusage usage {};
+        ::wait4(w.pid, &status, 0, &usage);
+        w.pid = -1;
+        ::close(w.socket);
+        w.socket = -1;
+        ended.push_back(finish_point(out_dir_, plan_, p, status, std::max(0.0, cpu_seconds(usage) - w.cpu_reported_s)));
       }
     }
+    std::erase_if(workers_, [](const PointWorker& w) { return w.pid < 0; });
     return ended;
   }
 
  private:
+  PointWorker& worker_of(const PointProcess& p) {
+    for (PointWorker& w : workers_)
+      if (w.pid == p.pid) return w;
+    throw std::logic_error("PointSupervisor: a running point without its worker");
+  }
+  PointWorker& idle_worker() {
+    for (PointWorker& w : workers_)
+      if (!w.busy) return w;
+    workers_.push_back(fork_worker());
+    return workers_.back();
+  }
+  // Forks a worker in its own process group (a terminal's Ctrl-C reaches the
+  // supervisor only), stdout to /dev/null, dying with its supervisor.
+  PointWorker fork_worker() {
+    int pair[2];
+    if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, pair) != 0)
+      throw std::runtime_error(std::string("socketpair failed: ") + std::strerror(errno));
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const pid_t supervisor = ::getpid();
+    const int pid = ::fork();
+    if (pid < 0) {
+      const int error = errno;
+      ::close(pair[0]);
+      ::close(pair[1]);
+      throw std::runtime_error(std::string("fork failed: ") + std::strerror(error));
+    }
+    if (pid == 0) {
+      ::setpgid(0, 0);
+      // Dies with its supervisor (kill -9 of the sweep): an orphan would run on
+      // unsupervised, holding the sweep's lock (inherited across the fork).
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != supervisor) ::_exit(kExitPointSetup);
+      // The other workers' sockets are theirs: holding one would keep it from ever reading the end.
+      for (const PointWorker& w : workers_) ::close(w.socket);
+      ::close(pair[0]);
+      const int out = ::open("/dev/null", O_WRONLY);
+      if (out < 0 || ::dup2(out, STDOUT_FILENO) < 0) ::_exit(kExitPointSetup);
+      ::close(out);
+      serve_points(pair[1], out_dir_, plan_, runner_);
+    }
+    ::close(pair[1]);
+    PointWorker w;
+    w.pid = pid;
+    w.socket = pair[0];
+    return w;
+  }
+  // Ends an idle worker: its socket closed, it exits; reaped here.
+  void retire(PointWorker& w) {
+    if (w.pid < 0) return;
+    ::close(w.socket);
+    int status = 0;
+    ::waitpid(w.pid, &status, 0);
+    w.pid = -1;
+    w.socket = -1;
+  }
+
   fs::path out_dir_;
   const Json& plan_;
+  const PointRunner& runner_;
+  std::vector<PointWorker> workers_;
   std::vector<PointProcess> running_;
   std::chrono::steady_clock::duration timeout_{};
   bool stopping_ = false;
   std::chrono::steady_clock::time_point stop_deadline_;
 };
-
-// The local pool: at most `jobs` points at a time, each a forked child.
+// The local pool: at most `jobs` points at a time, each in one of `jobs` workers.
 void run_local(const fs::path& out_dir, const std::vector<int>& todo, const SweepOptions& options, SweepOutcome& outcome,
                const Json& plan) {
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  PointSupervisor supervisor(out_dir, plan);
+  PointSupervisor supervisor(out_dir, plan, options.runner);
   std::size_t next = 0;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start - std::chrono::hours(1);
@@ -547,8 +696,8 @@ void run_local(const fs::path& out_dir, const std::vector<int>& todo, const Swee
   };
   while (next < todo.size() || supervisor.running() > 0) {
     while (stop_signal() == 0 && next < todo.size() && static_cast<int>(supervisor.running()) < jobs)
-      supervisor.add(start_point(out_dir, plan, todo[next++], options.runner));
-    for (const PointEnd& end : supervisor.poll()) {
+      supervisor.start(todo[next++]);
+    for (const PointEnd& end : supervisor.poll(kPoolPoll)) {
       ++finished;
       ++outcome.ran;
       busy_s += end.wall_s;
@@ -556,7 +705,6 @@ void run_local(const fs::path& out_dir, const std::vector<int>& todo, const Swee
     }
     if (stop_signal() != 0 && supervisor.running() == 0) break;
     print_progress(false);
-    std::this_thread::sleep_for(kPoolPoll);
   }
   print_progress(true);
   outcome.interrupted_by = stop_signal();
@@ -622,13 +770,13 @@ int run_points(const fs::path& out_dir, const std::vector<int>& indices, const P
       throw input_error((out_dir / kPlanFile).string(), "points",
                         "no point " + std::to_string(index) + "; expected 0 to " + std::to_string(points.size() - 1));
   install_stop_signals();
-  // One after another (a task has one CPU); a stop leaves the rest not run, for the next sweep to submit.
+  // One after another (a task has one CPU) in one worker; a stop leaves the rest not run, for the next sweep to submit.
+  PointSupervisor supervisor(out_dir, plan, runner);
   for (const int index : indices) {
     if (stop_signal() != 0) break;
-    PointSupervisor supervisor(out_dir, plan);
-    supervisor.add(start_point(out_dir, plan, index, runner));
+    supervisor.start(index);
     std::vector<PointEnd> ended;
-    while ((ended = supervisor.poll()).empty()) std::this_thread::sleep_for(kPoolPoll);
+    while ((ended = supervisor.poll(kPoolPoll)).empty()) {}
     // One line a point on the task's stdout (its Slurm output file): which point ran, how it ended.
     std::printf("sweep point %s: exit %d, %.3f s\n", points[index]["id"].get<std::string>().c_str(), ended.front().exit_code,
                 ended.front().wall_s);

@@ -32,7 +32,7 @@ namespace quadsim::app {
 SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& options);
 
 // `quadsim sweep point OUT INDEX...` (what a Slurm array task runs): runs
-// the points of OUT/plan.json one after another, each in a forked child
+// the points of OUT/plan.json one after another in one worker (a forked child; a fresh one after a crash)
 // (killed past the sweep's timeout_s), writes each one's point.json and
 // prints one line for it on stdout. A stop signal ends the batch (the points
 // not reached stay not done). Returns 0, whatever the runs did.

@@ -308,11 +308,12 @@ TEST_CASE("sweep: local points are isolated runs; a falling point is a result; j
   }
 }
 
-TEST_CASE("sweep: a point past its timeout is killed and recorded; the sweep goes on", "[sweep]") {
+TEST_CASE("sweep: a point past its timeout is killed and recorded; the sweep goes on, the next point too", "[sweep]") {
   const fs::path dir = test::scratch_dir("sweep_timeout");
   const fs::path file = dir / "timeout.yaml";
-  // A 300 s stand takes ~15 s of wall time; the 2 s point finishes well inside the timeout.
-  test::write_text(file, "base: " + kStand + "\naxes: [{key: duration_s, values: [2, 300]}]\ntimeout_s: 3\n");
+  // A 300 s stand takes ~15 s of wall time; the 2 s points finish well inside the timeout, the one after
+  // the killed point in a worker of its own.
+  test::write_text(file, "base: " + kStand + "\naxes: [{key: duration_s, values: [2, 300, 2]}]\ntimeout_s: 3\n");
   const fs::path out = dir / "out";
   REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--quiet"}, dir) == kExitOk);
   const Json sweep = read_json(out / "sweep.json");
@@ -320,6 +321,7 @@ TEST_CASE("sweep: a point past its timeout is killed and recorded; the sweep goe
   CHECK(sweep["points"][1]["status"] == "timeout");
   CHECK(sweep["points"][1]["success"] == false);
   CHECK(sweep["points"][1]["reason"].get<std::string>().find("timeout of 3 s") != std::string::npos);
+  CHECK(sweep["points"][2]["status"] == "ok");
 }
 
 TEST_CASE("sweep: Ctrl-C stops the sweep, keeps finished points, and a re-run completes it", "[sweep]") {
@@ -870,6 +872,58 @@ TEST_CASE("sweep: kill -9 of the sweep takes its running points with it, and a r
   const Json sweep = read_json(out / "sweep.json");
   CHECK(sweep["counts"]["done"] == 2);
   CHECK(sweep["points"][0]["status"] == "timeout");
+}
+
+TEST_CASE("sweep: one worker runs successive trot points, each the same bits as its plain run", "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_worker_reuse");
+  const fs::path file = dir / "trots.yaml";
+  const std::string trot = (test::source_dir() / "configs/trot.yaml").string();
+  // MPC, contacts and the estimator: what a process that ran points before could carry into the next.
+  test::write_text(file, "base: " + trot + "\nset: [duration_s=1.5, locomotion.plots=false, estimation.velocity_noise_mps=0.01]\n"
+                         "axes: [{key: 'locomotion.commands[1].vx_mps', values: [0.3, 0.8]}]\nseeds: 2\n");
+  const fs::path out = dir / "out";
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--jobs", "1", "--quiet"}, dir) == kExitOk);
+  const Json plan = read_json(out / "plan.json");
+  REQUIRE(plan["points"].size() == 4);
+  std::set<int> pids;
+  for (const Json& point : plan["points"]) {
+    const std::string id = point["id"];
+    INFO(id);
+    const Json record = read_json(out / "points" / id / "point.json");
+    CHECK(record["status"] == "ok");
+    pids.insert(record["pid"].get<int>());
+    std::vector<std::string> args = {"run", trot, "--out", (dir / ("plain_" + id)).string(), "--quiet"};
+    for (const auto& o : point["overrides"]) {
+      args.push_back("--set");
+      args.push_back(o.get<std::string>());
+    }
+    REQUIRE(run_quadsim(args, dir) == kExitOk);
+    CHECK(test::read_text(dir / ("plain_" + id) / "log.csv") == test::read_text(out / "points" / id / "log.csv"));
+  }
+  // One process ran them one after another.
+  CHECK(pids.size() == 1);
+}
+
+TEST_CASE("sweep: a point whose process is killed is recorded crashed, and the next point runs in a fresh worker",
+          "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_worker_killed");
+  const fs::path file = dir / "stands.yaml";
+  // A 300 s stand (~15 s of wall time) to kill, then a 1 s one.
+  test::write_text(file, "base: " + kStand + "\naxes: [{key: duration_s, values: [300, 1]}]\n");
+  const fs::path out = dir / "out";
+  QuadsimProcess p({"sweep", file.string(), "--out", out.string(), "--jobs", "1"}, dir);
+  REQUIRE(p.started());
+  REQUIRE(test::wait_until([&] { return children_of(p.pid()).size() == 1; }, 30.0));
+  const int worker = children_of(p.pid()).front();
+  ::kill(worker, SIGKILL);
+  CHECK(exit_code(p.wait()) == kExitOk);
+  INFO(p.err());
+  const Json sweep = read_json(out / "sweep.json");
+  CHECK(sweep["points"][0]["status"] == "crashed");
+  CHECK(sweep["points"][0]["reason"] == "killed by signal 9 (Killed)");
+  CHECK(sweep["points"][1]["status"] == "ok");
+  const Json second = read_json(out / "points" / sweep["points"][1]["id"].get<std::string>() / "point.json");
+  CHECK(second["pid"] != worker);
 }
 
 TEST_CASE("sweep: a signal during the aggregation stops the plot script and the sweep exits 128 + signal", "[sweep]") {
