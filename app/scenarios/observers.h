@@ -39,6 +39,8 @@ class LogObserver final : public Observer<StepT> {
     }
     return std::nullopt;
   }
+  // After the last row, before the summary: the log on disk (CsvLog::sync).
+  void sync() { log_.sync(); }
 
  private:
   CsvLog log_;

@@ -125,9 +125,11 @@ class RobotScenario : public Scenario {
       if (config_.faults.empty()) return;
       for (double flag : plant_.take_fault_flags()) row.push_back(flag);
     };
-    attach(std::make_unique<LogObserver<StepT>>(outputs->out_dir / "log.csv", std::move(channels),
-                                                log_decimation(config_.log.rate_hz, config_.physics.dt_s), std::move(with_faults),
-                                                std::move(latch)));
+    auto log = std::make_unique<LogObserver<StepT>>(outputs->out_dir / "log.csv", std::move(channels),
+                                                    log_decimation(config_.log.rate_hz, config_.physics.dt_s),
+                                                    std::move(with_faults), std::move(latch));
+    log_ = log.get();
+    attach(std::move(log));
     attach(std::make_unique<VideoObserver<StepT>>(*recorder_, *quadruped_, std::move(overlay)));
   }
   // The last part of start(): the progress line and the user's observers.
@@ -148,10 +150,12 @@ class RobotScenario : public Scenario {
     s["actuators"] = plant_.actuators_summary();
     s["faults"] = faults_summary(plant_.faults(), plant_.fault_records());
   }
-  // Ends the progress line and, with outputs, the video (its keys into the summary).
-  bool finish_video(Summary& s, const RunOptions* outputs) {
+  // Ends the progress line and, with outputs, puts the log on disk and ends
+  // the video (its keys into the summary).
+  bool finish_log_and_video(Summary& s, const RunOptions* outputs) {
     if (progress_) progress_->done();
     if (!outputs) return false;
+    if (log_) log_->sync();
     s["video"] = recorder_->finish();
     return recorder_->video_failed();
   }
@@ -167,6 +171,7 @@ class RobotScenario : public Scenario {
   using LoopT = Loop<QuadrupedPlant, ScheduleT, Slot, StepT>;
   std::optional<OutDirLock> out_lock_;
   std::unique_ptr<render::Recorder> recorder_;
+  LogObserver<StepT>* log_ = nullptr;  // one of observers_, with outputs
   std::unique_ptr<Slot> slot_;
   std::unique_ptr<LoopT> loop_;
   std::unique_ptr<Progress> progress_;

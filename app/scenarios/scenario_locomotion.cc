@@ -348,7 +348,7 @@ bool LocomotionScenario::finish_outputs(Summary& s, const RunOptions* outputs) {
     if (!problem.empty()) std::fprintf(stderr, "quadsim: plots skipped: %s\n", problem.c_str());
     s["plots_error"] = problem;
   }
-  return finish_video(s, outputs);
+  return finish_log_and_video(s, outputs);
 }
 
 }  // namespace

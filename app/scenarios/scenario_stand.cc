@@ -100,7 +100,7 @@ class StandScenario final : public RobotScenario<StandController, StandOutput, C
     s["controller"] = user_controller_ ? "the user's, for all four legs" : "built-in: joint PD to the standing pose";
     add_actuation(s);
   }
-  bool finish_outputs(Summary& s, const RunOptions* outputs) override { return finish_video(s, outputs); }
+  bool finish_outputs(Summary& s, const RunOptions* outputs) override { return finish_log_and_video(s, outputs); }
   quadsim::MotionCommand command() const override { return to_public(schedule_.command); }
 
  private:

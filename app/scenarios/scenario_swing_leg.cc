@@ -307,6 +307,7 @@ void SwingLegScenario::add_figures(Summary& s) const {
 
 bool SwingLegScenario::finish_outputs(Summary& s, const RunOptions* outputs) {
   if (progress_) progress_->done();
+  if (log_) log_->sync();  // on disk before the summary that says the run finished
   const SwingLegConfig& c = config_.swing_leg;
   if (!outputs || !c.plots) return false;
   s["figure_error"] = render_leg_figure(c, setup_.plant->state().q, foot_path_->path, outputs->out_dir / "leg_foot_path.png");

@@ -51,3 +51,7 @@ quadsim_add_test(reference_tests reference_test.cc)
 target_link_libraries(reference_tests PRIVATE quadsim_schema_doc yaml-cpp)
 target_compile_definitions(reference_tests PRIVATE QUADSIM_EXE="$<TARGET_FILE:quadsim>")
 add_dependencies(reference_tests quadsim)
+
+# What is on disk before summary.json (fsync interposed, so a binary of its own).
+quadsim_add_test(durability_tests durability_test.cc)
+target_link_libraries(durability_tests PRIVATE quadsim_app ${CMAKE_DL_LIBS})
