@@ -904,6 +904,23 @@ TEST_CASE("sweep: one worker runs successive trot points, each the same bits as 
   CHECK(pids.size() == 1);
 }
 
+TEST_CASE("sweep: a worker hands over to a fresh one after 64 points", "[sweep]") {
+  const fs::path dir = test::scratch_dir("sweep_worker_handover");
+  const fs::path file = dir / "many.yaml";
+  // 66 very short stands (seeds of one point), one worker.
+  test::write_text(file, "base: " + kStand + "\naxes: [{key: duration_s, values: [0.01]}]\nseeds: 66\n");
+  const fs::path out = dir / "out";
+  REQUIRE(run_quadsim({"sweep", file.string(), "--out", out.string(), "--jobs", "1", "--quiet"}, dir) == kExitOk);
+  const Json plan = read_json(out / "plan.json");
+  REQUIRE(plan["points"].size() == 66);
+  std::vector<int> pids;
+  for (const Json& point : plan["points"])
+    pids.push_back(read_json(out / "points" / point["id"].get<std::string>() / "point.json")["pid"].get<int>());
+  CHECK(std::count(pids.begin(), pids.end(), pids.front()) == 64);
+  CHECK(pids[64] != pids.front());
+  CHECK(pids[65] == pids[64]);
+}
+
 TEST_CASE("sweep: a point whose process is killed is recorded crashed, and the next point runs in a fresh worker",
           "[sweep]") {
   const fs::path dir = test::scratch_dir("sweep_worker_killed");
