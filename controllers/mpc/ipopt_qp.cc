@@ -196,7 +196,7 @@ struct IpoptQpSolver::Impl {
   IpoptQpOptions options;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<QpTnlp> tnlp;
-  QpProblem last_pattern;  // pattern of the last solve (values unused)
+  QpProblem last_pattern;  // pattern of the last successful solve (values unused)
   OptionMemory option_memory;  // Ipopt's option look-ups, answered from the second solve on
   bool has_solved = false;
 };
@@ -276,7 +276,9 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   tnlp.load_H();
   tnlp.solution = QpPoint{};
   // ReOptimizeTNLP needs the previous structure; it saves the set-up: 7.16 M -> 7.01 M a solve.
-  const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_pattern(problem, impl_->last_pattern);
+  // The loop's problems share one pattern while the contact count stays: compared once, copied only when it changed.
+  const bool same_as_last = same_pattern(problem, impl_->last_pattern);
+  const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_as_last;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {
     std::lock_guard<std::mutex> lock(ipopt_mutex());
@@ -306,7 +308,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   result.objective = tnlp.objective + problem.objective_constant;
   // A failed solve may leave the application unfit for ReOptimizeTNLP.
   impl_->has_solved = result.status == QpSolveStatus::kSolved;
-  if (impl_->has_solved) {
+  if (impl_->has_solved && !same_as_last) {
     impl_->last_pattern.n = problem.n;
     impl_->last_pattern.m = problem.m;
     impl_->last_pattern.h_row = problem.h_row;
