@@ -73,9 +73,10 @@ std::string_view key_of(char kind, const std::string& tag, const std::string& pr
 template <class T, class Ask>
 bool answer(char kind, const std::string& tag, const std::string& prefix, T& value, const Ask& ask_ipopt) {
   OptionMemory* const memory = remembering_for;
-  if (memory == nullptr || !memory->remembering || !rememberable(tag) ||
-      memory->unremembered_tags.count(std::string_view(tag)) > 0)
-    return ask_ipopt(value);
+  if (memory == nullptr) return ask_ipopt(value);
+  // A remembered answer is of a rememberable tag, never forgotten since (forget
+  // erases a tag's answers, forget_all all of them): so the look-up, the usual
+  // case, comes first, and the tag's checks only when it misses.
   thread_local std::string buffer;  // no allocation per look-up once it has grown
   const auto known = memory->answers.find(key_of(kind, tag, prefix, buffer));
   if (known != memory->answers.end()) {
@@ -83,6 +84,8 @@ bool answer(char kind, const std::string& tag, const std::string& prefix, T& val
     value = std::get<T>(known->second.value);
     return known->second.found;
   }
+  if (!memory->remembering || !rememberable(tag) || memory->unremembered_tags.count(std::string_view(tag)) > 0)
+    return ask_ipopt(value);
   const bool found = ask_ipopt(value);  // throws for an unknown option: nothing remembered
   // Ipopt's Get may have set this very tag (none known), or read a stream.
   if (!memory->remembering || memory->unremembered_tags.count(std::string_view(tag)) > 0) return found;
