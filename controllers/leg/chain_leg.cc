@@ -82,6 +82,13 @@ Mat3 ChainLeg::jacobian_dot(const Vec3& q, const Vec3& qd) const {
   return chain_foot_jacobian_dot(chain_frames(chain_, q), qd);
 }
 
+JointRates ChainLeg::joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const {
+  // The swing reference's rates at every swing step: LegModel's would evaluate the frames twice.
+  const ChainFrames f = chain_frames(chain_, q);
+  return joint_rates_from(chain_foot_jacobian(f), q, v_0, a_0,
+                          [&](const Vec3& qd) { return chain_foot_jacobian_dot(f, qd); });
+}
+
 double ChainLeg::knee_relative_angle(double q3) const {
   // A rotation by theta about +y turns the (x, z)-plane angle atan2(z, x) by -theta.
   return calf_angle_ - params_.knee_axis_sign * q3 - thigh_angle_;

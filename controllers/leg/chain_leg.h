@@ -41,6 +41,8 @@ class ChainLeg final : public LegModel {
   Mat3 jacobian_dot(const Vec3& q, const Vec3& qd) const override;
   KneeBranch knee_branch(const Vec3& q) const override;
   Vec3 inverse_kinematics(const Vec3& p_H, KneeBranch branch) const override;
+  // J and J' from one evaluation of the chain's frames.
+  JointRates joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const override;
 
   Mat3 mass_matrix(const Vec3& q) const override;
   Mat3 coriolis(const Vec3& q, const Vec3& qd) const override;

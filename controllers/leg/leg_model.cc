@@ -12,8 +12,9 @@ namespace {
 // it would give are dominated by rounding.
 constexpr double kMinJacobianRcond = 1e-9;
 
-// J's factorisation; throws std::domain_error when J is singular.
-Eigen::PartialPivLU<Mat3> factor_jacobian(const Mat3& J, const Vec3& q) {
+}  // namespace
+
+Eigen::PartialPivLU<Mat3> factor_leg_jacobian(const Mat3& J, const Vec3& q) {
   Eigen::PartialPivLU<Mat3> lu(J);
   const double rcond = lu.rcond();
   if (!(rcond > kMinJacobianRcond)) {
@@ -25,7 +26,9 @@ Eigen::PartialPivLU<Mat3> factor_jacobian(const Mat3& J, const Vec3& q) {
   return lu;
 }
 
-Vec3 solve_jacobian(const Mat3& J, const Vec3& rhs, const Vec3& q) { return factor_jacobian(J, q).solve(rhs); }
+namespace {
+
+Vec3 solve_jacobian(const Mat3& J, const Vec3& rhs, const Vec3& q) { return factor_leg_jacobian(J, q).solve(rhs); }
 
 }  // namespace
 
@@ -61,11 +64,7 @@ Vec3 LegModel::joint_accelerations(const Vec3& q, const Vec3& qd, const Vec3& a_
 }
 
 JointRates LegModel::joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const {
-  const Eigen::PartialPivLU<Mat3> lu = factor_jacobian(jacobian(q), q);
-  JointRates out;
-  out.qd = lu.solve(v_0);
-  out.qdd = lu.solve(a_0 - jacobian_dot(q, out.qd) * out.qd);
-  return out;
+  return joint_rates_from(jacobian(q), q, v_0, a_0, [&](const Vec3& qd) { return jacobian_dot(q, qd); });
 }
 
 }  // namespace quadsim

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/LU>
+
 #include "core/types.h"
 
 namespace quadsim {
@@ -100,8 +102,23 @@ class LegModel {
   // (m/s^2). Throws std::domain_error at a kinematic singularity.
   Vec3 joint_rates_from_foot_velocity(const Vec3& q, const Vec3& v_0) const;
   Vec3 joint_accelerations(const Vec3& q, const Vec3& qd, const Vec3& a_0) const;
-  // Both, with one Jacobian and one factorisation: the same numbers as the two calls.
-  JointRates joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const;
+  // Both, with one Jacobian and one factorisation: the same numbers as the two calls
+  // (joint_rates_from); a leg may override it to share its kinematics between J and J'.
+  virtual JointRates joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const;
 };
+
+// J's factorisation at q; throws std::domain_error when J is singular.
+Eigen::PartialPivLU<Mat3> factor_leg_jacobian(const Mat3& J, const Vec3& q);
+
+// joint_rates_and_accelerations from J at q and `jacobian_dot(qd)`, J' at q along qd.
+template <class JacobianDot>
+JointRates joint_rates_from(const Mat3& J, const Vec3& q, const Vec3& v_0, const Vec3& a_0,
+                            const JacobianDot& jacobian_dot) {
+  const Eigen::PartialPivLU<Mat3> lu = factor_leg_jacobian(J, q);
+  JointRates out;
+  out.qd = lu.solve(v_0);
+  out.qdd = lu.solve(a_0 - jacobian_dot(out.qd) * out.qd);
+  return out;
+}
 
 }  // namespace quadsim

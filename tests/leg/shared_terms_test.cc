@@ -3,6 +3,7 @@
 // for bit, and the swing law and the reference evaluate each term once.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "controllers/swing/circle_reference.h"
@@ -102,6 +103,32 @@ TEST_CASE("leg: joint_rates_and_accelerations equals the two separate solves bit
   // At full stretch J is singular: the same error as the separate calls.
   const ThesisLeg leg;
   CHECK_THROWS_AS(leg.joint_rates_and_accelerations(Vec3::Zero(), Vec3::UnitX(), Vec3::Zero()), std::domain_error);
+}
+
+TEST_CASE("leg: a chain leg's joint_rates_and_accelerations (frames once) equals LegModel's bit for bit",
+          "[leg][terms]") {
+  std::mt19937 rng(28);
+  for (Leg which : kAllLegs) {
+    const ChainLeg leg(laikago_leg_params(which));
+    for (int n = 0; n < kSamples; ++n) {
+      const Vec3 q = random_vector(rng, 1.0);
+      const Vec3 v = random_vector(rng, 1.0);
+      const Vec3 a = random_vector(rng, 20.0);
+      INFO(name(which) << " q " << q.transpose());
+      const JointRates shared = leg.joint_rates_and_accelerations(q, v, a);
+      const JointRates generic = leg.LegModel::joint_rates_and_accelerations(q, v, a);
+      CHECK(same(shared.qd, generic.qd));
+      CHECK(same(shared.qdd, generic.qdd));
+    }
+  }
+  // At full stretch (calf in line with the thigh) J is singular: the same error as LegModel's.
+  const LegChainParams p = laikago_leg_params(Leg::FR);
+  const ChainLeg leg(p);
+  const double thigh_angle = std::atan2(p.p_pitch_to_knee.z(), p.p_pitch_to_knee.x());
+  const double calf_angle = std::atan2(p.p_knee_to_toe.z(), p.p_knee_to_toe.x());
+  const Vec3 stretched(0.0, 0.0, p.knee_axis_sign * (calf_angle - thigh_angle));
+  CHECK_THROWS_AS(leg.LegModel::joint_rates_and_accelerations(stretched, Vec3::UnitX(), Vec3::Zero()), std::domain_error);
+  CHECK_THROWS_AS(leg.joint_rates_and_accelerations(stretched, Vec3::UnitX(), Vec3::Zero()), std::domain_error);
 }
 
 TEST_CASE("leg: the Laikago's jacobian_and_gravity_torque equals jacobian() and gravity_torque() bit for bit",
