@@ -10,9 +10,13 @@
 
 namespace quadsim {
 
+// rpy_from_rotation(R).z() alone, the same bits: the loop's controller and
+// statistics need the heading only, and libm's atan2 and asin are not cheap.
+inline double yaw_from_rotation(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
 inline Vec3 rpy_from_rotation(const Mat3& R) {
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+  return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, yaw_from_rotation(R));
 }
 
 inline Mat3 rotation_from_rpy(const Vec3& rpy) {

@@ -38,15 +38,15 @@ void append_sensing(const SensorReadings& r, const RobotState& seen, std::vector
   }
   row.push_back(seen.base.p_W.x());
   row.push_back(seen.base.p_W.y());
-  row.push_back(rpy_from_rotation(seen.base.R_WB.toRotationMatrix()).z());
+  row.push_back(yaw_from_rotation(seen.base.R_WB.toRotationMatrix()));
 }
 
 void EstimationStats::add(const RobotState& truth, const RobotState& seen) {
   const Vec3& p = truth.base.p_W;
   if (last_p_W_) path_m_ += std::hypot(p.x() - last_p_W_->x(), p.y() - last_p_W_->y());
   last_p_W_ = p;
-  const double yaw_true = rpy_from_rotation(truth.base.R_WB.toRotationMatrix()).z();
-  const double yaw_seen = rpy_from_rotation(seen.base.R_WB.toRotationMatrix()).z();
+  const double yaw_true = yaw_from_rotation(truth.base.R_WB.toRotationMatrix());
+  const double yaw_seen = yaw_from_rotation(seen.base.R_WB.toRotationMatrix());
   yaw_drift_rad_ = wrap_angle(yaw_seen - yaw_true);
   position_drift_m_ = std::hypot(seen.base.p_W.x() - p.x(), seen.base.p_W.y() - p.y());
   if (truth.time_s < from_s_) return;

@@ -30,9 +30,9 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     const RobotState& s = step.truth;
     const double t = s.time_s;
     const Mat3 R = s.base.R_WB.toRotationMatrix();
-    const Vec3 rpy = rpy_from_rotation(R);
-    yaw_change_rad += wrap_angle(rpy.z() - last_yaw_);
-    last_yaw_ = rpy.z();
+    const double yaw = yaw_from_rotation(R);
+    yaw_change_rad += wrap_angle(yaw - last_yaw_);
+    last_yaw_ = yaw;
     const LocomotionDiagnostics& d = step.output.diagnostics;
     if (d.mpc_solved_this_step) {
       mpc_solve_total_s += d.mpc_solve_time_s;
@@ -55,7 +55,7 @@ class LocomotionEvaluator final : public Observer<LocomotionStep> {
     if (t >= e_.settle_s) max_tilt_rad = std::max(max_tilt_rad, tilt(R));
     note_gait(step);
     // Velocity in the heading frame, as commanded.
-    const Vec3 v_h = Eigen::AngleAxisd(-rpy.z(), Vec3::UnitZ()) * s.base.v_W;
+    const Vec3 v_h = Eigen::AngleAxisd(-yaw, Vec3::UnitZ()) * s.base.v_W;
     segments.add({t, v_h.x(), v_h.y(), s.base.omega_W.z(), s.base.p_W.z() - world_.terrain_height(s.base.p_W.x(), s.base.p_W.y())});
     if (t >= eval_from_s) {
       const Command& c = step.command;

@@ -170,7 +170,7 @@ Vec3 LocomotionController::nominal_foot_W(Leg leg, const Vec3& p_com_W, double y
 }
 
 Vec3 LocomotionController::foothold(Leg leg, const RobotState& state, const Command& command, double t_td) const {
-  const double yaw = rpy_from_rotation(state.base.R_WB.toRotationMatrix()).z();
+  const double yaw = yaw_from_rotation(state.base.R_WB.toRotationMatrix());
   const double ahead_s = std::max(0.0, t_td - state.time_s);
   const Vec3 v_des = command_velocity_W(command, heading_rad_);  // the MPC's reference velocity
   const Vec3 p_com_td = state.base.p_W + v_des * ahead_s;
@@ -411,7 +411,7 @@ Vec3 ProposedSwingLaw::torque(const ChainLeg& model, const SwingLawInput& in, co
 LocomotionOutput LocomotionController::compute(const RobotState& state, const Command& user_command) {
   const double t = state.time_s;
   follow_gait(user_command, t);
-  const double yaw = rpy_from_rotation(state.base.R_WB.toRotationMatrix()).z();
+  const double yaw = yaw_from_rotation(state.base.R_WB.toRotationMatrix());
   if (!started_) {
     followed_ = user_command;
     followed_at_s_ = t;
