@@ -403,6 +403,7 @@ Vec3 ProposedSwingLaw::torque(const ChainLeg& model, const SwingLawInput& in, co
   law_in.g_0 = in.g_0;
   swing::SwingLawOptions options;
   options.torque_limit_Nm = torque_limit_Nm_;
+  options.exact_sigma_min = false;  // only near_singular is read here
   const swing::SwingTorque out = swing::proposed_swing_torque(model, law_in, gains_, options);
   near_singular = out.near_singular;
   return out.tau;

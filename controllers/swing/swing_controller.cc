@@ -20,13 +20,31 @@ SwingTorque finish(SwingTorque out, const Vec3& tau_feedback, const SwingLawOpti
   return out;
 }
 
+// sigma_min(J) >= 2 |det J| / |J|_F^2: the eigenvalues l of J^T J multiply
+// to det(J)^2, and the two larger ones to at most (trace / 2)^2, trace = |J|_F^2.
+// Trusted only this far (times the trace, m^2) above the guard's threshold:
+// the eigen solver's rounding is a few eps of l_max, the bound's a few eps of the trace.
+constexpr double kBoundMargin = 1e-12;
+
+double sigma_min_lower_bound(const Mat3& J) {
+  const double trace = J.squaredNorm();
+  return trace > 0.0 ? 2.0 * std::abs(J.determinant()) / trace : 0.0;
+}
+
 }  // namespace
 
 OperationalInertia operational_space_inertia(const Mat3& J, const Mat3& M, const SwingLawOptions& options) {
   OperationalInertia out;
-  // sigma_min(J) = sqrt(l_min(J^T J)).
-  const Eigen::SelfAdjointEigenSolver<Mat3> jtj(J.transpose() * J, Eigen::EigenvaluesOnly);
-  out.jacobian_sigma_min_m = std::sqrt(std::max(0.0, jtj.eigenvalues().minCoeff()));
+  const double bound = options.exact_sigma_min ? 0.0 : sigma_min_lower_bound(J);
+  const double threshold_sq = options.singular_sigma_m * options.singular_sigma_m;
+  if (!options.exact_sigma_min && bound * bound >= threshold_sq + kBoundMargin * J.squaredNorm()) {
+    // Far from singular, as the eigenvalues would also say: skip them (a third of this function).
+    out.jacobian_sigma_min_m = bound;
+  } else {
+    // sigma_min(J) = sqrt(l_min(J^T J)).
+    const Eigen::SelfAdjointEigenSolver<Mat3> jtj(J.transpose() * J, Eigen::EigenvaluesOnly);
+    out.jacobian_sigma_min_m = std::sqrt(std::max(0.0, jtj.eigenvalues().minCoeff()));
+  }
   const Mat3 A = J * M.llt().solve(J.transpose());
   if (out.jacobian_sigma_min_m >= options.singular_sigma_m) {
     out.Lambda = A.llt().solve(Mat3::Identity());

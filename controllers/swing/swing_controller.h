@@ -88,6 +88,10 @@ struct SwingLawOptions {
   double singular_sigma_m = 0.01;  // smallest singular value of J (m/rad) below which the step is near-singular
   double singular_damping = 0.01;  // rho / l_max of the damped inverse, dimensionless
   Vec3 torque_limit_Nm = Vec3::Constant(std::numeric_limits<double>::infinity());
+  // Not a YAML key: false lets jacobian_sigma_min_m be a lower bound, not the
+  // exact value, where that bound already clears singular_sigma_m (the
+  // locomotion loop reads near_singular only); the torques are the same bits.
+  bool exact_sigma_min = true;
 };
 
 // A config section reads its swing law straight into this, in two runs of
@@ -128,7 +132,7 @@ struct SwingTorque {
   Vec3 tau = Vec3::Zero();              // applied: feedback + feed-forward, clamped, N m
   Vec3 tau_feedback = Vec3::Zero();     // before clamping, N m
   Vec3 tau_feedforward = Vec3::Zero();  // FFT, before clamping, N m
-  double jacobian_sigma_min_m = 0.0;    // smallest singular value of J(q), m/rad
+  double jacobian_sigma_min_m = 0.0;    // smallest singular value of J(q), m/rad (see exact_sigma_min)
   bool near_singular = false;           // the damped inverse was used
   bool saturated = false;               // some joint hit its torque limit
 };

@@ -3,6 +3,9 @@
 // it cannot be stable (linearised error dynamics).
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <random>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
@@ -107,6 +110,49 @@ TEST_CASE("swing: Lambda is (J M^-1 J^T)^-1 away from singularities and damped n
   const SwingTorque u = proposed_swing_torque(leg, in, ProposedGains{});
   CHECK(u.near_singular);
   CHECK(u.tau.allFinite());
+}
+
+TEST_CASE("swing: without exact_sigma_min, law (ii) gives the same torques and near_singular bit for bit, "
+          "sigma_min a lower bound", "[swing][law]") {
+  // Every Laikago leg from fully stretched (knee in line with the thigh: singular) to
+  // folded, and guards from none to wide, so both sides of the guard are crossed.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> angle(-1.0, 1.0), rate(-8.0, 8.0);
+  int near_singular = 0, certified = 0;
+  for (Leg which : kAllLegs) {
+    const LegChainParams p = laikago_leg_params(which);
+    const ChainLeg leg(p);
+    const double q3_straight = p.knee_axis_sign * (std::atan2(p.p_knee_to_toe.z(), p.p_knee_to_toe.x()) -
+                                                   std::atan2(p.p_pitch_to_knee.z(), p.p_pitch_to_knee.x()));
+    for (double guard_m : {0.0, 0.01, 0.05, 0.2}) {
+      for (int n = 0; n < 300; ++n) {
+        SwingInput in;
+        const double knee_offset = std::pow(10.0, -6.0 * std::uniform_real_distribution<double>(0.0, 1.0)(rng));
+        in.q = Vec3(0.5 * angle(rng), angle(rng), q3_straight - knee_offset);
+        in.qd = Vec3(rate(rng), rate(rng), rate(rng));
+        in.ref.joint.q = in.q + 0.05 * Vec3(angle(rng), angle(rng), angle(rng));
+        in.ref.joint.qd = Vec3(rate(rng), rate(rng), rate(rng));
+        in.ref.foot.a_0 = Vec3(rate(rng), rate(rng), rate(rng));
+        in.g_0 = Vec3(0.0, 0.0, -kGravity);
+        SwingLawOptions exact;
+        exact.singular_sigma_m = guard_m;
+        SwingLawOptions bound = exact;
+        bound.exact_sigma_min = false;
+        const SwingTorque a = proposed_swing_torque(leg, in, ProposedGains{}, exact);
+        const SwingTorque b = proposed_swing_torque(leg, in, ProposedGains{}, bound);
+        INFO(name(which) << " guard " << guard_m << " q " << in.q.transpose() << " sigma " << a.jacobian_sigma_min_m);
+        CHECK((a.tau.array() == b.tau.array()).all());
+        CHECK((a.tau_feedforward.array() == b.tau_feedforward.array()).all());
+        CHECK(a.near_singular == b.near_singular);
+        CHECK(b.jacobian_sigma_min_m <= a.jacobian_sigma_min_m * (1.0 + kModelTol));
+        near_singular += a.near_singular;
+        certified += b.jacobian_sigma_min_m != a.jacobian_sigma_min_m;
+      }
+    }
+  }
+  // Both paths were taken: the bound cleared the guard, and the guard tripped.
+  CHECK(near_singular > 0);
+  CHECK(certified > 0);
 }
 
 TEST_CASE("swing: torques are clamped to the limits and flagged", "[swing][law]") {
