@@ -102,9 +102,11 @@ class QpTnlp final : public Ipopt::TNLP {
     for (int j = 0; j < n; ++j) Hx.noalias() += H_full.col(j) * x[j];
   }
 
-  // The dense H of this solve's problem, both triangles, from its triplets.
-  void load_H() {
-    H_full.setZero(qp->n, qp->n);
+  // The dense H of this solve's problem, both triangles, from its triplets;
+  // when they are every lower entry (covers_lower) no entry is left to zero first.
+  void load_H(bool covers_lower) {
+    H_full.resize(qp->n, qp->n);
+    if (!covers_lower) H_full.setZero();
     for (std::size_t k = 0; k < qp->h_val.size(); ++k) {
       H_full(qp->h_row[k], qp->h_col[k]) = qp->h_val[k];
       H_full(qp->h_col[k], qp->h_row[k]) = qp->h_val[k];
@@ -185,6 +187,17 @@ void set_option(Ipopt::IpoptApplication& app, const std::string& key, int value)
   }
 }
 
+// Whether the Hessian's triplets are each lower-triangle entry once, column by
+// column, as to_qp_problem writes them.
+bool covers_lower_triangle(const QpProblem& p) {
+  if (p.h_row.size() != static_cast<std::size_t>(p.n) * (p.n + 1) / 2 || p.h_col.size() != p.h_row.size()) return false;
+  std::size_t k = 0;
+  for (int col = 0; col < p.n; ++col)
+    for (int row = col; row < p.n; ++row, ++k)
+      if (p.h_row[k] != row || p.h_col[k] != col) return false;
+  return true;
+}
+
 bool same_pattern(const QpProblem& a, const QpProblem& b) {
   return a.n == b.n && a.m == b.m && a.h_row == b.h_row && a.h_col == b.h_col && a.a_row == b.a_row &&
          a.a_col == b.a_col;
@@ -197,6 +210,7 @@ struct IpoptQpSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<QpTnlp> tnlp;
   QpProblem last_pattern;  // pattern of the last successful solve (values unused)
+  bool last_pattern_covers_lower = false;  // covers_lower_triangle(last_pattern)
   OptionMemory option_memory;  // Ipopt's option look-ups, answered from the second solve on
   bool has_solved = false;
 };
@@ -273,11 +287,12 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   tnlp.start = &start;
   tnlp.keep_going = &keep_going;
   tnlp.Hx.resize(0);
-  tnlp.load_H();
+  // The loop's problems share one pattern while the contact count stays: compared once, copied
+  // and checked only when it changed.
+  const bool same_as_last = same_pattern(problem, impl_->last_pattern);
+  tnlp.load_H(same_as_last && impl_->last_pattern_covers_lower);
   tnlp.solution = QpPoint{};
   // ReOptimizeTNLP needs the previous structure; it saves the set-up: 7.16 M -> 7.01 M a solve.
-  // The loop's problems share one pattern while the contact count stays: compared once, copied only when it changed.
-  const bool same_as_last = same_pattern(problem, impl_->last_pattern);
   const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_as_last;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {
@@ -315,6 +330,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
     impl_->last_pattern.h_col = problem.h_col;
     impl_->last_pattern.a_row = problem.a_row;
     impl_->last_pattern.a_col = problem.a_col;
+    impl_->last_pattern_covers_lower = covers_lower_triangle(problem);
   }
   return result;
 }

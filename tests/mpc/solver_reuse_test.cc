@@ -111,3 +111,61 @@ TEST_CASE("MPC: Ipopt's option look-ups are answered from memory from the second
   // Each solve after the first reads its options (about 180 look-ups a solve) from memory.
   CHECK(memory_answers > 100 * static_cast<long>(problems.size() - 1));
 }
+
+namespace {
+
+// A 3-variable QP with one row, x0 + x1 + x2 in [-1, 1], x in [-10, 10]:
+// H either every lower entry (as to_qp_problem writes it) or its diagonal only.
+QpProblem three_variable_qp(bool full_lower_triangle) {
+  QpProblem qp;
+  qp.n = 3;
+  qp.m = 1;
+  const Eigen::Matrix3d H = full_lower_triangle ? (Eigen::Matrix3d() << 4, 1, 0.5, 1, 3, 0.2, 0.5, 0.2, 2).finished()
+                                                : Eigen::Vector3d(5, 6, 7).asDiagonal().toDenseMatrix();
+  for (int col = 0; col < qp.n; ++col) {
+    for (int row = col; row < qp.n; ++row) {
+      if (!full_lower_triangle && row != col) continue;
+      qp.h_row.push_back(row);
+      qp.h_col.push_back(col);
+      qp.h_val.push_back(H(row, col));
+    }
+  }
+  qp.g = Eigen::Vector3d(1.0, -2.0, 0.5);
+  qp.x_l = Eigen::VectorXd::Constant(qp.n, -10.0);
+  qp.x_u = Eigen::VectorXd::Constant(qp.n, 10.0);
+  qp.a_row = {0, 0, 0};
+  qp.a_col = {0, 1, 2};
+  qp.a_val = {1.0, 1.0, 1.0};
+  qp.c_l = Eigen::VectorXd::Constant(1, -1.0);
+  qp.c_u = Eigen::VectorXd::Constant(1, 1.0);
+  return qp;
+}
+
+// Ipopt's tolerance (1e-7) on a Hessian of eigenvalues ~2..7; a dense H left
+// over from the earlier problems would move the solution by ~0.1.
+constexpr double kSolutionAgreementTol = 1e-5;
+
+}  // namespace
+
+TEST_CASE("MPC: a diagonal Hessian pattern solved after full lower-triangle ones gives a fresh solver's solution",
+          "[mpc][reuse]") {
+  const IpoptQpOptions options;
+  const QpPoint start{Eigen::Vector3d::Zero(), {}, {}, {}};
+  IpoptQpSolver reused(options);
+  // Twice the full pattern (the second solve reuses it, its dense H left in place), then the diagonal, then full again.
+  const QpProblem full = three_variable_qp(true), diagonal = three_variable_qp(false);
+  const QpSolveResult f1 = reused.solve(full, start, {});
+  const QpSolveResult f2 = reused.solve(full, start, {});
+  const QpSolveResult d = reused.solve(diagonal, start, {});
+  const QpSolveResult f3 = reused.solve(full, start, {});
+  IpoptQpSolver fresh_diagonal(options), fresh_full(options);
+  const QpSolveResult d_fresh = fresh_diagonal.solve(diagonal, start, {});
+  const QpSolveResult f_fresh = fresh_full.solve(full, start, {});
+  for (const QpSolveResult* r : {&f1, &f2, &d, &f3, &d_fresh, &f_fresh}) REQUIRE(r->status == QpSolveStatus::kSolved);
+  CHECK(f2.reoptimized);
+  INFO("diagonal: reused " << d.solution.x.transpose() << ", fresh " << d_fresh.solution.x.transpose());
+  CHECK((d.solution.x - d_fresh.solution.x).cwiseAbs().maxCoeff() < kSolutionAgreementTol);
+  INFO("full: reused " << f3.solution.x.transpose() << ", fresh " << f_fresh.solution.x.transpose());
+  CHECK((f3.solution.x - f_fresh.solution.x).cwiseAbs().maxCoeff() < kSolutionAgreementTol);
+  CHECK((f1.solution.x - f_fresh.solution.x).cwiseAbs().maxCoeff() < kSolutionAgreementTol);
+}
