@@ -12,10 +12,23 @@ namespace {
 // it would give are dominated by rounding.
 constexpr double kMinJacobianRcond = 1e-9;
 
+// rcond_1(J) = 1 / (|J|_1 |J^-1|_1) from the exact 3x3 inverse (cofactors over
+// det). Eigen's rcond() estimates |J^-1|_1 from below, so its rcond is at
+// least this; trusted this factor above the threshold, far beyond either
+// computation's rounding (relative cond(J) eps <= 1e-6 there).
+constexpr double kRcondBoundFactor = 1e3;
+
+double reciprocal_condition(const Mat3& J) {
+  const Mat3 inverse = J.inverse();
+  return 1.0 / (J.cwiseAbs().colwise().sum().maxCoeff() * inverse.cwiseAbs().colwise().sum().maxCoeff());
+}
+
 }  // namespace
 
 Eigen::PartialPivLU<Mat3> factor_leg_jacobian(const Mat3& J, const Vec3& q) {
   Eigen::PartialPivLU<Mat3> lu(J);
+  // Well conditioned, as nearly every swing step: settled without Eigen's estimate (NaN falls through).
+  if (reciprocal_condition(J) >= kRcondBoundFactor * kMinJacobianRcond) return lu;
   const double rcond = lu.rcond();
   if (!(rcond > kMinJacobianRcond)) {
     std::ostringstream msg;

@@ -3,6 +3,7 @@
 // for bit, and the swing law and the reference evaluate each term once.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -129,6 +130,39 @@ TEST_CASE("leg: a chain leg's joint_rates_and_accelerations (frames once) equals
   const Vec3 stretched(0.0, 0.0, p.knee_axis_sign * (calf_angle - thigh_angle));
   CHECK_THROWS_AS(leg.LegModel::joint_rates_and_accelerations(stretched, Vec3::UnitX(), Vec3::Zero()), std::domain_error);
   CHECK_THROWS_AS(leg.joint_rates_and_accelerations(stretched, Vec3::UnitX(), Vec3::Zero()), std::domain_error);
+}
+
+TEST_CASE("leg: factor_leg_jacobian throws exactly where Eigen's rcond estimate is at most 1e-9", "[leg][terms]") {
+  // J = U diag(1, s2, s3) V^T with random rotations and s3 from 1e-14 to 1:
+  // singular, near the threshold, and well conditioned.
+  constexpr double kMinJacobianRcond = 1e-9;  // leg_model.cc's threshold
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> log_sigma(-14.0, 0.0);
+  const auto rotation = [&rng] {
+    return Eigen::Quaterniond(Eigen::Vector4d(random_vector(rng, 1.0).x(), random_vector(rng, 1.0).x(),
+                                              random_vector(rng, 1.0).x(), random_vector(rng, 1.0).x()).normalized())
+        .toRotationMatrix();
+  };
+  int thrown = 0, near_threshold = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const double s3 = std::pow(10.0, log_sigma(rng)), s2 = std::max(s3, std::pow(10.0, 0.5 * log_sigma(rng)));
+    const Mat3 J = 0.3 * rotation() * Vec3(1.0, s2, s3).asDiagonal() * rotation().transpose();
+    const double estimate = Eigen::PartialPivLU<Mat3>(J).rcond();
+    const bool singular = !(estimate > kMinJacobianRcond);
+    near_threshold += estimate > 0.1 * kMinJacobianRcond && estimate < 1e4 * kMinJacobianRcond;
+    bool threw = false;
+    try {
+      const Eigen::PartialPivLU<Mat3> lu = factor_leg_jacobian(J, Vec3::Zero());
+      CHECK((lu.matrixLU().array() == Eigen::PartialPivLU<Mat3>(J).matrixLU().array()).all());
+    } catch (const std::domain_error&) {
+      threw = true;
+    }
+    INFO("J\n" << J << "\nrcond estimate " << estimate);
+    CHECK(threw == singular);
+    thrown += threw;
+  }
+  CHECK(thrown > 0);
+  CHECK(near_threshold > 0);
 }
 
 TEST_CASE("leg: the Laikago's jacobian_and_gravity_torque equals jacobian() and gravity_torque() bit for bit",
