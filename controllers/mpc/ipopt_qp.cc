@@ -4,7 +4,9 @@
 #include "controllers/mpc/sparse_ldl.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -44,6 +46,39 @@ std::mutex& ipopt_mutex() {
   static std::mutex m;
   return m;
 }
+
+#if defined(__x86_64__)
+using Lanes4 = double __attribute__((vector_size(32)));
+
+// y = H x for the column-major n x n H: y_i = ((0 + H_i0 x_0) + H_i1 x_1) + ...,
+// products and sums rounded one by one as the scalar loop rounds them (AVX2
+// without FMA: the target enables no fused multiply-add to contract into).
+[[gnu::target("avx2")]] void multiply_avx2(int n, const double* H, const double* x, double* y) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Lanes4 a = {0.0, 0.0, 0.0, 0.0}, b = {0.0, 0.0, 0.0, 0.0};
+    for (int j = 0; j < n; ++j) {
+      Lanes4 h0, h1;
+      std::memcpy(&h0, H + static_cast<std::ptrdiff_t>(j) * n + i, sizeof h0);
+      std::memcpy(&h1, H + static_cast<std::ptrdiff_t>(j) * n + i + 4, sizeof h1);
+      a += h0 * x[j];
+      b += h1 * x[j];
+    }
+    std::memcpy(y + i, &a, sizeof a);
+    std::memcpy(y + i + 4, &b, sizeof b);
+  }
+  for (; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += H[static_cast<std::ptrdiff_t>(j) * n + i] * x[j];
+    y[i] = sum;
+  }
+}
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+#endif
 
 // The TNLP view of one QpProblem. The problem and the start are borrowed for
 // the duration of one solve; the same object is reused so that
@@ -93,13 +128,12 @@ class QpTnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  // H x column by column over the full symmetric H: each H x entry is summed
-  // over j in ascending order, as the triplet loop it replaced summed it (so
-  // the same bits), but the loop runs down contiguous columns and vectorises.
+  // H x over the full symmetric H: each H x entry is summed over j in
+  // ascending order from zero, as the triplet loop it replaced summed it (so
+  // the same bits).
   void update_Hx(const Number* x) {
-    const int n = qp->n;
-    Hx.setZero(n);
-    for (int j = 0; j < n; ++j) Hx.noalias() += H_full.col(j) * x[j];
+    Hx.resize(qp->n);
+    dense_times(qp->n, H_full.data(), x, Hx.data());
   }
 
   // The dense H of this solve's problem, both triangles, from its triplets;
@@ -204,6 +238,22 @@ bool same_pattern(const QpProblem& a, const QpProblem& b) {
 }
 
 }  // namespace
+
+void dense_times(int n, const double* H, const double* x, double* y) {
+#if defined(__x86_64__)
+  // Eight rows at a time in AVX2 registers: a third of the SSE2 column sweep's instructions.
+  static const bool avx2 = cpu_has_avx2();
+  if (avx2) {
+    multiply_avx2(n, H, x, y);
+    return;
+  }
+#endif
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += H[static_cast<std::ptrdiff_t>(j) * n + i] * x[j];
+    y[i] = sum;
+  }
+}
 
 struct IpoptQpSolver::Impl {
   IpoptQpOptions options;

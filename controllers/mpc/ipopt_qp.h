@@ -77,6 +77,10 @@ struct IpoptQpOptions {
   IpoptTuning tuning;
 };
 
+// y = H x for the column-major n x n H, each y_i = ((0 + H_i0 x_0) + H_i1 x_1) + ...
+// rounded step by step, whatever the vector width (AVX2 when the CPU has it).
+void dense_times(int n, const double* H, const double* x, double* y);
+
 class IpoptQpSolver {
  public:
   explicit IpoptQpSolver(const IpoptQpOptions& options);

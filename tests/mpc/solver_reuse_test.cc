@@ -3,6 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -168,4 +172,26 @@ TEST_CASE("MPC: a diagonal Hessian pattern solved after full lower-triangle ones
   INFO("full: reused " << f3.solution.x.transpose() << ", fresh " << f_fresh.solution.x.transpose());
   CHECK((f3.solution.x - f_fresh.solution.x).cwiseAbs().maxCoeff() < kSolutionAgreementTol);
   CHECK((f1.solution.x - f_fresh.solution.x).cwiseAbs().maxCoeff() < kSolutionAgreementTol);
+}
+
+TEST_CASE("MPC: dense_times sums each entry of H x in column order from zero, bit for bit, at every size", "[mpc][reuse]") {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  std::uniform_int_distribution<int> decade(-8, 8);
+  for (int n = 1; n <= 40; ++n) {
+    std::vector<double> H(static_cast<std::size_t>(n) * n), x(n), y(n), expected(n);
+    // Magnitudes over 16 decades, so that the order of the sums shows in the bits; some signed zeros.
+    for (double& h : H) h = value(rng) * std::pow(10.0, decade(rng));
+    for (double& v : x) v = value(rng) * std::pow(10.0, decade(rng));
+    H[0] = -0.0;
+    x[n - 1] = -0.0;
+    for (int i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (int j = 0; j < n; ++j) sum += H[static_cast<std::size_t>(j) * n + i] * x[j];
+      expected[i] = sum;
+    }
+    dense_times(n, H.data(), x.data(), y.data());
+    INFO("n = " << n);
+    CHECK(std::memcmp(y.data(), expected.data(), sizeof(double) * n) == 0);
+  }
 }
