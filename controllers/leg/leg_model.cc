@@ -12,9 +12,23 @@ namespace {
 // it would give are dominated by rounding.
 constexpr double kMinJacobianRcond = 1e-9;
 
-// J's factorisation; throws std::domain_error when J is singular.
-Eigen::PartialPivLU<Mat3> factor_jacobian(const Mat3& J, const Vec3& q) {
+// rcond_1(J) = 1 / (|J|_1 |J^-1|_1) from the exact 3x3 inverse (cofactors over
+// det). Eigen's rcond() estimates |J^-1|_1 from below, so its rcond is at
+// least this; trusted this factor above the threshold, far beyond either
+// computation's rounding (relative cond(J) eps <= 1e-6 there).
+constexpr double kRcondBoundFactor = 1e3;
+
+double reciprocal_condition(const Mat3& J) {
+  const Mat3 inverse = J.inverse();
+  return 1.0 / (J.cwiseAbs().colwise().sum().maxCoeff() * inverse.cwiseAbs().colwise().sum().maxCoeff());
+}
+
+}  // namespace
+
+Eigen::PartialPivLU<Mat3> factor_leg_jacobian(const Mat3& J, const Vec3& q) {
   Eigen::PartialPivLU<Mat3> lu(J);
+  // Well conditioned, as nearly every swing step: settled without Eigen's estimate (NaN falls through).
+  if (reciprocal_condition(J) >= kRcondBoundFactor * kMinJacobianRcond) return lu;
   const double rcond = lu.rcond();
   if (!(rcond > kMinJacobianRcond)) {
     std::ostringstream msg;
@@ -25,7 +39,9 @@ Eigen::PartialPivLU<Mat3> factor_jacobian(const Mat3& J, const Vec3& q) {
   return lu;
 }
 
-Vec3 solve_jacobian(const Mat3& J, const Vec3& rhs, const Vec3& q) { return factor_jacobian(J, q).solve(rhs); }
+namespace {
+
+Vec3 solve_jacobian(const Mat3& J, const Vec3& rhs, const Vec3& q) { return factor_leg_jacobian(J, q).solve(rhs); }
 
 }  // namespace
 
@@ -61,11 +77,7 @@ Vec3 LegModel::joint_accelerations(const Vec3& q, const Vec3& qd, const Vec3& a_
 }
 
 JointRates LegModel::joint_rates_and_accelerations(const Vec3& q, const Vec3& v_0, const Vec3& a_0) const {
-  const Eigen::PartialPivLU<Mat3> lu = factor_jacobian(jacobian(q), q);
-  JointRates out;
-  out.qd = lu.solve(v_0);
-  out.qdd = lu.solve(a_0 - jacobian_dot(q, out.qd) * out.qd);
-  return out;
+  return joint_rates_from(jacobian(q), q, v_0, a_0, [&](const Vec3& qd) { return jacobian_dot(q, qd); });
 }
 
 }  // namespace quadsim

@@ -4,7 +4,9 @@
 #include "controllers/mpc/sparse_ldl.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -44,6 +46,39 @@ std::mutex& ipopt_mutex() {
   static std::mutex m;
   return m;
 }
+
+#if defined(__x86_64__)
+using Lanes4 = double __attribute__((vector_size(32)));
+
+// y = H x for the column-major n x n H: y_i = ((0 + H_i0 x_0) + H_i1 x_1) + ...,
+// products and sums rounded one by one as the scalar loop rounds them (AVX2
+// without FMA: the target enables no fused multiply-add to contract into).
+[[gnu::target("avx2")]] void multiply_avx2(int n, const double* H, const double* x, double* y) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Lanes4 a = {0.0, 0.0, 0.0, 0.0}, b = {0.0, 0.0, 0.0, 0.0};
+    for (int j = 0; j < n; ++j) {
+      Lanes4 h0, h1;
+      std::memcpy(&h0, H + static_cast<std::ptrdiff_t>(j) * n + i, sizeof h0);
+      std::memcpy(&h1, H + static_cast<std::ptrdiff_t>(j) * n + i + 4, sizeof h1);
+      a += h0 * x[j];
+      b += h1 * x[j];
+    }
+    std::memcpy(y + i, &a, sizeof a);
+    std::memcpy(y + i + 4, &b, sizeof b);
+  }
+  for (; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += H[static_cast<std::ptrdiff_t>(j) * n + i] * x[j];
+    y[i] = sum;
+  }
+}
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+#endif
 
 // The TNLP view of one QpProblem. The problem and the start are borrowed for
 // the duration of one solve; the same object is reused so that
@@ -93,18 +128,19 @@ class QpTnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  // H x column by column over the full symmetric H: each H x entry is summed
-  // over j in ascending order, as the triplet loop it replaced summed it (so
-  // the same bits), but the loop runs down contiguous columns and vectorises.
+  // H x over the full symmetric H: each H x entry is summed over j in
+  // ascending order from zero, as the triplet loop it replaced summed it (so
+  // the same bits).
   void update_Hx(const Number* x) {
-    const int n = qp->n;
-    Hx.setZero(n);
-    for (int j = 0; j < n; ++j) Hx.noalias() += H_full.col(j) * x[j];
+    Hx.resize(qp->n);
+    dense_times(qp->n, H_full.data(), x, Hx.data());
   }
 
-  // The dense H of this solve's problem, both triangles, from its triplets.
-  void load_H() {
-    H_full.setZero(qp->n, qp->n);
+  // The dense H of this solve's problem, both triangles, from its triplets;
+  // when they are every lower entry (covers_lower) no entry is left to zero first.
+  void load_H(bool covers_lower) {
+    H_full.resize(qp->n, qp->n);
+    if (!covers_lower) H_full.setZero();
     for (std::size_t k = 0; k < qp->h_val.size(); ++k) {
       H_full(qp->h_row[k], qp->h_col[k]) = qp->h_val[k];
       H_full(qp->h_col[k], qp->h_row[k]) = qp->h_val[k];
@@ -185,6 +221,17 @@ void set_option(Ipopt::IpoptApplication& app, const std::string& key, int value)
   }
 }
 
+// Whether the Hessian's triplets are each lower-triangle entry once, column by
+// column, as to_qp_problem writes them.
+bool covers_lower_triangle(const QpProblem& p) {
+  if (p.h_row.size() != static_cast<std::size_t>(p.n) * (p.n + 1) / 2 || p.h_col.size() != p.h_row.size()) return false;
+  std::size_t k = 0;
+  for (int col = 0; col < p.n; ++col)
+    for (int row = col; row < p.n; ++row, ++k)
+      if (p.h_row[k] != row || p.h_col[k] != col) return false;
+  return true;
+}
+
 bool same_pattern(const QpProblem& a, const QpProblem& b) {
   return a.n == b.n && a.m == b.m && a.h_row == b.h_row && a.h_col == b.h_col && a.a_row == b.a_row &&
          a.a_col == b.a_col;
@@ -192,11 +239,28 @@ bool same_pattern(const QpProblem& a, const QpProblem& b) {
 
 }  // namespace
 
+void dense_times(int n, const double* H, const double* x, double* y) {
+#if defined(__x86_64__)
+  // Eight rows at a time in AVX2 registers: a third of the SSE2 column sweep's instructions.
+  static const bool avx2 = cpu_has_avx2();
+  if (avx2) {
+    multiply_avx2(n, H, x, y);
+    return;
+  }
+#endif
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += H[static_cast<std::ptrdiff_t>(j) * n + i] * x[j];
+    y[i] = sum;
+  }
+}
+
 struct IpoptQpSolver::Impl {
   IpoptQpOptions options;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<QpTnlp> tnlp;
-  QpProblem last_pattern;  // pattern of the last solve (values unused)
+  QpProblem last_pattern;  // pattern of the last successful solve (values unused)
+  bool last_pattern_covers_lower = false;  // covers_lower_triangle(last_pattern)
   OptionMemory option_memory;  // Ipopt's option look-ups, answered from the second solve on
   bool has_solved = false;
 };
@@ -273,10 +337,13 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   tnlp.start = &start;
   tnlp.keep_going = &keep_going;
   tnlp.Hx.resize(0);
-  tnlp.load_H();
+  // The loop's problems share one pattern while the contact count stays: compared once, copied
+  // and checked only when it changed.
+  const bool same_as_last = same_pattern(problem, impl_->last_pattern);
+  tnlp.load_H(same_as_last && impl_->last_pattern_covers_lower);
   tnlp.solution = QpPoint{};
   // ReOptimizeTNLP needs the previous structure; it saves the set-up: 7.16 M -> 7.01 M a solve.
-  const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_pattern(problem, impl_->last_pattern);
+  const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_as_last;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {
     std::lock_guard<std::mutex> lock(ipopt_mutex());
@@ -306,13 +373,14 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   result.objective = tnlp.objective + problem.objective_constant;
   // A failed solve may leave the application unfit for ReOptimizeTNLP.
   impl_->has_solved = result.status == QpSolveStatus::kSolved;
-  if (impl_->has_solved) {
+  if (impl_->has_solved && !same_as_last) {
     impl_->last_pattern.n = problem.n;
     impl_->last_pattern.m = problem.m;
     impl_->last_pattern.h_row = problem.h_row;
     impl_->last_pattern.h_col = problem.h_col;
     impl_->last_pattern.a_row = problem.a_row;
     impl_->last_pattern.a_col = problem.a_col;
+    impl_->last_pattern_covers_lower = covers_lower_triangle(problem);
   }
   return result;
 }
