@@ -14,6 +14,7 @@ target_link_libraries(quadsim_mpc
   PUBLIC quadsim_controllers Eigen3::Eigen Threads::Threads
   PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 
-# The dense LDL^T kernel must give the same bits in its baseline and AVX2
-# builds (sparse_ldl.h): no fused multiply-adds, even where a target has them.
-set_source_files_properties(sparse_ldl.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The dense LDL^T kernel (sparse_ldl.h) and H x (ipopt_qp.h dense_times) must
+# give the same bits in their baseline and AVX2 builds: no fused multiply-adds,
+# even where a target has them.
+set_source_files_properties(sparse_ldl.cc ipopt_qp.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -9,6 +9,15 @@ int usable_cpus() {
   return CPU_COUNT(&set);
 }
 
+bool cpu_has_avx2() {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
 ScopedSingleCpu::ScopedSingleCpu() {
   CPU_ZERO(&all_);
   if (sched_getaffinity(0, sizeof all_, &all_) != 0) return;

@@ -1,6 +1,7 @@
 // The CPUs this process may run on, and pinning it to one of them for a
 // while: how AsyncMpc decides where to solve, and how its tests and
-// `quadsim bench trot` measure the one-CPU case.
+// `quadsim bench trot` measure the one-CPU case. And whether the CPU has
+// AVX2: which kernel the sparse LDL^T's dense block and H x run.
 #pragma once
 
 #include <sched.h>
@@ -9,6 +10,9 @@ namespace quadsim::mpc {
 
 // CPUs in this thread's affinity mask; 1 if it cannot be read.
 int usable_cpus();
+
+// Whether this CPU runs AVX2 instructions (false off x86-64).
+bool cpu_has_avx2();
 
 // Pins the calling thread (and the threads it starts meanwhile, which inherit
 // the mask) to the first CPU of its affinity mask; restores the mask when

@@ -1,5 +1,6 @@
 #include "controllers/mpc/ipopt_qp.h"
 
+#include "controllers/mpc/cpu_affinity.h"
 #include "controllers/mpc/ipopt_options_memo.h"
 #include "controllers/mpc/sparse_ldl.h"
 
@@ -72,11 +73,6 @@ using Lanes4 = double __attribute__((vector_size(32)));
     for (int j = 0; j < n; ++j) sum += H[static_cast<std::ptrdiff_t>(j) * n + i] * x[j];
     y[i] = sum;
   }
-}
-
-bool cpu_has_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
 }
 #endif
 

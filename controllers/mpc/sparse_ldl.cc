@@ -1,5 +1,7 @@
 #include "controllers/mpc/sparse_ldl.h"
 
+#include "controllers/mpc/cpu_affinity.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -351,11 +353,6 @@ int dense_ldl_baseline(int m, double* s, double* d, const double* magnitude, dou
 #if defined(__x86_64__)
 [[gnu::target("avx2")]] int dense_ldl_avx2(int m, double* s, double* d, const double* magnitude, double* v) {
   return dense_ldl_body<Vec4, 2>(m, s, d, magnitude, v);  // 8 x 4 tiles: 8 of the 16 ymm registers
-}
-
-bool cpu_has_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
 }
 #endif
 
