@@ -143,9 +143,9 @@ Summary bench_sweep(const PointRunner& runner) {
   result["per_point_overhead_fraction_median"] = percentile(overhead_fraction, 0.5);
   result["per_point_overhead_fraction_max"] = percentile(overhead_fraction, 1.0);
   // The mean counts each worker's first point, which also pays for the fork (the max, usually).
-  double fraction_sum = 0.0;
-  for (const double f : overhead_fraction) fraction_sum += f;
-  result["per_point_overhead_fraction_mean"] = overhead_fraction.empty() ? 0.0 : fraction_sum / static_cast<double>(overhead_fraction.size());
+  Stats fraction;
+  for (const double f : overhead_fraction) fraction.add(f);
+  result["per_point_overhead_fraction_mean"] = mean_or_null(fraction);
   result["per_point_cpu_overhead_fraction_median"] = percentile(cpu_overhead_fraction, 0.5);
   result["per_point_report_s_median"] = percentile(report_s, 0.5);
   result["overhead_is"] = "a point's wall time (sent to its worker to reported back, as its supervisor measures it) minus its simulation loop's, "

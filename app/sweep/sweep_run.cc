@@ -16,9 +16,9 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
-#include <poll.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -588,13 +588,10 @@ class PointSupervisor {
         if (w.served >= kPointsPerWorker || stopping_) retire(w);
       } else {
         // No report: the worker died with the point (a crash, or killed past its timeout or the stop's grace).
-        int status = 0;
         struct rusage usage {};
-        ::wait4(w.pid, &status, 0, &usage);
-        w.pid = -1;
-        ::close(w.socket);
-        w.socket = -1;
-        ended.push_back(finish_point(out_dir_, plan_, p, status, std::max(0.0, cpu_seconds(usage) - w.cpu_reported_s)));
+        const double reported_s = w.cpu_reported_s;
+        const int status = retire(w, &usage);
+        ended.push_back(finish_point(out_dir_, plan_, p, status, std::max(0.0, cpu_seconds(usage) - reported_s)));
       }
     }
     std::erase_if(workers_, [](const PointWorker& w) { return w.pid < 0; });
@@ -648,14 +645,16 @@ class PointSupervisor {
     w.socket = pair[0];
     return w;
   }
-  // Ends an idle worker: its socket closed, it exits; reaped here.
-  void retire(PointWorker& w) {
-    if (w.pid < 0) return;
-    ::close(w.socket);
+  // Ends a worker that is idle (its socket closed, it exits) or dead, and
+  // reaps it; returns its wait status, and its resource use into `usage`.
+  int retire(PointWorker& w, struct rusage* usage = nullptr) {
     int status = 0;
-    ::waitpid(w.pid, &status, 0);
+    if (w.pid < 0) return status;
+    ::close(w.socket);
+    ::wait4(w.pid, &status, 0, usage);
     w.pid = -1;
     w.socket = -1;
+    return status;
   }
 
   fs::path out_dir_;
@@ -667,6 +666,7 @@ class PointSupervisor {
   bool stopping_ = false;
   std::chrono::steady_clock::time_point stop_deadline_;
 };
+
 // The local pool: at most `jobs` points at a time, each in one of `jobs` workers.
 void run_local(const fs::path& out_dir, const std::vector<int>& todo, const SweepOptions& options, SweepOutcome& outcome,
                const Json& plan) {
