@@ -233,6 +233,21 @@ bool same_pattern(const QpProblem& a, const QpProblem& b) {
          a.a_col == b.a_col;
 }
 
+// What Ipopt's TNLPAdapter makes of each bound pair when it builds its spaces:
+// fixed (or an equality row), or which of the two sides are finite. Variables
+// first, then constraint rows.
+std::vector<unsigned char> bound_kinds(const QpProblem& p) {
+  std::vector<unsigned char> kinds;
+  kinds.reserve(static_cast<std::size_t>(p.n + p.m));
+  const auto kind = [](double lower, double upper) -> unsigned char {
+    if (lower == upper) return 4;
+    return static_cast<unsigned char>((lower > -kIpoptInfinity ? 1 : 0) | (upper < kIpoptInfinity ? 2 : 0));
+  };
+  for (int i = 0; i < p.n; ++i) kinds.push_back(kind(p.x_l[i], p.x_u[i]));
+  for (int i = 0; i < p.m; ++i) kinds.push_back(kind(p.c_l[i], p.c_u[i]));
+  return kinds;
+}
+
 }  // namespace
 
 void dense_times(int n, const double* H, const double* x, double* y) {
@@ -257,7 +272,11 @@ struct IpoptQpSolver::Impl {
   Ipopt::SmartPtr<QpTnlp> tnlp;
   QpProblem last_pattern;  // pattern of the last successful solve (values unused)
   bool last_pattern_covers_lower = false;  // covers_lower_triangle(last_pattern)
-  OptionMemory option_memory;  // Ipopt's option look-ups, answered from the second solve on
+  std::vector<unsigned char> last_bound_kinds;  // bound_kinds of the last successful solve
+  bool same_structure_set = false;  // the application's warm_start_same_structure
+  // Ipopt's option look-ups, answered from the second solve on: one memory
+  // for each value of warm_start_same_structure (no, yes).
+  OptionMemory option_memory[2];
   bool has_solved = false;
 };
 
@@ -275,7 +294,23 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   // Each figure: instructions per MPC solve without the option, against
   // 7.01 M with all of them (callgrind over mpc_bench, docs/design/mpc.md).
   // Mehrotra: without it the warm-started solves hit max_iter (100) every time.
-  if (options.tuning.mehrotra) set_option(app, "mehrotra_algorithm", "yes");
+  if (options.tuning.mehrotra) {
+    set_option(app, "mehrotra_algorithm", "yes");
+    // What Ipopt 3.11.9 sets for Mehrotra in every solve (IpoptAlgorithm::InitializeImpl, on
+    // its copy of the list), set once here with the same values, so that its solves only read
+    // them; it sets none of them while they are set. Not alpha_for_y: Ipopt's "bound_mult" is
+    // no value of that option, its Set fails, and the default stays.
+    set_option(app, "adaptive_mu_globalization", "never-monotone-mode");
+    set_option(app, "corrector_type", "none");
+    set_option(app, "accept_every_trial_step", "yes");
+    set_option(app, "bound_push", 10.0);
+    set_option(app, "bound_frac", 0.2);
+    set_option(app, "bound_mult_init_val", 10.0);
+    set_option(app, "constr_mult_init_max", 0.0);
+    set_option(app, "least_square_init_primal", "yes");
+  }
+  // The restoration phase's default, which MinC_1NrmRestorationPhase sets in every solve when unset.
+  set_option(app, "resto.theta_max_fact", 1e8);
   // Our sparse LDL^T behind Ipopt's ma27 hook; MUMPS: 28.4 M, same iterations.
   if (options.tuning.linear_solver == LinearSolver::kSparseLdl) set_option(app, "linear_solver", "ma27");
   if (options.tuning.linear_solver == LinearSolver::kMumps && options.tuning.mumps_tuned) {
@@ -287,7 +322,8 @@ IpoptQpSolver::IpoptQpSolver(const IpoptQpOptions& options) : impl_(std::make_un
   if (options.tuning.fast_step) set_option(app, "fast_step_computation", "yes");
   if (options.tuning.constant_derivatives) {
     // The QP's derivatives do not depend on x (evaluated once a solve): 7.08 M.
-    set_option(app, "hessian_constant", "yes");
+    // Not with the structure kept: Ipopt would keep the last solve's Hessian.
+    if (!options.tuning.same_structure) set_option(app, "hessian_constant", "yes");
     set_option(app, "jac_c_constant", "yes");
     set_option(app, "jac_d_constant", "yes");
   }
@@ -340,12 +376,24 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   tnlp.solution = QpPoint{};
   // ReOptimizeTNLP needs the previous structure; it saves the set-up: 7.16 M -> 7.01 M a solve.
   const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_as_last;
+  // The same pattern and the same kinds of bounds give Ipopt the same spaces,
+  // KKT pattern and symbolic factorisation: it may keep them.
+  const bool same_structure = reuse && impl_->options.tuning.same_structure && bound_kinds(problem) == impl_->last_bound_kinds;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {
     std::lock_guard<std::mutex> lock(ipopt_mutex());
     try {
+      if (same_structure != impl_->same_structure_set) {
+        // Inside a solve that remembers nothing, so that no memory learns
+        // afresh: each value of the option has a memory of its own below.
+        const ScopedOptionMemory unremembered(nullptr);
+        const std::string key = "warm_start_same_structure", value = same_structure ? "yes" : "no";
+        set_option(*impl_->app, key, value);
+        impl_->same_structure_set = same_structure;
+      }
       // Every (Re)OptimizeTNLP reads each option again, though none changes after the constructor.
-      const ScopedOptionMemory remember(impl_->options.tuning.remember_options ? &impl_->option_memory : nullptr);
+      OptionMemory* const memory = &impl_->option_memory[same_structure ? 1 : 0];
+      const ScopedOptionMemory remember(impl_->options.tuning.remember_options ? memory : nullptr);
       status = reuse ? impl_->app->ReOptimizeTNLP(impl_->tnlp) : impl_->app->OptimizeTNLP(impl_->tnlp);
     } catch (...) {
       status = Ipopt::Internal_Error;
@@ -378,6 +426,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
     impl_->last_pattern.a_col = problem.a_col;
     impl_->last_pattern_covers_lower = covers_lower_triangle(problem);
   }
+  if (impl_->has_solved && !same_structure) impl_->last_bound_kinds = bound_kinds(problem);
   return result;
 }
 

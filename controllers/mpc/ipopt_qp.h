@@ -62,6 +62,7 @@ struct IpoptTuning {
   bool mumps_tuned = true;           // mumps_pivot_order 0, mumps_mem_percent 100
   bool constant_derivatives = true;  // hessian_constant, jac_c_constant, jac_d_constant yes
   bool reoptimize = true;            // ReOptimizeTNLP when the pattern is unchanged
+  bool same_structure = true;        // and warm_start_same_structure when the bounds' kinds are too
   bool remember_options = true;      // answer Ipopt's option look-ups from memory (ipopt_options_memo.h)
   bool no_nlp_scaling = false;       // nlp_scaling_method none
   bool mumps_no_scaling = false;     // mumps_permuting_scaling 0, mumps_scaling 0

@@ -195,3 +195,23 @@ TEST_CASE("MPC: dense_times sums each entry of H x in column order from zero, bi
     CHECK(std::memcmp(y.data(), expected.data(), sizeof(double) * n) == 0);
   }
 }
+
+TEST_CASE("MPC: keeping Ipopt's structure between solves of one pattern gives the same solutions bit for bit",
+          "[mpc][reuse]") {
+  MpcParams keeping = testing::laikago_params();
+  MpcParams rebuilding = keeping;
+  rebuilding.solver.tuning.same_structure = false;
+  ConvexMpc with_structure(keeping), without(rebuilding);
+  const std::vector<MpcInput> problems = testing::trot_sequence(keeping, kProblems, 6);
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const MpcResult a = with_structure.solve(problems[i]);
+    const MpcResult b = without.solve(problems[i]);
+    INFO("problem " << i << ", Ipopt status " << with_structure.last_qp_result().ipopt_status);
+    REQUIRE(a.status == MpcStatus::kSolved);
+    REQUIRE(b.status == MpcStatus::kSolved);
+    CHECK(a.iterations == b.iterations);
+    for (int k = 0; k < keeping.horizon_steps; ++k) {
+      for (Leg leg : kAllLegs) CHECK(a.plan[k][index(leg)] == b.plan[k][index(leg)]);
+    }
+  }
+}
