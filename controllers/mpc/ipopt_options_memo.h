@@ -18,7 +18,8 @@
 // each optimisation, so the memory belongs to the application, not to a list.
 // Ipopt itself sets a few options inside OptimizeTNLP (those that
 // mehrotra_algorithm and the warm start imply, on its copy): a tag set while
-// remembering is never remembered again, under any prefix. A ReadFromStream
+// remembering is never remembered again, under any prefix. A SetIfUnset of a
+// tag already set sets nothing and forgets nothing. A ReadFromStream
 // while remembering stops remembering altogether. A Set or read of any list
 // outside a solve (as a constructor's) makes every memory start afresh at its
 // next solve. Only lower-case tags without a prefix of their own, as Ipopt

@@ -111,3 +111,39 @@ TEST_CASE("option memory: an unknown option's Get throws as Ipopt's does, and no
   CHECK_THROWS(app->Options()->GetNumericValue("Tol", value, ""));  // Ipopt's registered names are lower-case
   CHECK(memory.answers.empty());
 }
+
+TEST_CASE("option memory: a SetIfUnset forgets its tag only when it sets it", "[mpc][options]") {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetNumericValue("bound_frac", 0.2);
+  REQUIRE(app->Initialize() == Ipopt::Solve_Succeeded);
+  Ipopt::OptionsList& options = *app->Options();
+  OptionMemory memory;
+  const ScopedOptionMemory remember(&memory);
+  double value = 0.0;
+  // Set already: nothing set, the remembered answer stands.
+  CHECK(options.GetNumericValue("bound_frac", value, ""));
+  const long forgotten_before = ipopt_options_memo_counts().forgotten;
+  REQUIRE(options.SetNumericValueIfUnset("bound_frac", 0.3));
+  CHECK(ipopt_options_memo_counts().forgotten == forgotten_before);
+  const IpoptOptionsMemoCounts before = ipopt_options_memo_counts();
+  CHECK(options.GetNumericValue("bound_frac", value, ""));
+  CHECK(value == 0.2);
+  CHECK(ipopt_options_memo_counts().answered_from_memory == before.answered_from_memory + 1);
+  // Unset: Ipopt sets it through its Set, which forgets the remembered default.
+  double push = 0.0;
+  CHECK_FALSE(options.GetNumericValue("bound_push", push, ""));
+  REQUIRE(push != 7.0);
+  REQUIRE(options.SetNumericValueIfUnset("bound_push", 7.0));
+  CHECK(ipopt_options_memo_counts().forgotten == forgotten_before + 1);
+  CHECK(options.GetNumericValue("bound_push", push, ""));
+  CHECK(push == 7.0);
+  CHECK(memory.unremembered_tags.count("bound_push") == 1);
+  // The same for text options.
+  std::string text;
+  CHECK_FALSE(options.GetStringValue("least_square_init_primal", text, ""));
+  REQUIRE(text == "no");
+  REQUIRE(options.SetStringValueIfUnset("least_square_init_primal", "yes"));
+  CHECK(options.GetStringValue("least_square_init_primal", text, ""));
+  CHECK(text == "yes");
+}
