@@ -146,12 +146,13 @@ MpcBenchmarkReport run_mpc_benchmark(const MpcRecording& recording, const MpcPar
                ? "forces as pyramid-edge weights >= 0, 1 fz row per stance foot"
                : "fz bounds as variable bounds, 4 pyramid rows per stance foot")
        << ", dense Hessian; Ipopt " << (tuning.reoptimize ? "ReOptimizeTNLP on one application" : "OptimizeTNLP")
+       << (tuning.reoptimize && tuning.same_structure ? ", its structure kept while the pattern stays" : "")
        << (params.solver.warm_start ? ", warm start from the shifted previous solution" : ", cold start")
        << (tuning.mehrotra ? ", mehrotra_algorithm" : "") << (tuning.fast_step ? ", fast_step_computation" : "")
        << (tuning.linear_solver == LinearSolver::kSparseLdl ? ", linear solver: sparse LDL^T (AMD order) as Ipopt's ma27"
                              : tuning.mumps_tuned ? ", linear solver: MUMPS, mumps_pivot_order 0, mumps_mem_percent 100"
                                                   : ", linear solver: MUMPS")
-       << (tuning.constant_derivatives ? ", constant derivatives" : "")
+       << (tuning.constant_derivatives ? (tuning.same_structure ? ", constant Jacobian" : ", constant derivatives") : "")
        << (tuning.linear_solver == LinearSolver::kMumps && tuning.mumps_no_scaling ? ", MUMPS scaling off" : "")
        << (tuning.no_nlp_scaling ? ", no NLP scaling" : "")
        << ", tol " << params.solver.tol;
