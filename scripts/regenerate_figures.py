@@ -454,10 +454,14 @@ def bench_figures(what, res):
         why = [line.strip() for line in str(sl.get("why_not", "?")).splitlines() if line.strip()]
         slurm = (f"Slurm submission to first task {sl['submit_to_first_task_s']:.2f} s"
                  if sl.get("submit_to_first_task_s") is not None else f"Slurm not measured ({why[-1] if why else '?'})")
+        per_cpu = ""
+        if res.get("parallel_efficiency_2_workers_against_each_cpu") is not None:
+            per_cpu = (f", {res['parallel_efficiency_2_workers_against_each_cpu']:.2f} against one worker on each CPU, "
+                       f"whose speeds differ {res['cpu_speed_ratio']:.2f}x")
         return (f"{res['points']} five-second trot points, medians of {res['rounds']} rounds: "
                 f"{res['points_per_minute_1_worker']:.0f} points/min with 1 worker, "
                 f"{res['points_per_minute_2_workers']:.0f} with 2 (parallel efficiency "
-                f"{res['parallel_efficiency_2_workers']:.2f}); per-point overhead "
+                f"{res['parallel_efficiency_2_workers']:.2f}{per_cpu}); per-point overhead "
                 f"{res['per_point_overhead_fraction_median'] * 100:.1f} % "
                 f"({res['per_point_overhead_s_median'] * 1000:.0f} ms; CPU "
                 f"{res['per_point_cpu_overhead_fraction_median'] * 100:.1f} %); {slurm}")

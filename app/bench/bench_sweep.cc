@@ -19,6 +19,7 @@
 #include "app/sweep/sweep_files.h"
 #include "app/sweep/sweep_run.h"
 #include "app/sweep/sweep_slurm.h"
+#include "controllers/mpc/cpu_affinity.h"
 
 
 namespace quadsim::app {
@@ -76,17 +77,31 @@ Summary bench_sweep(const PointRunner& runner) {
   result["point"] = "configs/trot.yaml, 5 s, plots off";
   // Rounds alternate 1 and 2 workers, so both see the same machine. Every figure is a median over
   // rounds of that round's own figure (never a mean of one side against a median of the other).
+  // With two CPUs or more, each round also runs one worker pinned to each of the first two: the
+  // two CPUs need not be equally fast (a VM's vCPUs), and two workers can at best do what the
+  // two CPUs do alone, one each.
   constexpr int kRounds = 5;
+  const bool per_cpu = mpc::usable_cpus() >= 2;
   std::vector<double> walls[3], pool_overhead_s, round_point_cpu_s[3], supervisor_cpu_s[3];
+  std::vector<double> pinned_walls[2];
   std::vector<double> overhead_fraction, overhead_s, report_s, cpu_s, cpu_overhead_fraction;
   for (int round = 0; round < kRounds; ++round)
-  for (const int jobs : {1, 2}) {
+  for (const int variant : {1, 2, 10, 11}) {
+    const int jobs = variant >= 10 ? 1 : variant, cpu = variant >= 10 ? variant - 10 : -1;
+    if (cpu >= 0 && !per_cpu) continue;
     SweepOptions options;
-    options.out_dir = dir / ("round" + std::to_string(round) + "_jobs" + std::to_string(jobs));
+    options.out_dir = dir / ("round" + std::to_string(round) + "_variant" + std::to_string(variant));
     options.jobs = jobs;
     options.quiet = true;
     options.quadsim = self;
     options.runner = runner;
+    if (cpu >= 0) {
+      // The supervisor and its worker (forked meanwhile) on that CPU alone.
+      const mpc::ScopedSingleCpu pin(cpu);
+      if (!pin.pinned()) throw std::runtime_error("bench sweep: cannot pin to CPU " + std::to_string(cpu) + " of this process's mask");
+      pinned_walls[cpu].push_back(run_sweep(plan, options).points_wall_s);
+      continue;
+    }
     const double self_cpu0 = process_cpu_s();
     // The points' wall time, without the aggregate's plots (serial, and not per point).
     const double wall_s = run_sweep(plan, options).points_wall_s;
@@ -132,6 +147,21 @@ Summary bench_sweep(const PointRunner& runner) {
   for (int r = 0; r < kRounds; ++r) efficiency.push_back(walls[1][r] / (2.0 * walls[2][r]));
   result["parallel_efficiency_2_workers"] = percentile(efficiency, 0.5);
   result["parallel_efficiency_2_workers_rounds"] = efficiency;
+  if (per_cpu) {
+    // Two workers' throughput against the sum of one worker's on each CPU, per round, then the median.
+    std::vector<double> against_cpus, speed_ratio;
+    for (int r = 0; r < kRounds; ++r) {
+      against_cpus.push_back((1.0 / walls[2][r]) / (1.0 / pinned_walls[0][r] + 1.0 / pinned_walls[1][r]));
+      speed_ratio.push_back(std::max(pinned_walls[0][r], pinned_walls[1][r]) / std::min(pinned_walls[0][r], pinned_walls[1][r]));
+    }
+    result["wall_s_1_worker_on_cpu"] = {percentile(pinned_walls[0], 0.5), percentile(pinned_walls[1], 0.5)};
+    result["cpu_speed_ratio"] = percentile(speed_ratio, 0.5);
+    result["parallel_efficiency_2_workers_against_each_cpu"] = percentile(against_cpus, 0.5);
+  } else {
+    result["wall_s_1_worker_on_cpu"] = nullptr;
+    result["cpu_speed_ratio"] = nullptr;
+    result["parallel_efficiency_2_workers_against_each_cpu"] = nullptr;
+  }
   result["cores"] = std::thread::hardware_concurrency();
   result["pool_overhead_s_per_point_1_worker"] = percentile(pool_overhead_s, 0.5);
   result["pool_overhead_s_per_point_1_worker_rounds"] = pool_overhead_s;
@@ -152,7 +182,10 @@ Summary bench_sweep(const PointRunner& runner) {
                           "as a fraction of the point's: config, robot and URDF load, controller set-up, writing outputs "
                           "(report.html only with report: true); a worker's first point also pays for its fork (mean and max); cpu: the point process's user + system time (wait4) "
                           "beyond the loop's wall time; pool overhead: a 1-worker round's wall beyond its points' own; "
-                          "supervisor cpu: the sweep process's own CPU per point (polling, point.json, the aggregate)";
+                          "supervisor cpu: the sweep process's own CPU per point (polling, point.json, the aggregate); "
+                          "parallel efficiency: one worker's wall over twice two workers'; against each cpu: two workers' "
+                          "throughput over the sum of one worker's pinned to each of the first two CPUs of the mask (whose "
+                          "wall times cpu_speed_ratio compares, slower over faster)";
   result["slurm"] = slurm_latency(dir);
   fs::remove_all(dir, ec);
   return result;

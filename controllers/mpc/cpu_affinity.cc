@@ -18,18 +18,18 @@ bool cpu_has_avx2() {
 #endif
 }
 
-ScopedSingleCpu::ScopedSingleCpu() {
+ScopedSingleCpu::ScopedSingleCpu(int nth) {
   CPU_ZERO(&all_);
   if (sched_getaffinity(0, sizeof all_, &all_) != 0) return;
   cpu_set_t one;
   CPU_ZERO(&one);
-  for (int c = 0; c < CPU_SETSIZE; ++c) {
-    if (CPU_ISSET(c, &all_)) {
+  for (int c = 0, seen = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &all_) && seen++ == nth) {
       CPU_SET(c, &one);
-      break;
+      pinned_ = sched_setaffinity(0, sizeof one, &one) == 0;
+      return;
     }
   }
-  pinned_ = sched_setaffinity(0, sizeof one, &one) == 0;
 }
 
 ScopedSingleCpu::~ScopedSingleCpu() {

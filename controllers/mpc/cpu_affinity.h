@@ -14,12 +14,13 @@ int usable_cpus();
 // Whether this CPU runs AVX2 instructions (false off x86-64).
 bool cpu_has_avx2();
 
-// Pins the calling thread (and the threads it starts meanwhile, which inherit
-// the mask) to the first CPU of its affinity mask; restores the mask when
-// destroyed. pinned() is false when the mask could not be read or set.
+// Pins the calling thread (and the threads and processes it starts meanwhile,
+// which inherit the mask) to the nth CPU (from 0) of its affinity mask;
+// restores the mask when destroyed. pinned() is false when the mask could not
+// be read or set, or has no nth CPU.
 class ScopedSingleCpu {
  public:
-  ScopedSingleCpu();
+  explicit ScopedSingleCpu(int nth = 0);
   ~ScopedSingleCpu();
   ScopedSingleCpu(const ScopedSingleCpu&) = delete;
   ScopedSingleCpu& operator=(const ScopedSingleCpu&) = delete;

@@ -1,6 +1,8 @@
 // AsyncMpc gives bit-identical results to solving synchronously.
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 #include "controllers/mpc/async_mpc.h"
 #include "controllers/mpc/cpu_affinity.h"
 #include "mpc_test_problems.h"
@@ -64,4 +66,28 @@ TEST_CASE("MPC: AsyncMpc solves on the caller's thread when the process may use 
   CHECK(usable_cpus() == cpus);  // the mask is restored
   CHECK(pinned == AsyncMpc::Where::kCaller);
   if (cpus >= 2) CHECK(AsyncMpc(params).where() == AsyncMpc::Where::kWorker);
+}
+
+TEST_CASE("MPC: ScopedSingleCpu(n) pins to the nth CPU of the mask, and not past its last", "[mpc][async]") {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  REQUIRE(sched_getaffinity(0, sizeof mask, &mask) == 0);
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &mask)) cpus.push_back(c);
+  for (int nth = 0; nth < static_cast<int>(cpus.size()); ++nth) {
+    const ScopedSingleCpu pin(nth);
+    REQUIRE(pin.pinned());
+    cpu_set_t now;
+    CPU_ZERO(&now);
+    REQUIRE(sched_getaffinity(0, sizeof now, &now) == 0);
+    CHECK(CPU_COUNT(&now) == 1);
+    CHECK(CPU_ISSET(cpus[nth], &now));
+  }
+  {
+    const ScopedSingleCpu past(static_cast<int>(cpus.size()));
+    CHECK_FALSE(past.pinned());
+    CHECK(usable_cpus() == static_cast<int>(cpus.size()));
+  }
+  CHECK(usable_cpus() == static_cast<int>(cpus.size()));
 }
