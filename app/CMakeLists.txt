@@ -34,7 +34,7 @@ add_library(quadsim_app
   scenarios/scenario.cc ${scenario_sources} scenarios/robot_scenario.cc scenarios/locomotion_evaluator.cc
   scenarios/segment_stats.cc scenarios/locomotion_log.cc scenarios/swing_leg_setup.cc scenarios/summary_schema.cc
   simulation/simulation.cc simulation/render_figures.cc
-  sweep/sweep.cc sweep/sweep_expr.cc sweep/sweep_run.cc sweep/sweep_slurm.cc sweep/sweep_aggregate.cc sweep/sweep_report.cc
+  sweep/sweep.cc sweep/sweep_expr.cc sweep/sweep_run.cc sweep/sweep_workers.cc sweep/sweep_slurm.cc sweep/sweep_aggregate.cc sweep/sweep_report.cc
   bench/bench.cc bench/bench_render.cc bench/bench_soak.cc bench/bench_sweep.cc
   ${report_assets_cc}
   ${revision_cc}

@@ -1,5 +1,6 @@
-// Running a sweep: its out directory, the point supervisor, the local pool
-// (one of the two PointBackends, app/sweep/point_backend.h) and the aggregate.
+// Running a sweep: its out directory, the local pool (one of the two
+// PointBackends, app/sweep/point_backend.h; its workers: sweep_workers.h)
+// and the aggregate.
 //
 // OUT/
 //   plan.json            the expanded points (what `sweep point` runs; written first)
