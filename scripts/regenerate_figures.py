@@ -427,6 +427,10 @@ def bench_figures(what, res):
                      f"{case(res['pybullet_feet_only'])} feet only")
         else:
             text += f"; PyBullet model {res.get('pybullet')}"
+        if len(res.get("project_by_cpu") or []) >= 2:
+            text += ("; all shapes pinned to each CPU: "
+                     + ", ".join(f"{c['step_us_median']:.0f} us on CPU {c['cpu']}" for c in res["project_by_cpu"])
+                     + f" ({res['cpu_speed_ratio']:.2f}x)")
         return text
     if what == "mpc":
         m = res["mumps"]

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <dlfcn.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include "app/config/config_io.h"
@@ -99,6 +100,21 @@ nlohmann::json bench_physics(int steps) {
   out["benchmark"] = "physics: standing Laikago, 1 kHz, step + state read-out";
   out["project"] = time_standing(data / "robots/laikago/laikago.yaml", false, steps);
   out["project_feet_only"] = time_standing(data / "robots/laikago/laikago.yaml", true, steps);
+  // The same, pinned to each CPU of the mask in turn (at most 8): a VM's CPUs
+  // need not be equally fast, and every other figure depends on which one ran it.
+  constexpr int kMaxCpusTimed = 8;
+  nlohmann::json by_cpu = nlohmann::json::array();
+  double fastest = 0.0, slowest = 0.0;
+  for (int nth = 0; nth < std::min(mpc::usable_cpus(), kMaxCpusTimed); ++nth) {
+    const mpc::ScopedSingleCpu pin(nth);
+    if (!pin.pinned()) break;
+    const double us = time_standing(data / "robots/laikago/laikago.yaml", false, steps)["step_us_median"].get<double>();
+    by_cpu.push_back({{"cpu", sched_getcpu()}, {"step_us_median", us}});
+    fastest = nth == 0 ? us : std::min(fastest, us);
+    slowest = std::max(slowest, us);
+  }
+  out["project_by_cpu"] = by_cpu;
+  out["cpu_speed_ratio"] = by_cpu.size() >= 2 ? nlohmann::json(slowest / fastest) : nlohmann::json(nullptr);
   const std::filesystem::path pybullet = pybullet_reference();
   if (!pybullet.empty()) {
     out["pybullet"] = time_standing(pybullet, false, steps);

@@ -4,8 +4,10 @@
 // the same single line, writing nothing.
 #include <catch2/catch.hpp>
 
+#include <sched.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -416,6 +418,36 @@ TEST_CASE("quadsim bench names the malloc its figures were measured with: tcmall
   const std::string library = figures["malloc_library"].get<std::string>();
   CHECK(!library.empty());
   CHECK((library == "libtcmalloc_minimal.so.4") == static_cast<bool>(QUADSIM_EXE_TCMALLOC));
+}
+
+TEST_CASE("quadsim bench physics times the step pinned to each CPU of its mask, and their speed ratio", "[cli][bench]") {
+  const auto dir = test::scratch_dir("cli_bench_by_cpu");
+  const Outcome o = run_quadsim({"bench", "physics", "--steps", "100"}, dir);
+  REQUIRE(o.exit_code == kExitOk);
+  const nlohmann::json figures = nlohmann::json::parse(o.out);
+  INFO(o.out);
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  REQUIRE(sched_getaffinity(0, sizeof mask, &mask) == 0);  // the child inherits this test's mask
+  const nlohmann::json& by_cpu = figures.at("project_by_cpu");
+  CHECK(static_cast<int>(by_cpu.size()) == std::min(CPU_COUNT(&mask), 8));
+  std::set<int> seen;
+  double fastest = 1e300, slowest = 0.0;
+  for (const nlohmann::json& c : by_cpu) {
+    const int cpu = c.at("cpu").get<int>();
+    CHECK(CPU_ISSET(cpu, &mask));
+    seen.insert(cpu);
+    const double us = c.at("step_us_median").get<double>();
+    CHECK(us > 0.0);
+    fastest = std::min(fastest, us);
+    slowest = std::max(slowest, us);
+  }
+  CHECK(seen.size() == by_cpu.size());  // each CPU once
+  if (by_cpu.size() >= 2) {
+    CHECK(figures.at("cpu_speed_ratio").get<double>() == Approx(slowest / fastest));
+  } else {
+    CHECK(figures.at("cpu_speed_ratio").is_null());
+  }
 }
 
 TEST_CASE("every exit code in the guide's table comes from a real case", "[cli][exit-codes]") {
