@@ -5,6 +5,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -104,13 +105,13 @@ nlohmann::json bench_physics(int steps) {
   // need not be equally fast, and every other figure depends on which one ran it.
   constexpr int kMaxCpusTimed = 8;
   nlohmann::json by_cpu = nlohmann::json::array();
-  double fastest = 0.0, slowest = 0.0;
+  double fastest = std::numeric_limits<double>::infinity(), slowest = 0.0;
   for (int nth = 0; nth < std::min(mpc::usable_cpus(), kMaxCpusTimed); ++nth) {
     const mpc::ScopedSingleCpu pin(nth);
     if (!pin.pinned()) break;
     const double us = time_standing(data / "robots/laikago/laikago.yaml", false, steps)["step_us_median"].get<double>();
     by_cpu.push_back({{"cpu", sched_getcpu()}, {"step_us_median", us}});
-    fastest = nth == 0 ? us : std::min(fastest, us);
+    fastest = std::min(fastest, us);
     slowest = std::max(slowest, us);
   }
   out["project_by_cpu"] = by_cpu;

@@ -85,12 +85,17 @@ Summary bench_sweep(const PointRunner& runner) {
   std::vector<double> walls[3], pool_overhead_s, round_point_cpu_s[3], supervisor_cpu_s[3];
   std::vector<double> pinned_walls[2];
   std::vector<double> overhead_fraction, overhead_s, report_s, cpu_s, cpu_overhead_fraction;
+  struct Variant {
+    int jobs;
+    int cpu;  // the nth CPU of the mask the sweep is pinned to, or -1
+  };
   for (int round = 0; round < kRounds; ++round)
-  for (const int variant : {1, 2, 10, 11}) {
-    const int jobs = variant >= 10 ? 1 : variant, cpu = variant >= 10 ? variant - 10 : -1;
+  for (const Variant variant : {Variant{1, -1}, Variant{2, -1}, Variant{1, 0}, Variant{1, 1}}) {
+    const int jobs = variant.jobs, cpu = variant.cpu;
     if (cpu >= 0 && !per_cpu) continue;
     SweepOptions options;
-    options.out_dir = dir / ("round" + std::to_string(round) + "_variant" + std::to_string(variant));
+    options.out_dir = dir / ("round" + std::to_string(round) + "_jobs" + std::to_string(jobs) +
+                             (cpu >= 0 ? "_cpu" + std::to_string(cpu) : ""));
     options.jobs = jobs;
     options.quiet = true;
     options.quadsim = self;

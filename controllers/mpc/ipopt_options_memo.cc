@@ -136,16 +136,6 @@ bool set_then_forget(Set ipopt, OptionsList* list, const std::string& tag, const
   return set;
 }
 
-// A SetIfUnset passed to Ipopt. Nothing is forgotten when the tag was set
-// already (Mehrotra's defaults, which the application sets itself): Ipopt's
-// SetIfUnset sets an unset tag through its Set, called through libipopt's PLT
-// and so through the definition here, which forgets it (tested).
-template <class SetIfUnset, class Value>
-bool set_if_unset(SetIfUnset ipopt, OptionsList* list, const std::string& tag, const Value& value, bool allow_clobber,
-                  bool dont_print) {
-  return ipopt(list, tag, value, allow_clobber, dont_print);
-}
-
 }  // namespace
 
 ScopedOptionMemory::ScopedOptionMemory(OptionMemory* memory) {
@@ -181,7 +171,6 @@ using quadsim::mpc::answer;
 using quadsim::mpc::forget;
 using quadsim::mpc::forget_all;
 using quadsim::mpc::ipopt_member;
-using quadsim::mpc::set_if_unset;
 using quadsim::mpc::set_then_forget;
 
 __attribute__((visibility("default"))) bool OptionsList::GetStringValue(const std::string& tag, std::string& value,
@@ -248,13 +237,17 @@ __attribute__((visibility("default"))) bool OptionsList::SetIntegerValue(const s
   return set_then_forget(ipopt, this, tag, value, allow_clobber, dont_print);
 }
 
+// The SetIfUnsets forget nothing themselves: nothing when the tag was set
+// already (Mehrotra's defaults, which the application sets itself), and an
+// unset tag Ipopt sets through its Set, called through libipopt's PLT and so
+// through the definition above, which forgets it (tested).
 __attribute__((visibility("default"))) bool OptionsList::SetStringValueIfUnset(const std::string& tag,
                                                                                const std::string& value,
                                                                                bool allow_clobber, bool dont_print) {
   using Set = bool (*)(OptionsList*, const std::string&, const std::string&, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList21SetStringValueIfUnsetERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEES8_bb");
-  return set_if_unset(ipopt, this, tag, value, allow_clobber, dont_print);
+  return ipopt(this, tag, value, allow_clobber, dont_print);  // forgets nothing itself (above)
 }
 
 __attribute__((visibility("default"))) bool OptionsList::SetNumericValueIfUnset(const std::string& tag, Number value,
@@ -262,7 +255,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetNumericValueIfUnset(
   using Set = bool (*)(OptionsList*, const std::string&, Number, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList22SetNumericValueIfUnsetERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEdbb");
-  return set_if_unset(ipopt, this, tag, value, allow_clobber, dont_print);
+  return ipopt(this, tag, value, allow_clobber, dont_print);  // forgets nothing itself (above)
 }
 
 __attribute__((visibility("default"))) bool OptionsList::SetIntegerValueIfUnset(const std::string& tag, Index value,
@@ -270,7 +263,7 @@ __attribute__((visibility("default"))) bool OptionsList::SetIntegerValueIfUnset(
   using Set = bool (*)(OptionsList*, const std::string&, Index, bool, bool);
   static const Set ipopt = ipopt_member<Set>(
       "_ZN5Ipopt11OptionsList22SetIntegerValueIfUnsetERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEibb");
-  return set_if_unset(ipopt, this, tag, value, allow_clobber, dont_print);
+  return ipopt(this, tag, value, allow_clobber, dont_print);  // forgets nothing itself (above)
 }
 
 __attribute__((visibility("default"))) bool OptionsList::ReadFromStream(const Journalist& jnlst, std::istream& is) {

@@ -378,7 +378,8 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
   const bool reuse = impl_->options.tuning.reoptimize && impl_->has_solved && same_as_last;
   // The same pattern and the same kinds of bounds give Ipopt the same spaces,
   // KKT pattern and symbolic factorisation: it may keep them.
-  const bool same_structure = reuse && impl_->options.tuning.same_structure && bound_kinds(problem) == impl_->last_bound_kinds;
+  std::vector<unsigned char> kinds = bound_kinds(problem);
+  const bool same_structure = reuse && impl_->options.tuning.same_structure && kinds == impl_->last_bound_kinds;
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   {
     std::lock_guard<std::mutex> lock(ipopt_mutex());
@@ -426,7 +427,7 @@ QpSolveResult IpoptQpSolver::solve(const QpProblem& problem, const QpPoint& star
     impl_->last_pattern.a_col = problem.a_col;
     impl_->last_pattern_covers_lower = covers_lower_triangle(problem);
   }
-  if (impl_->has_solved && !same_structure) impl_->last_bound_kinds = bound_kinds(problem);
+  if (impl_->has_solved) impl_->last_bound_kinds = std::move(kinds);
   return result;
 }
 

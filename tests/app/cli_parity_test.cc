@@ -408,12 +408,21 @@ TEST_CASE("quadsim --version prints the version and the git revision", "[cli]") 
   CHECK(std::regex_match(o.out, std::regex(R"(quadsim \d+\.\d+\.\d+ \(git [0-9a-z-]+\)\n)")));
 }
 
-TEST_CASE("quadsim bench names the malloc its figures were measured with: tcmalloc's in the executable", "[cli][bench]") {
-  const auto dir = test::scratch_dir("cli_bench_malloc");
-  const Outcome o = run_quadsim({"bench", "physics", "--steps", "100"}, dir);
+namespace {
+
+// The figures of a short `quadsim bench physics`, run in scratch directory `name`.
+nlohmann::json bench_physics_figures(const std::string& name) {
+  const Outcome o = run_quadsim({"bench", "physics", "--steps", "100"}, test::scratch_dir(name));
+  INFO(o.out << o.err);
   REQUIRE(o.exit_code == kExitOk);
-  const nlohmann::json figures = nlohmann::json::parse(o.out);
-  INFO(o.out);
+  return nlohmann::json::parse(o.out);
+}
+
+}  // namespace
+
+TEST_CASE("quadsim bench names the malloc its figures were measured with: tcmalloc's in the executable", "[cli][bench]") {
+  const nlohmann::json figures = bench_physics_figures("cli_bench_malloc");
+  INFO(figures.dump());
   REQUIRE(figures.contains("malloc_library"));
   const std::string library = figures["malloc_library"].get<std::string>();
   CHECK(!library.empty());
@@ -421,11 +430,8 @@ TEST_CASE("quadsim bench names the malloc its figures were measured with: tcmall
 }
 
 TEST_CASE("quadsim bench physics times the step pinned to each CPU of its mask, and their speed ratio", "[cli][bench]") {
-  const auto dir = test::scratch_dir("cli_bench_by_cpu");
-  const Outcome o = run_quadsim({"bench", "physics", "--steps", "100"}, dir);
-  REQUIRE(o.exit_code == kExitOk);
-  const nlohmann::json figures = nlohmann::json::parse(o.out);
-  INFO(o.out);
+  const nlohmann::json figures = bench_physics_figures("cli_bench_by_cpu");
+  INFO(figures.dump());
   cpu_set_t mask;
   CPU_ZERO(&mask);
   REQUIRE(sched_getaffinity(0, sizeof mask, &mask) == 0);  // the child inherits this test's mask

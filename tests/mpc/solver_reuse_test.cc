@@ -32,6 +32,16 @@ constexpr double kReuseAgreementTol_N = 5e-2;
 // Problems in each sequence: more than a trot cycle's contact patterns.
 constexpr int kProblems = 30;
 
+// Both solved, in the same iterations, to the same plan bit for bit.
+void check_same_bits(const MpcResult& a, const MpcResult& b, int horizon_steps) {
+  REQUIRE(a.status == MpcStatus::kSolved);
+  REQUIRE(b.status == MpcStatus::kSolved);
+  CHECK(a.iterations == b.iterations);
+  for (int k = 0; k < horizon_steps; ++k) {
+    for (Leg leg : kAllLegs) CHECK(a.plan[k][index(leg)] == b.plan[k][index(leg)]);
+  }
+}
+
 }  // namespace
 
 extern "C" int getrusage(int who, struct rusage* usage) {
@@ -101,12 +111,7 @@ TEST_CASE("MPC: Ipopt's option look-ups are answered from memory from the second
     const MpcResult b = without.solve(problems[i]);
     const IpoptOptionsMemoCounts after = ipopt_options_memo_counts();
     INFO("problem " << i);
-    REQUIRE(a.status == MpcStatus::kSolved);
-    REQUIRE(b.status == MpcStatus::kSolved);
-    CHECK(a.iterations == b.iterations);
-    for (int k = 0; k < remembering.horizon_steps; ++k) {
-      for (Leg leg : kAllLegs) CHECK(a.plan[k][index(leg)] == b.plan[k][index(leg)]);
-    }
+    check_same_bits(a, b, remembering.horizon_steps);
     // The solver that does not remember leaves the counts alone.
     CHECK(after.answered_from_memory == middle.answered_from_memory);
     CHECK(after.asked_ipopt == middle.asked_ipopt);
@@ -207,11 +212,6 @@ TEST_CASE("MPC: keeping Ipopt's structure between solves of one pattern gives th
     const MpcResult a = with_structure.solve(problems[i]);
     const MpcResult b = without.solve(problems[i]);
     INFO("problem " << i << ", Ipopt status " << with_structure.last_qp_result().ipopt_status);
-    REQUIRE(a.status == MpcStatus::kSolved);
-    REQUIRE(b.status == MpcStatus::kSolved);
-    CHECK(a.iterations == b.iterations);
-    for (int k = 0; k < keeping.horizon_steps; ++k) {
-      for (Leg leg : kAllLegs) CHECK(a.plan[k][index(leg)] == b.plan[k][index(leg)]);
-    }
+    check_same_bits(a, b, keeping.horizon_steps);
   }
 }
