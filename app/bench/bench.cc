@@ -12,6 +12,9 @@
 
 #include <dlfcn.h>
 #include <sched.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "app/config/config_io.h"
@@ -336,20 +339,61 @@ nlohmann::json trot_figures(const std::filesystem::path& config, const std::file
   const int cpus = mpc::usable_cpus();
   const double runnable = percentile(runnable_before_async, 0.5);
   const bool free_core = cpus >= 2 && runnable >= 0 && runnable < cpus;
+  const double on_caller = last_async.summary["mpc_async_solves_on_caller"].as_number();
+  const double on_worker = last_async.summary["mpc_async_solves_on_worker"].as_number();
   j["async_case"] = {{"usable_cpus", cpus},
                      {"runnable_threads_before_async_median", runnable},
                      {"second_core_free", free_core},
+                     {"async_solves_on_caller_share_last_round", on_caller + on_worker > 0.0 ? on_caller / (on_caller + on_worker) : 0.0},
                      {"measured", free_core ? "a core free for the MPC worker" : "no core free: the worker competes"}};
   return j;
 }
 
 }  // namespace
 
-// Which case the async trot measured: the async run again with the process
-// pinned to one CPU (AsyncMpc then solves on the caller's thread), and
-// whether a second core was free (runnable threads on the machine, from
-// /proc/stat, sampled before the runs, against the CPUs this process may use).
-static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config, double duration_s) {
+namespace {
+
+// Busy processes, one per CPU this process may use, while it lives: the
+// case of a machine with no core free (they are forked children that spin,
+// killed and reaped by pid when it is destroyed, and killed by the kernel
+// should this process die first).
+class CpuHogs {
+ public:
+  CpuHogs() {
+    for (int i = 0; i < mpc::usable_cpus(); ++i) {
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (::getppid() == 1) ::_exit(0);
+        for (;;) __asm__ __volatile__("");  // spins until killed
+      }
+      if (pid > 0) pids_.push_back(pid);
+    }
+  }
+  ~CpuHogs() {
+    for (const pid_t pid : pids_) ::kill(pid, SIGKILL);
+    for (const pid_t pid : pids_) ::waitpid(pid, nullptr, 0);
+  }
+  CpuHogs(const CpuHogs&) = delete;
+  CpuHogs& operator=(const CpuHogs&) = delete;
+  int count() const { return static_cast<int>(pids_.size()); }
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
+}  // namespace
+
+// The async trot's two other cases, against sync on the Laikago:
+//  - the process pinned to one CPU (AsyncMpc then solves on the caller's thread);
+//  - no core free: as many busy processes as this one may use CPUs, with sync
+//    and async interleaved over kTrotRounds rounds, CPU time of the loop per
+//    simulated second (AsyncMpc's kAuto should move the solves to the caller
+//    and cost what sync does), and where the async solves ran.
+// And whether a second core was free before them (runnable threads on the
+// machine, from /proc/stat, against the CPUs this process may use).
+static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config, const std::filesystem::path& robot,
+                                             double duration_s) {
   const long runnable = runnable_threads();
   const int cpus = mpc::usable_cpus();
   nlohmann::json out = {{"usable_cpus", cpus}, {"runnable_threads_before", runnable},
@@ -370,8 +414,33 @@ static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config
     out[async ? "one_cpu_async_real_time_factor" : "one_cpu_sync_real_time_factor"] = r.summary["real_time_factor"];
     std::filesystem::remove_all(o.out_dir);
   }
+  std::vector<double> sync_cpu, async_cpu, sync_wall, async_wall;
+  double on_caller = 0.0, solves = 0.0;
+  int hogs = 0;
+  {
+    const CpuHogs busy;
+    hogs = busy.count();
+    for (int round = 0; round < kTrotRounds; ++round) {
+      const TrotRound sync = run_trot(config, robot, false, duration_s);
+      const TrotRound async = run_trot(config, robot, true, duration_s);
+      sync_cpu.push_back(sync.loop_cpu_s / sync.sim_s);
+      async_cpu.push_back(async.loop_cpu_s / async.sim_s);
+      sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
+      async_wall.push_back(async.loop_wall_s / async.sim_s);
+      on_caller += async.summary["mpc_async_solves_on_caller"].as_number();
+      solves += async.summary["mpc_async_solves_on_caller"].as_number() + async.summary["mpc_async_solves_on_worker"].as_number();
+    }
+  }
+  const double ms = 1e3;
+  out["no_core_free"] = {
+      {"busy_processes", hogs},
+      {"cpu_ms_per_sim_s", {{"loop", percentile(sync_cpu, 0.5) * ms}, {"loop_async", percentile(async_cpu, 0.5) * ms}}},
+      {"wall_ms_per_sim_s", {{"loop", percentile(sync_wall, 0.5) * ms}, {"loop_async", percentile(async_wall, 0.5) * ms}}},
+      {"async_to_sync_cpu_ratio", percentile(async_cpu, 0.5) / percentile(sync_cpu, 0.5)},
+      {"async_solves_on_caller_share", solves > 0.0 ? on_caller / solves : 0.0}};
   return out;
 }
+
 nlohmann::json bench_trot(double duration_s) {
   const std::filesystem::path data = data_dir();
   const std::filesystem::path config = data / "configs/trot.yaml";
@@ -384,7 +453,7 @@ nlohmann::json bench_trot(double duration_s) {
   out["targets"] = {{"laikago.loop_to_physics_cpu_ratio", "<= 2.0"}, {"a1.loop_to_physics_cpu_ratio", "<= 2.5"}};
   out["loop_to_physics_cpu_ratio"] = out["laikago"]["loop_to_physics_cpu_ratio"];
   out["real_time_factor"] = out["laikago"]["real_time_factor"];
-  out["async_cases"] = bench_trot_async_cases(config, duration_s);
+  out["async_cases"] = bench_trot_async_cases(config, data / "robots/laikago/laikago.yaml", duration_s);
   return out;
 }
 

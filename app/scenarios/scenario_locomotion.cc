@@ -313,6 +313,9 @@ void LocomotionScenario::add_figures(Summary& s) const {
   s["mpc_linear_solver"] = cp.mpc.solver.tuning.linear_solver == mpc::LinearSolver::kMumps ? "mumps" : "sparse_ldl";
   s["mpc_rate_hz"] = cp.mpc_rate_hz;
   s["mpc_async"] = cp.mpc_async;
+  const mpc::AsyncMpc::SolveCounts where = controller_.async_solve_counts();  // zeros with the sync MPC
+  s["mpc_async_solves_on_worker"] = static_cast<double>(where.on_worker);
+  s["mpc_async_solves_on_caller"] = static_cast<double>(where.on_caller);
   // The MPC's rigid body and where it came from (the robot model unless the config overrides it).
   const Mat3 inertia = cp.mpc_inertia_kgm2.value_or(mpc_body_inertia(cp, locomotion_robot(quadruped_->model(), ground_mu)));
   s["mpc_mass_kg"] = cp.mpc_mass_kg.value_or(quadruped_->model().body.mass_kg);

@@ -103,6 +103,8 @@ constexpr SummaryKey kLocomotionKeys[] = {
     {"mpc_linear_solver", T::kString, "Ipopt's linear solver (sparse_ldl or mumps)"},
     {"mpc_rate_hz", T::kNumber, "MPC solves per simulated second"},
     {"mpc_async", T::kBool, "the MPC solved on a second thread"},
+    {"mpc_async_solves_on_worker", T::kNumber, "async MPC: solves run on its second thread (a core was free); 0 with sync"},
+    {"mpc_async_solves_on_caller", T::kNumber, "async MPC: solves run on the loop's thread, no core being free (same results); 0 with sync"},
     {"mpc_mass_kg", T::kNumber, "mass of the MPC's rigid body"},
     {"mpc_inertia_kgm2", T::kArray, "inertia of the MPC's rigid body, 3x3 row by row, body frame"},
     {"mpc_body_source", T::kString, "where the MPC body came from (the robot model or the config's override)"},

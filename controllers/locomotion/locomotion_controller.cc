@@ -120,15 +120,25 @@ BaseState LocomotionController::center_of_mass(const RobotState& state) const {
 }
 
 void LocomotionController::remember(const RobotState& state, double t) {
-  // Only a predicting asynchronous MPC reads this: the COM's and the trunk's
-  // velocities over the last lead.
+  // Only a predicting asynchronous MPC reads this: the states over the last lead.
   const double lead_s = plan_lead_s();
   if (lead_s <= 0.0) return;
-  const BaseState com = center_of_mass(state);
-  history_.push_back({t, com.v_W, com.omega_W});
+  if (history_count_ == history_.size()) {  // full: twice the room, oldest first
+    std::vector<StateSample> grown(std::max<std::size_t>(16, 2 * history_.size()));
+    for (std::size_t i = 0; i < history_count_; ++i) grown[i] = history(i);
+    history_ = std::move(grown);
+    history_oldest_ = 0;
+  }
+  StateSample& newest = history_[(history_oldest_ + history_count_) % history_.size()];
+  newest.t_s = t;
+  newest.state = state;
+  ++history_count_;
   // From the last lead or the start of the plan in force, whichever is later.
   const double from_s = std::max(t - lead_s, plan_started_s_);
-  while (history_.size() > 2 && history_[1].t_s <= from_s + kTimeEpsilon_s) history_.pop_front();
+  while (history_count_ > 2 && history(1).t_s <= from_s + kTimeEpsilon_s) {
+    history_oldest_ = (history_oldest_ + 1) % history_.size();
+    --history_count_;
+  }
 }
 
 BaseState LocomotionController::predict(const BaseState& com, double lead_s) const {
@@ -138,13 +148,15 @@ BaseState LocomotionController::predict(const BaseState& com, double lead_s) con
   // do: the swinging legs' reactions on the trunk are missing from it, and its
   // pitch-rate prediction over 10 ms erred by 0.15 rad/s RMS (measured: 0.04).
   Vec3 a = Vec3::Zero(), alpha = Vec3::Zero();
-  if (history_.size() > 1) {
-    const VelocitySample& from = history_.front();
-    const VelocitySample& to = history_.back();
+  if (history_count_ > 1) {
+    const StateSample& from = history(0);
+    const StateSample& to = history(history_count_ - 1);
     const double dt = to.t_s - from.t_s;
     if (dt > 0.0) {
-      a = (to.v_W - from.v_W) / dt;
-      alpha = (to.omega_W - from.omega_W) / dt;
+      // The centre of mass's velocity and the trunk's angular velocity.
+      const BaseState com_from = center_of_mass(from.state), com_to = center_of_mass(to.state);
+      a = (com_to.v_W - com_from.v_W) / dt;
+      alpha = (com_to.omega_W - com_from.omega_W) / dt;
     }
   }
   BaseState out = com;
@@ -299,6 +311,10 @@ void LocomotionController::plan_mpc(const RobotState& state, const Command& comm
     if (mpc_hook_) mpc_hook_(t, in, result);
     apply(result, 0.0, t);
   }
+}
+
+mpc::AsyncMpc::SolveCounts LocomotionController::async_solve_counts() const {
+  return async_mpc_ ? async_mpc_->solve_counts() : mpc::AsyncMpc::SolveCounts{};
 }
 
 void LocomotionController::collect_async(double t) {

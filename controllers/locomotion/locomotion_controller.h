@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -322,6 +321,9 @@ class LocomotionController {
   void set_mpc_hook(MpcHook hook);
   // The MPC's parameters in use: the robot's rigid body and bounds included (mpc_body_params).
   const mpc::MpcParams& mpc_params() const { return params_.mpc; }
+  // Where the asynchronous MPC's solves ran (its worker, or this thread when
+  // no core was free: mpc::AsyncMpc); zeros with the synchronous MPC.
+  mpc::AsyncMpc::SolveCounts async_solve_counts() const;
 
  private:
   // The contact state machine's per-leg value plus what the controller keeps beside it.
@@ -347,7 +349,7 @@ class LocomotionController {
   // The whole robot's centre of mass and its velocity, world frame, from the
   // base state and the legs' joint angles and rates (the MPC's body state).
   BaseState center_of_mass(const RobotState& state) const;
-  // Keeps the velocities the last lead spans (history_), for predict().
+  // Keeps the states the last lead spans (history_), for predict().
   void remember(const RobotState& state, double t);
   // The centre of mass `com` lead_s ahead, at the accelerations of the last lead_s.
   BaseState predict(const BaseState& com, double lead_s) const;
@@ -373,12 +375,17 @@ class LocomotionController {
   double heading_rad_ = 0.0;   // the heading held, within max_heading_error_rad of the yaw
   bool started_ = false;
   bool started_async_ = false;
-  struct VelocitySample {
-    double t_s;
-    Vec3 v_W;      // the centre of mass's
-    Vec3 omega_W;  // the trunk's
+  // The states since the later of plan_started_s_ and plan_lead_s() ago, for
+  // predict(), which reads the oldest and the newest: a ring that grows to the
+  // longest it has been, so that a step allocates nothing. The centre of
+  // mass's velocity is computed for those two only, not at every step.
+  struct StateSample {
+    double t_s = 0.0;
+    RobotState state;
   };
-  std::deque<VelocitySample> history_;  // since the later of plan_started_s_ and plan_lead_s() ago, oldest first
+  std::vector<StateSample> history_;
+  std::size_t history_oldest_ = 0, history_count_ = 0;
+  const StateSample& history(std::size_t i) const { return history_[(history_oldest_ + i) % history_.size()]; }
   double plan_started_s_ = 0.0;         // when the plan in force began to act
   LocomotionDiagnostics diag_;
 };

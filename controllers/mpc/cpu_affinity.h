@@ -11,6 +11,17 @@ namespace quadsim::mpc {
 // CPUs in this thread's affinity mask; 1 if it cannot be read.
 int usable_cpus();
 
+// The calling thread's time on a CPU and, separately, its time runnable but
+// waiting for one (the kernel's run queue), since the thread started, in
+// seconds; from /proc/thread-self/schedstat. A thread that waits for a CPU
+// for a good share of the wall time is on a machine with no core free.
+struct ThreadCpuTimes {
+  double on_cpu_s = 0.0;
+  double waiting_for_cpu_s = 0.0;
+};
+// False where the kernel does not keep the figures (no schedstat file).
+bool read_thread_cpu_times(ThreadCpuTimes& out);
+
 // Whether this CPU runs AVX2 instructions (false off x86-64).
 bool cpu_has_avx2();
 
