@@ -451,8 +451,15 @@ def bench_figures(what, res):
                     f"{r['real_time_factor_async']:.1f}x")
         cases = res.get("async_cases", {})
         free = "a second core free" if cases.get("second_core_free") else "no second core free"
+        busy = ""
+        if cases.get("no_core_free"):
+            n = cases["no_core_free"]
+            busy = (f"; no core free ({n['busy_processes']} busy processes), Laikago: async "
+                    f"{n['cpu_ms_per_sim_s']['loop_async']:.0f} ms CPU per simulated second against sync "
+                    f"{n['cpu_ms_per_sim_s']['loop']:.0f} (ratio {n['async_to_sync_cpu_ratio']:.2f}), "
+                    f"{n['async_solves_on_caller_share'] * 100:.0f} % of its solves on the loop's thread")
         return (f"{res['laikago']['sim_time_s']:.0f} s trot, Laikago: {robot(res['laikago'])}; A1: {robot(res['a1'])} "
-                f"({free})")
+                f"({free}){busy}")
     if what == "sweep":
         sl = res.get("slurm") or {}
         why = [line.strip() for line in str(sl.get("why_not", "?")).splitlines() if line.strip()]
