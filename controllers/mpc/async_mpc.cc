@@ -50,7 +50,8 @@ double AsyncMpc::waiting_share_since_last() {
   const double on_cpu_s = times.on_cpu_s - judged_.on_cpu_s;
   const double waiting_s = times.waiting_for_cpu_s - judged_.waiting_for_cpu_s;
   judged_ = times;
-  return on_cpu_s + waiting_s > 0.0 ? waiting_s / (on_cpu_s + waiting_s) : 0.0;
+  // Clamped: a share measured across two submitting threads means nothing.
+  return on_cpu_s + waiting_s > 0.0 ? std::clamp(waiting_s / (on_cpu_s + waiting_s), 0.0, 1.0) : 0.0;
 }
 
 AsyncMpc::~AsyncMpc() {

@@ -19,8 +19,8 @@
 //    AutoPlacement::kWindowSubmits solves on the worker, spent more than
 //    AutoPlacement::kNoCoreFreeWaitShare of the time it was runnable
 //    waiting for a CPU (on the kernel's run queue, not running), as it does
-//    when other programs keep every core busy. After the spell the worker is tried again; each spell that
-//    ends in a failed try is twice the last (AutoPlacement).
+//    when other programs keep every core busy. After the spell the worker is
+//    tried again; each spell that ends in a failed try is twice the last.
 // The result is the same either way: one ConvexMpc, fed the same inputs in
 // the same order.
 #pragma once
@@ -90,8 +90,10 @@ class AsyncMpc {
   MpcResult collect();
   // Statistics of the underlying MPC; waits for a pending solve first.
   MpcStats stats();
-  // Where the next solve runs (kAuto may change it at a submit).
+  // Where the last solve ran, or the pending one runs; for the one after,
+  // kAuto may decide otherwise at its submit.
   Where where() const { return where_; }
+  // Solves since construction, by where they ran.
   SolveCounts solve_counts() const { return counts_; }
 
  private:
