@@ -153,8 +153,11 @@ TEST_CASE("MPC: the calling thread's time waiting for a CPU grows when other thr
   for (std::thread& h : hogs) h.join();
   REQUIRE(read_thread_cpu_times(after));
   const double on_cpu_s = after.on_cpu_s - before.on_cpu_s, waiting_s = after.waiting_for_cpu_s - before.waiting_for_cpu_s;
-  CHECK(on_cpu_s > 0.1);
-  CHECK(on_cpu_s + waiting_s < 0.45);  // of the 0.4 s spun, give or take the reads
+  // A spinning thread is runnable all along: on a CPU or waiting for one for
+  // the 0.4 s, whatever else the machine runs, give or take the reads.
+  CHECK(on_cpu_s > 0.0);
+  CHECK(on_cpu_s + waiting_s > 0.38);
+  CHECK(on_cpu_s + waiting_s < 0.45);
   // n + 1 spinning threads on n CPUs: each waits about 1 / (n + 1) of the time.
   CHECK(waiting_s / (on_cpu_s + waiting_s) > AsyncMpc::AutoPlacement::kNoCoreFreeWaitShare);
 }
