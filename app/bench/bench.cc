@@ -427,8 +427,9 @@ static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config
       async_cpu.push_back(async.loop_cpu_s / async.sim_s);
       sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
       async_wall.push_back(async.loop_wall_s / async.sim_s);
-      on_caller += async.summary["mpc_async_solves_on_caller"].as_number();
-      solves += async.summary["mpc_async_solves_on_caller"].as_number() + async.summary["mpc_async_solves_on_worker"].as_number();
+      const double caller = async.summary["mpc_async_solves_on_caller"].as_number();
+      on_caller += caller;
+      solves += caller + async.summary["mpc_async_solves_on_worker"].as_number();
     }
   }
   const double ms = 1e3;

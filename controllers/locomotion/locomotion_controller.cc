@@ -153,10 +153,11 @@ BaseState LocomotionController::predict(const BaseState& com, double lead_s) con
     const StateSample& to = history(history_count_ - 1);
     const double dt = to.t_s - from.t_s;
     if (dt > 0.0) {
-      // The centre of mass's velocity and the trunk's angular velocity.
-      const BaseState com_from = center_of_mass(from.state), com_to = center_of_mass(to.state);
-      a = (com_to.v_W - com_from.v_W) / dt;
-      alpha = (com_to.omega_W - com_from.omega_W) / dt;
+      // The centre of mass's velocity and the trunk's angular velocity; `to`
+      // is the present, whose centre of mass is `com`.
+      const BaseState com_from = center_of_mass(from.state);
+      a = (com.v_W - com_from.v_W) / dt;
+      alpha = (com.omega_W - com_from.omega_W) / dt;
     }
   }
   BaseState out = com;

@@ -351,7 +351,8 @@ class LocomotionController {
   BaseState center_of_mass(const RobotState& state) const;
   // Keeps the states the last lead spans (history_), for predict().
   void remember(const RobotState& state, double t);
-  // The centre of mass `com` lead_s ahead, at the accelerations of the last lead_s.
+  // The centre of mass `com` lead_s ahead, at the accelerations of the last
+  // lead_s; `com` is that of the state remember() was last given (the present).
   BaseState predict(const BaseState& com, double lead_s) const;
   // How far ahead of the present the MPC's plan starts: the async latency when predicting.
   double plan_lead_s() const;
