@@ -458,8 +458,17 @@ def bench_figures(what, res):
                     f"{n['cpu_ms_per_sim_s']['loop_async']:.0f} ms CPU per simulated second against sync "
                     f"{n['cpu_ms_per_sim_s']['loop']:.0f} (ratio {n['async_to_sync_cpu_ratio']:.2f}), "
                     f"{n['async_solves_on_caller_share'] * 100:.0f} % of its solves on the loop's thread")
+        by_latency = ""
+        if cases.get("core_free_by_latency"):
+            f = cases["core_free_by_latency"]
+            runs = ", ".join(f"{a['async_latency_s'] * 1e3:.0f} ms: {a['wall_ms_per_sim_s_async']:.0f} ms "
+                             f"({a['mpc_share_off_the_wall'] * 100:.0f} %{', fell' if a['fell'] else ''})"
+                             for a in f["async"])
+            by_latency = (f"; a core free, Laikago, wall per simulated second: sync {f['wall_ms_per_sim_s_sync']:.0f} ms "
+                          f"(MPC {f['wall_ms_per_sim_s_sync_mpc']:.0f}), async by latency (share of the MPC off "
+                          f"the wall) {runs}")
         return (f"{res['laikago']['sim_time_s']:.0f} s trot, Laikago: {robot(res['laikago'])}; A1: {robot(res['a1'])} "
-                f"({free}){busy}")
+                f"({free}){by_latency}{busy}")
     if what == "sweep":
         sl = res.get("slurm") or {}
         why = [line.strip() for line in str(sl.get("why_not", "?")).splitlines() if line.strip()]

@@ -1,6 +1,7 @@
 #include "app/bench/bench.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -207,11 +208,12 @@ struct TrotRound {
 };
 
 TrotRound run_trot(const std::filesystem::path& config, const std::filesystem::path& robot, bool async,
-                   double duration_s) {
+                   double duration_s, const std::vector<std::string>& more_set = {}) {
   TrotRound r;
   quadsim::SimulationOptions o;
   o.set = {"robot=" + robot.string(), "duration_s=" + config::number_text(duration_s), "locomotion.plots=false",
            "video.enabled=false", std::string("locomotion.mpc.async=") + (async ? "true" : "false")};
+  o.set.insert(o.set.end(), more_set.begin(), more_set.end());
   o.out = std::filesystem::temp_directory_path() / ("quadsim_bench_trot_" + std::to_string(::getpid()));
   std::filesystem::remove_all(o.out);
   const double cpu0 = process_cpu_s(), wall0 = wall_now_s();
@@ -390,6 +392,12 @@ class CpuHogs {
 //    and async interleaved over kTrotRounds rounds, CPU time of the loop per
 //    simulated second (AsyncMpc's kAuto should move the solves to the caller
 //    and cost what sync does), and where the async solves ran.
+//  - a core free, by latency: sync and async at the default latency and at
+//    longer ones, interleaved over kTrotRounds rounds, wall time per simulated
+//    second and the share of sync's MPC time that async took off the loop's
+//    wall time ((sync - async) / sync's MPC). The worker overlaps the loop's
+//    thread only for the latency's steps, so a solve longer than their work
+//    is partly waited for.
 // And whether a second core was free before them (runnable threads on the
 // machine, from /proc/stat, against the CPUs this process may use).
 static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config, const std::filesystem::path& robot,
@@ -414,6 +422,35 @@ static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config
     out[async ? "one_cpu_async_real_time_factor" : "one_cpu_sync_real_time_factor"] = r.summary["real_time_factor"];
     std::filesystem::remove_all(o.out_dir);
   }
+  // A core free, by latency (before the busy processes start).
+  constexpr std::array<double, 3> kLatencies_s = {0.010, 0.015, 0.020};
+  std::vector<double> free_sync_wall, free_sync_mpc;
+  std::array<std::vector<double>, kLatencies_s.size()> free_async_wall;
+  std::array<bool, kLatencies_s.size()> free_async_fell{};
+  for (int round = 0; round < kTrotRounds; ++round) {
+    const TrotRound sync = run_trot(config, robot, false, duration_s);
+    free_sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
+    free_sync_mpc.push_back(sync.summary["wall_s_per_sim_s"]["mpc"].as_number());
+    for (std::size_t i = 0; i < kLatencies_s.size(); ++i) {
+      const TrotRound async = run_trot(config, robot, true, duration_s,
+                                       {"locomotion.mpc.async_latency_s=" + config::number_text(kLatencies_s[i])});
+      free_async_wall[i].push_back(async.loop_wall_s / async.sim_s);
+      free_async_fell[i] = free_async_fell[i] || async.summary["fell"].as_bool();
+    }
+  }
+  const double free_sync = percentile(free_sync_wall, 0.5), free_mpc = percentile(free_sync_mpc, 0.5);
+  nlohmann::json by_latency = nlohmann::json::array();
+  for (std::size_t i = 0; i < kLatencies_s.size(); ++i) {
+    const double async = percentile(free_async_wall[i], 0.5);
+    by_latency.push_back({{"async_latency_s", kLatencies_s[i]},
+                          {"wall_ms_per_sim_s_async", async * 1e3},
+                          {"mpc_share_off_the_wall", free_mpc > 0.0 ? (free_sync - async) / free_mpc : 0.0},
+                          {"fell", free_async_fell[i]}});
+  }
+  out["core_free_by_latency"] = {{"wall_ms_per_sim_s_sync", free_sync * 1e3},
+                                 {"wall_ms_per_sim_s_sync_mpc", free_mpc * 1e3},
+                                 {"async", by_latency}};
+
   std::vector<double> sync_cpu, async_cpu, sync_wall, async_wall;
   double on_caller = 0.0, solves = 0.0;
   int hogs = 0;
