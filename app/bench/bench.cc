@@ -384,28 +384,11 @@ class CpuHogs {
   std::vector<pid_t> pids_;
 };
 
-}  // namespace
+constexpr double kMsPerS = 1e3;
 
-// The async trot's two other cases, against sync on the Laikago:
-//  - the process pinned to one CPU (AsyncMpc then solves on the caller's thread);
-//  - no core free: as many busy processes as this one may use CPUs, with sync
-//    and async interleaved over kTrotRounds rounds, CPU time of the loop per
-//    simulated second (AsyncMpc's kAuto should move the solves to the caller
-//    and cost what sync does), and where the async solves ran.
-//  - a core free, by latency: sync and async at the default latency and at
-//    longer ones, interleaved over kTrotRounds rounds, wall time per simulated
-//    second and the share of sync's MPC time that async took off the loop's
-//    wall time ((sync - async) / sync's MPC). The worker overlaps the loop's
-//    thread only for the latency's steps, so a solve longer than their work
-//    is partly waited for.
-// And whether a second core was free before them (runnable threads on the
-// machine, from /proc/stat, against the CPUs this process may use).
-static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config, const std::filesystem::path& robot,
-                                             double duration_s) {
-  const long runnable = runnable_threads();
-  const int cpus = mpc::usable_cpus();
-  nlohmann::json out = {{"usable_cpus", cpus}, {"runnable_threads_before", runnable},
-                        {"second_core_free", cpus >= 2 && runnable >= 0 && runnable < cpus}};
+// The async trot with the process pinned to one CPU (AsyncMpc then solves
+// on the caller's thread): real-time factors of sync and async.
+void measure_one_cpu(const std::filesystem::path& config, double duration_s, nlohmann::json& out) {
   for (const bool async : {false, true}) {
     RunOptions o;
     o.config_path = config;
@@ -422,60 +405,88 @@ static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config
     out[async ? "one_cpu_async_real_time_factor" : "one_cpu_sync_real_time_factor"] = r.summary["real_time_factor"];
     std::filesystem::remove_all(o.out_dir);
   }
-  // A core free, by latency (before the busy processes start).
+}
+
+// A core free, by latency: sync and async at the default latency and at
+// longer ones, interleaved over kTrotRounds rounds; wall time per simulated
+// second and the share of sync's MPC time that async took off the loop's
+// wall time ((sync - async) / sync's MPC). The worker overlaps the loop's
+// thread only for the latency's steps, so a solve longer than their work is
+// partly waited for.
+nlohmann::json measure_core_free_by_latency(const std::filesystem::path& config, const std::filesystem::path& robot,
+                                            double duration_s) {
   constexpr std::array<double, 3> kLatencies_s = {0.010, 0.015, 0.020};
-  std::vector<double> free_sync_wall, free_sync_mpc;
-  std::array<std::vector<double>, kLatencies_s.size()> free_async_wall;
-  std::array<bool, kLatencies_s.size()> free_async_fell{};
+  std::vector<double> sync_wall, sync_mpc;
+  std::array<std::vector<double>, kLatencies_s.size()> async_wall;
+  std::array<bool, kLatencies_s.size()> async_fell{};
   for (int round = 0; round < kTrotRounds; ++round) {
     const TrotRound sync = run_trot(config, robot, false, duration_s);
-    free_sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
-    free_sync_mpc.push_back(sync.summary["wall_s_per_sim_s"]["mpc"].as_number());
+    sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
+    sync_mpc.push_back(sync.summary["wall_s_per_sim_s"]["mpc"].as_number());
     for (std::size_t i = 0; i < kLatencies_s.size(); ++i) {
       const TrotRound async = run_trot(config, robot, true, duration_s,
                                        {"locomotion.mpc.async_latency_s=" + config::number_text(kLatencies_s[i])});
-      free_async_wall[i].push_back(async.loop_wall_s / async.sim_s);
-      free_async_fell[i] = free_async_fell[i] || async.summary["fell"].as_bool();
+      async_wall[i].push_back(async.loop_wall_s / async.sim_s);
+      async_fell[i] = async_fell[i] || async.summary["fell"].as_bool();
     }
   }
-  const double free_sync = percentile(free_sync_wall, 0.5), free_mpc = percentile(free_sync_mpc, 0.5);
+  const double sync = percentile(sync_wall, 0.5), mpc = percentile(sync_mpc, 0.5);
   nlohmann::json by_latency = nlohmann::json::array();
   for (std::size_t i = 0; i < kLatencies_s.size(); ++i) {
-    const double async = percentile(free_async_wall[i], 0.5);
+    const double async = percentile(async_wall[i], 0.5);
     by_latency.push_back({{"async_latency_s", kLatencies_s[i]},
-                          {"wall_ms_per_sim_s_async", async * 1e3},
-                          {"mpc_share_off_the_wall", free_mpc > 0.0 ? (free_sync - async) / free_mpc : 0.0},
-                          {"fell", free_async_fell[i]}});
+                          {"wall_ms_per_sim_s_async", async * kMsPerS},
+                          {"mpc_share_off_the_wall", mpc > 0.0 ? (sync - async) / mpc : 0.0},
+                          {"fell", async_fell[i]}});
   }
-  out["core_free_by_latency"] = {{"wall_ms_per_sim_s_sync", free_sync * 1e3},
-                                 {"wall_ms_per_sim_s_sync_mpc", free_mpc * 1e3},
-                                 {"async", by_latency}};
+  return {{"wall_ms_per_sim_s_sync", sync * kMsPerS}, {"wall_ms_per_sim_s_sync_mpc", mpc * kMsPerS},
+          {"async", by_latency}};
+}
 
+// No core free: as many busy processes as this one may use CPUs, with sync
+// and async interleaved over kTrotRounds rounds; CPU time of the loop per
+// simulated second (AsyncMpc's kAuto should move the solves to the caller and
+// cost what sync does), and where the async solves ran.
+nlohmann::json measure_no_core_free(const std::filesystem::path& config, const std::filesystem::path& robot,
+                                    double duration_s) {
   std::vector<double> sync_cpu, async_cpu, sync_wall, async_wall;
   double on_caller = 0.0, solves = 0.0;
-  int hogs = 0;
-  {
-    const CpuHogs busy;
-    hogs = busy.count();
-    for (int round = 0; round < kTrotRounds; ++round) {
-      const TrotRound sync = run_trot(config, robot, false, duration_s);
-      const TrotRound async = run_trot(config, robot, true, duration_s);
-      sync_cpu.push_back(sync.loop_cpu_s / sync.sim_s);
-      async_cpu.push_back(async.loop_cpu_s / async.sim_s);
-      sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
-      async_wall.push_back(async.loop_wall_s / async.sim_s);
-      const double caller = async.summary["mpc_async_solves_on_caller"].as_number();
-      on_caller += caller;
-      solves += caller + async.summary["mpc_async_solves_on_worker"].as_number();
-    }
+  const CpuHogs busy;
+  for (int round = 0; round < kTrotRounds; ++round) {
+    const TrotRound sync = run_trot(config, robot, false, duration_s);
+    const TrotRound async = run_trot(config, robot, true, duration_s);
+    sync_cpu.push_back(sync.loop_cpu_s / sync.sim_s);
+    async_cpu.push_back(async.loop_cpu_s / async.sim_s);
+    sync_wall.push_back(sync.loop_wall_s / sync.sim_s);
+    async_wall.push_back(async.loop_wall_s / async.sim_s);
+    const double caller = async.summary["mpc_async_solves_on_caller"].as_number();
+    on_caller += caller;
+    solves += caller + async.summary["mpc_async_solves_on_worker"].as_number();
   }
-  const double ms = 1e3;
-  out["no_core_free"] = {
-      {"busy_processes", hogs},
-      {"cpu_ms_per_sim_s", {{"loop", percentile(sync_cpu, 0.5) * ms}, {"loop_async", percentile(async_cpu, 0.5) * ms}}},
-      {"wall_ms_per_sim_s", {{"loop", percentile(sync_wall, 0.5) * ms}, {"loop_async", percentile(async_wall, 0.5) * ms}}},
-      {"async_to_sync_cpu_ratio", percentile(async_cpu, 0.5) / percentile(sync_cpu, 0.5)},
-      {"async_solves_on_caller_share", solves > 0.0 ? on_caller / solves : 0.0}};
+  return {{"busy_processes", busy.count()},
+          {"cpu_ms_per_sim_s",
+           {{"loop", percentile(sync_cpu, 0.5) * kMsPerS}, {"loop_async", percentile(async_cpu, 0.5) * kMsPerS}}},
+          {"wall_ms_per_sim_s",
+           {{"loop", percentile(sync_wall, 0.5) * kMsPerS}, {"loop_async", percentile(async_wall, 0.5) * kMsPerS}}},
+          {"async_to_sync_cpu_ratio", percentile(async_cpu, 0.5) / percentile(sync_cpu, 0.5)},
+          {"async_solves_on_caller_share", solves > 0.0 ? on_caller / solves : 0.0}};
+}
+
+}  // namespace
+
+// The async trot's other cases, against sync on the Laikago: one CPU, a core
+// free by latency, and no core free (the functions above); and whether a
+// second core was free before them (runnable threads on the machine, from
+// /proc/stat, against the CPUs this process may use).
+static nlohmann::json bench_trot_async_cases(const std::filesystem::path& config, const std::filesystem::path& robot,
+                                             double duration_s) {
+  const long runnable = runnable_threads();
+  const int cpus = mpc::usable_cpus();
+  nlohmann::json out = {{"usable_cpus", cpus}, {"runnable_threads_before", runnable},
+                        {"second_core_free", cpus >= 2 && runnable >= 0 && runnable < cpus}};
+  measure_one_cpu(config, duration_s, out);
+  out["core_free_by_latency"] = measure_core_free_by_latency(config, robot, duration_s);  // before the busy processes
+  out["no_core_free"] = measure_no_core_free(config, robot, duration_s);
   return out;
 }
 
