@@ -1,5 +1,7 @@
 #include "controllers/mpc/convex_mpc.h"
 
+#include "controllers/mpc/sparse_ldl.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +27,18 @@ constexpr double kDefaultMultiplier = 3e-5;
 // which makes Ipopt's first steps short; keep this slack from each of them.
 // Iterations: 0 N: 5.40, 0.1 N: 5.31, 1 N: 4.81, 3 N: 4.45, 10 N: 4.88, 20 N: 5.02.
 constexpr double kWarmSlackPush_N = 3.0;
+
+// The unconstrained start (MpcSolverOptions::unconstrained_start): a
+// multiplier above this marks a constraint active in the previous solution
+// (Ipopt ends near mu = 1e-11, so an inactive one's is about 1e-9).
+constexpr double kActiveMultiplier = 1e-3;
+// Its forces are kept this far inside each constraint (`bench mpc` iterations,
+// Laikago / A1: 0.5 N: 2.48 / 3.51, 1 N: 2.38 / 3.54, 3 N: 2.73 / 4.06).
+constexpr double kUnconstrainedSlackPush_N = 1.0;
+// It is not used when it moves a force by more than this many robot weights
+// from the shifted previous plan: a near-singular direction of H (forces the
+// feet exert on each other) then dominates, as in a pronk's touchdown.
+constexpr double kUnconstrainedMaxMoveWeights = 1.0;
 
 using Clock = std::chrono::steady_clock;
 
@@ -67,6 +81,9 @@ void validate(const MpcParams& p) {
   if (!(p.fz_max_N > p.fz_min_N && std::isfinite(p.fz_max_N))) bad_param("fz_max_N", p.fz_max_N, "> fz_min_N");
   if (!(p.solver.tol > 0)) bad_param("solver.tol", p.solver.tol, "> 0");
   if (p.solver.max_iter < 1) bad_param("solver.max_iter", p.solver.max_iter, ">= 1");
+  if (p.solver.unconstrained_start_max_iter < 1) {
+    bad_param("solver.unconstrained_start_max_iter", p.solver.unconstrained_start_max_iter, ">= 1");
+  }
   if (p.solver.shift_steps < 0 || p.solver.shift_steps > p.horizon_steps) {
     bad_param("solver.shift_steps", p.solver.shift_steps, "0..horizon_steps");
   }
@@ -179,38 +196,109 @@ void condense(const MpcParams& p, const MpcInput& in, CondensedQp* out) {
   out->H.diagonal().array() += 2.0 * p.force_weight;
 }
 
-int variables_per_foot(QpFormulation f) { return f == QpFormulation::kConeEdges ? 4 : kForceDim; }
-int rows_per_foot(QpFormulation f) { return f == QpFormulation::kConeEdges ? 1 : 4; }
+int rows_per_foot(QpFormulation f) { return f == QpFormulation::kPyramidBounds ? 2 : 4; }
+
+Mat3 pyramid_bounds_transform(double mu) {
+  Mat3 T;
+  T << -1, 0, mu, 0, -1, mu, 0, 0, 1;
+  return T;
+}
+
+Vec3 force_from_solution(const MpcParams& p, const Eigen::VectorXd& x, int i) {
+  const Vec3 v = x.segment<3>(kForceDim * i);
+  if (p.solver.formulation == QpFormulation::kPyramidBounds) return {p.mu * v.z() - v.x(), p.mu * v.z() - v.y(), v.z()};
+  return v;
+}
+
+Vec3 solution_from_force(const MpcParams& p, const Vec3& f) {
+  if (p.solver.formulation == QpFormulation::kPyramidBounds) return {p.mu * f.z() - f.x(), p.mu * f.z() - f.y(), f.z()};
+  return f;
+}
 
 namespace {
 
-// Edges of the four-sided pyramid as columns: f = E lambda.
-Eigen::Matrix<double, 3, 4> pyramid_edges(double mu) {
-  Eigen::Matrix<double, 3, 4> E;
-  E << mu, mu, -mu, -mu, mu, -mu, mu, -mu, 1, 1, 1, 1;
-  return E;
+// H' = T^T H T for kPyramidBounds, straight into the lower-triangle triplets
+// (column-major, as the pattern lists them), 3 x 3 block by 3 x 3 block: T is
+// block diagonal. With G a block of H: (G T) has columns -g0, -g1 and
+// g2 + mu (g0 + g1); T^T (G T) does the same to its rows.
+void write_pyramid_bounds_hessian(double mu, const Eigen::MatrixXd& H_lower, int nf, std::vector<double>* h_val) {
+  const std::size_t n = static_cast<std::size_t>(kForceDim) * nf;
+  const auto column_start = [n](std::size_t col) { return col * n - col * (col - 1) / 2; };
+  for (int j = 0; j < nf; ++j) {
+    for (int i = j; i < nf; ++i) {
+      double G[3][3];
+      for (int r = 0; r < 3; ++r) {
+        for (int q = 0; q < 3; ++q) {
+          const int row = kForceDim * i + r, col = kForceDim * j + q;
+          G[r][q] = row >= col ? H_lower(row, col) : H_lower(col, row);
+        }
+      }
+      double GT[3][3], TGT[3][3];
+      for (int r = 0; r < 3; ++r) {
+        GT[r][0] = -G[r][0];
+        GT[r][1] = -G[r][1];
+        GT[r][2] = G[r][2] + mu * (G[r][0] + G[r][1]);
+      }
+      for (int q = 0; q < 3; ++q) {
+        TGT[0][q] = -GT[0][q];
+        TGT[1][q] = -GT[1][q];
+        TGT[2][q] = GT[2][q] + mu * (GT[0][q] + GT[1][q]);
+      }
+      for (int q = 0; q < kForceDim; ++q) {
+        const std::size_t col = static_cast<std::size_t>(kForceDim) * j + q;
+        for (int r = i > j ? 0 : q; r < kForceDim; ++r) {
+          (*h_val)[column_start(col) + (static_cast<std::size_t>(kForceDim) * i + r - col)] = TGT[r][q];
+        }
+      }
+    }
+  }
 }
 
-// Edge weights of a force inside the pyramid: lambda_{sx,sy} = fz a_sx b_sy with
-// a_+- = (1 +- fx / (mu fz)) / 2, b likewise; all >= 0 inside the pyramid.
-Eigen::Vector4d edge_weights(double mu, const Vec3& f) {
-  const double ax = std::clamp(f.x() / (mu * f.z()), -1.0, 1.0), ay = std::clamp(f.y() / (mu * f.z()), -1.0, 1.0);
-  const double ap = 0.5 * (1 + ax), am = 0.5 * (1 - ax), bp = 0.5 * (1 + ay), bm = 0.5 * (1 - ay);
-  return f.z() * Eigen::Vector4d(ap * bp, ap * bm, am * bp, am * bm);
+// f moved inside a stance foot's constraints with this slack from each (at
+// most a quarter of the fz range): fz first, then fx and fy within mu fz.
+Vec3 inside_constraints(const MpcParams& p, Vec3 f, double slack_N) {
+  const double push = std::min(slack_N, 0.25 * (p.fz_max_N - p.fz_min_N));
+  f.z() = std::clamp(f.z(), p.fz_min_N + push, p.fz_max_N - push);
+  const double lim = std::max(0.0, p.mu * f.z() - push);
+  f.x() = std::clamp(f.x(), -lim, lim);
+  f.y() = std::clamp(f.y(), -lim, lim);
+  return f;
 }
 
 }  // namespace
 
-Vec3 force_from_solution(const MpcParams& p, const Eigen::VectorXd& x, int i) {
-  if (p.solver.formulation == QpFormulation::kConeEdges) return pyramid_edges(p.mu) * x.segment<4>(4 * i);
-  return x.segment<3>(kForceDim * i);
+bool solve_unconstrained(const Eigen::MatrixXd& H_lower, const Eigen::VectorXd& g, UnconstrainedSolve* out) {
+  const int n = static_cast<int>(g.size());
+  out->factor = H_lower;
+  out->d.resize(n);
+  out->magnitude.setZero(n);
+  out->work.resize(sparse_ldl::dense_ldl_work_size(n));
+  double* L = out->factor.data();
+  const int pivots = sparse_ldl::dense_ldl(sparse_ldl::dense_kernel_in_use(), n, L, out->d.data(),
+                                           out->magnitude.data(), out->work.data());
+  if (pivots < n || (out->d.array() <= 0.0).any()) return false;  // H is positive definite, or else
+  // u = -(L D L^T)^-1 g: forward by columns of L, D, backward by dot products.
+  Eigen::VectorXd& u = out->u;
+  u = -g;
+  for (int j = 0; j < n; ++j) {
+    const double uj = u[j];
+    const double* column = L + static_cast<std::ptrdiff_t>(j) * n;
+    for (int i = j + 1; i < n; ++i) u[i] -= column[i] * uj;
+  }
+  u.array() /= out->d.array();
+  for (int j = n - 1; j >= 0; --j) {
+    const double* column = L + static_cast<std::ptrdiff_t>(j) * n;
+    double sum = 0.0;
+    for (int i = j + 1; i < n; ++i) sum += column[i] * u[i];
+    u[j] -= sum;
+  }
+  return u.allFinite();
 }
 
 void to_qp_problem(const MpcParams& p, const CondensedQp& c, QpProblem* out) {
   const QpFormulation form = p.solver.formulation;
   const int nf = static_cast<int>(c.vars.size());
-  const int vpf = variables_per_foot(form);
-  const int n = vpf * nf;
+  const int n = kForceDim * nf;
   const int m = rows_per_foot(form) * nf;
   const std::size_t nnz_h = static_cast<std::size_t>(n) * (n + 1) / 2;
   // The pattern depends only on n and the formulation: rebuild it only when n changes.
@@ -227,19 +315,24 @@ void to_qp_problem(const MpcParams& p, const CondensedQp& c, QpProblem* out) {
     out->a_row.clear();
     out->a_col.clear();
     out->a_val.clear();
-    if (form == QpFormulation::kConeEdges) {
-      // Row of foot i: fz = sum of its edge weights, in [fz_min, fz_max].
+    out->x_l.resize(n);
+    out->x_u.resize(n);
+    out->c_l.setConstant(m, -kIpoptInfinity);
+    out->c_u.setZero(m);
+    if (form == QpFormulation::kPyramidBounds) {
+      // Rows of foot i: a - 2 mu fz <= 0 (fx >= -mu fz), b - 2 mu fz <= 0 (fy >= -mu fz).
       for (int i = 0; i < nf; ++i) {
-        for (int j = 0; j < 4; ++j) {
-          out->a_row.push_back(i);
-          out->a_col.push_back(4 * i + j);
+        for (int axis = 0; axis < 2; ++axis) {
+          out->a_row.push_back(2 * i + axis);
+          out->a_col.push_back(kForceDim * i + axis);
           out->a_val.push_back(1.0);
+          out->a_row.push_back(2 * i + axis);
+          out->a_col.push_back(kForceDim * i + 2);
+          out->a_val.push_back(-2.0 * p.mu);
         }
+        out->x_l.segment<3>(kForceDim * i) << 0.0, 0.0, p.fz_min_N;
+        out->x_u.segment<3>(kForceDim * i) << kIpoptInfinity, kIpoptInfinity, p.fz_max_N;
       }
-      out->x_l.setZero(n);
-      out->x_u.setConstant(n, kIpoptInfinity);
-      out->c_l.setConstant(m, p.fz_min_N);
-      out->c_u.setConstant(m, p.fz_max_N);
     } else {
       // Pyramid rows of foot i: +-fx - mu fz <= 0, +-fy - mu fz <= 0.
       for (int i = 0; i < nf; ++i) {
@@ -255,33 +348,21 @@ void to_qp_problem(const MpcParams& p, const CondensedQp& c, QpProblem* out) {
           }
         }
       }
-      out->x_l.resize(n);
-      out->x_u.resize(n);
       for (int i = 0; i < nf; ++i) {
         out->x_l.segment<3>(kForceDim * i) << -kIpoptInfinity, -kIpoptInfinity, p.fz_min_N;
         out->x_u.segment<3>(kForceDim * i) << kIpoptInfinity, kIpoptInfinity, p.fz_max_N;
       }
-      out->c_l.setConstant(m, -kIpoptInfinity);
-      out->c_u.setZero(m);
     }
     out->n = n;
     out->m = m;
   }
-  std::size_t k = 0;
-  if (form == QpFormulation::kConeEdges) {
-    // H_lambda = E^T H E and g_lambda = E^T g, block by block (E is block diagonal).
-    const Eigen::Matrix<double, 3, 4> E = pyramid_edges(p.mu);
-    const Eigen::MatrixXd H = c.H.selfadjointView<Eigen::Lower>();
-    Eigen::MatrixXd HE(H.rows(), n);
-    for (int j = 0; j < nf; ++j) HE.middleCols<4>(4 * j).noalias() = H.middleCols<3>(3 * j) * E;
-    Eigen::MatrixXd Hl(n, n);
-    for (int i = 0; i < nf; ++i) Hl.middleRows<4>(4 * i).noalias() = E.transpose() * HE.middleRows<3>(3 * i);
-    for (int col = 0; col < n; ++col) {
-      for (int row = col; row < n; ++row) out->h_val[k++] = Hl(row, col);
-    }
-    out->g.resize(n);
-    for (int i = 0; i < nf; ++i) out->g.segment<4>(4 * i) = E.transpose() * c.g.segment<3>(3 * i);
+  out->g.resize(n);
+  if (form == QpFormulation::kPyramidBounds) {
+    write_pyramid_bounds_hessian(p.mu, c.H, nf, &out->h_val);
+    const Mat3 T = pyramid_bounds_transform(p.mu);
+    for (int i = 0; i < nf; ++i) out->g.segment<3>(kForceDim * i) = T.transpose() * c.g.segment<3>(kForceDim * i);
   } else {
+    std::size_t k = 0;
     for (int col = 0; col < n; ++col) {
       for (int row = col; row < n; ++row) out->h_val[k++] = c.H(row, col);
     }
@@ -382,65 +463,95 @@ void ConvexMpc::reset() {
 
 void ConvexMpc::set_fault_injector(std::function<InjectedFault(long)> injector) { injector_ = std::move(injector); }
 
-void ConvexMpc::build_warm_start(const MpcInput& in) {
+bool ConvexMpc::build_warm_start(const MpcInput& in) {
   const int N = params_.horizon_steps;
-  const QpFormulation form = params_.solver.formulation;
-  const int vpf = variables_per_foot(form), rpf = rows_per_foot(form);
+  const bool bounds = params_.solver.formulation == QpFormulation::kPyramidBounds;
+  const int rpf = rows_per_foot(params_.solver.formulation);
+  const std::size_t nf = condensed_.vars.size();
   start_.x.resize(qp_.n);
   start_.z_l.setZero(qp_.n);
   start_.z_u.setZero(qp_.n);
   start_.lambda.resize(qp_.m);
+  warm_forces_.resize(nf);
+  from_previous_.assign(nf, false);
   const bool have_warm = static_cast<int>(warm_.size()) == N;
-  for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
+  for (std::size_t i = 0; i < nf; ++i) {
     const ForceVariable& var = condensed_.vars[i];
     // Step k of this plan is step k + shift of the previous one; the last step repeats.
     const int src = std::min(var.step + params_.solver.shift_steps, N - 1);
     const WarmEntry* w = have_warm && warm_[src][index(var.leg)].valid ? &warm_[src][index(var.leg)] : nullptr;
     if (w != nullptr) {
-      for (int j = 0; j < vpf; ++j) {
-        start_.x[vpf * i + j] = w->x[j];
-        start_.z_l[vpf * i + j] = w->z_l[j];
-        start_.z_u[vpf * i + j] = w->z_u[j];
+      for (int j = 0; j < kForceDim; ++j) {
+        start_.x[kForceDim * i + j] = w->x[j];
+        start_.z_l[kForceDim * i + j] = w->z_l[j];
+        start_.z_u[kForceDim * i + j] = w->z_u[j];
       }
       for (int r = 0; r < rpf; ++r) start_.lambda[rpf * i + r] = w->lambda[r];
-      if (form == QpFormulation::kPyramidRows) {
-        // Move the point off the constraints it was sitting on.
-        const double push = std::min(kWarmSlackPush_N, 0.25 * (params_.fz_max_N - params_.fz_min_N));
-        Vec3 f = start_.x.segment<3>(kForceDim * i);
-        f.z() = std::clamp(f.z(), params_.fz_min_N + push, params_.fz_max_N - push);
-        const double lim = std::max(0.0, params_.mu * f.z() - push);
-        f.x() = std::clamp(f.x(), -lim, lim);
-        f.y() = std::clamp(f.y(), -lim, lim);
-        start_.x.segment<3>(kForceDim * i) = f;
-      }
+      warm_forces_[i] = force_from_solution(params_, start_.x, static_cast<int>(i));
+      from_previous_[i] = true;
       continue;
     }
-    const Vec3 f = static_weight_distribution(params_, in.contact[var.step])[index(var.leg)];
-    if (form == QpFormulation::kConeEdges) {
-      start_.x.segment<4>(4 * i) = edge_weights(params_.mu, f);
-      start_.z_l.segment<4>(4 * i).setConstant(kDefaultMultiplier);
-    } else {
-      start_.x.segment<3>(kForceDim * i) = f;
-      start_.z_l[kForceDim * i + 2] = kDefaultMultiplier;
-      start_.z_u[kForceDim * i + 2] = kDefaultMultiplier;
-    }
+    warm_forces_[i] = static_weight_distribution(params_, in.contact[var.step])[index(var.leg)];
+    start_.x.segment<3>(kForceDim * i) = solution_from_force(params_, warm_forces_[i]);
+    // The bounds of fz, and with kPyramidBounds those of a and b.
+    start_.z_l[kForceDim * i + 2] = kDefaultMultiplier;
+    start_.z_u[kForceDim * i + 2] = kDefaultMultiplier;
+    if (bounds) start_.z_l.segment<2>(kForceDim * i).setConstant(kDefaultMultiplier);
     for (int r = 0; r < rpf; ++r) start_.lambda[rpf * i + r] = kDefaultMultiplier;
+  }
+  if (params_.solver.unconstrained_start && have_warm && start_from_unconstrained_minimiser()) {
+    ++stats_.unconstrained_starts;
+    return true;
+  }
+  start_from_previous_solution();
+  return false;
+}
+
+void ConvexMpc::start_from_previous_solution() {
+  // Move the previous solution's forces off the constraints they were sitting on.
+  for (std::size_t i = 0; i < warm_forces_.size(); ++i) {
+    start_.x.segment<3>(kForceDim * i) = solution_from_force(
+        params_, from_previous_[i] ? inside_constraints(params_, warm_forces_[i], kWarmSlackPush_N) : warm_forces_[i]);
   }
 }
 
+// The shifted previous solution is a good start only where the new problem's
+// optimum is near it: when its initial state differs from the one the previous
+// plan predicted (the model's error, a push), the start is off the optimum in
+// every step of the horizon, most in the first, and Ipopt spends iterations
+// getting there. When no constraint was active, the new optimum is likely the
+// unconstrained minimiser -H^-1 g, one LDL^T factorisation of H away.
+bool ConvexMpc::start_from_unconstrained_minimiser() {
+  const auto any_active = [](const Eigen::VectorXd& multipliers) {
+    return (multipliers.array() > kActiveMultiplier).any();
+  };
+  if (any_active(start_.z_l) || any_active(start_.z_u) || any_active(start_.lambda)) return false;
+  if (!solve_unconstrained(condensed_.H, condensed_.g, &unconstrained_)) return false;
+  const Eigen::VectorXd& u = unconstrained_.u;
+  const double max_move_N = kUnconstrainedMaxMoveWeights * params_.mass_kg * kGravity;
+  for (std::size_t i = 0; i < warm_forces_.size(); ++i) {
+    const Vec3 move = u.segment<3>(kForceDim * i) - warm_forces_[i];
+    if (!move.allFinite() || move.cwiseAbs().maxCoeff() > max_move_N) return false;
+  }
+  for (std::size_t i = 0; i < warm_forces_.size(); ++i) {
+    const Vec3 f = inside_constraints(params_, u.segment<3>(kForceDim * i), kUnconstrainedSlackPush_N);
+    start_.x.segment<3>(kForceDim * i) = solution_from_force(params_, f);
+  }
+  return true;
+}
+
 void ConvexMpc::store_warm_start() {
-  const QpFormulation form = params_.solver.formulation;
-  const int vpf = variables_per_foot(form), rpf = rows_per_foot(form);
+  const int rpf = rows_per_foot(params_.solver.formulation);
   warm_.assign(params_.horizon_steps, PerLeg<WarmEntry>{});
   const QpPoint& s = qp_result_.solution;
   for (std::size_t i = 0; i < condensed_.vars.size(); ++i) {
     const ForceVariable& var = condensed_.vars[i];
     WarmEntry& w = warm_[var.step][index(var.leg)];
     w.valid = true;
-    for (int j = 0; j < vpf; ++j) {
-      w.x[j] = s.x[vpf * i + j];
-      w.z_l[j] = s.z_l[vpf * i + j];
-      w.z_u[j] = s.z_u[vpf * i + j];
+    for (int j = 0; j < kForceDim; ++j) {
+      w.x[j] = s.x[kForceDim * i + j];
+      w.z_l[j] = s.z_l[kForceDim * i + j];
+      w.z_u[j] = s.z_u[kForceDim * i + j];
     }
     for (int r = 0; r < rpf; ++r) w.lambda[r] = s.lambda[rpf * i + r];
   }
@@ -506,10 +617,31 @@ MpcResult ConvexMpc::solve(const MpcInput& in) {
   to_qp_problem(params_, condensed_, &qp_);
   // Without warm start only the primal point (static weight share) is used.
   if (!params_.solver.warm_start) warm_.clear();
-  build_warm_start(in);
+  const bool unconstrained = build_warm_start(in);
   std::function<bool()> keep_going;
   if (params_.solver.budget_policy == BudgetPolicy::kFallBack) keep_going = [&] { return elapsed_s() <= budget_s; };
-  qp_result_ = solver_->solve(qp_, start_, keep_going);
+  if (unconstrained) {
+    // Ipopt's Mehrotra mode has no globalisation and can cycle from a start
+    // (one of the 8300 solves of the 26 locomotion runs, 8 s each, did from this one): a
+    // solve that has not converged within unconstrained_start_max_iter
+    // starts again from the shifted previous solution.
+    int callbacks = 0;
+    bool capped = false;
+    const std::function<bool()> capped_keep_going = [&] {
+      capped = ++callbacks > params_.solver.unconstrained_start_max_iter;  // the first callback is iteration 0
+      return !capped && (!keep_going || keep_going());
+    };
+    qp_result_ = solver_->solve(qp_, start_, capped_keep_going);
+    if (qp_result_.status != QpSolveStatus::kSolved && (capped || qp_result_.status == QpSolveStatus::kFailed)) {
+      ++stats_.unconstrained_restarts;
+      const int first_iterations = qp_result_.iterations;
+      start_from_previous_solution();
+      qp_result_ = solver_->solve(qp_, start_, keep_going);
+      qp_result_.iterations += first_iterations;
+    }
+  } else {
+    qp_result_ = solver_->solve(qp_, start_, keep_going);
+  }
   if (qp_result_.reoptimized) ++stats_.reoptimizations;
 
   if (fault == InjectedFault::kSolverFailure) qp_result_.status = QpSolveStatus::kFailed;

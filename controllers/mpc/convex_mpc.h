@@ -57,14 +57,28 @@ struct CondensedQp {
 
 // Builds the condensed QP; out's storage is reused. Input must be valid.
 void condense(const MpcParams& params, const MpcInput& input, CondensedQp* out);
-// Turns it into Ipopt's form (params.solver.formulation). kPyramidRows: the
-// force blocks themselves; kConeEdges: 4 edge weights per force block.
+// Turns it into Ipopt's form (params.solver.formulation): 3 variables per
+// force block, the forces themselves (kPyramidRows) or T^-1 f
+// (kPyramidBounds, with H' = T^T H T and g' = T^T g).
 void to_qp_problem(const MpcParams& params, const CondensedQp& condensed, QpProblem* out);
-// Variables and rows per stance foot of a formulation.
-int variables_per_foot(QpFormulation formulation);
+// Pyramid rows per stance foot of a formulation (4 or 2).
 int rows_per_foot(QpFormulation formulation);
+// kPyramidBounds's change of variables for one foot, f = T (a, b, fz) with
+// a = mu fz - fx and b = mu fz - fy: T = [-1 0 mu; 0 -1 mu; 0 0 1].
+Mat3 pyramid_bounds_transform(double mu);
+// The unconstrained minimiser u = -H^-1 g of a condensed QP, by the sparse
+// LDL^T's dense kernel (sparse_ldl.h); the storage is kept between calls.
+struct UnconstrainedSolve {
+  Eigen::MatrixXd factor;  // L below the diagonal
+  Eigen::VectorXd d, magnitude, work, u;
+};
+// False (u unusable) unless H, of which only the lower triangle is read, has a
+// positive LDL^T pivot for every variable and u is finite.
+bool solve_unconstrained(const Eigen::MatrixXd& H_lower, const Eigen::VectorXd& g, UnconstrainedSolve* out);
 // The force of foot block i of a QP solution x.
 Vec3 force_from_solution(const MpcParams& params, const Eigen::VectorXd& x, int i);
+// The QP variables of foot block i that give the force f (force_from_solution's inverse).
+Vec3 solution_from_force(const MpcParams& params, const Vec3& f);
 
 // The cost J of a force plan, by forward simulation of the discrete model
 // (independent of the condensing; used for fallback plans and in tests).
@@ -118,10 +132,17 @@ class ConvexMpc {
   // One foot block of the last QP solution, in the formulation's layout.
   struct WarmEntry {
     bool valid = false;
-    std::array<double, 4> x{}, z_l{}, z_u{}, lambda{};
+    std::array<double, kForceDim> x{}, z_l{}, z_u{};
+    std::array<double, 4> lambda{};
   };
   MpcResult fallback(const MpcInput& input, const std::vector<PerLeg<bool>>& contact, MpcStatus status);
-  void build_warm_start(const MpcInput& input);
+  // start_ from the previous solution; true if its forces are the unconstrained minimiser's.
+  bool build_warm_start(const MpcInput& input);
+  // The warm start's forces replaced by this QP's unconstrained minimiser, when
+  // the start's multipliers say no constraint is active; false if not used.
+  bool start_from_unconstrained_minimiser();
+  // The warm start's forces: the previous solution's, moved off its constraints.
+  void start_from_previous_solution();
   void store_warm_start();
 
   MpcParams params_;
@@ -131,6 +152,9 @@ class ConvexMpc {
   ForcePlan previous_plan_;                      // empty: none yet
   std::vector<PerLeg<WarmEntry>> warm_;          // per step, per leg: last solution
   CondensedQp condensed_;
+  UnconstrainedSolve unconstrained_;  // for the unconstrained start (storage kept)
+  std::vector<Vec3> warm_forces_;    // per force variable: the start's force before it is moved inside
+  std::vector<bool> from_previous_;  // per force variable: taken from the previous solution
   QpProblem qp_;
   QpPoint start_;
   QpSolveResult qp_result_;

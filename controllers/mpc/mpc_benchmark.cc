@@ -55,6 +55,8 @@ Pass run_pass(const MpcRecording& recording, const MpcParams& params) {
   pass.stats.failures -= before.failures;
   pass.stats.budget_overruns -= before.budget_overruns;
   pass.stats.reoptimizations -= before.reoptimizations;
+  pass.stats.unconstrained_starts -= before.unconstrained_starts;
+  pass.stats.unconstrained_restarts -= before.unconstrained_restarts;
   return pass;
 }
 
@@ -138,16 +140,21 @@ MpcBenchmarkReport run_mpc_benchmark(const MpcRecording& recording, const MpcPar
   j.failures = st.failures;
   j.budget_overruns = st.budget_overruns;
   j.reoptimizations = st.reoptimizations;
+  j.unconstrained_starts = st.unconstrained_starts;
+  j.unconstrained_restarts = st.unconstrained_restarts;
   j.matches_loop = std::all_of(runs.begin(), runs.end(), [](const Pass& p) { return p.matches_loop; });
   const IpoptTuning& tuning = params.solver.tuning;
   std::ostringstream form;
   form << "condensed QP (states eliminated), stance-foot forces only, "
-       << (params.solver.formulation == QpFormulation::kConeEdges
-               ? "forces as pyramid-edge weights >= 0, 1 fz row per stance foot"
+       << (params.solver.formulation == QpFormulation::kPyramidBounds
+               ? "(mu fz - fx, mu fz - fy, fz) per stance foot, two pyramid faces and fz as variable bounds, 2 pyramid rows"
                : "fz bounds as variable bounds, 4 pyramid rows per stance foot")
        << ", dense Hessian; Ipopt " << (tuning.reoptimize ? "ReOptimizeTNLP on one application" : "OptimizeTNLP")
        << (tuning.reoptimize && tuning.same_structure ? ", its structure kept while the pattern stays" : "")
        << (params.solver.warm_start ? ", warm start from the shifted previous solution" : ", cold start")
+       << (params.solver.warm_start && params.solver.unconstrained_start
+               ? " (forces from the unconstrained minimiser when no constraint was active)"
+               : "")
        << (tuning.mehrotra ? ", mehrotra_algorithm" : "") << (tuning.fast_step ? ", fast_step_computation" : "")
        << (tuning.linear_solver == LinearSolver::kSparseLdl ? ", linear solver: sparse LDL^T (AMD order) as Ipopt's ma27"
                              : tuning.mumps_tuned ? ", linear solver: MUMPS, mumps_pivot_order 0, mumps_mem_percent 100"

@@ -47,6 +47,8 @@ struct MpcBenchmarkReport {
   double iterations_mean = 0, iterations_p99 = 0, iterations_max = 0;
   double variables_mean = 0;
   long fallbacks = 0, failures = 0, budget_overruns = 0, reoptimizations = 0;
+  long unconstrained_starts = 0;    // timed solves started from the unconstrained minimiser
+  long unconstrained_restarts = 0;  // of those, started again from the previous solution (ConvexMpc::solve)
   // Every solve of every pass returned what the loop's MPC returned, bit for bit.
   bool matches_loop = false;
   std::string robot;          // MpcRecording::robot
@@ -68,7 +70,9 @@ struct MpcBenchmarkReport {
     v("iterations_mean", iterations_mean), v("iterations_p99", iterations_p99), v("iterations_max", iterations_max);
     v("variables_mean", variables_mean);
     v("fallbacks", fallbacks), v("failures", failures), v("budget_overruns", budget_overruns);
-    v("reoptimizations", reoptimizations), v("matches_loop", matches_loop);
+    v("reoptimizations", reoptimizations), v("unconstrained_starts", unconstrained_starts);
+    v("unconstrained_restarts", unconstrained_restarts);
+    v("matches_loop", matches_loop);
     v("robot", robot), v("formulation", formulation), v("linear_solver", linear_solver), v("mass_kg", mass_kg);
     v("sim_from_s", sim_from_s), v("sim_to_s", sim_to_s);
     v("option_reads_from_memory_per_solve", option_reads_from_memory_per_solve);

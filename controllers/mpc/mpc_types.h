@@ -28,14 +28,18 @@ enum class BudgetPolicy {
   kFallBack,
 };
 
-// How the friction pyramid enters the QP handed to Ipopt (both are exact).
+// How the friction pyramid enters the QP handed to Ipopt. Both are exact and
+// the same barrier problem: Ipopt takes the same iterates in either, but the
+// second hands it half the rows (docs/design/mpc.md, "The QP").
 enum class QpFormulation {
   // Variables (fx, fy, fz) per stance foot; fz bounds as variable bounds;
   // 4 rows +-fx - mu fz <= 0, +-fy - mu fz <= 0.
   kPyramidRows,
-  // f = sum_j lambda_j e_j over the pyramid's 4 edges e_j = (+-mu, +-mu, 1),
-  // lambda_j >= 0 as variable bounds; 1 row fz_min <= sum_j lambda_j <= fz_max.
-  kConeEdges,
+  // Variables (a, b, fz) = (mu fz - fx, mu fz - fy, fz) per stance foot: the
+  // faces fx <= mu fz and fy <= mu fz as the bounds a, b >= 0, fz bounds as
+  // variable bounds; 2 rows a - 2 mu fz <= 0, b - 2 mu fz <= 0 (the faces
+  // fx >= -mu fz, fy >= -mu fz).
+  kPyramidBounds,
 };
 
 struct MpcSolverOptions {
@@ -43,8 +47,17 @@ struct MpcSolverOptions {
   int max_iter = 100;                 // Ipopt max_iter; reaching it counts as a failure
   double wall_time_budget_s = 0.020;  // wall time allowed for one solve, s
   BudgetPolicy budget_policy = BudgetPolicy::kCountOnly;
-  QpFormulation formulation = QpFormulation::kPyramidRows;
+  QpFormulation formulation = QpFormulation::kPyramidBounds;
   bool warm_start = true;             // start from the previous solution, shifted
+  // With the warm start: when none of the warm start's multipliers is above
+  // kActiveMultiplier (the previous solution touched no constraint), start
+  // from this problem's unconstrained minimiser instead of the shifted
+  // previous forces (docs/design/mpc.md, "Warm start").
+  bool unconstrained_start = true;
+  // A solve from the unconstrained minimiser that has not converged after this
+  // many iterations starts again from the shifted previous solution (Ipopt's
+  // Mehrotra mode can cycle); the locomotion runs' take at most 14.
+  int unconstrained_start_max_iter = 25;
   // Planning steps between two solves: the shift of the warm start and of the
   // fallback plan. 1 when the MPC runs every dt (40 Hz); 0 at 100 Hz with dt 25 ms.
   int shift_steps = 1;
@@ -137,6 +150,8 @@ struct MpcStats {
   long fallbacks = 0;         // results taken from the fallback plan
   long budget_overruns = 0;   // solves longer than the wall-time budget (any policy)
   long reoptimizations = 0;   // solves that reused the previous problem structure
+  long unconstrained_starts = 0;    // solves started from the unconstrained minimiser (unconstrained_start)
+  long unconstrained_restarts = 0;  // of those, solves started again from the previous solution
   long total_iterations = 0;
   double max_solve_time_s = 0;
 };

@@ -7,6 +7,7 @@ quadsim_add_test(mpc_tests
   sparse_ldl_test.cc
   solver_reuse_test.cc
   option_memory_test.cc
+  warm_start_test.cc
   mpc_test_problems.cc
 )
 target_link_libraries(mpc_tests PRIVATE quadsim_mpc PkgConfig::IPOPT)
