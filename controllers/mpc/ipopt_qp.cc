@@ -179,13 +179,8 @@ class QpTnlp final : public Ipopt::TNLP {
       std::copy(qp->h_row.begin(), qp->h_row.end(), iRow);
       std::copy(qp->h_col.begin(), qp->h_col.end(), jCol);
     } else {
-      // Linear constraints: the Hessian of the Lagrangian is obj_factor H
-      // (1 unless Ipopt scales the objective or restores feasibility; 1 * h is h).
-      if (obj_factor == 1.0) {
-        std::copy(qp->h_val.begin(), qp->h_val.end(), values);
-      } else {
-        for (std::size_t k = 0; k < qp->h_val.size(); ++k) values[k] = obj_factor * qp->h_val[k];
-      }
+      // Linear constraints: the Hessian of the Lagrangian is obj_factor H.
+      for (std::size_t k = 0; k < qp->h_val.size(); ++k) values[k] = obj_factor * qp->h_val[k];
     }
     return true;
   }

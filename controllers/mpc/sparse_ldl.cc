@@ -585,7 +585,7 @@ void ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a_values, i
 // Compiled twice, for AVX2 and baseline x86-64, picked at load time: the
 // loops over the dense block vectorise to twice the width, each entry's terms
 // in the same order (the same bits; no FMA, -ffp-contract=off). Callgrind, A1
-// `bench mpc`: 23 k instructions a solve before, 18.5 k after.
+// `bench mpc`: 24 k instructions a back-solve before, 20 k after.
 [[gnu::target_clones("avx2", "default")]] void ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, double* w, int* /*maxfrt*/, double* rhs,
             int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, double* /*cntl*/) {
   const IntLayout ints{iw[0], iw[1], iw[2]};
