@@ -33,7 +33,7 @@ constexpr double kWarmSlackPush_N = 3.0;
 // (Ipopt ends near mu = 1e-11, so an inactive one's is about 1e-9).
 constexpr double kActiveMultiplier = 1e-3;
 // Its forces are kept this far inside each constraint (`bench mpc` iterations,
-// Laikago / A1: 0.5 N: 2.48 / 3.51, 1 N: 2.38 / 3.54, 3 N: 2.73 / 4.06).
+// Laikago / A1: 0.5 N: 2.48 / 3.46, 1 N: 2.38 / 3.50, 2 N: 2.36 / 3.82, 3 N: 2.42 / 4.05).
 constexpr double kUnconstrainedSlackPush_N = 1.0;
 // It is not used when it moves a force by more than this many robot weights
 // from the shifted previous plan: a near-singular direction of H (forces the
