@@ -204,16 +204,22 @@ Mat3 pyramid_bounds_transform(double mu) {
   return T;
 }
 
-Vec3 force_from_solution(const MpcParams& p, const Eigen::VectorXd& x, int i) {
-  const Vec3 v = x.segment<3>(kForceDim * i);
-  if (p.solver.formulation == QpFormulation::kPyramidBounds) return {p.mu * v.z() - v.x(), p.mu * v.z() - v.y(), v.z()};
-  return v;
+namespace {
+
+// T v for kPyramidBounds's T, which is its own inverse (T T = I): the force
+// of a block's variables and the variables of a force alike.
+Vec3 pyramid_bounds_map(const MpcParams& p, const Vec3& v) {
+  if (p.solver.formulation != QpFormulation::kPyramidBounds) return v;
+  return {p.mu * v.z() - v.x(), p.mu * v.z() - v.y(), v.z()};
 }
 
-Vec3 solution_from_force(const MpcParams& p, const Vec3& f) {
-  if (p.solver.formulation == QpFormulation::kPyramidBounds) return {p.mu * f.z() - f.x(), p.mu * f.z() - f.y(), f.z()};
-  return f;
+}  // namespace
+
+Vec3 force_from_solution(const MpcParams& p, const Eigen::VectorXd& x, int i) {
+  return pyramid_bounds_map(p, x.segment<3>(kForceDim * i));
 }
+
+Vec3 solution_from_force(const MpcParams& p, const Vec3& f) { return pyramid_bounds_map(p, f); }
 
 namespace {
 
@@ -620,27 +626,24 @@ MpcResult ConvexMpc::solve(const MpcInput& in) {
   const bool unconstrained = build_warm_start(in);
   std::function<bool()> keep_going;
   if (params_.solver.budget_policy == BudgetPolicy::kFallBack) keep_going = [&] { return elapsed_s() <= budget_s; };
-  if (unconstrained) {
-    // Ipopt's Mehrotra mode has no globalisation and can cycle from a start
-    // (one of the 8300 solves of the 26 locomotion runs, 8 s each, did from this one): a
-    // solve that has not converged within unconstrained_start_max_iter
-    // starts again from the shifted previous solution.
-    int callbacks = 0;
-    bool capped = false;
-    const std::function<bool()> capped_keep_going = [&] {
-      capped = ++callbacks > params_.solver.unconstrained_start_max_iter;  // the first callback is iteration 0
-      return !capped && (!keep_going || keep_going());
-    };
-    qp_result_ = solver_->solve(qp_, start_, capped_keep_going);
-    if (qp_result_.status != QpSolveStatus::kSolved && (capped || qp_result_.status == QpSolveStatus::kFailed)) {
-      ++stats_.unconstrained_restarts;
-      const int first_iterations = qp_result_.iterations;
-      start_from_previous_solution();
-      qp_result_ = solver_->solve(qp_, start_, keep_going);
-      qp_result_.iterations += first_iterations;
-    }
-  } else {
+  // Ipopt's Mehrotra mode has no globalisation and can cycle from a start
+  // (one of the 8300 solves of the 26 locomotion runs, 8 s each, did from the
+  // unconstrained one): a solve from it that has not converged within
+  // unconstrained_start_max_iter starts again from the shifted previous solution.
+  int callbacks = 0;
+  bool capped = false;
+  const std::function<bool()> capped_keep_going = [&] {
+    capped = ++callbacks > params_.solver.unconstrained_start_max_iter;  // the first callback is iteration 0
+    return !capped && (!keep_going || keep_going());
+  };
+  qp_result_ = solver_->solve(qp_, start_, unconstrained ? capped_keep_going : keep_going);
+  if (unconstrained && qp_result_.status != QpSolveStatus::kSolved &&
+      (capped || qp_result_.status == QpSolveStatus::kFailed)) {
+    ++stats_.unconstrained_restarts;
+    const int first_iterations = qp_result_.iterations;
+    start_from_previous_solution();
     qp_result_ = solver_->solve(qp_, start_, keep_going);
+    qp_result_.iterations += first_iterations;
   }
   if (qp_result_.reoptimized) ++stats_.reoptimizations;
 

@@ -164,12 +164,8 @@ TEST_CASE("MPC: KKT conditions hold with Ipopt's multipliers (re-optimised seque
     const QpProblem& qp = mpc.last_qp();
     const QpPoint& s = mpc.last_qp_result().solution;
     // Rebuild H and A from the triplets handed to Ipopt.
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(qp.n, qp.n), A = Eigen::MatrixXd::Zero(qp.m, qp.n);
-    for (std::size_t k = 0; k < qp.h_val.size(); ++k) {
-      H(qp.h_row[k], qp.h_col[k]) = qp.h_val[k];
-      H(qp.h_col[k], qp.h_row[k]) = qp.h_val[k];
-    }
-    for (std::size_t k = 0; k < qp.a_val.size(); ++k) A(qp.a_row[k], qp.a_col[k]) += qp.a_val[k];
+    Eigen::MatrixXd H, A;
+    testing::dense_qp_matrices(qp, &H, &A);
     const Eigen::VectorXd stationarity = H * s.x + qp.g + A.transpose() * s.lambda - s.z_l + s.z_u;
     CHECK(stationarity.cwiseAbs().maxCoeff() < kKktTol);
     const Eigen::VectorXd Ax = A * s.x;

@@ -85,6 +85,16 @@ std::vector<MpcInput> trot_sequence(const MpcParams& params, int count, unsigned
   return seq;
 }
 
+void dense_qp_matrices(const QpProblem& qp, Eigen::MatrixXd* H, Eigen::MatrixXd* A) {
+  H->setZero(qp.n, qp.n);
+  A->setZero(qp.m, qp.n);
+  for (std::size_t k = 0; k < qp.h_val.size(); ++k) {
+    (*H)(qp.h_row[k], qp.h_col[k]) = qp.h_val[k];
+    (*H)(qp.h_col[k], qp.h_row[k]) = qp.h_val[k];
+  }
+  for (std::size_t k = 0; k < qp.a_val.size(); ++k) (*A)(qp.a_row[k], qp.a_col[k]) += qp.a_val[k];
+}
+
 SparseSolution solve_sparse_formulation(const MpcParams& p, const MpcInput& in) {
   const int N = p.horizon_steps;
   const double yaw = in.x0[kYaw];

@@ -26,6 +26,9 @@ MpcInput random_problem(const MpcParams& params, std::mt19937& rng);
 // A trot-like sequence: diagonal pairs, contact plan shifted by one step per problem.
 std::vector<MpcInput> trot_sequence(const MpcParams& params, int count, unsigned seed);
 
+// The dense H (both triangles) and A of a QP from the triplets handed to Ipopt.
+void dense_qp_matrices(const QpProblem& qp, Eigen::MatrixXd* H, Eigen::MatrixXd* A);
+
 // Second formulation of the same MPC: states kept as variables with the
 // dynamics as equality constraints (sparse Hessian), solved with a fresh
 // Ipopt application. Returns the step-0..N-1 plan and the cost J.

@@ -73,12 +73,8 @@ TEST_CASE("MPC: kPyramidBounds's QP is the force QP in other variables: same cos
     const int nf = static_cast<int>(c.vars.size());
     REQUIRE(qp.n == kForceDim * nf);
     REQUIRE(qp.m == 2 * nf);
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(qp.n, qp.n), A = Eigen::MatrixXd::Zero(qp.m, qp.n);
-    for (std::size_t k = 0; k < qp.h_val.size(); ++k) {
-      H(qp.h_row[k], qp.h_col[k]) = qp.h_val[k];
-      H(qp.h_col[k], qp.h_row[k]) = qp.h_val[k];
-    }
-    for (std::size_t k = 0; k < qp.a_val.size(); ++k) A(qp.a_row[k], qp.a_col[k]) += qp.a_val[k];
+    Eigen::MatrixXd H, A;
+    testing::dense_qp_matrices(qp, &H, &A);
     const Eigen::MatrixXd H_force = c.H.selfadjointView<Eigen::Lower>();
     // A random point inside the pyramids, in both sets of variables.
     Eigen::VectorXd x(qp.n), f(qp.n);
