@@ -91,6 +91,9 @@ struct Analysis {
   std::vector<int> col_ptr, row_idx;  // the permuted upper triangle (row <= column), CSC
   std::vector<int> source;            // source[p]: the triplet at position p of that CSC
   std::vector<int> dense_rows;        // dense_rows[k]: where column k's rows from dense_begin on start
+  // The triplets inside the dense block, by ascending triplet: each one's
+  // position in the column-major block (its lower triangle) and in Ipopt's values.
+  std::vector<int> block_dest, block_source;
   std::vector<int> l_ptr, parent;     // column starts of L, elimination tree
   int dense_begin = 0;                // first column of the dense trailing block
   double ops = 0.0;                   // MA27's operation estimate: sum of squared column counts
@@ -159,6 +162,22 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
       a.row_idx[a.col_ptr[k] + e] = entries[e].first;
       a.source[a.col_ptr[k] + e] = entries[e].second;
     }
+  }
+  // The block's triplets, gathered straight into it by numeric(); by ascending
+  // triplet, so that duplicates are summed in the order they come (as the
+  // CSC order sums them).
+  const int m = a.n_dense();
+  std::vector<std::pair<int, int>> block;  // (triplet, position)
+  for (int k = a.dense_begin; k < n; ++k) {
+    for (int p = a.dense_rows[k]; p < a.col_ptr[k + 1]; ++p)
+      block.emplace_back(a.source[p], (k - a.dense_begin) + (a.row_idx[p] - a.dense_begin) * m);
+  }
+  std::sort(block.begin(), block.end());
+  a.block_source.resize(block.size());
+  a.block_dest.resize(block.size());
+  for (std::size_t q = 0; q < block.size(); ++q) {
+    a.block_source[q] = block[q].first;
+    a.block_dest[q] = block[q].second;
   }
   for (int k = 0; k < n; ++k) a.ops += std::pow(static_cast<double>(l_count[k]), 2);
   return a;
@@ -373,9 +392,14 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
   const int* parent = a.parent.data();
   const int* source = a.source.data();
   const int* dense_rows = a.dense_rows.data();
-  // The dense block needs no clearing: every row writes its whole lower
-  // triangle below, and only the lower triangle is read.
   std::fill_n(y, n, 0.0);
+  // The dense block's lower triangle (all that is read) takes its triplets
+  // first: each entry of row k is then final but for the sparse columns'
+  // terms, which row k's pass below subtracts in place.
+  for (int c = 0; c < m; ++c) std::fill_n(dense + c + static_cast<std::ptrdiff_t>(c) * m, m - c, 0.0);
+  const int* block_dest = a.block_dest.data();
+  const int* block_source = a.block_source.data();
+  for (std::size_t q = 0; q < a.block_dest.size(); ++q) dense[block_dest[q]] += values[block_source[q]];
   double* magnitude = dense_work;
   for (int k = 0; k < n; ++k) {
     int top = n;
@@ -391,8 +415,11 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
       }
       while (len > 0) pattern[--top] = pattern[--len];
     }
-    for (int p = dense_rows[k]; p < col_ptr[k + 1]; ++p) y[row_idx[p]] += values[source[p]];
-    double dk = y[k];
+    // Row k of the dense block (entry r at block_row[(r - dense_begin) m]).
+    const int row = k - dense_begin;
+    double* const block_row = k < dense_begin ? nullptr : dense + row;
+    const auto at_column = [&](int r) { return static_cast<std::ptrdiff_t>(r - dense_begin) * m; };
+    double dk = k < dense_begin ? y[k] : block_row[at_column(k)];
     double size = std::abs(dk);
     y[k] = 0.0;
     for (; top < n; ++top) {
@@ -400,7 +427,15 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
       const double yi = y[i];
       y[i] = 0.0;
       const int end = l_ptr[i] + l_count[i];
-      for (int p = l_ptr[i]; p < end; ++p) y[l_idx[p]] -= l_val[p] * yi;
+      if (k < dense_begin) {
+        for (int p = l_ptr[i]; p < end; ++p) y[l_idx[p]] -= l_val[p] * yi;
+      } else {
+        for (int p = l_ptr[i]; p < end; ++p) {
+          const int r = l_idx[p];
+          double& target = r < dense_begin ? y[r] : block_row[at_column(r)];
+          target -= l_val[p] * yi;
+        }
+      }
       const double l_ki = yi / d[i];
       dk -= l_ki * yi;
       size += std::abs(l_ki * yi);
@@ -413,14 +448,9 @@ int numeric(const Analysis& a, const double* values, int* l_count, int* flag, in
       if (is_cancellation(dk, size)) return k;
       continue;
     }
-    // Row k of the dense block: its Schur complement after the sparse columns.
-    const int row = k - dense_begin;
+    // Row k of the dense block is now its Schur complement after the sparse columns.
     dense[row + row * m] = dk;
     magnitude[row] = size;
-    for (int r = dense_begin; r < k; ++r) {
-      dense[row + (r - dense_begin) * m] = y[r];
-      y[r] = 0.0;
-    }
   }
   if (m == 0) return n;
   // L's dense columns stay in the block, where ma27cd reads them.

@@ -155,6 +155,33 @@ TEST_CASE("Sparse LDL: Ipopt-shaped KKT systems are solved with the right inerti
   }
 }
 
+TEST_CASE("Sparse LDL: duplicates are summed in the order they are given, in the dense block too", "[mpc][sparse_ldl]") {
+  // Each H entry gets three more terms whose floating-point sum depends on the
+  // order: (x + 1e16) + 1 - 1e16 loses or rounds the 1, which any other order
+  // keeps. The factorisation must be of the matrix summed term by term in the
+  // triplets' order (Triplets::dense), what the logs' bits rest on; a sum in
+  // another order factorises a matrix that differs by about 1 in those
+  // entries, and its backward error against this one is about 1e-2.
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 12 + 6 * trial, m = 4 * n / 3;
+    Triplets t = ipopt_kkt(n, m, rng);
+    for (int j = 0; j < n; j += 3) {
+      for (int i = j; i < n; i += 5) {
+        t.add(i, j, 1e16);
+        t.add(i, j, 1.0);
+        t.add(i, j, -1e16);
+      }
+    }
+    const Eigen::MatrixXd k = t.dense();
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(t.n);
+    const Ma27Run run = factor_and_solve(t, b);
+    INFO("trial " << trial << ", n " << n);
+    REQUIRE(run.flag == 0);
+    CHECK(backward_error(k, run.x, b) < kBackwardErrorTol);
+  }
+}
+
 TEST_CASE("Sparse LDL: equality saddle points (no diagonal on the multipliers)", "[mpc][sparse_ldl]") {
   // [H J^T; J 0]: a multiplier eliminated first would be a zero pivot, so the
   // order must wait for one of its variables.
