@@ -56,7 +56,7 @@ struct IntLayout {
 };
 
 // Real work array A: Ipopt's values first (read in CSC order through
-// Analysis::source), then ours.
+// Analysis::source, the dense block's through Analysis::block_source), then ours.
 struct RealLayout {
   int n, nz, nnz_l, n_dense;  // n_dense: order of the dense trailing block
   int diag() const { return nz; }                          // n: D
@@ -149,7 +149,8 @@ Analysis analyse(int n, int nz, const int* irn, const int* icn) {
   a.dense_begin = dense_block_begin(n, l_count.data());
   // Each column's rows in the dense block go last (a stable partition: the
   // other rows, and each row's duplicates, keep their order), so that the
-  // factorisation scatters them without walking the elimination tree.
+  // factorisation's pass over a column stops before them: they are gathered
+  // into the block beforehand (block_dest, block_source below).
   a.dense_rows.resize(n);
   std::vector<std::pair<int, int>> entries;
   for (int k = 0; k < n; ++k) {
